@@ -1,0 +1,20 @@
+//! lumel-atlas: lightmap UV (UV2) layout.
+//!
+//! Owns: turning a scene into draw batches whose vertices carry a lightmap UV (TEXCOORD_1),
+//! and saying which triangle, and which point on it, each texel of each page stands for.
+//! Depends on the scene model only; never on the baker or the renderer.
+
+pub mod grid;
+pub mod layout;
+
+pub use grid::{grid_cells_per_side, GridSettings};
+pub use layout::{Atlas, Page, TexelSample};
+
+/// Errors of atlas layout, each saying what to change.
+#[derive(Debug, thiserror::Error)]
+pub enum AtlasError {
+    #[error("batch '{material}': {triangles} triangles need a {k}×{k} grid; at most {max} texels per side gives cells of {cell} texels (< {min}); raise --atlas-size or use --atlas charts")]
+    GridTooFine { material: String, triangles: usize, k: u32, max: u32, cell: u32, min: u32 },
+    #[error("atlas size {0} is not a power of two")]
+    NotPowerOfTwo(u32),
+}

@@ -1,0 +1,11 @@
+//! lumel-bake: the lightmap baker. Texel sampling, BVH ray queries, integrators, encoding.
+//!
+//! Owns: turning a scene plus its atlas into lightmap pages. Must never depend on wgpu.
+
+pub mod bake;
+pub mod bvh;
+pub mod direct;
+pub mod surface;
+pub mod tiles;
+
+pub use bake::{bake, baked_scene, BakeError, BakeReport, BakeSettings};

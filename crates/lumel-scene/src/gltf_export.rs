@@ -1,0 +1,1 @@
+//! glTF 2.0 binary export with TEXCOORD_1 and MOZ_lightmap.

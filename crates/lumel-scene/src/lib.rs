@@ -1,0 +1,30 @@
+//! lumel-scene: the scene model, glTF 2.0 and OBJ import, glTF export, built-in scenes.
+//!
+//! Owns: the data every later stage reads. Must not depend on the atlas, baker or renderer.
+
+pub mod atomic;
+pub mod builtin;
+pub mod error;
+pub mod gltf_export;
+pub mod gltf_import;
+pub mod model;
+pub mod obj_import;
+
+pub use error::{Result, SceneError};
+pub use model::*;
+
+use std::path::Path;
+
+/// Loads a scene from a `.gltf`, `.glb` or `.obj` file, or a built-in name (`builtin:cornell`).
+pub fn load(spec: &str) -> Result<Scene> {
+    if let Some(name) = spec.strip_prefix("builtin:") {
+        return builtin::load(name);
+    }
+    let path = Path::new(spec);
+    let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase());
+    match ext.as_deref() {
+        Some("gltf") | Some("glb") => gltf_import::load(path),
+        Some("obj") => obj_import::load(path),
+        _ => Err(SceneError::invalid(path, "unsupported scene format (expected .gltf, .glb or .obj)")),
+    }
+}

@@ -1,0 +1,264 @@
+//! The scene model every stage reads: world-space triangle meshes, materials, textures,
+//! punctual lights, cameras and, once baked, lightmap pages.
+//!
+//! Units follow glTF 2.0: metres; point and spot intensity in candela (lm/sr), directional
+//! intensity in lux (lm/m²). Colours are linear RGB.
+//!
+//! A lightmap texel stores **irradiance E in lux** (linear, per RGB channel, light colour
+//! applied), the quantity three.js and MOZ_lightmap treat a light map as. A Lambertian
+//! surface of albedo ρ shown under it has outgoing radiance L = ρ·E/π.
+
+use glam::{Mat4, Vec2, Vec3, Vec4};
+use std::path::PathBuf;
+
+/// A whole scene, node transforms already applied (every mesh is in world space).
+#[derive(Clone, Debug, Default)]
+pub struct Scene {
+    pub name: String,
+    /// File the scene was read from; `None` for built-in scenes.
+    pub source: Option<PathBuf>,
+    pub meshes: Vec<Mesh>,
+    pub materials: Vec<Material>,
+    pub textures: Vec<Texture>,
+    pub lights: Vec<Light>,
+    pub cameras: Vec<Camera>,
+    /// Baked lightmap pages (the paper's G.L), referenced by [`Material::lightmap`].
+    pub lightmaps: Vec<Lightmap>,
+    /// Triangles dropped on import because their area was zero.
+    pub degenerate_triangles: usize,
+}
+
+/// Indexed triangles in world space. All attribute arrays have `positions.len()` entries.
+#[derive(Clone, Debug, Default)]
+pub struct Mesh {
+    pub name: String,
+    /// Index into [`Scene::materials`].
+    pub material: usize,
+    pub positions: Vec<Vec3>,
+    /// Unit shading normals.
+    pub normals: Vec<Vec3>,
+    /// Base texture coordinates (TEXCOORD_0); zeros when the file has none.
+    pub uv0: Vec<Vec2>,
+    /// Lightmap coordinates (TEXCOORD_1), in [0,1] over the lightmap page.
+    pub uv1: Option<Vec<Vec2>>,
+    /// Three indices per triangle.
+    pub indices: Vec<u32>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AlphaMode {
+    Opaque,
+    /// Alpha-tested with this cutoff.
+    Mask(f32),
+    Blend,
+}
+
+/// 2D affine transform of texture coordinates (KHR_texture_transform).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UvTransform {
+    pub offset: Vec2,
+    pub rotation: f32,
+    pub scale: Vec2,
+}
+
+impl Default for UvTransform {
+    fn default() -> Self {
+        Self { offset: Vec2::ZERO, rotation: 0.0, scale: Vec2::ONE }
+    }
+}
+
+impl UvTransform {
+    /// Column-major 3×3 (as three columns) in the order glTF specifies: T · R · S.
+    pub fn matrix(&self) -> [[f32; 3]; 3] {
+        let (s, c) = self.rotation.sin_cos();
+        [
+            [c * self.scale.x, -s * self.scale.x, 0.0],
+            [s * self.scale.y, c * self.scale.y, 0.0],
+            [self.offset.x, self.offset.y, 1.0],
+        ]
+    }
+
+    pub fn apply(&self, uv: Vec2) -> Vec2 {
+        let m = self.matrix();
+        Vec2::new(
+            m[0][0] * uv.x + m[1][0] * uv.y + m[2][0],
+            m[0][1] * uv.x + m[1][1] * uv.y + m[2][1],
+        )
+    }
+}
+
+/// A texture binding of a material.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TextureRef {
+    /// Index into [`Scene::textures`].
+    pub texture: usize,
+    /// Which UV set (0 or 1) it reads.
+    pub tex_coord: u32,
+    pub transform: UvTransform,
+}
+
+/// Binding of a material to a lightmap page.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LightmapRef {
+    /// Index into [`Scene::lightmaps`].
+    pub page: usize,
+    /// Multiplier applied to the stored values (MOZ_lightmap `intensity`).
+    pub intensity: f32,
+}
+
+#[derive(Clone, Debug)]
+pub struct Material {
+    pub name: String,
+    /// Linear RGBA factor.
+    pub base_color: Vec4,
+    pub base_color_texture: Option<TextureRef>,
+    pub alpha_mode: AlphaMode,
+    pub double_sided: bool,
+    /// Kept for the normal-mapping stage.
+    pub normal_texture: Option<TextureRef>,
+    /// Linear emissive colour, strength applied (KHR_materials_emissive_strength).
+    pub emissive: Vec3,
+    pub emissive_texture: Option<TextureRef>,
+    pub lightmap: Option<LightmapRef>,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self {
+            name: String::new(),
+            base_color: Vec4::ONE,
+            base_color_texture: None,
+            alpha_mode: AlphaMode::Opaque,
+            double_sided: false,
+            normal_texture: None,
+            emissive: Vec3::ZERO,
+            emissive_texture: None,
+            lightmap: None,
+        }
+    }
+}
+
+/// An 8-bit RGBA image. `srgb` says whether the bytes are sRGB-encoded (base colour) or linear.
+#[derive(Clone, Debug)]
+pub struct Texture {
+    pub name: String,
+    pub width: u32,
+    pub height: u32,
+    pub srgb: bool,
+    /// `width * height * 4` bytes, rows top to bottom.
+    pub rgba8: Vec<u8>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LightKind {
+    /// Intensity in candela.
+    Point,
+    /// Intensity in candela; cone angles in radians from the axis (glTF falloff).
+    Spot { inner_cone: f32, outer_cone: f32 },
+    /// Intensity in lux.
+    Directional,
+}
+
+#[derive(Clone, Debug)]
+pub struct Light {
+    pub name: String,
+    pub kind: LightKind,
+    /// Linear RGB colour.
+    pub color: Vec3,
+    pub intensity: f32,
+    /// Distance cut-off in metres (glTF `range`); `None` is infinite.
+    pub range: Option<f32>,
+    /// World position (unused by directional lights).
+    pub position: Vec3,
+    /// Unit direction the light travels (the node's −Z), for spot and directional lights.
+    pub direction: Vec3,
+}
+
+#[derive(Clone, Debug)]
+pub struct Camera {
+    pub name: String,
+    pub position: Vec3,
+    /// Unit view direction.
+    pub forward: Vec3,
+    pub up: Vec3,
+    /// Vertical field of view in radians.
+    pub yfov: f32,
+    pub znear: f32,
+    pub zfar: f32,
+}
+
+impl Camera {
+    pub fn look_at(name: &str, from: Vec3, to: Vec3, yfov: f32) -> Self {
+        Self {
+            name: name.to_string(),
+            position: from,
+            forward: (to - from).normalize(),
+            up: Vec3::Y,
+            yfov,
+            znear: 0.05,
+            zfar: 1000.0,
+        }
+    }
+
+    pub fn view(&self) -> Mat4 {
+        Mat4::look_to_rh(self.position, self.forward, self.up)
+    }
+
+    /// Right-handed projection with wgpu's 0..1 depth range.
+    pub fn projection(&self, aspect: f32) -> Mat4 {
+        Mat4::perspective_rh(self.yfov, aspect, self.znear, self.zfar)
+    }
+}
+
+/// How the renderer samples a lightmap page.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightmapFilter {
+    /// The paper's fix for the G.L grid: no filtering, no mipmaps.
+    Nearest,
+    /// Chart atlases with gutters.
+    Bilinear,
+}
+
+/// One lightmap page: linear HDR irradiance (lux), rows top to bottom.
+#[derive(Clone, Debug)]
+pub struct Lightmap {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<[f32; 3]>,
+    pub filter: LightmapFilter,
+}
+
+impl Lightmap {
+    pub fn new(width: u32, height: u32, filter: LightmapFilter) -> Self {
+        Self { width, height, texels: vec![[0.0; 3]; (width * height) as usize], filter }
+    }
+
+    pub fn get(&self, x: u32, y: u32) -> [f32; 3] {
+        self.texels[(y * self.width + x) as usize]
+    }
+}
+
+impl Scene {
+    pub fn triangle_count(&self) -> usize {
+        self.meshes.iter().map(|m| m.indices.len() / 3).sum()
+    }
+
+    /// Axis-aligned bounds of all mesh positions, `None` for an empty scene.
+    pub fn bounds(&self) -> Option<(Vec3, Vec3)> {
+        let mut it = self.meshes.iter().flat_map(|m| m.positions.iter().copied());
+        let first = it.next()?;
+        Some(it.fold((first, first), |(lo, hi), p| (lo.min(p), hi.max(p))))
+    }
+
+    /// A camera framing the scene, for files that bring none.
+    pub fn default_camera(&self) -> Camera {
+        let (lo, hi) = self.bounds().unwrap_or((Vec3::splat(-1.0), Vec3::splat(1.0)));
+        let c = 0.5 * (lo + hi);
+        let r = 0.5 * (hi - lo).length().max(1e-3);
+        let from = c + Vec3::new(0.0, 0.35, 1.0).normalize() * r * 2.2;
+        let mut cam = Camera::look_at("default", from, c, 50f32.to_radians());
+        cam.znear = (r * 0.01).max(1e-3);
+        cam.zfar = r * 20.0;
+        cam
+    }
+}
