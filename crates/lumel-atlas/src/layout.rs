@@ -107,6 +107,6 @@ pub fn closest_point(p: Vec2, a: Vec2, b: Vec2, c: Vec2) -> Vec2 {
 /// Moves a point a hair towards the centroid so rays never start exactly on an edge shared
 /// with a neighbour (which could be behind it at a concave corner).
 fn pull_inside(bary: [f32; 3]) -> [f32; 3] {
-    const S: f32 = 1e-3;
+    const S: f32 = 1e-4;
     bary.map(|w| w.clamp(0.0, 1.0) * (1.0 - S) + S / 3.0)
 }

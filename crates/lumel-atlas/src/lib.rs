@@ -10,6 +10,28 @@ pub mod layout;
 pub use grid::{grid_cells_per_side, GridSettings};
 pub use layout::{Atlas, Page, TexelSample};
 
+use lumel_scene::Scene;
+
+/// Which layout to build.
+#[derive(Clone, Debug)]
+pub enum AtlasSettings {
+    /// The paper's G.L: one cell per triangle in a power-of-two grid, one page per batch.
+    Grid(GridSettings),
+}
+
+impl Default for AtlasSettings {
+    fn default() -> Self {
+        AtlasSettings::Grid(GridSettings::default())
+    }
+}
+
+/// Lays out the lightmap UVs of a scene.
+pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasError> {
+    match settings {
+        AtlasSettings::Grid(g) => grid::layout(scene, g),
+    }
+}
+
 /// Errors of atlas layout, each saying what to change.
 #[derive(Debug, thiserror::Error)]
 pub enum AtlasError {

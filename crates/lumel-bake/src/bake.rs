@@ -42,9 +42,13 @@ pub struct BakeReport {
     /// Texels owned by a triangle (inside a footprint or filled).
     pub baked_texels: u64,
     pub rays: u64,
+    /// Vertices before and after the atlas cloned shared ones.
+    pub vertices_in: usize,
+    pub vertices_out: usize,
     pub tiles: usize,
     pub threads: usize,
     pub bvh_seconds: f64,
+    /// Wall time of the whole bake (BVH build included).
     pub seconds: f64,
 }
 

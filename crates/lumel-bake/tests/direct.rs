@@ -1,0 +1,170 @@
+//! Direct light against analytic irradiance: Lambert, inverse square, hard shadows.
+
+use glam::{Vec2, Vec3};
+use lumel_atlas::{grid, Atlas, GridSettings};
+use lumel_bake::{bake, BakeSettings};
+use lumel_scene::{Light, LightKind, Lightmap, Material, Mesh, Scene};
+
+/// An n×n grid of quads spanning [-h, h]² in the plane y = height, facing `up`.
+fn plane(h: f32, n: usize, height: f32, material: usize) -> Mesh {
+    let mut m = Mesh { name: "plane".into(), material, ..Default::default() };
+    for j in 0..=n {
+        for i in 0..=n {
+            let (u, v) = (i as f32 / n as f32, j as f32 / n as f32);
+            m.positions.push(Vec3::new(-h + 2.0 * h * u, height, -h + 2.0 * h * v));
+            m.normals.push(Vec3::Y);
+            m.uv0.push(Vec2::new(u, v));
+        }
+    }
+    let w = (n + 1) as u32;
+    for j in 0..n as u32 {
+        for i in 0..n as u32 {
+            let a = j * w + i;
+            // Counter-clockwise seen from +y.
+            m.indices.extend([a, a + w, a + 1, a + 1, a + w, a + w + 1]);
+        }
+    }
+    m
+}
+
+/// A closed axis-aligned box with outward normals.
+fn cuboid(lo: Vec3, hi: Vec3, material: usize) -> Mesh {
+    let mut m = Mesh { name: "box".into(), material, ..Default::default() };
+    let faces: [(Vec3, Vec3, Vec3); 6] = [
+        (Vec3::X, Vec3::Y, Vec3::Z),
+        (Vec3::NEG_X, Vec3::Z, Vec3::Y),
+        (Vec3::Y, Vec3::Z, Vec3::X),
+        (Vec3::NEG_Y, Vec3::X, Vec3::Z),
+        (Vec3::Z, Vec3::X, Vec3::Y),
+        (Vec3::NEG_Z, Vec3::Y, Vec3::X),
+    ];
+    let c = 0.5 * (lo + hi);
+    let e = 0.5 * (hi - lo);
+    for (n, a, b) in faces {
+        let base = m.positions.len() as u32;
+        for (s, t) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            m.positions.push(c + (n + a * s + b * t) * e);
+            m.normals.push(n);
+            m.uv0.push(Vec2::ZERO);
+        }
+        m.indices.extend([base, base + 1, base + 2, base, base + 2, base + 3]);
+    }
+    m
+}
+
+fn point_light(position: Vec3, intensity: f32) -> Light {
+    Light {
+        name: "lamp".into(),
+        kind: LightKind::Point,
+        color: Vec3::ONE,
+        intensity,
+        range: None,
+        position,
+        direction: Vec3::NEG_Y,
+    }
+}
+
+fn scene(meshes: Vec<Mesh>, lights: Vec<Light>) -> Scene {
+    let materials = vec![Material::default(); 2];
+    Scene { meshes, materials, lights, ..Default::default() }
+}
+
+/// Bakes and yields (world point, texel value, inside) for every owned texel of page 0.
+fn baked_texels(atlas: &Atlas, threads: usize) -> (Vec<(Vec3, [f32; 3], bool)>, Vec<Lightmap>) {
+    let settings = BakeSettings { threads: Some(threads), ..Default::default() };
+    let (pages, report) = bake(atlas, &settings, &|_, _| {}).unwrap();
+    assert_eq!(report.pages, atlas.pages.len());
+    let page = &atlas.pages[0];
+    let mesh = &atlas.scene.meshes[page.batch];
+    let mut out = Vec::new();
+    for y in 0..page.height {
+        for x in 0..page.width {
+            let Some(s) = page.sample(x, y) else { continue };
+            let i = s.triangle as usize * 3;
+            let p = (0..3).map(|c| mesh.positions[mesh.indices[i + c] as usize] * s.bary[c]).sum();
+            out.push((p, pages[0].get(x, y), s.inside));
+        }
+    }
+    (out, pages)
+}
+
+#[test]
+fn quad_under_a_point_light_matches_inverse_square_cosine() {
+    let light = Vec3::new(0.3, 1.5, -0.2);
+    let intensity = 120.0;
+    let s = scene(vec![plane(1.0, 4, 0.0, 0)], vec![point_light(light, intensity)]);
+    let atlas = grid::layout(&s, &GridSettings::default()).unwrap();
+    let (texels, _) = baked_texels(&atlas, 2);
+    assert!(texels.len() > 1000);
+    for (p, e, _) in texels {
+        let to = light - p;
+        let expected = intensity * to.normalize().dot(Vec3::Y) / to.length_squared();
+        for c in e {
+            assert!((c - expected).abs() <= 0.005 * expected, "at {p}: {c} vs {expected}");
+        }
+    }
+}
+
+#[test]
+fn a_box_casts_an_exact_umbra_and_lit_texels_stay_analytic() {
+    let light = Vec3::new(0.0, 4.0, 0.0);
+    let floor = plane(3.0, 6, 0.0, 0);
+    let blocker = cuboid(Vec3::new(-0.5, 1.0, -0.5), Vec3::new(0.5, 2.0, 0.5), 1);
+    let s = scene(vec![floor, blocker], vec![point_light(light, 500.0)]);
+    let atlas = grid::layout(&s, &GridSettings::default()).unwrap();
+    let (texels, _) = baked_texels(&atlas, 2);
+    // The box's top face at y = 2 projects from the light to |x|, |z| ≤ 1 on the floor.
+    let (mut umbra, mut lit) = (0, 0);
+    for (p, e, _) in texels {
+        if p.x.abs() < 0.95 && p.z.abs() < 0.95 {
+            assert_eq!(e, [0.0; 3], "umbra texel at {p}");
+            umbra += 1;
+        } else if p.x.abs() > 1.05 || p.z.abs() > 1.05 {
+            let to = light - p;
+            let expected = 500.0 * to.normalize().dot(Vec3::Y) / to.length_squared();
+            assert!((e[0] - expected).abs() <= 0.005 * expected, "lit texel at {p}");
+            lit += 1;
+        }
+    }
+    assert!(umbra > 500 && lit > 2000, "umbra {umbra}, lit {lit}");
+}
+
+#[test]
+fn spot_and_directional_lights_follow_gltf() {
+    let spot = Light {
+        kind: LightKind::Spot { inner_cone: 0.3, outer_cone: 0.6 },
+        direction: Vec3::NEG_Y,
+        ..point_light(Vec3::new(0.0, 2.0, 0.0), 50.0)
+    };
+    let sun = Light {
+        kind: LightKind::Directional,
+        direction: Vec3::new(1.0, -2.0, 0.0).normalize(),
+        ..point_light(Vec3::ZERO, 10.0)
+    };
+    let s = scene(vec![plane(2.0, 4, 0.0, 0)], vec![spot, sun]);
+    let atlas = grid::layout(&s, &GridSettings::default()).unwrap();
+    let (texels, _) = baked_texels(&atlas, 1);
+    let sun_e = 10.0 * 2.0 / 5f32.sqrt();
+    for (p, e, _) in texels {
+        let to = Vec3::new(0.0, 2.0, 0.0) - p;
+        let angle = (-to.normalize()).angle_between(Vec3::NEG_Y);
+        let t = ((angle.cos() - 0.6f32.cos()) / (0.3f32.cos() - 0.6f32.cos())).clamp(0.0, 1.0);
+        let expected = sun_e + 50.0 * t * t * to.normalize().y / to.length_squared();
+        assert!((e[1] - expected).abs() <= 0.005 * expected, "at {p}: {} vs {expected}", e[1]);
+    }
+}
+
+#[test]
+fn output_is_identical_with_one_and_two_threads() {
+    let floor = plane(3.0, 6, 0.0, 0);
+    let blocker = cuboid(Vec3::new(-0.5, 1.0, -0.5), Vec3::new(0.5, 2.0, 0.5), 1);
+    let s = scene(vec![floor, blocker], vec![point_light(Vec3::new(0.4, 4.0, 0.1), 500.0)]);
+    let atlas = grid::layout(&s, &GridSettings::default()).unwrap();
+    let (_, one) = baked_texels(&atlas, 1);
+    let (_, two) = baked_texels(&atlas, 2);
+    assert_eq!(one.len(), two.len());
+    for (a, b) in one.iter().zip(&two) {
+        let bits = |l: &Lightmap| l.texels.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(a), bits(b));
+    }
+}
