@@ -1,1 +1,468 @@
 //! glTF 2.0 binary export with TEXCOORD_1 and MOZ_lightmap.
+//!
+//! Each lightmap page travels twice: as an 8-bit PNG + intensity inside the .glb (what any
+//! MOZ_lightmap viewer shows) and as an exact float EXR beside it, named in the material's
+//! extras so [`crate::gltf_import`] reads the HDR values back unchanged.
+
+use crate::{
+    atomic, hdr, AlphaMode, LightKind, LightmapFilter, Result, Scene, SceneError, TextureRef,
+    UvTransform,
+};
+use glam::{Mat3, Quat, Vec2, Vec3};
+use image::{ExtendedColorType, ImageEncoder};
+use serde_json::{json, Map, Value};
+use std::path::{Path, PathBuf};
+
+const ARRAY_BUFFER: u32 = 34962;
+const ELEMENT_ARRAY_BUFFER: u32 = 34963;
+const NEAREST: u32 = 9728;
+const LINEAR: u32 = 9729;
+const LINEAR_MIPMAP_LINEAR: u32 = 9987;
+const REPEAT: u32 = 10497;
+const CLAMP_TO_EDGE: u32 = 33071;
+const GENERATOR: &str = concat!("lumel-scene ", env!("CARGO_PKG_VERSION"));
+
+/// What [`write_glb`] wrote.
+#[derive(Clone, Debug)]
+pub struct ExportReport {
+    /// Bytes written over all files.
+    pub bytes: u64,
+    /// The .glb first, then the EXR lightmap pages.
+    pub files: Vec<PathBuf>,
+}
+
+/// Writes `scene` as one .glb plus one `<stem>.lightmap<i>.exr` per lightmap page beside it.
+/// The EXR pages are written before the .glb, so a .glb on disk never names missing pages.
+pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
+    validate(scene, path)?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "scene".into());
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let mut b = Builder::default();
+    let mut used: Vec<&str> = Vec::new();
+
+    // Scene textures are glTF textures 0..n, lightmap pages follow.
+    let base_sampler = b.push_sampler(LINEAR, LINEAR_MIPMAP_LINEAR, REPEAT);
+    for t in &scene.textures {
+        let png =
+            encode_png(&t.rgba8, t.width, t.height, ExtendedColorType::Rgba8).map_err(|e| {
+                SceneError::invalid(path, format!("texture \"{}\": cannot encode PNG: {e}", t.name))
+            })?;
+        b.push_texture(&png, &t.name, base_sampler);
+    }
+    let mut page_textures = Vec::new();
+    let mut page_intensity = Vec::new();
+    let mut exr_files = Vec::new();
+    for (i, lm) in scene.lightmaps.iter().enumerate() {
+        let (png, intensity) = hdr::encode_lightmap_png(lm);
+        let f = if lm.filter == LightmapFilter::Nearest { NEAREST } else { LINEAR };
+        let sampler = b.push_sampler(f, f, CLAMP_TO_EDGE);
+        page_textures.push(b.push_texture(&png, &format!("lightmap{i}"), sampler));
+        page_intensity.push(intensity);
+        let name = format!("{stem}.lightmap{i}.exr");
+        hdr::write_exr(&dir.join(&name), lm)?;
+        exr_files.push(name);
+    }
+
+    let mut materials = Vec::new();
+    for m in &scene.materials {
+        let mut pbr = json!({
+            "baseColorFactor": m.base_color.to_array().map(|c| c.clamp(0.0, 1.0)),
+            "metallicFactor": 0.0,
+            "roughnessFactor": 1.0,
+        });
+        if let Some(t) = &m.base_color_texture {
+            pbr["baseColorTexture"] = texture_info(t, &mut used);
+        }
+        let mut mat =
+            json!({ "name": m.name, "pbrMetallicRoughness": pbr, "doubleSided": m.double_sided });
+        match m.alpha_mode {
+            AlphaMode::Opaque => {}
+            AlphaMode::Mask(cutoff) => {
+                mat["alphaMode"] = json!("MASK");
+                mat["alphaCutoff"] = json!(cutoff);
+            }
+            AlphaMode::Blend => mat["alphaMode"] = json!("BLEND"),
+        }
+        if let Some(t) = &m.normal_texture {
+            mat["normalTexture"] = texture_info(t, &mut used);
+        }
+        if let Some(t) = &m.emissive_texture {
+            mat["emissiveTexture"] = texture_info(t, &mut used);
+        }
+        let mut extensions = Map::new();
+        // emissiveFactor is limited to [0, 1]; brighter emission goes into the strength.
+        let strength = m.emissive.max_element().max(1.0);
+        if m.emissive != Vec3::ZERO {
+            mat["emissiveFactor"] = json!((m.emissive / strength).to_array());
+        }
+        if strength > 1.0 {
+            extensions.insert(
+                "KHR_materials_emissive_strength".into(),
+                json!({ "emissiveStrength": strength }),
+            );
+            add_used(&mut used, "KHR_materials_emissive_strength");
+        }
+        if let Some(lr) = &m.lightmap {
+            let lm = &scene.lightmaps[lr.page];
+            extensions.insert(
+                "MOZ_lightmap".into(),
+                json!({
+                    "index": page_textures[lr.page],
+                    "texCoord": 1,
+                    "intensity": page_intensity[lr.page] * lr.intensity,
+                }),
+            );
+            add_used(&mut used, "MOZ_lightmap");
+            let filter = if lm.filter == LightmapFilter::Nearest { "nearest" } else { "bilinear" };
+            mat["extras"] = json!({
+                "lumel_lightmap_hdr": uri_encode(&exr_files[lr.page]),
+                "lumel_lightmap_filter": filter,
+            });
+        }
+        if !extensions.is_empty() {
+            mat["extensions"] = Value::Object(extensions);
+        }
+        materials.push(mat);
+    }
+
+    let mut nodes = Vec::new();
+    let mut meshes = Vec::new();
+    for m in &scene.meshes {
+        let mut attributes = Map::new();
+        let (lo, hi) = m
+            .positions
+            .iter()
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)));
+        let pos =
+            b.push_accessor(bytes_of3(&m.positions), m.positions.len(), "VEC3", 5126, ARRAY_BUFFER);
+        b.accessors[pos]["min"] = json!(lo.to_array());
+        b.accessors[pos]["max"] = json!(hi.to_array());
+        attributes.insert("POSITION".into(), json!(pos));
+        let normal =
+            b.push_accessor(bytes_of3(&m.normals), m.normals.len(), "VEC3", 5126, ARRAY_BUFFER);
+        attributes.insert("NORMAL".into(), json!(normal));
+        let uv0 = b.push_accessor(bytes_of2(&m.uv0), m.uv0.len(), "VEC2", 5126, ARRAY_BUFFER);
+        attributes.insert("TEXCOORD_0".into(), json!(uv0));
+        if let Some(uv1) = &m.uv1 {
+            let a = b.push_accessor(bytes_of2(uv1), uv1.len(), "VEC2", 5126, ARRAY_BUFFER);
+            attributes.insert("TEXCOORD_1".into(), json!(a));
+        }
+        let ix: Vec<u8> = m.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+        let indices = b.push_accessor(ix, m.indices.len(), "SCALAR", 5125, ELEMENT_ARRAY_BUFFER);
+        meshes.push(json!({
+            "name": m.name,
+            "primitives": [{
+                "attributes": attributes, "indices": indices, "material": m.material, "mode": 4,
+            }],
+        }));
+        nodes.push(json!({ "name": m.name, "mesh": meshes.len() - 1 }));
+    }
+
+    let mut lights = Vec::new();
+    for l in &scene.lights {
+        let mut light =
+            json!({ "name": l.name, "color": l.color.to_array(), "intensity": l.intensity });
+        light["type"] = json!(match l.kind {
+            LightKind::Point => "point",
+            LightKind::Spot { .. } => "spot",
+            LightKind::Directional => "directional",
+        });
+        if let LightKind::Spot { inner_cone, outer_cone } = l.kind {
+            light["spot"] = json!({ "innerConeAngle": inner_cone, "outerConeAngle": outer_cone });
+        }
+        if let Some(r) = l.range {
+            light["range"] = json!(r);
+        }
+        lights.push(light);
+        let rotation = Quat::from_rotation_arc(Vec3::NEG_Z, l.direction.normalize_or(Vec3::NEG_Z));
+        nodes.push(json!({
+            "name": l.name,
+            "translation": l.position.to_array(),
+            "rotation": rotation.normalize().to_array(),
+            "extensions": { "KHR_lights_punctual": { "light": lights.len() - 1 } },
+        }));
+    }
+    if !lights.is_empty() {
+        add_used(&mut used, "KHR_lights_punctual");
+    }
+
+    let mut cameras = Vec::new();
+    for c in &scene.cameras {
+        cameras.push(json!({
+            "name": c.name,
+            "type": "perspective",
+            "perspective": { "yfov": c.yfov, "znear": c.znear, "zfar": c.zfar },
+        }));
+        nodes.push(json!({
+            "name": c.name,
+            "translation": c.position.to_array(),
+            "rotation": camera_rotation(c.forward, c.up).to_array(),
+            "camera": cameras.len() - 1,
+        }));
+    }
+
+    let mut root = json!({
+        "asset": { "version": "2.0", "generator": GENERATOR },
+        "scene": 0,
+        "scenes": [{ "name": scene.name, "nodes": (0..nodes.len()).collect::<Vec<_>>() }],
+        "nodes": nodes,
+    });
+    let sets: [(&str, Vec<Value>); 8] = [
+        ("meshes", meshes),
+        ("materials", materials),
+        ("cameras", cameras),
+        ("accessors", std::mem::take(&mut b.accessors)),
+        ("bufferViews", std::mem::take(&mut b.views)),
+        ("images", std::mem::take(&mut b.images)),
+        ("textures", std::mem::take(&mut b.textures)),
+        ("samplers", std::mem::take(&mut b.samplers)),
+    ];
+    for (key, list) in sets {
+        if !list.is_empty() {
+            root[key] = Value::Array(list);
+        }
+    }
+    if !b.bin.is_empty() {
+        root["buffers"] = json!([{ "byteLength": b.bin.len() }]);
+    }
+    if !lights.is_empty() {
+        root["extensions"] = json!({ "KHR_lights_punctual": { "lights": lights } });
+    }
+    if !used.is_empty() {
+        root["extensionsUsed"] = json!(used);
+    }
+
+    let glb = assemble_glb(&root, &b.bin);
+    if glb.len() > u32::MAX as usize {
+        return Err(SceneError::invalid(
+            path,
+            format!("{} bytes exceed the 4 GiB a GLB can hold", glb.len()),
+        ));
+    }
+    atomic::write(path, &glb).map_err(|e| SceneError::io(path, e))?;
+    let mut files = vec![path.to_path_buf()];
+    let mut bytes = glb.len() as u64;
+    for name in &exr_files {
+        let f = dir.join(name);
+        bytes += std::fs::metadata(&f).map(|m| m.len()).unwrap_or(0);
+        files.push(f);
+    }
+    Ok(ExportReport { bytes, files })
+}
+
+#[derive(Default)]
+struct Builder {
+    bin: Vec<u8>,
+    views: Vec<Value>,
+    accessors: Vec<Value>,
+    images: Vec<Value>,
+    textures: Vec<Value>,
+    samplers: Vec<Value>,
+}
+
+impl Builder {
+    fn push_view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
+        self.bin.resize(self.bin.len().next_multiple_of(4), 0);
+        let mut view =
+            json!({ "buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len() });
+        if let Some(t) = target {
+            view["target"] = json!(t);
+        }
+        self.bin.extend_from_slice(bytes);
+        self.views.push(view);
+        self.views.len() - 1
+    }
+
+    fn push_accessor(
+        &mut self,
+        bytes: Vec<u8>,
+        count: usize,
+        ty: &str,
+        component: u32,
+        target: u32,
+    ) -> usize {
+        let view = self.push_view(&bytes, Some(target));
+        self.accessors.push(
+            json!({ "bufferView": view, "componentType": component, "count": count, "type": ty }),
+        );
+        self.accessors.len() - 1
+    }
+
+    fn push_sampler(&mut self, mag: u32, min: u32, wrap: u32) -> usize {
+        self.samplers
+            .push(json!({ "magFilter": mag, "minFilter": min, "wrapS": wrap, "wrapT": wrap }));
+        self.samplers.len() - 1
+    }
+
+    fn push_texture(&mut self, png: &[u8], name: &str, sampler: usize) -> usize {
+        let view = self.push_view(png, None);
+        self.images.push(json!({ "name": name, "bufferView": view, "mimeType": "image/png" }));
+        self.textures
+            .push(json!({ "name": name, "source": self.images.len() - 1, "sampler": sampler }));
+        self.textures.len() - 1
+    }
+}
+
+fn add_used<'s>(used: &mut Vec<&'s str>, ext: &'s str) {
+    if !used.contains(&ext) {
+        used.push(ext);
+    }
+}
+
+fn texture_info(t: &TextureRef, used: &mut Vec<&str>) -> Value {
+    let mut info = json!({ "index": t.texture, "texCoord": t.tex_coord });
+    if t.transform != UvTransform::default() {
+        let tt = &t.transform;
+        info["extensions"] = json!({ "KHR_texture_transform": {
+            "offset": tt.offset.to_array(), "rotation": tt.rotation, "scale": tt.scale.to_array(),
+        }});
+        add_used(used, "KHR_texture_transform");
+    }
+    info
+}
+
+/// Node rotation whose −Z is `forward` and +Y is `up` made orthogonal to it.
+fn camera_rotation(forward: Vec3, up: Vec3) -> Quat {
+    let f = forward.normalize_or(Vec3::NEG_Z);
+    let right = f.cross(up).try_normalize().unwrap_or_else(|| f.any_orthonormal_vector());
+    let up = right.cross(f);
+    Quat::from_mat3(&Mat3::from_cols(right, up, -f)).normalize()
+}
+
+fn bytes_of3(v: &[Vec3]) -> Vec<u8> {
+    v.iter().flat_map(|p| p.to_array()).flat_map(f32::to_le_bytes).collect()
+}
+
+fn bytes_of2(v: &[Vec2]) -> Vec<u8> {
+    v.iter().flat_map(|p| p.to_array()).flat_map(f32::to_le_bytes).collect()
+}
+
+fn encode_png(pixels: &[u8], w: u32, h: u32, ty: ExtendedColorType) -> image::ImageResult<Vec<u8>> {
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png).write_image(pixels, w, h, ty)?;
+    Ok(png)
+}
+
+/// Percent-encodes everything but RFC 3986 unreserved characters.
+fn uri_encode(s: &str) -> String {
+    s.bytes()
+        .map(|c| match c {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' => {
+                (c as char).to_string()
+            }
+            _ => format!("%{c:02X}"),
+        })
+        .collect()
+}
+
+/// GLB 2.0 container: header, JSON chunk padded with spaces, BIN chunk padded with zeros.
+fn assemble_glb(root: &Value, bin: &[u8]) -> Vec<u8> {
+    let mut json = serde_json::to_vec(root).unwrap_or_default();
+    json.resize(json.len().next_multiple_of(4), b' ');
+    let mut bin = bin.to_vec();
+    bin.resize(bin.len().next_multiple_of(4), 0);
+    let total = 12 + 8 + json.len() + if bin.is_empty() { 0 } else { 8 + bin.len() };
+    let mut out = Vec::with_capacity(total);
+    out.extend_from_slice(b"glTF");
+    out.extend_from_slice(&2u32.to_le_bytes());
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+    out.extend_from_slice(b"JSON");
+    out.extend_from_slice(&json);
+    if !bin.is_empty() {
+        out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(&bin);
+    }
+    out
+}
+
+/// Rejects scenes the glTF file could not represent faithfully, before anything is written.
+fn validate(scene: &Scene, path: &Path) -> Result<()> {
+    let bad = |m: String| Err(SceneError::invalid(path, m));
+    for (i, m) in scene.meshes.iter().enumerate() {
+        let what = format!("mesh {i} \"{}\"", m.name);
+        let n = m.positions.len();
+        if n == 0 || m.indices.is_empty() {
+            return bad(format!("{what} is empty"));
+        }
+        for (attr, len) in [
+            ("normals", m.normals.len()),
+            ("uv0", m.uv0.len()),
+            ("uv1", m.uv1.as_ref().map_or(n, Vec::len)),
+        ] {
+            if len != n {
+                return bad(format!("{what}: {attr} has {len} entries but positions has {n}"));
+            }
+        }
+        if let Some(&ix) = m.indices.iter().find(|&&ix| ix as usize >= n) {
+            return bad(format!("{what}: index {ix} is out of range of {n} vertices"));
+        }
+        if !m.indices.len().is_multiple_of(3) {
+            return bad(format!("{what}: index count {} is not a multiple of 3", m.indices.len()));
+        }
+        if m.material >= scene.materials.len() {
+            return bad(format!(
+                "{what}: material {} is out of range of {}",
+                m.material,
+                scene.materials.len()
+            ));
+        }
+        if scene.materials[m.material].lightmap.is_some() && m.uv1.is_none() {
+            let m = m.material;
+            return bad(format!("{what}: material {m} has a lightmap but the mesh has no uv1"));
+        }
+        if !m.positions.iter().all(|p| p.is_finite()) {
+            return bad(format!("{what} has a non-finite position"));
+        }
+    }
+    for (i, m) in scene.materials.iter().enumerate() {
+        for t in
+            [&m.base_color_texture, &m.normal_texture, &m.emissive_texture].into_iter().flatten()
+        {
+            if t.texture >= scene.textures.len() {
+                return bad(format!(
+                    "material {i} \"{}\": texture {} is out of range",
+                    m.name, t.texture
+                ));
+            }
+        }
+        if let Some(lr) = m.lightmap.filter(|lr| lr.page >= scene.lightmaps.len()) {
+            return bad(format!(
+                "material {i} \"{}\": lightmap page {} is out of range",
+                m.name, lr.page
+            ));
+        }
+    }
+    for (i, t) in scene.textures.iter().enumerate() {
+        if t.width == 0
+            || t.height == 0
+            || t.rgba8.len() != t.width as usize * t.height as usize * 4
+        {
+            return bad(format!(
+                "texture {i} \"{}\" is {}x{} but holds {} bytes",
+                t.name,
+                t.width,
+                t.height,
+                t.rgba8.len()
+            ));
+        }
+    }
+    for (i, lm) in scene.lightmaps.iter().enumerate() {
+        if lm.width == 0
+            || lm.height == 0
+            || lm.texels.len() != lm.width as usize * lm.height as usize
+        {
+            return bad(format!(
+                "lightmap {i} is {}x{} but holds {} texels",
+                lm.width,
+                lm.height,
+                lm.texels.len()
+            ));
+        }
+    }
+    Ok(())
+}

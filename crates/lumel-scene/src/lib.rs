@@ -7,6 +7,7 @@ pub mod builtin;
 pub mod error;
 pub mod gltf_export;
 pub mod gltf_import;
+pub mod hdr;
 pub mod model;
 pub mod obj_import;
 

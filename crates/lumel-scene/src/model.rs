@@ -26,6 +26,8 @@ pub struct Scene {
     pub lightmaps: Vec<Lightmap>,
     /// Triangles dropped on import because their area was zero.
     pub degenerate_triangles: usize,
+    /// Primitives skipped on import because they are points or lines.
+    pub skipped_primitives: usize,
 }
 
 /// Indexed triangles in world space. All attribute arrays have `positions.len()` entries.

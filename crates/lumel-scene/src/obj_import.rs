@@ -1,7 +1,319 @@
 //! Wavefront OBJ + MTL import.
-use crate::{Result, Scene, SceneError};
-use std::path::Path;
+//!
+//! OBJ texture coordinates have their origin at the bottom left; glTF's (and ours) at the top
+//! left, so `v` is flipped to `1 - v` on the way in.
 
+use crate::gltf_import::geometry::{check_indices, drop_degenerate, finish_normals};
+use crate::{
+    AlphaMode, Material, Mesh, Result, Scene, SceneError, Texture, TextureRef, UvTransform,
+};
+use glam::{Vec2, Vec3, Vec4};
+use std::cell::RefCell;
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+
+/// Loads an `.obj` file and the `.mtl` libraries it names.
 pub fn load(path: &Path) -> Result<Scene> {
-    Err(SceneError::invalid(path, "OBJ import not yet built"))
+    let bad = |m: String| SceneError::invalid(path, m);
+    let text = std::fs::read(path).map_err(|e| bad(format!("cannot read file: {e}")))?;
+    check_finite_lines(path, &text)?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+
+    // tobj merges libraries; remember which file each material came from and the first failure.
+    let libraries: RefCell<Vec<(PathBuf, usize)>> = RefCell::new(Vec::new());
+    let mtl_error: RefCell<Option<String>> = RefCell::new(None);
+    let loader = |name: &Path| {
+        let file = dir.join(name);
+        let fail = |m: String, e: tobj::LoadError| {
+            mtl_error.borrow_mut().get_or_insert(m);
+            Err(e)
+        };
+        let bytes = match std::fs::read(&file) {
+            Ok(b) => b,
+            Err(e) => {
+                let m = format!("material library \"{}\": cannot read: {e}", name.display());
+                return fail(m, tobj::LoadError::OpenFileFailed);
+            }
+        };
+        match tobj::load_mtl_buf(&mut std::io::Cursor::new(bytes)) {
+            Ok((mats, map)) => {
+                libraries.borrow_mut().push((file, mats.len()));
+                Ok((mats, map))
+            }
+            Err(e) => fail(format!("material library \"{}\": {e}", name.display()), e),
+        }
+    };
+    let options =
+        tobj::LoadOptions { triangulate: true, single_index: false, ..Default::default() };
+    let (models, materials) =
+        tobj::load_obj_buf(&mut std::io::Cursor::new(&text), &options, loader)
+            .map_err(|e| bad(describe_obj_error(&text, e)))?;
+    if let Some(m) = mtl_error.into_inner() {
+        return Err(bad(m));
+    }
+    let materials = materials.map_err(|e| bad(format!("material library: {e}")))?;
+
+    let mut scene = Scene {
+        name: path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default(),
+        source: Some(path.to_path_buf()),
+        ..Default::default()
+    };
+    let mut textures = TextureCache { path, files: HashMap::new() };
+    let mut first = 0;
+    for (file, count) in libraries.into_inner() {
+        let mtl_dir = file.parent().unwrap_or(Path::new("")).to_path_buf();
+        for m in materials.iter().skip(first).take(count) {
+            let material = convert_material(&mut textures, &mut scene, &mtl_dir, m)?;
+            scene.materials.push(material);
+        }
+        first += count;
+    }
+    let mut default_material = None;
+    for model in &models {
+        let material = match model.mesh.material_id.filter(|&i| i < scene.materials.len()) {
+            Some(i) => i,
+            None => *default_material.get_or_insert_with(|| {
+                scene.materials.push(Material { name: "default".into(), ..Default::default() });
+                scene.materials.len() - 1
+            }),
+        };
+        scene.meshes.push(convert_mesh(path, model, material)?);
+    }
+    scene.degenerate_triangles = drop_degenerate(&mut scene);
+    Ok(scene)
+}
+
+/// One vertex per distinct (position, uv, normal) index triple of the faces.
+fn convert_mesh(path: &Path, model: &tobj::Model, material: usize) -> Result<Mesh> {
+    let m = &model.mesh;
+    let label = format!("object \"{}\"", model.name);
+    let corners = m.indices.len();
+    let has_uv = m.texcoord_indices.len() == corners && !m.texcoords.is_empty();
+    let has_n = m.normal_indices.len() == corners && !m.normals.is_empty();
+    let (np, nt, nn) = (m.positions.len() / 3, m.texcoords.len() / 2, m.normals.len() / 3);
+    let mut out = Mesh { name: model.name.clone(), material, ..Default::default() };
+    let mut uv1 = Vec::new();
+    let mut seen: HashMap<(u32, u32, u32), u32> = HashMap::new();
+    for k in 0..corners {
+        let p = m.indices[k];
+        let t = if has_uv { m.texcoord_indices[k] } else { u32::MAX };
+        let n = if has_n { m.normal_indices[k] } else { u32::MAX };
+        let range = |i: u32, len: usize, what: &str| {
+            if i != u32::MAX && i as usize >= len {
+                Err(SceneError::invalid(
+                    path,
+                    format!("{label}: {what} index {i} is out of range of {len}"),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        range(p, np, "position")?;
+        range(t, nt, "texcoord")?;
+        range(n, nn, "normal")?;
+        let next = out.positions.len() as u32;
+        let v = *seen.entry((p, t, n)).or_insert_with(|| {
+            let (p, t, n) = (p as usize, t as usize, n as usize);
+            out.positions.push(Vec3::from_slice(&m.positions[3 * p..3 * p + 3]));
+            uv1.push(if has_uv {
+                Vec2::new(m.texcoords[2 * t], 1.0 - m.texcoords[2 * t + 1])
+            } else {
+                Vec2::ZERO
+            });
+            if has_n {
+                out.normals.push(Vec3::from_slice(&m.normals[3 * n..3 * n + 3]));
+            }
+            next
+        });
+        out.indices.push(v);
+    }
+    out.uv0 = uv1;
+    check_indices(path, &label, &out.indices, out.positions.len())?;
+    finish_normals(&mut out);
+    Ok(out)
+}
+
+struct TextureCache<'a> {
+    path: &'a Path,
+    files: HashMap<(PathBuf, Option<PathBuf>), usize>,
+}
+
+impl TextureCache<'_> {
+    fn read(
+        &self,
+        material: &str,
+        key: &str,
+        file: &Path,
+        name: &str,
+    ) -> Result<image::DynamicImage> {
+        let what = format!("material \"{material}\" {key} \"{name}\"");
+        let bytes = std::fs::read(file)
+            .map_err(|e| SceneError::invalid(self.path, format!("{what}: cannot read: {e}")))?;
+        image::load_from_memory(&bytes)
+            .map_err(|e| SceneError::invalid(self.path, format!("{what}: cannot decode: {e}")))
+    }
+
+    /// Base colour texture from `map_Kd`, with `map_d` (if any) moved into its alpha channel.
+    fn base(
+        &mut self,
+        scene: &mut Scene,
+        material: &str,
+        kd: Option<(PathBuf, &str)>,
+        d: Option<(PathBuf, &str)>,
+    ) -> Result<usize> {
+        let key =
+            (kd.as_ref().map(|k| k.0.clone()).unwrap_or_default(), d.as_ref().map(|d| d.0.clone()));
+        if let Some(&i) = self.files.get(&key) {
+            return Ok(i);
+        }
+        let mut rgba = match &kd {
+            Some((file, name)) => self.read(material, "map_Kd", file, name)?.to_rgba8(),
+            None => image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
+        };
+        if let Some((file, name)) = &d {
+            let mut mask = self.read(material, "map_d", file, name)?.to_luma8();
+            if kd.is_none() {
+                rgba = image::RgbaImage::from_pixel(
+                    mask.width(),
+                    mask.height(),
+                    image::Rgba([255; 4]),
+                );
+            }
+            if mask.dimensions() != rgba.dimensions() {
+                mask = image::imageops::resize(
+                    &mask,
+                    rgba.width(),
+                    rgba.height(),
+                    image::imageops::FilterType::Triangle,
+                );
+            }
+            for (px, a) in rgba.pixels_mut().zip(mask.pixels()) {
+                px.0[3] = a.0[0];
+            }
+        }
+        let name = kd.as_ref().or(d.as_ref()).map(|k| k.1.to_string()).unwrap_or_default();
+        scene.textures.push(Texture {
+            name,
+            width: rgba.width(),
+            height: rgba.height(),
+            srgb: true,
+            rgba8: rgba.into_raw(),
+        });
+        self.files.insert(key, scene.textures.len() - 1);
+        Ok(scene.textures.len() - 1)
+    }
+}
+
+/// The file name of a texture statement, skipping `-option value` flags before it.
+fn texture_file<'s>(dir: &Path, statement: &'s str) -> (PathBuf, &'s str) {
+    let name = match statement.starts_with('-') {
+        true => statement.split_whitespace().last().unwrap_or(statement),
+        false => statement,
+    };
+    (dir.join(name.replace('\\', "/")), name)
+}
+
+fn convert_material(
+    cache: &mut TextureCache,
+    scene: &mut Scene,
+    dir: &Path,
+    m: &tobj::Material,
+) -> Result<Material> {
+    let rgb = Vec3::from(m.diffuse.unwrap_or([1.0; 3]));
+    let tr = m.unknown_param.get("Tr").and_then(|t| t.trim().parse::<f32>().ok());
+    let alpha = m.dissolve.or(tr.map(|t| 1.0 - t)).unwrap_or(1.0).clamp(0.0, 1.0);
+    let kd = m.diffuse_texture.as_deref().map(|s| texture_file(dir, s));
+    let d = m.dissolve_texture.as_deref().map(|s| texture_file(dir, s));
+    let alpha_mode = match (&d, alpha < 1.0) {
+        (Some(_), _) => AlphaMode::Mask(0.5),
+        (None, true) => AlphaMode::Blend,
+        (None, false) => AlphaMode::Opaque,
+    };
+    let base_color_texture = if kd.is_some() || d.is_some() {
+        let texture = cache.base(scene, &m.name, kd, d)?;
+        Some(TextureRef { texture, tex_coord: 0, transform: UvTransform::default() })
+    } else {
+        None
+    };
+    Ok(Material {
+        name: m.name.clone(),
+        base_color: Vec4::new(rgb.x, rgb.y, rgb.z, alpha),
+        base_color_texture,
+        alpha_mode,
+        emissive: Vec3::from(m.emissive.unwrap_or([0.0; 3])),
+        ..Default::default()
+    })
+}
+
+/// Rejects NaN or infinite numbers on `v`, `vt` and `vn` lines, naming the line.
+fn check_finite_lines(path: &Path, text: &[u8]) -> Result<()> {
+    for (no, line) in String::from_utf8_lossy(text).lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let Some(key @ ("v" | "vt" | "vn")) = words.next() else {
+            continue;
+        };
+        for w in words {
+            if w.parse::<f32>().is_ok_and(|x| !x.is_finite()) {
+                return Err(SceneError::invalid(
+                    path,
+                    format!("line {}: \"{key}\" has a non-finite value \"{w}\"", no + 1),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// tobj reports out-of-range face indices without a place; find the first offending face line.
+fn describe_obj_error(text: &[u8], e: tobj::LoadError) -> String {
+    use tobj::LoadError::*;
+    let slot = match e {
+        FaceVertexOutOfBounds => 0,
+        FaceTexCoordOutOfBounds => 1,
+        FaceNormalOutOfBounds => 2,
+        other => return format!("cannot parse OBJ: {other}"),
+    };
+    let what = ["vertex", "texcoord", "normal"][slot];
+    let text = String::from_utf8_lossy(text);
+    let mut totals = [0i64; 3];
+    for line in text.lines() {
+        match line.split_whitespace().next() {
+            Some("v") => totals[0] += 1,
+            Some("vt") => totals[1] += 1,
+            Some("vn") => totals[2] += 1,
+            _ => {}
+        }
+    }
+    let mut seen = [0i64; 3];
+    for (no, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        match words.next() {
+            Some("v") => seen[0] += 1,
+            Some("vt") => seen[1] += 1,
+            Some("vn") => seen[2] += 1,
+            Some("f") => {
+                for corner in words {
+                    let Some(Ok(i)) = corner
+                        .split('/')
+                        .nth(slot)
+                        .filter(|s| !s.is_empty())
+                        .map(str::parse::<i64>)
+                    else {
+                        continue;
+                    };
+                    // Negative indices count back from the last one defined so far.
+                    let resolved = if i < 0 { seen[slot] + i + 1 } else { i };
+                    if resolved < 1 || resolved > totals[slot] {
+                        return format!(
+                            "line {}: face {what} index {i} is out of range ({} defined)",
+                            no + 1,
+                            totals[slot]
+                        );
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    format!("cannot parse OBJ: {e}")
 }

@@ -1,0 +1,253 @@
+//! glTF materials, textures and the MOZ_lightmap read-back.
+
+use super::buffers::{percent_decode, read_uri, view_bytes};
+use crate::{hdr, AlphaMode, LightmapFilter, LightmapRef, Material, Result, Scene, SceneError};
+use crate::{Texture, TextureRef, UvTransform};
+use glam::{Vec2, Vec3, Vec4};
+use serde_json::Value;
+use std::collections::HashMap;
+use std::path::Path;
+
+/// Where a lightmap page came from, so materials sharing one share the page.
+#[derive(PartialEq, Eq, Hash)]
+enum PageKey {
+    Exr(String, bool),
+    Png(usize, u32, bool),
+}
+
+pub(super) struct MaterialImporter<'a> {
+    pub path: &'a Path,
+    pub dir: &'a Path,
+    pub doc: &'a gltf::Document,
+    pub json: &'a Value,
+    pub buffers: &'a [Vec<u8>],
+    images: HashMap<usize, image::RgbaImage>,
+    textures: HashMap<(usize, bool), usize>,
+    pages: HashMap<PageKey, usize>,
+    /// Materials whose MOZ_lightmap reads TEXCOORD_0 instead of TEXCOORD_1.
+    pub lightmap_on_uv0: Vec<bool>,
+}
+
+impl<'a> MaterialImporter<'a> {
+    pub fn new(
+        path: &'a Path,
+        dir: &'a Path,
+        doc: &'a gltf::Document,
+        json: &'a Value,
+        buffers: &'a [Vec<u8>],
+    ) -> Self {
+        Self {
+            path,
+            dir,
+            doc,
+            json,
+            buffers,
+            images: HashMap::new(),
+            textures: HashMap::new(),
+            pages: HashMap::new(),
+            lightmap_on_uv0: Vec::new(),
+        }
+    }
+
+    fn bad(&self, m: String) -> SceneError {
+        SceneError::invalid(self.path, m)
+    }
+
+    /// Converts every material in file order, so glTF material i is `scene.materials[i]`.
+    pub fn load_all(&mut self, scene: &mut Scene) -> Result<()> {
+        for m in self.doc.materials() {
+            let material = self.material(scene, &m)?;
+            scene.materials.push(material);
+        }
+        Ok(())
+    }
+
+    fn material(&mut self, scene: &mut Scene, m: &gltf::Material) -> Result<Material> {
+        let index = m.index().unwrap_or(0);
+        let pbr = m.pbr_metallic_roughness();
+        let base_color_texture = match pbr.base_color_texture() {
+            Some(info) => Some(self.texture_ref(scene, &info, true)?),
+            None => None,
+        };
+        let normal_texture = match m.normal_texture() {
+            Some(n) => {
+                let texture = self.texture(scene, &n.texture(), false)?;
+                Some(TextureRef {
+                    texture,
+                    tex_coord: n.tex_coord(),
+                    transform: UvTransform::default(),
+                })
+            }
+            None => None,
+        };
+        let emissive_texture = match m.emissive_texture() {
+            Some(info) => Some(self.texture_ref(scene, &info, true)?),
+            None => None,
+        };
+        let alpha_mode = match m.alpha_mode() {
+            gltf::material::AlphaMode::Opaque => AlphaMode::Opaque,
+            gltf::material::AlphaMode::Mask => AlphaMode::Mask(m.alpha_cutoff().unwrap_or(0.5)),
+            gltf::material::AlphaMode::Blend => AlphaMode::Blend,
+        };
+        let emissive = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+        let lightmap = self.lightmap(scene, index)?;
+        Ok(Material {
+            name: m.name().map_or_else(|| format!("material{index}"), str::to_string),
+            base_color: Vec4::from(pbr.base_color_factor()),
+            base_color_texture,
+            alpha_mode,
+            double_sided: m.double_sided(),
+            normal_texture,
+            emissive,
+            emissive_texture,
+            lightmap,
+        })
+    }
+
+    fn texture_ref(
+        &mut self,
+        scene: &mut Scene,
+        info: &gltf::texture::Info,
+        srgb: bool,
+    ) -> Result<TextureRef> {
+        let texture = self.texture(scene, &info.texture(), srgb)?;
+        let (transform, tex_coord) = match info.texture_transform() {
+            Some(t) => (
+                UvTransform {
+                    offset: Vec2::from(t.offset()),
+                    rotation: t.rotation(),
+                    scale: Vec2::from(t.scale()),
+                },
+                t.tex_coord().unwrap_or(info.tex_coord()),
+            ),
+            None => (UvTransform::default(), info.tex_coord()),
+        };
+        Ok(TextureRef { texture, tex_coord, transform })
+    }
+
+    /// Index in `scene.textures` of glTF texture `t`, decoding its image once per colour space.
+    fn texture(&mut self, scene: &mut Scene, t: &gltf::Texture, srgb: bool) -> Result<usize> {
+        if let Some(&i) = self.textures.get(&(t.index(), srgb)) {
+            return Ok(i);
+        }
+        let image = t.source();
+        let rgba = self.image(&image)?;
+        let name = image
+            .name()
+            .or(t.name())
+            .map_or_else(|| format!("image{}", image.index()), str::to_string);
+        scene.textures.push(Texture {
+            name,
+            width: rgba.width(),
+            height: rgba.height(),
+            srgb,
+            rgba8: rgba.as_raw().clone(),
+        });
+        let i = scene.textures.len() - 1;
+        self.textures.insert((t.index(), srgb), i);
+        Ok(i)
+    }
+
+    fn image(&mut self, image: &gltf::Image) -> Result<&image::RgbaImage> {
+        let i = image.index();
+        if !self.images.contains_key(&i) {
+            let (bytes, what) = match image.source() {
+                gltf::image::Source::View { view, .. } => (
+                    view_bytes(self.buffers, &view).to_vec(),
+                    format!("image {i} (buffer view {})", view.index()),
+                ),
+                gltf::image::Source::Uri { uri, .. } => {
+                    let bytes = read_uri(self.path, self.dir, uri, &format!("image {i}"))?;
+                    let what = if uri.starts_with("data:") {
+                        format!("image {i} (data URI)")
+                    } else {
+                        format!("image {i} (\"{uri}\")")
+                    };
+                    (bytes, what)
+                }
+            };
+            let decoded = image::load_from_memory(&bytes)
+                .map_err(|e| self.bad(format!("{what}: cannot decode: {e}")))?;
+            self.images.insert(i, decoded.to_rgba8());
+        }
+        Ok(&self.images[&i])
+    }
+
+    /// MOZ_lightmap of material `index`, with the lumel extras that point at the exact EXR page.
+    fn lightmap(&mut self, scene: &mut Scene, index: usize) -> Result<Option<LightmapRef>> {
+        let raw = &self.json["materials"][index];
+        let ext = &raw["extensions"]["MOZ_lightmap"];
+        if ext.is_null() {
+            self.lightmap_on_uv0.push(false);
+            return Ok(None);
+        }
+        let what = format!("material {index} MOZ_lightmap");
+        let texture = ext["index"]
+            .as_u64()
+            .ok_or_else(|| self.bad(format!("{what} has no texture \"index\"")))?
+            as usize;
+        let Some(gltf_texture) = self.doc.textures().nth(texture) else {
+            let n = self.doc.textures().len();
+            return Err(self.bad(format!("{what} index {texture} is out of range of {n} textures")));
+        };
+        let tex_coord = ext["texCoord"].as_u64().unwrap_or(1);
+        if tex_coord > 1 {
+            return Err(self.bad(format!("{what} texCoord {tex_coord} is not 0 or 1")));
+        }
+        self.lightmap_on_uv0.push(tex_coord == 0);
+        let intensity = ext["intensity"].as_f64().unwrap_or(1.0) as f32;
+        if !intensity.is_finite() || intensity < 0.0 {
+            return Err(self
+                .bad(format!("{what} intensity {intensity} is not a finite non-negative number")));
+        }
+        let extras = &raw["extras"];
+        let filter = match extras["lumel_lightmap_filter"].as_str() {
+            None | Some("nearest") => LightmapFilter::Nearest,
+            Some("bilinear") => LightmapFilter::Bilinear,
+            Some(other) => {
+                let m = format!("material {index} extras.lumel_lightmap_filter \"{other}\"");
+                return Err(self.bad(format!("{m} is not \"nearest\" or \"bilinear\"")));
+            }
+        };
+        let bilinear = filter == LightmapFilter::Bilinear;
+        if let Some(uri) = extras["lumel_lightmap_hdr"].as_str() {
+            let key = PageKey::Exr(uri.to_string(), bilinear);
+            let page = match self.pages.get(&key) {
+                Some(&p) => p,
+                None => {
+                    let file = self.dir.join(percent_decode(uri));
+                    let bytes = std::fs::read(&file).map_err(|e| {
+                        self.bad(format!(
+                            "material {index} lightmap HDR page: cannot read \"{uri}\": {e}"
+                        ))
+                    })?;
+                    let mut lm = hdr::decode_exr(&bytes).map_err(|e| {
+                        self.bad(format!("material {index} lightmap HDR page \"{uri}\": {e}"))
+                    })?;
+                    lm.filter = filter;
+                    scene.lightmaps.push(lm);
+                    self.pages.insert(key, scene.lightmaps.len() - 1);
+                    scene.lightmaps.len() - 1
+                }
+            };
+            // The exporter folded the page's PNG scale into `intensity`; undo it.
+            let scale = hdr::page_intensity(&scene.lightmaps[page]);
+            return Ok(Some(LightmapRef { page, intensity: intensity / scale }));
+        }
+        let key = PageKey::Png(texture, intensity.to_bits(), bilinear);
+        if let Some(&page) = self.pages.get(&key) {
+            return Ok(Some(LightmapRef { page, intensity: 1.0 }));
+        }
+        let rgba = self.image(&gltf_texture.source())?;
+        let lm = hdr::decode_lightmap_rgba8(
+            rgba.width(),
+            rgba.height(),
+            rgba.as_raw(),
+            intensity,
+            filter,
+        );
+        scene.lightmaps.push(lm);
+        self.pages.insert(key, scene.lightmaps.len() - 1);
+        Ok(Some(LightmapRef { page: scene.lightmaps.len() - 1, intensity: 1.0 }))
+    }
+}

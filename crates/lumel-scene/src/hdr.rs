@@ -1,0 +1,192 @@
+//! HDR lightmap files: exact OpenEXR pages, and the 8-bit PNG + intensity encoding that
+//! glTF viewers read through MOZ_lightmap.
+//!
+//! PNG encoding of a page: `intensity` = largest channel value on the page (1 if the page is
+//! black); each byte = sRGB-encode(E / intensity). Decoding is
+//! `srgb_to_linear(byte / 255) · intensity`, so the brightest texel survives exactly and the
+//! sRGB curve spends the 8 bits where the eye sees them.
+
+use crate::{atomic, Lightmap, LightmapFilter, Result, SceneError};
+use image::{ExtendedColorType, ImageEncoder};
+use std::path::Path;
+
+/// Largest page `read_exr` accepts (16k × 16k).
+const MAX_TEXELS: usize = 1 << 28;
+
+/// sRGB transfer function, decode direction (IEC 61966-2-1).
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// sRGB transfer function, encode direction; input clamped to [0, 1].
+pub fn linear_to_srgb(c: f32) -> f32 {
+    let c = c.clamp(0.0, 1.0);
+    if c <= 0.003_130_8 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
+}
+
+/// Fails unless the page holds exactly `width * height` texels.
+fn check_page(path: &Path, lm: &Lightmap) -> Result<()> {
+    let expected = lm.width as usize * lm.height as usize;
+    if lm.width == 0 || lm.height == 0 || lm.texels.len() != expected {
+        return Err(SceneError::invalid(
+            path,
+            format!("lightmap is {}x{} but holds {} texels", lm.width, lm.height, lm.texels.len()),
+        ));
+    }
+    Ok(())
+}
+
+/// Writes the page as an RGB 32-bit float OpenEXR file (lossless), atomically.
+pub fn write_exr(path: &Path, lm: &Lightmap) -> Result<()> {
+    use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
+    check_page(path, lm)?;
+    let w = lm.width as usize;
+    let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
+        let t = lm.texels[y * w + x];
+        (t[0], t[1], t[2])
+    });
+    let image = Image::from_channels((w, lm.height as usize), channels);
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write()
+        .to_buffered(&mut bytes)
+        .map_err(|e| SceneError::invalid(path, format!("cannot encode EXR: {e}")))?;
+    atomic::write(path, bytes.get_ref()).map_err(|e| SceneError::io(path, e))
+}
+
+/// Reads the R, G and B channels of the first layer of an OpenEXR file.
+/// The filter is [`LightmapFilter::Nearest`]; callers override it from their metadata.
+pub fn read_exr(path: &Path) -> Result<Lightmap> {
+    let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, e))?;
+    decode_exr(&bytes).map_err(|message| SceneError::invalid(path, message))
+}
+
+/// Decodes EXR bytes; the error is a message without the file name.
+pub(crate) fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
+    use exr::prelude::{read, ReadChannels, ReadLayers};
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgb_channels(
+            |size, _| {
+                // A page too large to hold stays empty and is rejected below.
+                let n = size.width().checked_mul(size.height()).filter(|&n| n <= MAX_TEXELS);
+                Lightmap {
+                    width: size.width().try_into().unwrap_or(u32::MAX),
+                    height: size.height().try_into().unwrap_or(u32::MAX),
+                    texels: vec![[0.0; 3]; n.unwrap_or(0)],
+                    filter: LightmapFilter::Nearest,
+                }
+            },
+            |lm: &mut Lightmap, pos, (r, g, b): (f32, f32, f32)| {
+                let i = pos.y() * lm.width as usize + pos.x();
+                if let Some(t) = lm.texels.get_mut(i) {
+                    *t = [r, g, b];
+                }
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(std::io::Cursor::new(bytes))
+        .map_err(|e| format!("cannot decode EXR: {e}"))?;
+    let lm = image.layer_data.channel_data.pixels;
+    if lm.texels.len() != lm.width as usize * lm.height as usize || lm.texels.is_empty() {
+        return Err(format!("EXR page {}x{} is empty or too large", lm.width, lm.height));
+    }
+    if let Some(t) = lm.texels.iter().find(|t| !t.iter().all(|c| c.is_finite())) {
+        return Err(format!("EXR holds a non-finite texel {t:?}"));
+    }
+    Ok(lm)
+}
+
+/// The `intensity` [`encode_lightmap_png`] divides by: the largest channel value on the page,
+/// 1 when the page is black.
+pub fn page_intensity(lm: &Lightmap) -> f32 {
+    let max = lm.texels.iter().flatten().copied().filter(|c| c.is_finite()).fold(0.0f32, f32::max);
+    if max > 0.0 {
+        max
+    } else {
+        1.0
+    }
+}
+
+/// Encodes the page as an sRGB RGB8 PNG plus the intensity that scales it back to lux.
+/// A malformed page (texel count not `width * height`) encodes as an empty PNG buffer.
+pub fn encode_lightmap_png(lm: &Lightmap) -> (Vec<u8>, f32) {
+    let intensity = page_intensity(lm);
+    let png = rgb8_png(lm, |c| c / intensity);
+    (png, intensity)
+}
+
+/// Inverse of [`encode_lightmap_png`] on decoded RGBA8 (or RGB8) pixels.
+pub fn decode_lightmap_rgba8(
+    width: u32,
+    height: u32,
+    rgba8: &[u8],
+    intensity: f32,
+    filter: LightmapFilter,
+) -> Lightmap {
+    // White decodes to exactly `intensity`, so the page maximum survives the trip.
+    let lut: Vec<f32> = (0..=255u8)
+        .map(|b| match b {
+            255 => intensity,
+            _ => srgb_to_linear(b as f32 / 255.0) * intensity,
+        })
+        .collect();
+    let mut lm = Lightmap::new(width, height, filter);
+    for (t, px) in lm.texels.iter_mut().zip(rgba8.chunks_exact(4)) {
+        *t = [lut[px[0] as usize], lut[px[1] as usize], lut[px[2] as usize]];
+    }
+    lm
+}
+
+/// Preview PNG of a page. Exposure maps the 99th percentile of the per-texel max channel to
+/// white and clamps above it: a few hot texels (light sources seen in the map) would
+/// otherwise darken the whole preview; no tone curve, so mid-tones stay proportional.
+pub fn tonemap_png(lm: &Lightmap) -> Vec<u8> {
+    let mut peaks: Vec<f32> =
+        lm.texels.iter().map(|t| t[0].max(t[1]).max(t[2])).filter(|c| c.is_finite()).collect();
+    let white = if peaks.is_empty() {
+        1.0
+    } else {
+        let k = ((peaks.len() as f64 * 0.99).ceil() as usize).clamp(1, peaks.len()) - 1;
+        let (_, p99, _) = peaks.select_nth_unstable_by(k, f32::total_cmp);
+        if *p99 > 0.0 {
+            *p99
+        } else {
+            1.0
+        }
+    };
+    rgb8_png(lm, |c| c / white)
+}
+
+/// Encodes `scale(c)` per channel through the sRGB curve into an RGB8 PNG.
+fn rgb8_png(lm: &Lightmap, scale: impl Fn(f32) -> f32) -> Vec<u8> {
+    let expected = lm.width as usize * lm.height as usize;
+    if lm.width == 0 || lm.height == 0 || lm.texels.len() != expected {
+        return Vec::new();
+    }
+    let rgb: Vec<u8> = lm
+        .texels
+        .iter()
+        .flatten()
+        .map(|&c| {
+            let v = if c.is_finite() { scale(c) } else { 0.0 };
+            (linear_to_srgb(v) * 255.0).round() as u8
+        })
+        .collect();
+    let mut png = Vec::new();
+    let encoder = image::codecs::png::PngEncoder::new(&mut png);
+    match encoder.write_image(&rgb, lm.width, lm.height, ExtendedColorType::Rgb8) {
+        Ok(()) => png,
+        Err(_) => Vec::new(),
+    }
+}
