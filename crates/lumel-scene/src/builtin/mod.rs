@@ -1,8 +1,19 @@
-//! Built-in scenes generated in code.
+//! Built-in scenes generated in code (nothing is downloaded): `cornell` (the published
+//! Cornell Box) and `cloister` (a stone arcade with procedural textures).
+
+pub mod cloister;
+pub mod cornell;
+pub mod procedural;
+pub mod shapes;
+
 use crate::{Result, Scene, SceneError};
 
 pub const NAMES: &[&str] = &["cornell", "cloister"];
 
 pub fn load(name: &str) -> Result<Scene> {
-    Err(SceneError::UnknownBuiltin(name.to_string(), NAMES.join(", ")))
+    match name {
+        "cornell" => Ok(cornell::scene(cornell::DEFAULT_GRID)),
+        "cloister" => Ok(cloister::scene()),
+        _ => Err(SceneError::UnknownBuiltin(name.to_string(), NAMES.join(", "))),
+    }
 }

@@ -1,0 +1,311 @@
+//! Built-in scenes: the published Cornell box data and the procedural cloister.
+
+use glam::Vec3;
+use lumel_scene::builtin::{cloister, cornell};
+use lumel_scene::{LightKind, Mesh, Scene, SceneError};
+
+fn load(name: &str) -> Scene {
+    lumel_scene::load(&format!("builtin:{name}")).unwrap()
+}
+
+fn triangles(m: &Mesh) -> impl Iterator<Item = [usize; 3]> + '_ {
+    m.indices.chunks(3).map(|t| [t[0] as usize, t[1] as usize, t[2] as usize])
+}
+
+/// Unnormalised geometric normal (counter-clockwise winding).
+fn cross(m: &Mesh, t: [usize; 3]) -> Vec3 {
+    let p = t.map(|i| m.positions[i]);
+    (p[1] - p[0]).cross(p[2] - p[0])
+}
+
+fn centroid(m: &Mesh, t: [usize; 3]) -> Vec3 {
+    t.iter().map(|&i| m.positions[i]).sum::<Vec3>() / 3.0
+}
+
+/// Attribute arrays agree, indices in range, everything finite, normals unit, no zero-area
+/// triangle, and every triangle wound counter-clockwise seen from where its normals point.
+fn check_meshes(scene: &Scene) {
+    for m in &scene.meshes {
+        let n = m.positions.len();
+        assert!(n > 0 && m.indices.len() % 3 == 0, "{}", m.name);
+        assert_eq!(m.normals.len(), n, "{}", m.name);
+        assert_eq!(m.uv0.len(), n, "{}", m.name);
+        assert!(m.material < scene.materials.len(), "{}", m.name);
+        assert!(m.indices.iter().all(|&i| (i as usize) < n), "{}: index out of range", m.name);
+        assert!(m.positions.iter().all(|p| p.is_finite()), "{}: NaN position", m.name);
+        assert!(m.uv0.iter().all(|uv| uv.is_finite()), "{}: NaN uv", m.name);
+        for nrm in &m.normals {
+            assert!((nrm.length() - 1.0).abs() < 1e-5, "{}: normal {nrm} not unit", m.name);
+        }
+        for t in triangles(m) {
+            let g = cross(m, t);
+            assert!(g.length() > 1e-8, "{}: zero-area triangle {t:?}", m.name);
+            let nsum: Vec3 = t.iter().map(|&i| m.normals[i]).sum();
+            assert!(g.dot(nsum) > 0.0, "{}: triangle {t:?} wound against its normals", m.name);
+        }
+    }
+}
+
+fn close(a: Vec3, b: Vec3, eps: f32) -> bool {
+    (a - b).abs().max_element() <= eps
+}
+
+fn mesh<'a>(s: &'a Scene, name: &str) -> &'a Mesh {
+    s.meshes.iter().find(|m| m.name == name).unwrap_or_else(|| panic!("no mesh {name}"))
+}
+
+#[test]
+fn unknown_builtin_is_an_error() {
+    match lumel_scene::load("builtin:sponza") {
+        Err(SceneError::UnknownBuiltin(name, list)) => {
+            assert_eq!(name, "sponza");
+            assert!(list.contains("cornell") && list.contains("cloister"), "{list}");
+        }
+        other => panic!("expected UnknownBuiltin, got {other:?}"),
+    }
+    assert_eq!(lumel_scene::builtin::NAMES, &["cornell", "cloister"]);
+}
+
+#[test]
+fn cornell_geometry() {
+    let s = load("cornell");
+    check_meshes(&s);
+    let names: Vec<&str> = s.meshes.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "floor",
+            "ceiling",
+            "back_wall",
+            "left_wall_red",
+            "right_wall_green",
+            "short_block",
+            "tall_block",
+            "light"
+        ]
+    );
+    // 2 per wall and floor, 8 for the ceiling around the light, 10 per block, 2 for the light.
+    assert_eq!(s.triangle_count(), 38);
+    let (lo, hi) = s.bounds().unwrap();
+    assert!(close(lo, Vec3::ZERO, 1e-6), "{lo}");
+    assert!(close(hi, Vec3::new(0.556, 0.5488, 0.5592), 1e-6), "{hi}");
+    // A published vertex survives exactly (mm → m).
+    assert!(mesh(&s, "tall_block").positions.iter().any(|p| close(*p, Vec3::new(0.423, 0.33, 0.247), 1e-6)));
+
+    for m in &s.meshes {
+        let block = m.name.ends_with("_block");
+        let c = m.positions.iter().sum::<Vec3>() / m.positions.len() as f32;
+        for t in triangles(m) {
+            // Flat: every vertex carries the face's own normal.
+            let g = cross(m, t).normalize();
+            for &i in &t {
+                assert!(close(m.normals[i], g, 1e-5), "{}: not flat", m.name);
+            }
+            let p = centroid(m, t);
+            if block {
+                assert!(g.dot(p - c) > 0.0, "{}: normal {g} not outward", m.name);
+            } else {
+                assert!(g.dot(cornell::INTERIOR - p) > 0.0, "{}: normal {g} not inward", m.name);
+            }
+        }
+    }
+    for n in &mesh(&s, "light").normals {
+        assert!(close(*n, -Vec3::Y, 1e-6));
+    }
+    assert!(close(mesh(&s, "floor").normals[0], Vec3::Y, 1e-6));
+    // The red wall's published corners are not coplanar: two triangles, two normals.
+    let red = mesh(&s, "left_wall_red");
+    assert_eq!(red.positions.len(), 6);
+    assert!(red.normals[0].dot(red.normals[3]) < 1.0 - 1e-6);
+}
+
+#[test]
+fn cornell_materials() {
+    let s = load("cornell");
+    let names: Vec<&str> = s.materials.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(names, ["white", "red", "green", "light"]);
+    let rgb = |i: usize| s.materials[i].base_color.truncate();
+    assert_eq!(rgb(0), Vec3::new(0.725, 0.71, 0.68));
+    assert_eq!(rgb(1), Vec3::new(0.63, 0.065, 0.05));
+    assert_eq!(rgb(2), Vec3::new(0.14, 0.45, 0.091));
+    assert_eq!(s.materials[3].emissive, Vec3::splat(10_000.0));
+    let mat = |name: &str| s.materials[mesh(&s, name).material].name.as_str();
+    assert_eq!(mat("left_wall_red"), "red");
+    assert_eq!(mat("right_wall_green"), "green");
+    assert_eq!(mat("tall_block"), "white");
+    assert_eq!(mat("light"), "light");
+    assert!(s.textures.is_empty());
+}
+
+#[test]
+fn cornell_light_grid() {
+    let s = load("cornell");
+    assert_eq!(s.lights.len(), 16);
+    // L·A: 10 000 cd/m² over 0.130 × 0.105 m.
+    let total: f32 = s.lights.iter().map(|l| l.intensity).sum();
+    assert!((total - 136.5).abs() < 1e-3, "{total}");
+    for l in &s.lights {
+        assert_eq!(l.kind, LightKind::Point);
+        assert_eq!(l.color, Vec3::ONE);
+        assert!((l.intensity - 136.5 / 16.0).abs() < 1e-4);
+        assert!((l.position.y - 0.5478).abs() < 1e-6, "{}", l.position);
+        assert!(l.position.x > 0.213 && l.position.x < 0.343);
+        assert!(l.position.z > 0.227 && l.position.z < 0.332);
+    }
+    // Cell centres: the first one is half a cell in from the corner.
+    assert!(close(s.lights[0].position, Vec3::new(0.213 + 0.130 / 8.0, 0.5478, 0.227 + 0.105 / 8.0), 1e-6));
+    let s2 = cornell::scene(2);
+    assert_eq!(s2.lights.len(), 4);
+    let total2: f32 = s2.lights.iter().map(|l| l.intensity).sum();
+    assert!((total2 - 136.5).abs() < 1e-3);
+}
+
+#[test]
+fn cornell_camera_sees_red_on_the_left() {
+    let s = load("cornell");
+    assert_eq!(s.cameras.len(), 1);
+    let c = &s.cameras[0];
+    assert!(close(c.position, Vec3::new(0.278, 0.273, -0.8), 1e-6));
+    assert!(close(c.forward, Vec3::Z, 1e-6));
+    assert_eq!(c.up, Vec3::Y);
+    assert!((c.yfov.to_degrees() - 39.3077).abs() < 1e-3, "{}", c.yfov.to_degrees());
+    // View-space x is the image's right: the photographs have red on the left.
+    let view = c.view();
+    let side = |name: &str| {
+        let m = mesh(&s, name);
+        let p = m.positions.iter().sum::<Vec3>() / m.positions.len() as f32;
+        view.transform_point3(p).x
+    };
+    assert!(side("left_wall_red") < -0.2);
+    assert!(side("right_wall_green") > 0.2);
+    assert!(view.transform_point3(Vec3::new(0.278, 0.27, 0.28)).z < 0.0, "box in front of the camera");
+}
+
+#[test]
+fn cloister_geometry() {
+    let s = load("cloister");
+    check_meshes(&s);
+    let n = s.triangle_count();
+    assert!(cloister::TRIANGLES.contains(&n), "{n} triangles");
+    for name in
+        ["floor", "wall", "stylobate", "pier", "spandrel", "arch", "column", "fountain", "ceiling", "roof"]
+    {
+        mesh(&s, name);
+    }
+    let (lo, hi) = s.bounds().unwrap();
+    assert!(close(lo, Vec3::new(-9.6, 0.0, -9.6), 1e-4), "{lo}");
+    assert!(close(hi, Vec3::new(6.9, 6.0, 6.9), 1e-4), "{hi}");
+    // UVs in metres: the floor reads (x, z).
+    let floor = mesh(&s, "floor");
+    for (p, uv) in floor.positions.iter().zip(&floor.uv0) {
+        assert!((uv.x - p.x).abs() < 1e-5 && (uv.y - p.z).abs() < 1e-5);
+        assert_eq!(floor.normals[0], Vec3::Y);
+    }
+    // Columns are smooth: some shaft normal is neither axis-aligned nor vertical.
+    let col = mesh(&s, "column");
+    assert!(col.normals.iter().any(|n| n.y.abs() < 1e-6 && n.x.abs() > 0.3 && n.z.abs() > 0.3));
+    // Four columns per arcade × 312 triangles each; ten arch rings of 128.
+    assert_eq!(col.indices.len() / 3, 8 * 312);
+    assert_eq!(mesh(&s, "arch").indices.len() / 3, 10 * 128);
+    // One draw batch (and grid page) per material, each within a 64 × 64 cell grid.
+    for (i, m) in s.materials.iter().enumerate() {
+        let n: usize = s.meshes.iter().filter(|x| x.material == i).map(|x| x.indices.len() / 3).sum();
+        assert!(n > 0 && n <= cloister::MAX_TRIANGLES_PER_MATERIAL, "{}: {n} triangles", m.name);
+    }
+}
+
+#[test]
+fn cloister_materials_lights_cameras() {
+    let s = load("cloister");
+    let names: Vec<&str> = s.materials.iter().map(|m| m.name.as_str()).collect();
+    assert_eq!(names, ["sandstone", "limestone", "flagstones", "timber", "roof_tiles"]);
+    for m in &s.materials {
+        let t = m.base_color_texture.expect("textured");
+        assert!(t.texture < s.textures.len());
+        assert!(t.transform.scale.x > 0.0 && t.transform.scale.x <= 1.0);
+    }
+    let mat = |name: &str| s.materials[mesh(&s, name).material].name.as_str();
+    assert_eq!(mat("floor"), "flagstones");
+    assert_eq!(mat("column"), "limestone");
+    assert_eq!(mat("arch"), "limestone");
+    assert_eq!(mat("wall"), "sandstone");
+
+    assert!(s.lights.len() >= 3);
+    let sun = s.lights.iter().find(|l| l.kind == LightKind::Directional).expect("a sun");
+    assert_eq!(sun.intensity, cloister::SUN_LUX);
+    let elevation = (-sun.direction.y).asin().to_degrees();
+    assert!((elevation - 10.0).abs() < 1e-3, "{elevation}");
+    assert!(sun.direction.z < 0.0, "sun from the south, into the north gallery");
+    let lanterns: Vec<_> = s.lights.iter().filter(|l| l.kind == LightKind::Point).collect();
+    assert_eq!(lanterns.len(), 4);
+    let (lo, hi) = s.bounds().unwrap();
+    for l in &lanterns {
+        assert_eq!(l.intensity, 400.0);
+        assert!(l.position.y > 0.0 && l.position.y < 4.5, "under the ceiling");
+    }
+    assert!(!s.cameras.is_empty());
+    for c in &s.cameras {
+        assert!(c.position.cmpgt(lo).all() && c.position.cmplt(hi).all());
+        assert!((c.forward.length() - 1.0).abs() < 1e-5);
+    }
+    assert_eq!(s.cameras[0].name, "gallery");
+}
+
+fn luminance_std(t: &lumel_scene::Texture) -> f32 {
+    let lum: Vec<f32> = t
+        .rgba8
+        .chunks(4)
+        .map(|p| (0.2126 * p[0] as f32 + 0.7152 * p[1] as f32 + 0.0722 * p[2] as f32) / 255.0)
+        .collect();
+    let mean = lum.iter().sum::<f32>() / lum.len() as f32;
+    (lum.iter().map(|l| (l - mean).powi(2)).sum::<f32>() / lum.len() as f32).sqrt()
+}
+
+#[test]
+fn cloister_textures_vary() {
+    let s = load("cloister");
+    assert_eq!(s.textures.len(), 5);
+    for t in &s.textures {
+        assert!(t.srgb, "{}", t.name);
+        assert!(t.width == 256 || t.width == 512);
+        assert_eq!(t.width, t.height);
+        assert_eq!(t.rgba8.len(), (t.width * t.height * 4) as usize);
+        assert!(t.rgba8.chunks(4).all(|p| p[3] == 255));
+        let sd = luminance_std(t);
+        assert!(sd > 0.02, "{}: luminance sd {sd}", t.name);
+    }
+}
+
+#[test]
+fn builtins_are_deterministic() {
+    for name in lumel_scene::builtin::NAMES {
+        let (a, b) = (load(name), load(name));
+        assert_eq!(a.meshes.len(), b.meshes.len());
+        for (ma, mb) in a.meshes.iter().zip(&b.meshes) {
+            let bits = |m: &Mesh| -> Vec<u32> {
+                let f = m.positions.iter().chain(&m.normals).flat_map(|v| v.to_array());
+                f.chain(m.uv0.iter().flat_map(|v| v.to_array())).map(f32::to_bits).collect()
+            };
+            assert_eq!(bits(ma), bits(mb), "{}", ma.name);
+            assert_eq!(ma.indices, mb.indices);
+        }
+        for (ta, tb) in a.textures.iter().zip(&b.textures) {
+            assert!(ta.rgba8 == tb.rgba8, "{}", ta.name);
+        }
+    }
+}
+
+/// Writes the cloister's textures as PNGs for looking at them:
+/// `LUMEL_DUMP_DIR=dir cargo test -p lumel-scene --test builtin -- --ignored dump`.
+#[test]
+#[ignore]
+fn dump_cloister_textures() {
+    let dir =
+        std::env::var_os("LUMEL_DUMP_DIR").map(std::path::PathBuf::from).unwrap_or_else(std::env::temp_dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for t in &load("cloister").textures {
+        let path = dir.join(format!("{}.png", t.name));
+        image::save_buffer(&path, &t.rgba8, t.width, t.height, image::ColorType::Rgba8).unwrap();
+        println!("{}", path.display());
+    }
+}
