@@ -1,0 +1,283 @@
+//! Frame structure: an ordered list of passes over named frame resources.
+//!
+//! A pass declares the [`Slot`]s it reads and writes and records its GPU work from a
+//! [`PassContext`]; it holds no references to other passes. The [`Frame`] checks the order
+//! (every read was written earlier, something writes the output), tells each pass whether
+//! it is the first writer of a slot (then it clears, else it loads), and hands the GPU timer
+//! to the first and last pass. New stages (material layers, probes, billboards, post) are
+//! new `Pass` values inserted by name, without touching the others.
+
+use crate::error::{RenderError, Result};
+use crate::gpu_scene::GpuScene;
+use crate::stats::{FrameStats, GpuTimer};
+use crate::view::GpuView;
+use crate::{Gpu, RenderOptions};
+use lumel_scene::Camera;
+
+/// Scene-referred HDR colour: radiance in cd/m², alpha = coverage.
+pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// A frame resource.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Slot {
+    /// [`HDR_FORMAT`] colour, cleared to transparent black.
+    Hdr,
+    /// [`DEPTH_FORMAT`] depth, cleared to 1 (far).
+    Depth,
+    /// The display-referred image (swapchain or offscreen texture).
+    Output,
+}
+
+/// The textures behind [`Slot::Hdr`] and [`Slot::Depth`], sized to the frame.
+pub struct FrameTargets {
+    pub width: u32,
+    pub height: u32,
+    pub hdr: wgpu::Texture,
+    pub hdr_view: wgpu::TextureView,
+    pub depth: wgpu::Texture,
+    pub depth_view: wgpu::TextureView,
+}
+
+impl FrameTargets {
+    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
+        let make = |label, format| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size: crate::texture::extent(width, height),
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+                    | wgpu::TextureUsages::TEXTURE_BINDING
+                    | wgpu::TextureUsages::COPY_SRC,
+                view_formats: &[],
+            })
+        };
+        let hdr = make("hdr", HDR_FORMAT);
+        let depth = make("depth", DEPTH_FORMAT);
+        Self {
+            width,
+            height,
+            hdr_view: hdr.create_view(&Default::default()),
+            depth_view: depth.create_view(&Default::default()),
+            hdr,
+            depth,
+        }
+    }
+}
+
+/// Where [`Slot::Output`] lives this frame.
+pub struct OutputTarget<'a> {
+    pub view: &'a wgpu::TextureView,
+    pub format: wgpu::TextureFormat,
+}
+
+/// Everything a pass may read while recording.
+pub struct PassContext<'a> {
+    pub gpu: &'a Gpu,
+    pub scene: &'a GpuScene,
+    pub camera: &'a Camera,
+    pub view: &'a GpuView,
+    pub opts: &'a RenderOptions,
+    pub targets: &'a FrameTargets,
+    pub output: &'a OutputTarget<'a>,
+    pub stats: FrameStats,
+    timer: Option<&'a GpuTimer>,
+    first_writes: Vec<Slot>,
+    is_last: bool,
+    begin_written: bool,
+}
+
+impl<'a> PassContext<'a> {
+    /// Clear on the first write of a slot in the frame, load afterwards.
+    pub fn load_op<V>(&self, slot: Slot, clear: V) -> wgpu::LoadOp<V> {
+        if self.first_writes.contains(&slot) {
+            wgpu::LoadOp::Clear(clear)
+        } else {
+            wgpu::LoadOp::Load
+        }
+    }
+
+    /// Timestamp writes for a render pass being begun now: the frame's first render pass
+    /// writes the start, every render pass of the last pass writes the end (last one wins).
+    pub fn timestamp_writes(&mut self) -> Option<wgpu::RenderPassTimestampWrites<'a>> {
+        let timer = self.timer?;
+        let begin = (!self.begin_written).then_some(0);
+        self.begin_written = true;
+        let end = self.is_last.then_some(1);
+        if begin.is_none() && end.is_none() {
+            return None;
+        }
+        Some(wgpu::RenderPassTimestampWrites {
+            query_set: &timer.query_set,
+            beginning_of_pass_write_index: begin,
+            end_of_pass_write_index: end,
+        })
+    }
+}
+
+pub trait Pass {
+    /// Unique within a frame; used to insert passes relative to each other.
+    fn name(&self) -> &'static str;
+    fn reads(&self) -> &[Slot];
+    fn writes(&self) -> &[Slot];
+    fn record(&mut self, ctx: &mut PassContext<'_>, encoder: &mut wgpu::CommandEncoder) -> Result<()>;
+}
+
+/// The ordered passes of a frame.
+#[derive(Default)]
+pub struct Frame {
+    passes: Vec<Box<dyn Pass>>,
+}
+
+impl Frame {
+    pub fn new(passes: Vec<Box<dyn Pass>>) -> Result<Self> {
+        let f = Self { passes };
+        f.validate()?;
+        Ok(f)
+    }
+
+    pub fn pass_names(&self) -> Vec<&'static str> {
+        self.passes.iter().map(|p| p.name()).collect()
+    }
+
+    /// Inserts `pass` just before the pass called `before` (re-validating the order).
+    pub fn insert_before(&mut self, before: &str, pass: Box<dyn Pass>) -> Result<()> {
+        let i = self.index_of(before)?;
+        self.passes.insert(i, pass);
+        self.validate_or_undo(i)
+    }
+
+    /// Inserts `pass` just after the pass called `after`.
+    pub fn insert_after(&mut self, after: &str, pass: Box<dyn Pass>) -> Result<()> {
+        let i = self.index_of(after)? + 1;
+        self.passes.insert(i, pass);
+        self.validate_or_undo(i)
+    }
+
+    pub fn remove(&mut self, name: &str) -> Result<Box<dyn Pass>> {
+        let i = self.index_of(name)?;
+        let p = self.passes.remove(i);
+        if let Err(e) = self.validate() {
+            self.passes.insert(i, p);
+            return Err(e);
+        }
+        Ok(p)
+    }
+
+    fn index_of(&self, name: &str) -> Result<usize> {
+        self.passes.iter().position(|p| p.name() == name).ok_or_else(|| {
+            RenderError::Frame(format!("no pass named '{name}' (have {:?})", self.pass_names()))
+        })
+    }
+
+    fn validate_or_undo(&mut self, i: usize) -> Result<()> {
+        self.validate().inspect_err(|_| {
+            self.passes.remove(i);
+        })
+    }
+
+    fn validate(&self) -> Result<()> {
+        let mut written: Vec<Slot> = Vec::new();
+        let mut names: Vec<&str> = Vec::new();
+        for p in &self.passes {
+            if names.contains(&p.name()) {
+                return Err(RenderError::Frame(format!("two passes are named '{}'", p.name())));
+            }
+            names.push(p.name());
+            if let Some(s) = p.reads().iter().find(|s| !written.contains(s)) {
+                return Err(RenderError::Frame(format!(
+                    "pass '{}' reads {s:?} before any pass writes it",
+                    p.name()
+                )));
+            }
+            written.extend(p.writes().iter().copied());
+        }
+        if !self.passes.is_empty() && !written.contains(&Slot::Output) {
+            return Err(RenderError::Frame("no pass writes the output".into()));
+        }
+        Ok(())
+    }
+
+    /// Records every pass in order into `encoder`; returns the counters the passes kept.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn record(
+        &mut self,
+        gpu: &Gpu,
+        scene: &GpuScene,
+        camera: &Camera,
+        view: &GpuView,
+        opts: &RenderOptions,
+        targets: &FrameTargets,
+        output: &OutputTarget<'_>,
+        timer: Option<&GpuTimer>,
+        encoder: &mut wgpu::CommandEncoder,
+    ) -> Result<FrameStats> {
+        let mut ctx = PassContext {
+            gpu,
+            scene,
+            camera,
+            view,
+            opts,
+            targets,
+            output,
+            stats: FrameStats { width: targets.width, height: targets.height, ..Default::default() },
+            timer,
+            first_writes: Vec::new(),
+            is_last: false,
+            begin_written: false,
+        };
+        let mut written: Vec<Slot> = Vec::new();
+        let n = self.passes.len();
+        for (i, pass) in self.passes.iter_mut().enumerate() {
+            ctx.first_writes = pass.writes().iter().copied().filter(|s| !written.contains(s)).collect();
+            written.extend(ctx.first_writes.iter().copied());
+            ctx.is_last = i + 1 == n;
+            // No push_debug_group here: lavapipe crashes in vkCmdBeginDebugUtilsLabelEXT
+            // outside a render pass. Render passes carry their own labels.
+            pass.record(&mut ctx, encoder)?;
+        }
+        Ok(ctx.stats)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Dummy(&'static str, &'static [Slot], &'static [Slot]);
+
+    impl Pass for Dummy {
+        fn name(&self) -> &'static str {
+            self.0
+        }
+        fn reads(&self) -> &[Slot] {
+            self.1
+        }
+        fn writes(&self) -> &[Slot] {
+            self.2
+        }
+        fn record(&mut self, _: &mut PassContext<'_>, _: &mut wgpu::CommandEncoder) -> Result<()> {
+            Ok(())
+        }
+    }
+
+    #[test]
+    fn passes_are_checked_for_order_when_inserted() {
+        let mut f = Frame::new(vec![
+            Box::new(Dummy("lightmap", &[], &[Slot::Hdr, Slot::Depth])),
+            Box::new(Dummy("tonemap", &[Slot::Hdr], &[Slot::Output])),
+        ])
+        .unwrap();
+        let billboards = || Box::new(Dummy("billboards", &[Slot::Depth, Slot::Hdr], &[Slot::Hdr]));
+        assert!(f.insert_before("lightmap", billboards()).is_err());
+        assert_eq!(f.pass_names(), ["lightmap", "tonemap"]);
+        f.insert_after("lightmap", billboards()).unwrap();
+        assert_eq!(f.pass_names(), ["lightmap", "billboards", "tonemap"]);
+        assert!(f.insert_after("tonemap", billboards()).is_err(), "duplicate name");
+        assert!(f.remove("lightmap").is_err(), "billboards would read unwritten slots");
+        assert!(Frame::new(vec![Box::new(Dummy("x", &[], &[Slot::Hdr]))]).is_err(), "no output");
+    }
+}

@@ -1,0 +1,298 @@
+//! The scene on the GPU: one vertex + index buffer per batch (mesh), one uniform and bind
+//! group per material holding its base texture and its G.L lightmap page.
+
+use crate::error::{RenderError, Result};
+use crate::texture::{self, Samplers};
+use crate::Gpu;
+use glam::Vec3;
+use lumel_scene::{AlphaMode, LightmapFilter, Scene};
+use std::f32::consts::PI;
+use wgpu::util::DeviceExt;
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct Vertex {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub uv0: [f32; 2],
+    /// Lightmap UV; zero when the mesh has none.
+    pub uv1: [f32; 2],
+}
+
+impl Vertex {
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x2];
+
+    pub fn layout() -> wgpu::VertexBufferLayout<'static> {
+        wgpu::VertexBufferLayout {
+            array_stride: std::mem::size_of::<Vertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &Self::ATTRIBUTES,
+        }
+    }
+}
+
+/// Mirrors `struct Material` in `lightmap.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct MaterialUniform {
+    /// Linear RGBA factor.
+    pub base_factor: [f32; 4],
+    /// Columns of the 3×3 base UV transform (xyz used).
+    pub uv_transform: [[f32; 4]; 3],
+    /// rgb: emitted radiance added on top of the lit colour.
+    pub emissive: [f32; 4],
+    /// Alpha MASK cutoff; negative disables the test.
+    pub alpha_cutoff: f32,
+    pub lightmap_intensity: f32,
+    /// Which UV set (0/1) the base texture reads.
+    pub base_uv_set: u32,
+    /// 1 for BLEND materials: output carries alpha.
+    pub blend: u32,
+}
+
+/// How a material is drawn, i.e. which pipeline variant it needs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct MaterialKey {
+    pub double_sided: bool,
+    pub blend: bool,
+}
+
+pub struct GpuMaterial {
+    pub name: String,
+    pub key: MaterialKey,
+    /// The filter the lightmap page asks for.
+    pub filter: LightmapFilter,
+    pub uniform: wgpu::Buffer,
+    /// One bind group per lightmap filter, so forcing a filter needs no rebuild.
+    pub bind_nearest: wgpu::BindGroup,
+    pub bind_bilinear: wgpu::BindGroup,
+}
+
+impl GpuMaterial {
+    pub fn bind_group(&self, force: Option<LightmapFilter>) -> &wgpu::BindGroup {
+        match force.unwrap_or(self.filter) {
+            LightmapFilter::Nearest => &self.bind_nearest,
+            LightmapFilter::Bilinear => &self.bind_bilinear,
+        }
+    }
+}
+
+/// One draw call: a mesh with one material.
+pub struct GpuBatch {
+    pub name: String,
+    pub vertices: wgpu::Buffer,
+    pub indices: wgpu::Buffer,
+    pub index_count: u32,
+    pub material: usize,
+    /// For back-to-front ordering of blended batches.
+    pub centroid: Vec3,
+}
+
+pub struct GpuScene {
+    pub batches: Vec<GpuBatch>,
+    pub materials: Vec<GpuMaterial>,
+}
+
+/// Layout of bind group 1: material uniform, base texture + sampler, lightmap + sampler.
+pub fn material_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let tex = |binding| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture {
+            sample_type: wgpu::TextureSampleType::Float { filterable: true },
+            view_dimension: wgpu::TextureViewDimension::D2,
+            multisampled: false,
+        },
+        count: None,
+    };
+    let sampler = |binding| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+        count: None,
+    };
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some("material"),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<MaterialUniform>() as u64),
+                },
+                count: None,
+            },
+            tex(1),
+            sampler(2),
+            tex(3),
+            sampler(4),
+        ],
+    })
+}
+
+impl GpuScene {
+    pub fn upload(
+        gpu: &Gpu,
+        scene: &Scene,
+        layout: &wgpu::BindGroupLayout,
+        samplers: &Samplers,
+    ) -> Result<Self> {
+        let dev = &gpu.device;
+        let base_views: Vec<wgpu::TextureView> = scene
+            .textures
+            .iter()
+            .map(|t| Ok(texture::upload_base_texture(gpu, t)?.create_view(&Default::default())))
+            .collect::<Result<_>>()?;
+        let lightmap_views: Vec<wgpu::TextureView> = scene
+            .lightmaps
+            .iter()
+            .enumerate()
+            .map(|(i, lm)| {
+                Ok(texture::upload_lightmap(gpu, &format!("lightmap page {i}"), lm)?
+                    .create_view(&Default::default()))
+            })
+            .collect::<Result<_>>()?;
+        let white = texture::solid_texture(gpu, "white", [255; 4]).create_view(&Default::default());
+        // E = π so that ρ·E/π = ρ: unlit materials show their base colour.
+        let unlit = texture::lightmap_texture(gpu, "unlit lightmap", 1, 1, &[[PI; 3]])
+            .create_view(&Default::default());
+
+        let mut materials = Vec::with_capacity(scene.materials.len());
+        for (mi, m) in scene.materials.iter().enumerate() {
+            let bad = |what: String| RenderError::InvalidScene(format!("material {mi} '{}': {what}", m.name));
+            let base = match &m.base_color_texture {
+                Some(r) => Some((
+                    base_views
+                        .get(r.texture)
+                        .ok_or_else(|| bad(format!("base texture {} does not exist", r.texture)))?,
+                    r,
+                )),
+                None => None,
+            };
+            let (lightmap, intensity, filter) = match &m.lightmap {
+                Some(r) => {
+                    let view = lightmap_views
+                        .get(r.page)
+                        .ok_or_else(|| bad(format!("lightmap page {} does not exist", r.page)))?;
+                    (view, r.intensity, scene.lightmaps[r.page].filter)
+                }
+                None => (&unlit, 1.0, LightmapFilter::Nearest),
+            };
+            let uv = base.map(|(_, r)| r.transform.matrix()).unwrap_or([
+                [1.0, 0.0, 0.0],
+                [0.0, 1.0, 0.0],
+                [0.0, 0.0, 1.0],
+            ]);
+            let u = MaterialUniform {
+                base_factor: m.base_color.to_array(),
+                uv_transform: uv.map(|c| [c[0], c[1], c[2], 0.0]),
+                emissive: m.emissive.extend(0.0).to_array(),
+                alpha_cutoff: match m.alpha_mode {
+                    AlphaMode::Mask(c) => c,
+                    _ => -1.0,
+                },
+                lightmap_intensity: intensity,
+                base_uv_set: base.map(|(_, r)| r.tex_coord.min(1)).unwrap_or(0),
+                blend: (m.alpha_mode == AlphaMode::Blend) as u32,
+            };
+            let uniform = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some(&m.name),
+                contents: bytemuck::bytes_of(&u),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            });
+            let base_view = base.map(|(v, _)| v).unwrap_or(&white);
+            let bind = |sampler: &wgpu::Sampler| {
+                dev.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some(&m.name),
+                    layout,
+                    entries: &[
+                        wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::TextureView(base_view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: wgpu::BindingResource::Sampler(&samplers.base),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 3,
+                            resource: wgpu::BindingResource::TextureView(lightmap),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 4,
+                            resource: wgpu::BindingResource::Sampler(sampler),
+                        },
+                    ],
+                })
+            };
+            materials.push(GpuMaterial {
+                name: m.name.clone(),
+                key: MaterialKey { double_sided: m.double_sided, blend: m.alpha_mode == AlphaMode::Blend },
+                filter,
+                bind_nearest: bind(&samplers.lightmap_nearest),
+                bind_bilinear: bind(&samplers.lightmap_bilinear),
+                uniform,
+            });
+        }
+
+        let mut batches = Vec::with_capacity(scene.meshes.len());
+        for (bi, mesh) in scene.meshes.iter().enumerate() {
+            let bad = |what: String| RenderError::InvalidScene(format!("mesh {bi} '{}': {what}", mesh.name));
+            if mesh.material >= materials.len() {
+                return Err(bad(format!("material {} does not exist", mesh.material)));
+            }
+            let n = mesh.positions.len();
+            if let Some(&i) = mesh.indices.iter().find(|&&i| i as usize >= n) {
+                return Err(bad(format!("index {i} is past its {n} vertices")));
+            }
+            if mesh.indices.len() < 3 {
+                continue;
+            }
+            if mesh.normals.len() != n
+                || mesh.uv0.len() != n
+                || mesh.uv1.as_ref().is_some_and(|u| u.len() != n)
+            {
+                log::warn!(
+                    "mesh '{}': attribute arrays differ in length from positions; missing entries are zero",
+                    mesh.name
+                );
+            }
+            let vertices: Vec<Vertex> = (0..n)
+                .map(|i| Vertex {
+                    position: mesh.positions[i].to_array(),
+                    normal: mesh.normals.get(i).copied().unwrap_or(Vec3::Z).to_array(),
+                    uv0: mesh.uv0.get(i).copied().unwrap_or_default().to_array(),
+                    uv1: mesh.uv1.as_ref().and_then(|u| u.get(i)).copied().unwrap_or_default().to_array(),
+                })
+                .collect();
+            let tri_count = mesh.indices.len() / 3;
+            let indices = &mesh.indices[..tri_count * 3];
+            let centroid = mesh.positions.iter().copied().sum::<Vec3>() / n.max(1) as f32;
+            batches.push(GpuBatch {
+                name: mesh.name.clone(),
+                vertices: dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(&mesh.name),
+                    contents: bytemuck::cast_slice(&vertices),
+                    usage: wgpu::BufferUsages::VERTEX,
+                }),
+                indices: dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some(&mesh.name),
+                    contents: bytemuck::cast_slice(indices),
+                    usage: wgpu::BufferUsages::INDEX,
+                }),
+                index_count: indices.len() as u32,
+                material: mesh.material,
+                centroid,
+            });
+        }
+        Ok(Self { batches, materials })
+    }
+
+    pub fn triangle_count(&self) -> u64 {
+        self.batches.iter().map(|b| b.index_count as u64 / 3).sum()
+    }
+}

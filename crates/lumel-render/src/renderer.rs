@@ -1,0 +1,161 @@
+//! The renderer: a GPU context, the uploaded scene and the frame's passes. Created once,
+//! renders any number of views; the offscreen API and the viewer both drive it.
+
+use crate::error::{RenderError, Result};
+use crate::frame::{Frame, FrameTargets, OutputTarget};
+use crate::gpu_scene::{material_layout, GpuScene};
+use crate::lightmap_pass::LightmapPass;
+use crate::stats::{FrameStats, GpuTimer};
+use crate::texture::Samplers;
+use crate::tonemap_pass::TonemapPass;
+use crate::view::{view_layout, GpuView, ViewUniform};
+use crate::Gpu;
+use lumel_scene::{Camera, LightmapFilter, Scene};
+use std::time::Instant;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RenderOptions {
+    /// Linear multiplier on scene radiance before the tone map.
+    pub exposure: f32,
+    /// `false`: ignore lightmaps, E = π everywhere (unlit preview of base colours).
+    pub lightmap: bool,
+    /// Sample every lightmap page with this filter instead of the page's own.
+    pub force_filter: Option<LightmapFilter>,
+    /// Linear display colour (RGBA, after the tone map) where nothing is drawn.
+    pub clear_color: [f32; 4],
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        Self { exposure: 1.0, lightmap: true, force_filter: None, clear_color: [0.0, 0.0, 0.0, 1.0] }
+    }
+}
+
+pub struct Renderer {
+    gpu: Gpu,
+    view_layout: wgpu::BindGroupLayout,
+    material_layout: wgpu::BindGroupLayout,
+    samplers: Samplers,
+    scene: GpuScene,
+    view: GpuView,
+    frame: Frame,
+    targets: Option<FrameTargets>,
+    timer: Option<GpuTimer>,
+    pub(crate) offscreen: Option<crate::offscreen::OffscreenTarget>,
+}
+
+impl Renderer {
+    /// A headless renderer (own device) with `scene` uploaded.
+    pub fn new(scene: &Scene) -> Result<Self> {
+        Self::with_gpu(Gpu::headless()?, scene)
+    }
+
+    /// A renderer on an existing device (e.g. one that can present to a window).
+    pub fn with_gpu(gpu: Gpu, scene: &Scene) -> Result<Self> {
+        let view_layout = view_layout(&gpu.device);
+        let material_layout = material_layout(&gpu.device);
+        let samplers = Samplers::new(&gpu.device);
+        let (scene, view, frame) = gpu.checked("renderer setup", || -> Result<_> {
+            let scene = GpuScene::upload(&gpu, scene, &material_layout, &samplers)?;
+            let view = GpuView::new(&gpu.device, &view_layout);
+            let frame = Frame::new(vec![
+                Box::new(LightmapPass::new(&gpu, &view_layout, &material_layout)),
+                Box::new(TonemapPass::new(&gpu)),
+            ])?;
+            Ok((scene, view, frame))
+        })??;
+        let timer = GpuTimer::new(&gpu);
+        Ok(Self {
+            gpu,
+            view_layout,
+            material_layout,
+            samplers,
+            scene,
+            view,
+            frame,
+            targets: None,
+            timer,
+            offscreen: None,
+        })
+    }
+
+    pub fn gpu(&self) -> &Gpu {
+        &self.gpu
+    }
+
+    pub fn scene(&self) -> &GpuScene {
+        &self.scene
+    }
+
+    /// Layouts of bind groups 0 (view) and 1 (material), for passes that draw the scene.
+    pub fn layouts(&self) -> (&wgpu::BindGroupLayout, &wgpu::BindGroupLayout) {
+        (&self.view_layout, &self.material_layout)
+    }
+
+    /// The frame's passes, to insert new ones.
+    pub fn frame_mut(&mut self) -> &mut Frame {
+        &mut self.frame
+    }
+
+    /// Replaces the uploaded scene (e.g. after a re-bake).
+    pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
+        let gpu = &self.gpu;
+        self.scene = gpu.checked("scene upload", || {
+            GpuScene::upload(gpu, scene, &self.material_layout, &self.samplers)
+        })??;
+        Ok(())
+    }
+
+    /// Renders `camera`'s view into `output` and submits.
+    pub fn render_to(
+        &mut self,
+        camera: &Camera,
+        output: &OutputTarget<'_>,
+        width: u32,
+        height: u32,
+        opts: &RenderOptions,
+    ) -> Result<FrameStats> {
+        self.render_with(camera, output, width, height, opts, |_| {})
+    }
+
+    /// As [`render_to`](Self::render_to), with `after` recording more work (e.g. a readback
+    /// copy) into the same command buffer.
+    pub fn render_with(
+        &mut self,
+        camera: &Camera,
+        output: &OutputTarget<'_>,
+        width: u32,
+        height: u32,
+        opts: &RenderOptions,
+        after: impl FnOnce(&mut wgpu::CommandEncoder),
+    ) -> Result<FrameStats> {
+        let max = self.gpu.device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(RenderError::BadSize { width, height, max });
+        }
+        let start = Instant::now();
+        if self.targets.as_ref().is_none_or(|t| (t.width, t.height) != (width, height)) {
+            self.targets = Some(FrameTargets::new(&self.gpu.device, width, height));
+        }
+        let targets = self.targets.as_ref().expect("just created");
+        self.view
+            .update(&self.gpu.queue, &ViewUniform::new(camera, width as f32 / height as f32, opts.lightmap));
+
+        let gpu = &self.gpu;
+        let (frame, scene, view, timer) = (&mut self.frame, &self.scene, &self.view, self.timer.as_ref());
+        let mut stats = gpu.checked("frame", || -> Result<FrameStats> {
+            let mut encoder =
+                gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame") });
+            let stats = frame.record(gpu, scene, camera, view, opts, targets, output, timer, &mut encoder)?;
+            if let Some(t) = timer {
+                t.resolve(&mut encoder);
+            }
+            after(&mut encoder);
+            gpu.queue.submit([encoder.finish()]);
+            Ok(stats)
+        })??;
+        stats.cpu_ms = start.elapsed().as_secs_f64() * 1e3;
+        stats.gpu_ms = timer.and_then(|t| t.read(gpu));
+        Ok(stats)
+    }
+}

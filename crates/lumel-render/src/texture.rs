@@ -1,0 +1,226 @@
+//! Texture upload: mipmapped base textures, HDR lightmap pages, and the samplers for both.
+
+use crate::color::{linear_to_srgb, srgb_to_linear};
+use crate::error::{RenderError, Result};
+use crate::Gpu;
+use lumel_scene::{Lightmap, LightmapFilter, Texture};
+use wgpu::util::DeviceExt;
+
+/// Format a scene texture is uploaded as: sRGB bytes get hardware decoding.
+pub fn base_format(srgb: bool) -> wgpu::TextureFormat {
+    if srgb {
+        wgpu::TextureFormat::Rgba8UnormSrgb
+    } else {
+        wgpu::TextureFormat::Rgba8Unorm
+    }
+}
+
+/// The full mip chain of an RGBA8 image, level 0 first, by a 2×2 box filter. sRGB images
+/// are averaged in linear light (averaging encoded bytes darkens edges); alpha is linear.
+pub fn mip_chain(width: u32, height: u32, rgba8: &[u8], srgb: bool) -> Vec<(u32, u32, Vec<u8>)> {
+    let mut levels = vec![(width, height, rgba8.to_vec())];
+    let decode = |b: u8, ch: usize| {
+        let v = b as f32 / 255.0;
+        if srgb && ch < 3 {
+            srgb_to_linear(v)
+        } else {
+            v
+        }
+    };
+    let encode = |v: f32, ch: usize| {
+        let v = if srgb && ch < 3 { linear_to_srgb(v) } else { v.clamp(0.0, 1.0) };
+        (v * 255.0).round() as u8
+    };
+    while let Some((w, h, src)) = levels.last().filter(|(w, h, _)| *w > 1 || *h > 1) {
+        let (w, h) = (*w, *h);
+        let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+        let mut dst = vec![0u8; (nw * nh * 4) as usize];
+        for y in 0..nh {
+            for x in 0..nw {
+                for ch in 0..4 {
+                    let mut sum = 0.0;
+                    // Odd sizes: the footprint clamps at the last row/column.
+                    for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                        let sx = (2 * x + dx).min(w - 1);
+                        let sy = (2 * y + dy).min(h - 1);
+                        sum += decode(src[((sy * w + sx) * 4) as usize + ch], ch);
+                    }
+                    dst[((y * nw + x) * 4) as usize + ch] = encode(sum * 0.25, ch);
+                }
+            }
+        }
+        levels.push((nw, nh, dst));
+    }
+    levels
+}
+
+/// Uploads a base texture with its whole mip chain.
+pub fn upload_base_texture(gpu: &Gpu, tex: &Texture) -> Result<wgpu::Texture> {
+    let expected = tex.width as usize * tex.height as usize * 4;
+    if tex.width == 0 || tex.height == 0 || tex.rgba8.len() != expected {
+        return Err(RenderError::InvalidScene(format!(
+            "texture '{}' is {}×{} but holds {} bytes (expected {expected})",
+            tex.name,
+            tex.width,
+            tex.height,
+            tex.rgba8.len()
+        )));
+    }
+    check_size(gpu, &tex.name, tex.width, tex.height)?;
+    let levels = mip_chain(tex.width, tex.height, &tex.rgba8, tex.srgb);
+    let data: Vec<u8> = levels.iter().flat_map(|(_, _, d)| d.iter().copied()).collect();
+    Ok(gpu.device.create_texture_with_data(
+        &gpu.queue,
+        &wgpu::TextureDescriptor {
+            label: Some(&tex.name),
+            size: extent(tex.width, tex.height),
+            mip_level_count: levels.len() as u32,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: base_format(tex.srgb),
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        &data,
+    ))
+}
+
+/// A 1×1 RGBA8 texture, for materials without a base texture.
+pub fn solid_texture(gpu: &Gpu, label: &str, rgba: [u8; 4]) -> wgpu::Texture {
+    gpu.device.create_texture_with_data(
+        &gpu.queue,
+        &wgpu::TextureDescriptor {
+            label: Some(label),
+            size: extent(1, 1),
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        &rgba,
+    )
+}
+
+/// Uploads a lightmap page as Rgba16Float, one level (no mips: the G.L grid must not blur).
+pub fn upload_lightmap(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<wgpu::Texture> {
+    if lm.width == 0 || lm.height == 0 || lm.texels.len() != (lm.width * lm.height) as usize {
+        return Err(RenderError::InvalidScene(format!(
+            "lightmap {label} is {}×{} but holds {} texels",
+            lm.width,
+            lm.height,
+            lm.texels.len()
+        )));
+    }
+    check_size(gpu, label, lm.width, lm.height)?;
+    Ok(lightmap_texture(gpu, label, lm.width, lm.height, &lm.texels))
+}
+
+/// Rgba16Float texture from linear RGB texels, rows top to bottom.
+pub fn lightmap_texture(gpu: &Gpu, label: &str, w: u32, h: u32, texels: &[[f32; 3]]) -> wgpu::Texture {
+    // Half floats top out at 65504; NaN would poison filtering, so it becomes 0.
+    let to_half = |v: f32| half::f16::from_f32(if v.is_nan() { 0.0 } else { v.clamp(-65504.0, 65504.0) });
+    let data: Vec<half::f16> =
+        texels.iter().flat_map(|t| [to_half(t[0]), to_half(t[1]), to_half(t[2]), half::f16::ONE]).collect();
+    gpu.device.create_texture_with_data(
+        &gpu.queue,
+        &wgpu::TextureDescriptor {
+            label: Some(label),
+            size: extent(w, h),
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba16Float,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        bytemuck::cast_slice(&data),
+    )
+}
+
+/// Samplers shared by all materials.
+pub struct Samplers {
+    /// Trilinear, repeat: base textures are tiled and minified.
+    pub base: wgpu::Sampler,
+    /// Point sampling, no mips, clamp: the paper's fix for lightmap bleeding across G.L cells.
+    pub lightmap_nearest: wgpu::Sampler,
+    /// Bilinear, no mips, clamp: for chart atlases with gutters.
+    pub lightmap_bilinear: wgpu::Sampler,
+}
+
+impl Samplers {
+    pub fn new(device: &wgpu::Device) -> Self {
+        let lightmap = |label, filter| {
+            device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some(label),
+                address_mode_u: wgpu::AddressMode::ClampToEdge,
+                address_mode_v: wgpu::AddressMode::ClampToEdge,
+                address_mode_w: wgpu::AddressMode::ClampToEdge,
+                mag_filter: filter,
+                min_filter: filter,
+                mipmap_filter: wgpu::MipmapFilterMode::Nearest,
+                lod_max_clamp: 0.0,
+                ..Default::default()
+            })
+        };
+        Self {
+            base: device.create_sampler(&wgpu::SamplerDescriptor {
+                label: Some("base"),
+                address_mode_u: wgpu::AddressMode::Repeat,
+                address_mode_v: wgpu::AddressMode::Repeat,
+                address_mode_w: wgpu::AddressMode::Repeat,
+                mag_filter: wgpu::FilterMode::Linear,
+                min_filter: wgpu::FilterMode::Linear,
+                mipmap_filter: wgpu::MipmapFilterMode::Linear,
+                ..Default::default()
+            }),
+            lightmap_nearest: lightmap("lightmap nearest", wgpu::FilterMode::Nearest),
+            lightmap_bilinear: lightmap("lightmap bilinear", wgpu::FilterMode::Linear),
+        }
+    }
+
+    pub fn lightmap(&self, filter: LightmapFilter) -> &wgpu::Sampler {
+        match filter {
+            LightmapFilter::Nearest => &self.lightmap_nearest,
+            LightmapFilter::Bilinear => &self.lightmap_bilinear,
+        }
+    }
+}
+
+pub fn extent(width: u32, height: u32) -> wgpu::Extent3d {
+    wgpu::Extent3d { width, height, depth_or_array_layers: 1 }
+}
+
+fn check_size(gpu: &Gpu, name: &str, w: u32, h: u32) -> Result<()> {
+    let max = gpu.device.limits().max_texture_dimension_2d;
+    if w > max || h > max {
+        return Err(RenderError::InvalidScene(format!(
+            "texture '{name}' is {w}×{h}, over this adapter's limit of {max}"
+        )));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mip_chain_reaches_one_texel_and_averages_in_linear() {
+        // 2×2 black/white checker: the 1×1 level is linear 0.5 → sRGB ≈ 188, not 128.
+        let px = [0u8, 0, 0, 255, 255, 255, 255, 255];
+        let data: Vec<u8> = [px, [px[4], px[5], px[6], px[7], px[0], px[1], px[2], px[3]]].concat();
+        let levels = mip_chain(2, 2, &data, true);
+        assert_eq!(levels.len(), 2);
+        assert_eq!((levels[1].0, levels[1].1), (1, 1));
+        assert_eq!(levels[1].2[0], 188);
+        assert_eq!(levels[1].2[3], 255);
+        let odd = mip_chain(5, 3, &[7u8; 5 * 3 * 4], false);
+        let dims: Vec<_> = odd.iter().map(|l| (l.0, l.1)).collect();
+        assert_eq!(dims, [(5, 3), (2, 1), (1, 1)]);
+    }
+}
