@@ -8,10 +8,12 @@ use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Scene};
 
 #[derive(Clone, Copy, Debug)]
 pub struct GridSettings {
-    /// Texels per side of every page; `None` picks `k × cell_texels` (a power of two).
+    /// Texels per side of every page; `None` picks it from the settings below.
     pub atlas_size: Option<u32>,
-    /// Preferred cell size in texels when the atlas size is automatic.
+    /// Smallest cell when the page size is automatic: pages grow past `min_atlas_size` to keep it.
     pub cell_texels: u32,
+    /// Smallest automatic page: batches of few triangles get large cells rather than tiny pages.
+    pub min_atlas_size: u32,
     /// Largest automatic page size.
     pub max_atlas_size: u32,
     /// Smallest acceptable cell (a triangle needs room for an inset footprint).
@@ -23,7 +25,14 @@ pub struct GridSettings {
 
 impl Default for GridSettings {
     fn default() -> Self {
-        Self { atlas_size: None, cell_texels: 16, max_atlas_size: 4096, min_cell_texels: 8, inset: 1.0 }
+        Self {
+            atlas_size: None,
+            cell_texels: 32,
+            min_atlas_size: 512,
+            max_atlas_size: 4096,
+            min_cell_texels: 8,
+            inset: 1.0,
+        }
     }
 }
 
@@ -55,7 +64,10 @@ pub fn layout(scene: &Scene, settings: &GridSettings) -> Result<Atlas, AtlasErro
         let k = grid_cells_per_side(triangles);
         let size = match settings.atlas_size {
             Some(s) => s,
-            None => (k * settings.cell_texels).clamp(1, settings.max_atlas_size.max(k)),
+            None => (k * settings.cell_texels)
+                .next_power_of_two()
+                .max(settings.min_atlas_size.next_power_of_two())
+                .min(settings.max_atlas_size.max(k)),
         };
         let cell = size / k;
         if cell < settings.min_cell_texels {

@@ -86,7 +86,7 @@ fn vertices_are_cloned_and_uv2_stays_in_its_cell() {
     let page = &atlas.pages[0];
     let lumel_atlas::layout::Ownership::Grid { k, cell, .. } = page.ownership;
     assert_eq!(k, 32);
-    assert_eq!(page.width, 32 * 16);
+    assert_eq!(page.width, 32 * 32);
     let uv1 = mesh.uv1.as_ref().unwrap();
     for (i, &v) in mesh.indices.iter().enumerate() {
         assert_eq!(v as usize, i, "each vertex belongs to exactly one triangle corner");

@@ -68,9 +68,8 @@ pub fn bake(
     if let Some(n) = settings.threads {
         builder = builder.num_threads(n);
     }
-    let pool = builder
-        .build()
-        .map_err(|e| BakeError::Threads(settings.threads.unwrap_or(0), e.to_string()))?;
+    let pool =
+        builder.build().map_err(|e| BakeError::Threads(settings.threads.unwrap_or(0), e.to_string()))?;
     pool.install(|| bake_in_pool(atlas, settings, progress))
 }
 
@@ -131,22 +130,32 @@ fn bake_in_pool(
 }
 
 /// Irradiance of each texel of one tile (row-major), texels baked and rays cast.
+/// Shadow rays of the whole tile go to the BVH as one stream, so their cache misses overlap;
+/// each texel still sums its lights in light order, so the result does not depend on it.
 fn bake_tile(atlas: &Atlas, ctx: &DirectContext, tile: &Tile) -> (Vec<[f32; 3]>, u64, u64) {
     let page = &atlas.pages[tile.page as usize];
     let mesh = &atlas.scene.meshes[page.batch];
-    let mut out = vec![[0.0; 3]; (tile.width * tile.height) as usize];
-    let (mut baked, mut rays) = (0, 0);
+    let mut queries = Vec::new();
+    let mut owner = Vec::new();
+    let mut baked = 0;
     for y in 0..tile.height {
         for x in 0..tile.width {
             let Some(sample) = page.sample(tile.x + x, tile.y + y) else { continue };
-            let sp = SurfacePoint::at(mesh, &sample);
-            let (e, n) = ctx.irradiance(&sp);
-            out[(y * tile.width + x) as usize] = e.to_array();
+            ctx.shadow_queries(&SurfacePoint::at(mesh, &sample), &mut queries);
+            owner.resize(queries.len(), y * tile.width + x);
             baked += 1;
-            rays += n;
         }
     }
-    (out, baked, rays)
+    let rays: Vec<_> = queries.iter().map(|q| q.ray).collect();
+    let mut blocked = vec![false; rays.len()];
+    ctx.bvh.occluded_stream(&rays, &mut blocked);
+    let mut out = vec![Vec3::ZERO; (tile.width * tile.height) as usize];
+    for ((q, &texel), &b) in queries.iter().zip(&owner).zip(&blocked) {
+        if !b && q.ray.tmax > 0.0 {
+            out[texel as usize] += q.irradiance;
+        }
+    }
+    (out.iter().map(Vec3::to_array).collect(), baked, rays.len() as u64)
 }
 
 /// Every triangle of the scene in world space, mesh by mesh.
@@ -154,9 +163,7 @@ pub fn world_triangles(scene: &Scene) -> Vec<[Vec3; 3]> {
     scene
         .meshes
         .iter()
-        .flat_map(|m| {
-            m.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|c| m.positions[t[c] as usize]))
-        })
+        .flat_map(|m| m.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|c| m.positions[t[c] as usize])))
         .collect()
 }
 

@@ -19,11 +19,16 @@ pub struct DirectContext<'a> {
     pub far: f32,
 }
 
+/// A shadow ray and the irradiance it brings when nothing blocks it.
+#[derive(Clone, Copy, Debug)]
+pub struct ShadowQuery {
+    pub ray: Ray,
+    pub irradiance: Vec3,
+}
+
 impl DirectContext<'_> {
-    /// Irradiance at `sp` and the number of shadow rays cast.
-    pub fn irradiance(&self, sp: &SurfacePoint) -> (Vec3, u64) {
-        let mut e = Vec3::ZERO;
-        let mut rays = 0;
+    /// Appends one shadow query per light that faces `sp` (in light order).
+    pub fn shadow_queries(&self, sp: &SurfacePoint, out: &mut Vec<ShadowQuery>) {
         for light in self.lights {
             let Some((l, _, scale)) = incidence(light, sp.position) else { continue };
             let cos = sp.normal.dot(l);
@@ -35,13 +40,17 @@ impl DirectContext<'_> {
                 LightKind::Directional => self.far,
                 _ => (light.position - origin).length() - self.eps,
             };
-            rays += 1;
-            if tmax > 0.0 && self.bvh.occluded(&Ray { origin, dir: l, tmax }) {
-                continue;
-            }
-            e += light.color * (light.intensity * scale * cos);
+            let irradiance = light.color * (light.intensity * scale * cos);
+            out.push(ShadowQuery { ray: Ray { origin, dir: l, tmax: tmax.max(0.0) }, irradiance });
         }
-        (e, rays)
+    }
+
+    /// Irradiance at `sp` and the number of shadow rays cast, one ray at a time.
+    pub fn irradiance(&self, sp: &SurfacePoint) -> (Vec3, u64) {
+        let mut queries = Vec::new();
+        self.shadow_queries(sp, &mut queries);
+        let lit = queries.iter().filter(|q| q.ray.tmax <= 0.0 || !self.bvh.occluded(&q.ray));
+        (lit.map(|q| q.irradiance).sum(), queries.len() as u64)
     }
 }
 

@@ -3,9 +3,12 @@
 //! Owns: turning a scene plus its atlas into lightmap pages. Must never depend on wgpu.
 
 pub mod bake;
+pub mod bench;
 pub mod bvh;
 pub mod direct;
+pub mod pipeline;
 pub mod surface;
 pub mod tiles;
 
 pub use bake::{bake, baked_scene, BakeError, BakeReport, BakeSettings};
+pub use pipeline::{bake_scene, PipelineError};

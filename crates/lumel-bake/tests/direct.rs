@@ -69,8 +69,11 @@ fn scene(meshes: Vec<Mesh>, lights: Vec<Light>) -> Scene {
     Scene { meshes, materials, lights, ..Default::default() }
 }
 
-/// Bakes and yields (world point, texel value, inside) for every owned texel of page 0.
-fn baked_texels(atlas: &Atlas, threads: usize) -> (Vec<(Vec3, [f32; 3], bool)>, Vec<Lightmap>) {
+/// World point, texel value and inside-footprint flag of one baked texel.
+type Texel = (Vec3, [f32; 3], bool);
+
+/// Bakes and yields every owned texel of page 0, and the pages.
+fn baked_texels(atlas: &Atlas, threads: usize) -> (Vec<Texel>, Vec<Lightmap>) {
     let settings = BakeSettings { threads: Some(threads), ..Default::default() };
     let (pages, report) = bake(atlas, &settings, &|_, _| {}).unwrap();
     assert_eq!(report.pages, atlas.pages.len());

@@ -5,8 +5,7 @@
 //! extras so [`crate::gltf_import`] reads the HDR values back unchanged.
 
 use crate::{
-    atomic, hdr, AlphaMode, LightKind, LightmapFilter, Result, Scene, SceneError, TextureRef,
-    UvTransform,
+    atomic, hdr, AlphaMode, LightKind, LightmapFilter, Result, Scene, SceneError, TextureRef, UvTransform,
 };
 use glam::{Mat3, Quat, Vec2, Vec3};
 use image::{ExtendedColorType, ImageEncoder};
@@ -35,10 +34,7 @@ pub struct ExportReport {
 /// The EXR pages are written before the .glb, so a .glb on disk never names missing pages.
 pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
     validate(scene, path)?;
-    let stem = path
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "scene".into());
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
     let dir = path.parent().unwrap_or(Path::new(""));
     let mut b = Builder::default();
     let mut used: Vec<&str> = Vec::new();
@@ -46,10 +42,9 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
     // Scene textures are glTF textures 0..n, lightmap pages follow.
     let base_sampler = b.push_sampler(LINEAR, LINEAR_MIPMAP_LINEAR, REPEAT);
     for t in &scene.textures {
-        let png =
-            encode_png(&t.rgba8, t.width, t.height, ExtendedColorType::Rgba8).map_err(|e| {
-                SceneError::invalid(path, format!("texture \"{}\": cannot encode PNG: {e}", t.name))
-            })?;
+        let png = encode_png(&t.rgba8, t.width, t.height, ExtendedColorType::Rgba8).map_err(|e| {
+            SceneError::invalid(path, format!("texture \"{}\": cannot encode PNG: {e}", t.name))
+        })?;
         b.push_texture(&png, &t.name, base_sampler);
     }
     let mut page_textures = Vec::new();
@@ -76,8 +71,7 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         if let Some(t) = &m.base_color_texture {
             pbr["baseColorTexture"] = texture_info(t, &mut used);
         }
-        let mut mat =
-            json!({ "name": m.name, "pbrMetallicRoughness": pbr, "doubleSided": m.double_sided });
+        let mut mat = json!({ "name": m.name, "pbrMetallicRoughness": pbr, "doubleSided": m.double_sided });
         match m.alpha_mode {
             AlphaMode::Opaque => {}
             AlphaMode::Mask(cutoff) => {
@@ -99,10 +93,8 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
             mat["emissiveFactor"] = json!((m.emissive / strength).to_array());
         }
         if strength > 1.0 {
-            extensions.insert(
-                "KHR_materials_emissive_strength".into(),
-                json!({ "emissiveStrength": strength }),
-            );
+            extensions
+                .insert("KHR_materials_emissive_strength".into(), json!({ "emissiveStrength": strength }));
             add_used(&mut used, "KHR_materials_emissive_strength");
         }
         if let Some(lr) = &m.lightmap {
@@ -136,13 +128,11 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
             .positions
             .iter()
             .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)));
-        let pos =
-            b.push_accessor(bytes_of3(&m.positions), m.positions.len(), "VEC3", 5126, ARRAY_BUFFER);
+        let pos = b.push_accessor(bytes_of3(&m.positions), m.positions.len(), "VEC3", 5126, ARRAY_BUFFER);
         b.accessors[pos]["min"] = json!(lo.to_array());
         b.accessors[pos]["max"] = json!(hi.to_array());
         attributes.insert("POSITION".into(), json!(pos));
-        let normal =
-            b.push_accessor(bytes_of3(&m.normals), m.normals.len(), "VEC3", 5126, ARRAY_BUFFER);
+        let normal = b.push_accessor(bytes_of3(&m.normals), m.normals.len(), "VEC3", 5126, ARRAY_BUFFER);
         attributes.insert("NORMAL".into(), json!(normal));
         let uv0 = b.push_accessor(bytes_of2(&m.uv0), m.uv0.len(), "VEC2", 5126, ARRAY_BUFFER);
         attributes.insert("TEXCOORD_0".into(), json!(uv0));
@@ -163,8 +153,7 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
 
     let mut lights = Vec::new();
     for l in &scene.lights {
-        let mut light =
-            json!({ "name": l.name, "color": l.color.to_array(), "intensity": l.intensity });
+        let mut light = json!({ "name": l.name, "color": l.color.to_array(), "intensity": l.intensity });
         light["type"] = json!(match l.kind {
             LightKind::Point => "point",
             LightKind::Spot { .. } => "spot",
@@ -266,8 +255,7 @@ struct Builder {
 impl Builder {
     fn push_view(&mut self, bytes: &[u8], target: Option<u32>) -> usize {
         self.bin.resize(self.bin.len().next_multiple_of(4), 0);
-        let mut view =
-            json!({ "buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len() });
+        let mut view = json!({ "buffer": 0, "byteOffset": self.bin.len(), "byteLength": bytes.len() });
         if let Some(t) = target {
             view["target"] = json!(t);
         }
@@ -285,23 +273,20 @@ impl Builder {
         target: u32,
     ) -> usize {
         let view = self.push_view(&bytes, Some(target));
-        self.accessors.push(
-            json!({ "bufferView": view, "componentType": component, "count": count, "type": ty }),
-        );
+        self.accessors
+            .push(json!({ "bufferView": view, "componentType": component, "count": count, "type": ty }));
         self.accessors.len() - 1
     }
 
     fn push_sampler(&mut self, mag: u32, min: u32, wrap: u32) -> usize {
-        self.samplers
-            .push(json!({ "magFilter": mag, "minFilter": min, "wrapS": wrap, "wrapT": wrap }));
+        self.samplers.push(json!({ "magFilter": mag, "minFilter": min, "wrapS": wrap, "wrapT": wrap }));
         self.samplers.len() - 1
     }
 
     fn push_texture(&mut self, png: &[u8], name: &str, sampler: usize) -> usize {
         let view = self.push_view(png, None);
         self.images.push(json!({ "name": name, "bufferView": view, "mimeType": "image/png" }));
-        self.textures
-            .push(json!({ "name": name, "source": self.images.len() - 1, "sampler": sampler }));
+        self.textures.push(json!({ "name": name, "source": self.images.len() - 1, "sampler": sampler }));
         self.textures.len() - 1
     }
 }
@@ -350,9 +335,7 @@ fn encode_png(pixels: &[u8], w: u32, h: u32, ty: ExtendedColorType) -> image::Im
 fn uri_encode(s: &str) -> String {
     s.bytes()
         .map(|c| match c {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' => {
-                (c as char).to_string()
-            }
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' => (c as char).to_string(),
             _ => format!("%{c:02X}"),
         })
         .collect()
@@ -389,11 +372,9 @@ fn validate(scene: &Scene, path: &Path) -> Result<()> {
         if n == 0 || m.indices.is_empty() {
             return bad(format!("{what} is empty"));
         }
-        for (attr, len) in [
-            ("normals", m.normals.len()),
-            ("uv0", m.uv0.len()),
-            ("uv1", m.uv1.as_ref().map_or(n, Vec::len)),
-        ] {
+        for (attr, len) in
+            [("normals", m.normals.len()), ("uv0", m.uv0.len()), ("uv1", m.uv1.as_ref().map_or(n, Vec::len))]
+        {
             if len != n {
                 return bad(format!("{what}: {attr} has {len} entries but positions has {n}"));
             }
@@ -420,28 +401,17 @@ fn validate(scene: &Scene, path: &Path) -> Result<()> {
         }
     }
     for (i, m) in scene.materials.iter().enumerate() {
-        for t in
-            [&m.base_color_texture, &m.normal_texture, &m.emissive_texture].into_iter().flatten()
-        {
+        for t in [&m.base_color_texture, &m.normal_texture, &m.emissive_texture].into_iter().flatten() {
             if t.texture >= scene.textures.len() {
-                return bad(format!(
-                    "material {i} \"{}\": texture {} is out of range",
-                    m.name, t.texture
-                ));
+                return bad(format!("material {i} \"{}\": texture {} is out of range", m.name, t.texture));
             }
         }
         if let Some(lr) = m.lightmap.filter(|lr| lr.page >= scene.lightmaps.len()) {
-            return bad(format!(
-                "material {i} \"{}\": lightmap page {} is out of range",
-                m.name, lr.page
-            ));
+            return bad(format!("material {i} \"{}\": lightmap page {} is out of range", m.name, lr.page));
         }
     }
     for (i, t) in scene.textures.iter().enumerate() {
-        if t.width == 0
-            || t.height == 0
-            || t.rgba8.len() != t.width as usize * t.height as usize * 4
-        {
+        if t.width == 0 || t.height == 0 || t.rgba8.len() != t.width as usize * t.height as usize * 4 {
             return bad(format!(
                 "texture {i} \"{}\" is {}x{} but holds {} bytes",
                 t.name,
@@ -452,10 +422,7 @@ fn validate(scene: &Scene, path: &Path) -> Result<()> {
         }
     }
     for (i, lm) in scene.lightmaps.iter().enumerate() {
-        if lm.width == 0
-            || lm.height == 0
-            || lm.texels.len() != lm.width as usize * lm.height as usize
-        {
+        if lm.width == 0 || lm.height == 0 || lm.texels.len() != lm.width as usize * lm.height as usize {
             return bad(format!(
                 "lightmap {i} is {}x{} but holds {} texels",
                 lm.width,

@@ -44,16 +44,16 @@ fn check_page(path: &Path, lm: &Lightmap) -> Result<()> {
     Ok(())
 }
 
-/// Writes the page as an RGB 32-bit float OpenEXR file (lossless), atomically.
+/// Writes the page as an RGB 32-bit float OpenEXR file (ZIP, lossless), atomically.
 pub fn write_exr(path: &Path, lm: &Lightmap) -> Result<()> {
-    use exr::prelude::{Image, SpecificChannels, Vec2, WritableImage};
+    use exr::prelude::{Encoding, Image, SpecificChannels, Vec2, WritableImage};
     check_page(path, lm)?;
     let w = lm.width as usize;
     let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
         let t = lm.texels[y * w + x];
         (t[0], t[1], t[2])
     });
-    let image = Image::from_channels((w, lm.height as usize), channels);
+    let image = Image::from_encoded_channels((w, lm.height as usize), Encoding::SMALL_LOSSLESS, channels);
     let mut bytes = std::io::Cursor::new(Vec::new());
     image
         .write()

@@ -82,10 +82,7 @@ impl UvTransform {
 
     pub fn apply(&self, uv: Vec2) -> Vec2 {
         let m = self.matrix();
-        Vec2::new(
-            m[0][0] * uv.x + m[1][0] * uv.y + m[2][0],
-            m[0][1] * uv.x + m[1][1] * uv.y + m[2][1],
-        )
+        Vec2::new(m[0][0] * uv.x + m[1][0] * uv.y + m[2][0], m[0][1] * uv.x + m[1][1] * uv.y + m[2][1])
     }
 }
 

@@ -4,9 +4,7 @@
 //! left, so `v` is flipped to `1 - v` on the way in.
 
 use crate::gltf_import::geometry::{check_indices, drop_degenerate, finish_normals};
-use crate::{
-    AlphaMode, Material, Mesh, Result, Scene, SceneError, Texture, TextureRef, UvTransform,
-};
+use crate::{AlphaMode, Material, Mesh, Result, Scene, SceneError, Texture, TextureRef, UvTransform};
 use glam::{Vec2, Vec3, Vec4};
 use std::cell::RefCell;
 use std::collections::HashMap;
@@ -43,11 +41,9 @@ pub fn load(path: &Path) -> Result<Scene> {
             Err(e) => fail(format!("material library \"{}\": {e}", name.display()), e),
         }
     };
-    let options =
-        tobj::LoadOptions { triangulate: true, single_index: false, ..Default::default() };
-    let (models, materials) =
-        tobj::load_obj_buf(&mut std::io::Cursor::new(&text), &options, loader)
-            .map_err(|e| bad(describe_obj_error(&text, e)))?;
+    let options = tobj::LoadOptions { triangulate: true, single_index: false, ..Default::default() };
+    let (models, materials) = tobj::load_obj_buf(&mut std::io::Cursor::new(&text), &options, loader)
+        .map_err(|e| bad(describe_obj_error(&text, e)))?;
     if let Some(m) = mtl_error.into_inner() {
         return Err(bad(m));
     }
@@ -100,10 +96,7 @@ fn convert_mesh(path: &Path, model: &tobj::Model, material: usize) -> Result<Mes
         let n = if has_n { m.normal_indices[k] } else { u32::MAX };
         let range = |i: u32, len: usize, what: &str| {
             if i != u32::MAX && i as usize >= len {
-                Err(SceneError::invalid(
-                    path,
-                    format!("{label}: {what} index {i} is out of range of {len}"),
-                ))
+                Err(SceneError::invalid(path, format!("{label}: {what} index {i} is out of range of {len}")))
             } else {
                 Ok(())
             }
@@ -139,13 +132,7 @@ struct TextureCache<'a> {
 }
 
 impl TextureCache<'_> {
-    fn read(
-        &self,
-        material: &str,
-        key: &str,
-        file: &Path,
-        name: &str,
-    ) -> Result<image::DynamicImage> {
+    fn read(&self, material: &str, key: &str, file: &Path, name: &str) -> Result<image::DynamicImage> {
         let what = format!("material \"{material}\" {key} \"{name}\"");
         let bytes = std::fs::read(file)
             .map_err(|e| SceneError::invalid(self.path, format!("{what}: cannot read: {e}")))?;
@@ -161,8 +148,7 @@ impl TextureCache<'_> {
         kd: Option<(PathBuf, &str)>,
         d: Option<(PathBuf, &str)>,
     ) -> Result<usize> {
-        let key =
-            (kd.as_ref().map(|k| k.0.clone()).unwrap_or_default(), d.as_ref().map(|d| d.0.clone()));
+        let key = (kd.as_ref().map(|k| k.0.clone()).unwrap_or_default(), d.as_ref().map(|d| d.0.clone()));
         if let Some(&i) = self.files.get(&key) {
             return Ok(i);
         }
@@ -173,11 +159,7 @@ impl TextureCache<'_> {
         if let Some((file, name)) = &d {
             let mut mask = self.read(material, "map_d", file, name)?.to_luma8();
             if kd.is_none() {
-                rgba = image::RgbaImage::from_pixel(
-                    mask.width(),
-                    mask.height(),
-                    image::Rgba([255; 4]),
-                );
+                rgba = image::RgbaImage::from_pixel(mask.width(), mask.height(), image::Rgba([255; 4]));
             }
             if mask.dimensions() != rgba.dimensions() {
                 mask = image::imageops::resize(
@@ -293,11 +275,8 @@ fn describe_obj_error(text: &[u8], e: tobj::LoadError) -> String {
             Some("vn") => seen[2] += 1,
             Some("f") => {
                 for corner in words {
-                    let Some(Ok(i)) = corner
-                        .split('/')
-                        .nth(slot)
-                        .filter(|s| !s.is_empty())
-                        .map(str::parse::<i64>)
+                    let Some(Ok(i)) =
+                        corner.split('/').nth(slot).filter(|s| !s.is_empty()).map(str::parse::<i64>)
                     else {
                         continue;
                     };

@@ -46,11 +46,7 @@ fn truncated_glb() {
     let text = err_text(load(&path), "scene.glb");
     assert_has(
         &text,
-        &format!(
-            "truncated GLB: header declares {} bytes but the file has {}",
-            bytes.len(),
-            bytes.len() / 2
-        ),
+        &format!("truncated GLB: header declares {} bytes but the file has {}", bytes.len(), bytes.len() / 2),
     );
 }
 
@@ -89,10 +85,7 @@ fn glb_chunk_longer_than_file() {
     let mut bytes = std::fs::read(&path).unwrap();
     bytes[12..16].copy_from_slice(&100_000u32.to_le_bytes());
     std::fs::write(&path, bytes).unwrap();
-    assert_has(
-        &err_text(load(&path), "scene.glb"),
-        "GLB chunk 0 at byte 12 declares 100000 bytes but only",
-    );
+    assert_has(&err_text(load(&path), "scene.glb"), "GLB chunk 0 at byte 12 declares 100000 bytes but only");
 }
 
 #[test]
@@ -108,10 +101,7 @@ fn glb_buffer_without_bin_chunk() {
     bytes[8..12].copy_from_slice(&total.to_le_bytes());
     let path = dir.path().join("scene.glb");
     std::fs::write(&path, bytes).unwrap();
-    assert_has(
-        &err_text(load(&path), "scene.glb"),
-        "buffer 0 has no uri and the file has no GLB BIN chunk",
-    );
+    assert_has(&err_text(load(&path), "scene.glb"), "buffer 0 has no uri and the file has no GLB BIN chunk");
 }
 
 #[test]
@@ -159,7 +149,10 @@ fn accessor_out_of_its_view() {
     let mut d = wall();
     d.json["accessors"][0]["count"] = json!(100);
     let text = err_text(load(&d.write_external(dir.path(), "scene")), "scene.gltf");
-    assert_has(&text, "accessor 0 (POSITION of mesh \"wall\" primitive 0) reads bytes 0..1200 but buffer view 0 has 48");
+    assert_has(
+        &text,
+        "accessor 0 (POSITION of mesh \"wall\" primitive 0) reads bytes 0..1200 but buffer view 0 has 48",
+    );
 }
 
 #[test]
@@ -168,10 +161,7 @@ fn accessor_with_wrong_type() {
     let mut d = wall();
     d.json["accessors"][1]["type"] = json!("VEC2");
     let text = err_text(load(&d.write_external(dir.path(), "scene")), "scene.gltf");
-    assert_has(
-        &text,
-        "accessor 1 (NORMAL of mesh \"wall\" primitive 0) has type Vec2, expected Vec3",
-    );
+    assert_has(&text, "accessor 1 (NORMAL of mesh \"wall\" primitive 0) has type Vec2, expected Vec3");
 }
 
 #[test]
@@ -230,8 +220,7 @@ fn textured_wall(uri: &str) -> common::Doc {
     let mut d = wall();
     d.json["images"] = json!([{ "uri": uri }]);
     d.json["textures"] = json!([{ "source": 0 }]);
-    d.json["materials"] =
-        json!([{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }]);
+    d.json["materials"] = json!([{ "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 } } }]);
     d.json["meshes"][0]["primitives"][0]["material"] = json!(0);
     d
 }
@@ -256,8 +245,7 @@ fn texture_with_escaped_uri_loads() {
     let dir = tempfile::tempdir().unwrap();
     let img = image::RgbaImage::from_pixel(3, 2, image::Rgba([10, 20, 30, 255]));
     img.save(dir.path().join("old brick.png")).unwrap();
-    let scene =
-        load(&textured_wall("old%20brick.png").write_external(dir.path(), "scene")).unwrap();
+    let scene = load(&textured_wall("old%20brick.png").write_external(dir.path(), "scene")).unwrap();
     let t = &scene.textures[0];
     assert_eq!((t.width, t.height, t.srgb), (3, 2, true));
     assert_eq!(&t.rgba8[..4], &[10, 20, 30, 255]);

@@ -51,11 +51,7 @@ fn check_tree(scene: &Scene, worlds: &[Mat4; 3]) {
         let nm = Mat3::from_mat4(*world).inverse().transpose();
         let n = (nm * Vec3::new(1.0, 1.0, 0.0)).normalize();
         for (k, p) in RAMP.iter().enumerate() {
-            assert!(
-                close(mesh.positions[k], world.transform_point3(Vec3::from(*p))),
-                "{}",
-                mesh.name
-            );
+            assert!(close(mesh.positions[k], world.transform_point3(Vec3::from(*p))), "{}", mesh.name);
             assert!(close(mesh.normals[k], n), "{}: {} vs {n}", mesh.name, mesh.normals[k]);
             assert!((mesh.normals[k].length() - 1.0).abs() < 1e-6);
         }
@@ -159,8 +155,7 @@ fn sparse_positions_and_strided_normalised_uvs() {
                       "values": { "bufferView": vv } } },
         { "bufferView": tv, "componentType": 5123, "normalized": true, "count": 3, "type": "VEC2" },
     ]);
-    d.json["meshes"] =
-        json!([{ "primitives": [{ "attributes": { "POSITION": 0, "TEXCOORD_0": 1 } }] }]);
+    d.json["meshes"] = json!([{ "primitives": [{ "attributes": { "POSITION": 0, "TEXCOORD_0": 1 } }] }]);
     d.node(json!({ "mesh": 0 }), true);
     let scene = gltf_import::load(&d.write_glb(dir.path(), "sparse")).unwrap();
     let m = &scene.meshes[0];

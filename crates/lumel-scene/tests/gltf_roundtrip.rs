@@ -10,11 +10,7 @@ fn lightmap() -> Lightmap {
     let mut lm = Lightmap::new(8, 8, LightmapFilter::Nearest);
     for (i, t) in lm.texels.iter_mut().enumerate() {
         let x = i as f32;
-        *t = [
-            x * 50.0 / 63.0,
-            (x * 0.37).sin().abs() * 3.0,
-            if i % 5 == 0 { 0.0 } else { 0.01 * x },
-        ];
+        *t = [x * 50.0 / 63.0, (x * 0.37).sin().abs() * 3.0, if i % 5 == 0 { 0.0 } else { 0.01 * x }];
     }
     lm.texels[63] = [50.0, 12.5, 0.001];
     lm
@@ -31,12 +27,7 @@ fn scene() -> Scene {
             Vec3::new(-1.0, 0.0, 1.0),
         ],
         normals: vec![Vec3::Y; 4],
-        uv0: vec![
-            Vec2::new(0.0, 0.0),
-            Vec2::new(1.0, 0.0),
-            Vec2::new(1.0, 1.0),
-            Vec2::new(0.0, 1.0),
-        ],
+        uv0: vec![Vec2::new(0.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(0.0, 1.0)],
         uv1: Some(vec![
             Vec2::new(0.0625, 0.0625),
             Vec2::new(0.4375, 0.0625),
@@ -55,11 +46,7 @@ fn scene() -> Scene {
         ],
         normals: vec![Vec3::Z; 3],
         uv0: vec![Vec2::ZERO; 3],
-        uv1: Some(vec![
-            Vec2::new(0.5625, 0.5625),
-            Vec2::new(0.9375, 0.5625),
-            Vec2::new(0.7, 0.9375),
-        ]),
+        uv1: Some(vec![Vec2::new(0.5625, 0.5625), Vec2::new(0.9375, 0.5625), Vec2::new(0.7, 0.9375)]),
         indices: vec![0, 1, 2],
     };
     let texture = Texture {
@@ -115,8 +102,7 @@ fn scene() -> Scene {
         ),
         light("sun", LightKind::Directional, 3.5, Vec3::ZERO, Vec3::new(1.0, -2.0, 0.5)),
     ];
-    let mut camera =
-        Camera::look_at("eye", Vec3::new(0.0, 1.0, 4.0), Vec3::new(0.0, 1.0, 0.0), 0.8);
+    let mut camera = Camera::look_at("eye", Vec3::new(0.0, 1.0, 4.0), Vec3::new(0.0, 1.0, 0.0), 0.8);
     camera.znear = 0.1;
     camera.zfar = 50.0;
     Scene {
@@ -177,11 +163,7 @@ fn glb_round_trip_keeps_everything() {
     assert!(m0.double_sided && !m1.double_sided);
     assert_eq!(m1.alpha_mode, AlphaMode::Mask(0.3));
     assert_eq!(m1.base_color, Vec4::new(0.2, 0.4, 0.6, 0.5));
-    assert!(
-        close(m1.emissive, Vec3::new(4.0, 2.0, 0.0), 1e-6),
-        "emissive strength {}",
-        m1.emissive
-    );
+    assert!(close(m1.emissive, Vec3::new(4.0, 2.0, 0.0), 1e-6), "emissive strength {}", m1.emissive);
     let t = &back.textures[0];
     assert_eq!((t.width, t.height, t.srgb), (4, 4, true));
     assert_eq!(t.rgba8, original.textures[0].rgba8);
@@ -205,13 +187,7 @@ fn glb_round_trip_keeps_everything() {
         assert_eq!(a.color, b.color);
         assert_eq!(a.range, b.range);
         assert!(close(a.position, b.position, 1e-6));
-        assert!(
-            close(a.direction, b.direction, 1e-5),
-            "{}: {} vs {}",
-            a.name,
-            a.direction,
-            b.direction
-        );
+        assert!(close(a.direction, b.direction, 1e-5), "{}: {} vs {}", a.name, a.direction, b.direction);
     }
     let (c, d) = (&original.cameras[0], &back.cameras[0]);
     assert!(close(c.position, d.position, 1e-6));
@@ -234,12 +210,9 @@ fn glb_json_declares_moz_lightmap_and_nearest_sampler() {
     let json: serde_json::Value = serde_json::from_slice(&glb[20..20 + json_len]).unwrap();
     let used: Vec<&str> =
         json["extensionsUsed"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
-    for ext in [
-        "MOZ_lightmap",
-        "KHR_texture_transform",
-        "KHR_lights_punctual",
-        "KHR_materials_emissive_strength",
-    ] {
+    for ext in
+        ["MOZ_lightmap", "KHR_texture_transform", "KHR_lights_punctual", "KHR_materials_emissive_strength"]
+    {
         assert!(used.contains(&ext), "{ext} missing from {used:?}");
     }
     assert!(json.get("extensionsRequired").is_none());
@@ -252,8 +225,7 @@ fn glb_json_declares_moz_lightmap_and_nearest_sampler() {
     let sampler = json["textures"][tex]["sampler"].as_u64().unwrap() as usize;
     assert_eq!(json["samplers"][sampler]["magFilter"], 9728);
     assert_eq!(json["samplers"][sampler]["minFilter"], 9728);
-    let pos =
-        json["meshes"][0]["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap() as usize;
+    let pos = json["meshes"][0]["primitives"][0]["attributes"]["POSITION"].as_u64().unwrap() as usize;
     assert_eq!(json["accessors"][pos]["min"], serde_json::json!([-1.0, 0.0, -1.0]));
     assert_eq!(json["accessors"][pos]["max"], serde_json::json!([1.0, 0.0, 1.0]));
 }
@@ -292,12 +264,7 @@ fn without_the_exr_the_png_gives_8_bit_values() {
         let tol = quant_tolerance(50.0 * scale);
         for (a, b) in original.lightmaps[0].texels.iter().zip(&page.texels) {
             for c in 0..3 {
-                assert!(
-                    (a[c] * scale - b[c]).abs() <= tol,
-                    "{} vs {} (tol {tol})",
-                    a[c] * scale,
-                    b[c]
-                );
+                assert!((a[c] * scale - b[c]).abs() <= tol, "{} vs {} (tol {tol})", a[c] * scale, b[c]);
             }
         }
         // The brightest texel is what the intensity was taken from: it survives exactly.
@@ -312,10 +279,7 @@ fn export_rejects_inconsistent_meshes() {
     let mut s = scene();
     s.meshes[1].normals.pop();
     let err = write_glb(&s, &path).unwrap_err().to_string();
-    assert!(
-        err.contains("bad.glb") && err.contains("mesh 1 \"wall\": normals has 2 entries"),
-        "{err}"
-    );
+    assert!(err.contains("bad.glb") && err.contains("mesh 1 \"wall\": normals has 2 entries"), "{err}");
     assert!(!path.exists());
     assert!(!dir.path().join("bad.lightmap0.exr").exists(), "nothing written on failure");
 }

@@ -43,9 +43,7 @@ fn write(dir: &Path, obj: &str, mtl: Option<&str>, texture: bool) -> PathBuf {
         std::fs::write(dir.join("mats/room.mtl"), mtl).unwrap();
     }
     if texture {
-        let img = image::RgbaImage::from_fn(2, 3, |x, y| {
-            image::Rgba([x as u8 * 100, y as u8 * 50, 7, 255])
-        });
+        let img = image::RgbaImage::from_fn(2, 3, |x, y| image::Rgba([x as u8 * 100, y as u8 * 50, 7, 255]));
         img.save(dir.join("mats/checker.png")).unwrap();
     }
     let path = dir.join("room.obj");
@@ -119,9 +117,7 @@ fn map_d_becomes_alpha_mask() {
         Some(mtl),
         true,
     );
-    image::GrayImage::from_pixel(2, 3, image::Luma([77]))
-        .save(dir.path().join("mats/mask.png"))
-        .unwrap();
+    image::GrayImage::from_pixel(2, 3, image::Luma([77])).save(dir.path().join("mats/mask.png")).unwrap();
     let scene = obj_import::load(&path).unwrap();
     let m = &scene.materials[0];
     assert_eq!(m.alpha_mode, AlphaMode::Mask(0.5));
@@ -163,8 +159,7 @@ fn obj_missing_texture() {
 #[test]
 fn obj_zero_area_triangle_is_dropped() {
     let dir = tempfile::tempdir().unwrap();
-    let path =
-        write(dir.path(), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\n", None, false);
+    let path = write(dir.path(), "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\n", None, false);
     let scene = obj_import::load(&path).unwrap();
     assert_eq!(scene.triangle_count(), 1);
     assert_eq!(scene.degenerate_triangles, 1);

@@ -1,6 +1,22 @@
 //! Bounding volume hierarchy over world-space triangles: closest-hit and any-hit queries.
+//!
+//! A binned-SAH build fills 8-wide nodes with SoA child boxes; leaves hold triangles in SoA
+//! packs of 4, stored in leaf order and tested with a watertight ray/triangle test.
+//! Queries run an AVX2 kernel when the CPU has it and a scalar one on the same data otherwise.
+
+mod build;
+mod layout;
+#[cfg(target_arch = "x86_64")]
+mod simd;
+#[cfg(test)]
+mod tests;
+mod traverse;
+mod triangle;
 
 use glam::Vec3;
+use rayon::prelude::*;
+
+use layout::{Node8, Tri4};
 
 /// A ray with a parametric extent `(0, tmax)`; `dir` need not be unit length.
 #[derive(Clone, Copy, Debug)]
@@ -19,52 +35,139 @@ pub struct Hit {
     pub v: f32,
 }
 
-/// Placeholder until the real BVH lands: brute force over all triangles.
+/// Which implementation of the node and triangle tests a query runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Kernel {
+    /// Portable code, any CPU.
+    Scalar,
+    /// x86_64 AVX2 + FMA, chosen at build time when the CPU reports both.
+    Avx2,
+}
+
+impl Kernel {
+    /// The fastest kernel this CPU runs.
+    pub fn detect() -> Kernel {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            return Kernel::Avx2;
+        }
+        Kernel::Scalar
+    }
+}
+
+/// An immutable BVH; `Send + Sync`, so one tree serves every worker thread.
 pub struct Bvh {
-    tris: Vec<[Vec3; 3]>,
+    nodes: Vec<Node8>,
+    packs: Vec<Tri4>,
+    kernel: Kernel,
 }
 
 impl Bvh {
+    /// Builds over `tris` (parallel on the current rayon pool; the tree does not depend on the
+    /// thread count). Hits report indices into `tris`. Degenerate triangles are never hit.
     pub fn build(tris: &[[Vec3; 3]]) -> Self {
-        Self { tris: tris.to_vec() }
+        let b = build::build(tris);
+        Self { nodes: b.nodes, packs: b.packs, kernel: Kernel::detect() }
     }
 
+    /// The kernel queries run.
+    pub fn kernel(&self) -> Kernel {
+        self.kernel
+    }
+
+    /// Forces a kernel (tests, comparisons). Falls back to `Scalar` if the CPU lacks `k`.
+    pub fn with_kernel(mut self, k: Kernel) -> Self {
+        self.kernel = if k == Kernel::Avx2 && Kernel::detect() != Kernel::Avx2 { Kernel::Scalar } else { k };
+        self
+    }
+
+    /// Closest hit with `t` in `(0, tmax)`.
     pub fn intersect(&self, ray: &Ray) -> Option<Hit> {
-        let mut best: Option<Hit> = None;
-        let mut tmax = ray.tmax;
-        for (i, t) in self.tris.iter().enumerate() {
-            if let Some((d, u, v)) = moller_trumbore(ray, t, tmax) {
-                tmax = d;
-                best = Some(Hit { t: d, prim: i as u32, u, v });
-            }
+        match self.kernel {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: `Avx2` is only set when the CPU reports AVX2 and FMA.
+            Kernel::Avx2 => unsafe { simd::closest(&self.nodes, &self.packs, ray) },
+            _ => traverse::closest::<traverse::Scalar>(&self.nodes, &self.packs, ray),
         }
-        best
     }
 
+    /// Whether anything is hit with `t` in `(0, tmax)`; stops at the first hit found.
     pub fn occluded(&self, ray: &Ray) -> bool {
-        self.tris.iter().any(|t| moller_trumbore(ray, t, ray.tmax).is_some())
+        match self.kernel {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as in `intersect`.
+            Kernel::Avx2 => unsafe { simd::any(&self.nodes, &self.packs, ray) },
+            _ => traverse::any::<traverse::Scalar>(&self.nodes, &self.packs, ray),
+        }
+    }
+
+    /// `intersect` for each ray, on the calling thread. Several rays are traversed in turn so
+    /// that their memory accesses overlap: faster than one `intersect` after another, with
+    /// the same results.
+    pub fn intersect_stream(&self, rays: &[Ray], out: &mut [Option<Hit>]) {
+        assert_eq!(rays.len(), out.len(), "one output per ray");
+        match self.kernel {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as in `intersect`.
+            Kernel::Avx2 => unsafe { simd::closest_stream(&self.nodes, &self.packs, rays, out) },
+            _ => traverse::closest_stream::<traverse::Scalar>(&self.nodes, &self.packs, rays, out),
+        }
+    }
+
+    /// `occluded` for each ray, on the calling thread (see [`Bvh::intersect_stream`]).
+    pub fn occluded_stream(&self, rays: &[Ray], out: &mut [bool]) {
+        assert_eq!(rays.len(), out.len(), "one output per ray");
+        match self.kernel {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as in `intersect`.
+            Kernel::Avx2 => unsafe { simd::any_stream(&self.nodes, &self.packs, rays, out) },
+            _ => traverse::any_stream::<traverse::Scalar>(&self.nodes, &self.packs, rays, out),
+        }
+    }
+
+    /// `intersect` for each ray, in parallel on the current rayon pool.
+    pub fn intersect_batch(&self, rays: &[Ray], out: &mut [Option<Hit>]) {
+        assert_eq!(rays.len(), out.len(), "one output per ray");
+        out.par_chunks_mut(BATCH_CHUNK)
+            .zip(rays.par_chunks(BATCH_CHUNK))
+            .for_each(|(o, r)| self.intersect_stream(r, o));
+    }
+
+    /// `occluded` for each ray, in parallel on the current rayon pool.
+    pub fn occluded_batch(&self, rays: &[Ray], out: &mut [bool]) {
+        assert_eq!(rays.len(), out.len(), "one output per ray");
+        out.par_chunks_mut(BATCH_CHUNK)
+            .zip(rays.par_chunks(BATCH_CHUNK))
+            .for_each(|(o, r)| self.occluded_stream(r, o));
+    }
+
+    /// Bytes held by nodes and triangle packs.
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.len() * size_of::<Node8>() + self.packs.len() * size_of::<Tri4>()
+    }
+
+    /// Shape of the tree, for tuning and reports.
+    pub fn stats(&self) -> BvhStats {
+        BvhStats {
+            nodes: self.nodes.len(),
+            // Unused lanes have an inverted box: minimum +inf.
+            children: self.nodes.iter().map(|n| n.bounds[0].iter().filter(|&&x| x <= f32::MAX).count()).sum(),
+            packs: self.packs.len(),
+            triangles: self.packs.iter().map(|p| p.prim.iter().filter(|&&i| i != u32::MAX).count()).sum(),
+        }
     }
 }
 
-fn moller_trumbore(ray: &Ray, tri: &[Vec3; 3], tmax: f32) -> Option<(f32, f32, f32)> {
-    let e1 = tri[1] - tri[0];
-    let e2 = tri[2] - tri[0];
-    let p = ray.dir.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < 1e-20 {
-        return None;
-    }
-    let inv = 1.0 / det;
-    let s = ray.origin - tri[0];
-    let u = s.dot(p) * inv;
-    if !(0.0..=1.0).contains(&u) {
-        return None;
-    }
-    let q = s.cross(e1);
-    let v = ray.dir.dot(q) * inv;
-    if v < 0.0 || u + v > 1.0 {
-        return None;
-    }
-    let t = e2.dot(q) * inv;
-    (t > 0.0 && t < tmax).then_some((t, u, v))
+/// Counts describing a built [`Bvh`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BvhStats {
+    pub nodes: usize,
+    /// Used child slots over all nodes (at most 8 per node).
+    pub children: usize,
+    /// Triangle packs of 4.
+    pub packs: usize,
+    pub triangles: usize,
 }
+
+/// Rays per parallel work item: large enough to amortise scheduling, small enough to balance.
+const BATCH_CHUNK: usize = 1024;

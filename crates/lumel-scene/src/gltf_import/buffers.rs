@@ -62,9 +62,7 @@ pub(super) fn split_glb<'a>(path: &Path, b: &'a [u8]) -> Result<(&'a [u8], Optio
             let bin = chunks.get(1).filter(|c| c.0 == CHUNK_BIN).map(|c| c.1);
             Ok((json, bin))
         }
-        Some(&(kind, _)) => {
-            Err(bad(format!("first GLB chunk has type {kind:#010x}, expected JSON")))
-        }
+        Some(&(kind, _)) => Err(bad(format!("first GLB chunk has type {kind:#010x}, expected JSON"))),
         None => Err(bad("GLB has no JSON chunk".to_string())),
     }
 }
@@ -93,8 +91,7 @@ pub(crate) fn percent_decode(uri: &str) -> String {
 pub(crate) fn read_uri(path: &Path, dir: &Path, uri: &str, what: &str) -> Result<Vec<u8>> {
     let bad = |m: String| SceneError::invalid(path, format!("{what}: {m}"));
     if let Some(rest) = uri.strip_prefix("data:") {
-        let (header, data) =
-            rest.split_once(',').ok_or_else(|| bad("data URI has no ','".into()))?;
+        let (header, data) = rest.split_once(',').ok_or_else(|| bad("data URI has no ','".into()))?;
         if !header.ends_with(";base64") {
             return Err(bad(format!("data URI \"data:{header},…\" is not base64")));
         }
@@ -131,8 +128,7 @@ pub(super) fn load_buffers(
             }
             gltf::buffer::Source::Uri(uri) => {
                 let data = read_uri(path, dir, uri, &format!("buffer {i}"))?;
-                let source =
-                    if uri.starts_with("data:") { "data URI".into() } else { format!("\"{uri}\"") };
+                let source = if uri.starts_with("data:") { "data URI".into() } else { format!("\"{uri}\"") };
                 (data, source)
             }
         };
@@ -218,9 +214,7 @@ impl Accessors<'_> {
         match end {
             Some(end) if end <= bytes.len() => {}
             _ => {
-                let end = offset as u128
-                    + (count as u128).saturating_sub(1) * stride as u128
-                    + elem as u128;
+                let end = offset as u128 + (count as u128).saturating_sub(1) * stride as u128 + elem as u128;
                 return Err(self.err(
                     acc,
                     label,
@@ -238,11 +232,7 @@ impl Accessors<'_> {
     /// Reads a float attribute of `dims` components (normalised integers converted per spec).
     pub fn floats(&self, acc: &Accessor, label: &str, dims: Dimensions) -> Result<Vec<f32>> {
         if acc.dimensions() != dims {
-            return Err(self.err(
-                acc,
-                label,
-                format!("has type {:?}, expected {dims:?}", acc.dimensions()),
-            ));
+            return Err(self.err(acc, label, format!("has type {:?}, expected {dims:?}", acc.dimensions())));
         }
         let ty = acc.data_type();
         if ty != DataType::F32 && !acc.normalized() {
@@ -280,8 +270,7 @@ impl Accessors<'_> {
                 .elements(acc, label, &iv.view(), iv.offset(), sparse.count(), ity.size())?
                 .map(|e| index_value(e, ity))
                 .collect();
-            let values =
-                self.elements(acc, label, &vv.view(), vv.offset(), sparse.count(), elem)?;
+            let values = self.elements(acc, label, &vv.view(), vv.offset(), sparse.count(), elem)?;
             for (&k, e) in idx.iter().zip(values) {
                 let k = k as usize;
                 if k >= acc.count() {

@@ -22,12 +22,7 @@ pub(crate) fn check_finite(path: &Path, what: &str, values: &[Vec3]) -> Result<(
 }
 
 /// Fails on the first index that does not name one of `vertex_count` vertices.
-pub(crate) fn check_indices(
-    path: &Path,
-    what: &str,
-    indices: &[u32],
-    vertex_count: usize,
-) -> Result<()> {
+pub(crate) fn check_indices(path: &Path, what: &str, indices: &[u32], vertex_count: usize) -> Result<()> {
     if let Some(i) = indices.iter().position(|&ix| ix as usize >= vertex_count) {
         return Err(SceneError::invalid(
             path,
@@ -75,8 +70,7 @@ pub(crate) fn finish_normals(mesh: &mut Mesh) {
 /// Drops zero-area triangles from every mesh, then meshes left with none.
 /// Returns how many triangles were dropped.
 pub(crate) fn drop_degenerate(scene: &mut Scene) -> usize {
-    let extent2 =
-        scene.bounds().map(|(lo, hi)| (hi - lo).as_dvec3().length_squared()).unwrap_or(0.0);
+    let extent2 = scene.bounds().map(|(lo, hi)| (hi - lo).as_dvec3().length_squared()).unwrap_or(0.0);
     let threshold = DEGENERATE_RELATIVE_AREA * extent2;
     let mut dropped = 0;
     for mesh in &mut scene.meshes {

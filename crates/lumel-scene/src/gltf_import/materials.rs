@@ -72,11 +72,7 @@ impl<'a> MaterialImporter<'a> {
         let normal_texture = match m.normal_texture() {
             Some(n) => {
                 let texture = self.texture(scene, &n.texture(), false)?;
-                Some(TextureRef {
-                    texture,
-                    tex_coord: n.tex_coord(),
-                    transform: UvTransform::default(),
-                })
+                Some(TextureRef { texture, tex_coord: n.tex_coord(), transform: UvTransform::default() })
             }
             None => None,
         };
@@ -132,10 +128,8 @@ impl<'a> MaterialImporter<'a> {
         }
         let image = t.source();
         let rgba = self.image(&image)?;
-        let name = image
-            .name()
-            .or(t.name())
-            .map_or_else(|| format!("image{}", image.index()), str::to_string);
+        let name =
+            image.name().or(t.name()).map_or_else(|| format!("image{}", image.index()), str::to_string);
         scene.textures.push(Texture {
             name,
             width: rgba.width(),
@@ -182,10 +176,9 @@ impl<'a> MaterialImporter<'a> {
             return Ok(None);
         }
         let what = format!("material {index} MOZ_lightmap");
-        let texture = ext["index"]
-            .as_u64()
-            .ok_or_else(|| self.bad(format!("{what} has no texture \"index\"")))?
-            as usize;
+        let texture =
+            ext["index"].as_u64().ok_or_else(|| self.bad(format!("{what} has no texture \"index\"")))?
+                as usize;
         let Some(gltf_texture) = self.doc.textures().nth(texture) else {
             let n = self.doc.textures().len();
             return Err(self.bad(format!("{what} index {texture} is out of range of {n} textures")));
@@ -197,8 +190,7 @@ impl<'a> MaterialImporter<'a> {
         self.lightmap_on_uv0.push(tex_coord == 0);
         let intensity = ext["intensity"].as_f64().unwrap_or(1.0) as f32;
         if !intensity.is_finite() || intensity < 0.0 {
-            return Err(self
-                .bad(format!("{what} intensity {intensity} is not a finite non-negative number")));
+            return Err(self.bad(format!("{what} intensity {intensity} is not a finite non-negative number")));
         }
         let extras = &raw["extras"];
         let filter = match extras["lumel_lightmap_filter"].as_str() {
@@ -217,9 +209,7 @@ impl<'a> MaterialImporter<'a> {
                 None => {
                     let file = self.dir.join(percent_decode(uri));
                     let bytes = std::fs::read(&file).map_err(|e| {
-                        self.bad(format!(
-                            "material {index} lightmap HDR page: cannot read \"{uri}\": {e}"
-                        ))
+                        self.bad(format!("material {index} lightmap HDR page: cannot read \"{uri}\": {e}"))
                     })?;
                     let mut lm = hdr::decode_exr(&bytes).map_err(|e| {
                         self.bad(format!("material {index} lightmap HDR page \"{uri}\": {e}"))
@@ -239,13 +229,7 @@ impl<'a> MaterialImporter<'a> {
             return Ok(Some(LightmapRef { page, intensity: 1.0 }));
         }
         let rgba = self.image(&gltf_texture.source())?;
-        let lm = hdr::decode_lightmap_rgba8(
-            rgba.width(),
-            rgba.height(),
-            rgba.as_raw(),
-            intensity,
-            filter,
-        );
+        let lm = hdr::decode_lightmap_rgba8(rgba.width(), rgba.height(), rgba.as_raw(), intensity, filter);
         scene.lightmaps.push(lm);
         self.pages.insert(key, scene.lightmaps.len() - 1);
         Ok(Some(LightmapRef { page: scene.lightmaps.len() - 1, intensity: 1.0 }))

@@ -21,8 +21,8 @@ const INFINITE_ZFAR: f32 = 1000.0;
 
 /// Loads a `.gltf` or `.glb` file into a world-space [`Scene`].
 pub fn load(path: &Path) -> Result<Scene> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| SceneError::invalid(path, format!("cannot read file: {e}")))?;
+    let bytes =
+        std::fs::read(path).map_err(|e| SceneError::invalid(path, format!("cannot read file: {e}")))?;
     let is_glb_name = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
     let (json_bytes, bin) = if bytes.starts_with(b"glTF") || is_glb_name {
         buffers::split_glb(path, &bytes)?
@@ -105,10 +105,7 @@ impl Walk<'_> {
             if std::mem::replace(&mut visited[node.index()], true) {
                 return Err(SceneError::invalid(
                     self.path,
-                    format!(
-                        "node {} is reached twice (the node hierarchy must be trees)",
-                        node.index()
-                    ),
+                    format!("node {} is reached twice (the node hierarchy must be trees)", node.index()),
                 ));
             }
             let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
@@ -230,17 +227,14 @@ impl Walk<'_> {
         };
         let normals = attr(Semantic::Normals, Dimensions::Vec3, "NORMAL")?.map(|v| vec3s(&v));
         let uv0 = attr(Semantic::TexCoords(0), Dimensions::Vec2, "TEXCOORD_0")?.map(|v| vec2s(&v));
-        let mut uv1 =
-            attr(Semantic::TexCoords(1), Dimensions::Vec2, "TEXCOORD_1")?.map(|v| vec2s(&v));
+        let mut uv1 = attr(Semantic::TexCoords(1), Dimensions::Vec2, "TEXCOORD_1")?.map(|v| vec2s(&v));
         let mut indices = match prim.indices() {
             Some(ia) => {
                 let what = format!("accessor {} ({})", ia.index(), label("indices"));
                 let ix = acc.indices(&ia, &label("indices"))?;
                 if let Some(i) = ix.iter().position(|&v| v as usize >= n) {
-                    let msg = format!(
-                        "{what}: index {} at position {i} is out of range of {n} vertices",
-                        ix[i]
-                    );
+                    let msg =
+                        format!("{what}: index {} at position {i} is out of range of {n} vertices", ix[i]);
                     return Err(SceneError::invalid(self.path, msg));
                 }
                 ix
@@ -254,8 +248,7 @@ impl Walk<'_> {
         };
         check_indices(self.path, &mesh_label, &indices, n)?;
 
-        let world_positions: Vec<Vec3> =
-            positions.iter().map(|&p| world.transform_point3(p)).collect();
+        let world_positions: Vec<Vec3> = positions.iter().map(|&p| world.transform_point3(p)).collect();
         check_finite(self.path, &format!("{mesh_label} in world space"), &world_positions)?;
         let linear = Mat3::from_mat4(world);
         if linear.determinant() < 0.0 {
@@ -263,9 +256,7 @@ impl Walk<'_> {
         }
         let normal_matrix = linear.inverse().transpose();
         let normals = match normals {
-            Some(ns) if normal_matrix.is_finite() => {
-                ns.iter().map(|&v| normal_matrix * v).collect()
-            }
+            Some(ns) if normal_matrix.is_finite() => ns.iter().map(|&v| normal_matrix * v).collect(),
             _ => Vec::new(),
         };
         let material = match prim.material().index() {
@@ -279,8 +270,7 @@ impl Walk<'_> {
         if self.lightmap_on_uv0.get(material).copied().unwrap_or(false) {
             uv1 = Some(uv0.clone());
         }
-        let mut out =
-            Mesh { name, material, positions: world_positions, normals, uv0, uv1, indices };
+        let mut out = Mesh { name, material, positions: world_positions, normals, uv0, uv1, indices };
         finish_normals(&mut out);
         Ok(Some(out))
     }

@@ -37,7 +37,10 @@ impl Doc {
     pub fn floats(&mut self, data: &[[f32; 3]]) -> usize {
         let bytes: Vec<u8> = data.iter().flatten().flat_map(|f| f.to_le_bytes()).collect();
         let view = self.view(&bytes);
-        self.push("accessors", json!({ "bufferView": view, "componentType": 5126, "count": data.len(), "type": "VEC3" }))
+        self.push(
+            "accessors",
+            json!({ "bufferView": view, "componentType": 5126, "count": data.len(), "type": "VEC3" }),
+        )
     }
 
     /// A POSITION accessor, with the min/max glTF requires (non-finite values skipped).
@@ -58,7 +61,10 @@ impl Doc {
     pub fn indices(&mut self, data: &[u32]) -> usize {
         let bytes: Vec<u8> = data.iter().flat_map(|i| i.to_le_bytes()).collect();
         let view = self.view(&bytes);
-        self.push("accessors", json!({ "bufferView": view, "componentType": 5125, "count": data.len(), "type": "SCALAR" }))
+        self.push(
+            "accessors",
+            json!({ "bufferView": view, "componentType": 5125, "count": data.len(), "type": "SCALAR" }),
+        )
     }
 
     /// A mesh of one triangle primitive; returns the mesh index.

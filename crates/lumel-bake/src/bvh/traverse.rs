@@ -1,0 +1,324 @@
+//! Stack traversal of the 8-wide tree, generic over the node and triangle kernels so the
+//! scalar and AVX2 paths share one loop (monomorphised and inlined into each entry point).
+//!
+//! A traversal is a resumable state machine: `step` visits one node or leaf, picks what comes
+//! next and prefetches it. A single query steps one state to the end; a stream steps several
+//! rays in turn, so each ray's next cache miss is in flight while the others work. The rays
+//! are independent, so every ray gets exactly the result of a single query.
+
+use std::mem::MaybeUninit;
+
+use super::layout::{leaf_range, Node8, Tri4, LEAF_BIT, STACK, WIDTH};
+use super::triangle::{node_scalar, tri4_any_scalar, tri4_closest_scalar, PreRay};
+use super::{Hit, Ray};
+
+pub(crate) trait Kernel {
+    /// Bit `i` set when child `i` is entered within `(0, tmax]`; `dist[i]` its entry distance.
+    fn node(n: &Node8, r: &PreRay, tmax: f32, dist: &mut [f32; WIDTH]) -> u32;
+    /// Nearest hit of a pack in `(0, tmax)`: `(t, lane, u, v)`.
+    fn tri4_closest(p: &Tri4, r: &PreRay, tmax: f32) -> Option<(f32, usize, f32, f32)>;
+    /// Any hit of a pack in `(0, tmax)`.
+    fn tri4_any(p: &Tri4, r: &PreRay, tmax: f32) -> bool;
+    /// Starts loading a child that will be visited later (a no-op where unsupported).
+    #[inline(always)]
+    fn prefetch(_nodes: &[Node8], _packs: &[Tri4], _child: u32) {}
+}
+
+pub(crate) struct Scalar;
+
+impl Kernel for Scalar {
+    #[inline(always)]
+    fn node(n: &Node8, r: &PreRay, tmax: f32, dist: &mut [f32; WIDTH]) -> u32 {
+        node_scalar(n, r, tmax, dist)
+    }
+    #[inline(always)]
+    fn tri4_closest(p: &Tri4, r: &PreRay, tmax: f32) -> Option<(f32, usize, f32, f32)> {
+        tri4_closest_scalar(p, r, tmax)
+    }
+    #[inline(always)]
+    fn tri4_any(p: &Tri4, r: &PreRay, tmax: f32) -> bool {
+        tri4_any_scalar(p, r, tmax)
+    }
+}
+
+/// Rays a stream keeps in flight: enough to cover a memory miss with other rays' work, few
+/// enough that their top-of-stack data stays in L1.
+const IN_FLIGHT: usize = 8;
+
+/// Closest-hit traversal of one ray.
+pub(crate) struct Closest {
+    r: PreRay,
+    tmax: f32,
+    hit: Option<Hit>,
+    cur: u32,
+    sp: usize,
+    // Uninitialised: zeroing 4 KiB per ray would cost as much as a node visit.
+    stack: [MaybeUninit<(u32, f32)>; STACK],
+}
+
+impl Closest {
+    #[inline(always)]
+    fn new() -> Self {
+        Closest {
+            r: PreRay::new(&Ray { origin: glam::Vec3::ZERO, dir: glam::Vec3::ONE, tmax: 0.0 }),
+            tmax: 0.0,
+            hit: None,
+            cur: 0,
+            sp: 0,
+            stack: [const { MaybeUninit::uninit() }; STACK],
+        }
+    }
+
+    /// Starts `ray` from the root; false when there is nothing to traverse.
+    #[inline(always)]
+    fn start(&mut self, nodes: &[Node8], ray: &Ray) -> bool {
+        self.hit = None;
+        if nodes.is_empty() || ray.tmax.is_nan() || ray.tmax <= 0.0 {
+            return false;
+        }
+        self.r = PreRay::new(ray);
+        self.tmax = ray.tmax;
+        self.cur = 0;
+        self.sp = 0;
+        true
+    }
+
+    #[inline(always)]
+    fn push(&mut self, c: u32, d: f32) {
+        self.stack[self.sp] = MaybeUninit::new((c, d));
+        self.sp += 1;
+    }
+
+    /// Visits `cur`; returns false once the traversal is over.
+    #[inline(always)]
+    fn step<K: Kernel, const STREAM: bool>(&mut self, nodes: &[Node8], packs: &[Tri4]) -> bool {
+        let cur = self.cur;
+        if cur & LEAF_BIT == 0 {
+            let n = &nodes[cur as usize];
+            let mut dist = [0.0f32; WIDTH];
+            let mut mask = K::node(n, &self.r, self.tmax, &mut dist);
+            if mask != 0 {
+                let a = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                if mask == 0 {
+                    return self.go::<K, STREAM>(nodes, packs, n.child[a]);
+                }
+                let b = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                if mask == 0 {
+                    let (near, far) = if dist[a] <= dist[b] { (a, b) } else { (b, a) };
+                    K::prefetch(nodes, packs, n.child[far]);
+                    self.push(n.child[far], dist[far]);
+                    return self.go::<K, STREAM>(nodes, packs, n.child[near]);
+                }
+                // Three or more: push all, then insertion-sort the new entries so the nearest
+                // ends on top (far to near going up).
+                let base = self.sp;
+                self.push(n.child[a], dist[a]);
+                self.push(n.child[b], dist[b]);
+                while mask != 0 {
+                    let c = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    self.push(n.child[c], dist[c]);
+                }
+                for i in base + 1..self.sp {
+                    // SAFETY: base..sp were written just above.
+                    let e = unsafe { self.stack[i].assume_init() };
+                    K::prefetch(nodes, packs, e.0);
+                    let mut j = i;
+                    while j > base && unsafe { self.stack[j - 1].assume_init().1 } < e.1 {
+                        self.stack[j] = self.stack[j - 1];
+                        j -= 1;
+                    }
+                    self.stack[j] = MaybeUninit::new(e);
+                }
+                self.sp -= 1;
+                // SAFETY: written above.
+                let next = unsafe { self.stack[self.sp].assume_init().0 };
+                return self.go::<K, STREAM>(nodes, packs, next);
+            }
+        } else {
+            let (first, count) = leaf_range(cur);
+            for p in &packs[first..first + count] {
+                if let Some((t, lane, u, v)) = K::tri4_closest(p, &self.r, self.tmax) {
+                    self.tmax = t;
+                    self.hit = Some(Hit { t, prim: p.prim[lane], u, v });
+                }
+            }
+        }
+        loop {
+            if self.sp == 0 {
+                return false;
+            }
+            self.sp -= 1;
+            // SAFETY: every slot below `sp` was written before `sp` moved past it.
+            let (c, d) = unsafe { self.stack[self.sp].assume_init() };
+            // Entries found before a closer hit may now lie beyond it.
+            if d <= self.tmax {
+                return self.go::<K, STREAM>(nodes, packs, c);
+            }
+        }
+    }
+
+    #[inline(always)]
+    fn go<K: Kernel, const STREAM: bool>(&mut self, nodes: &[Node8], packs: &[Tri4], next: u32) -> bool {
+        self.cur = next;
+        // A single query visits `next` right away; a stream steps other rays first.
+        if STREAM {
+            K::prefetch(nodes, packs, next);
+        }
+        true
+    }
+}
+
+/// Any-hit traversal of one ray. Hit leaves go on top of the stack, so they are tested before
+/// any deeper (colder) node: a hit there ends the query.
+pub(crate) struct Any {
+    r: PreRay,
+    tmax: f32,
+    hit: bool,
+    cur: u32,
+    sp: usize,
+    stack: [MaybeUninit<u32>; STACK],
+}
+
+impl Any {
+    #[inline(always)]
+    fn new() -> Self {
+        Any {
+            r: PreRay::new(&Ray { origin: glam::Vec3::ZERO, dir: glam::Vec3::ONE, tmax: 0.0 }),
+            tmax: 0.0,
+            hit: false,
+            cur: 0,
+            sp: 0,
+            stack: [const { MaybeUninit::uninit() }; STACK],
+        }
+    }
+
+    #[inline(always)]
+    fn start(&mut self, nodes: &[Node8], ray: &Ray) -> bool {
+        self.hit = false;
+        if nodes.is_empty() || ray.tmax.is_nan() || ray.tmax <= 0.0 {
+            return false;
+        }
+        self.r = PreRay::new(ray);
+        self.tmax = ray.tmax;
+        self.cur = 0;
+        self.sp = 0;
+        true
+    }
+
+    #[inline(always)]
+    fn step<K: Kernel, const STREAM: bool>(&mut self, nodes: &[Node8], packs: &[Tri4]) -> bool {
+        let cur = self.cur;
+        if cur & LEAF_BIT == 0 {
+            let n = &nodes[cur as usize];
+            let mut dist = [0.0f32; WIDTH];
+            let mask = K::node(n, &self.r, self.tmax, &mut dist);
+            // Inner children below leaves; within each group the lowest lane pops first.
+            for group in [mask & !n.leaves, mask & n.leaves] {
+                let mut m = group;
+                while m != 0 {
+                    let lane = 31 - m.leading_zeros();
+                    m &= !(1 << lane);
+                    let c = n.child[lane as usize];
+                    // A single query tests leaves in its very next steps, too soon for a
+                    // prefetch to pay; in a stream, other rays' steps come in between.
+                    if STREAM || c & LEAF_BIT == 0 {
+                        K::prefetch(nodes, packs, c);
+                    }
+                    self.stack[self.sp] = MaybeUninit::new(c);
+                    self.sp += 1;
+                }
+            }
+        } else {
+            let (first, count) = leaf_range(cur);
+            // A plain loop: iterator adapters may stay out of line, and then so would the
+            // kernel's intrinsics (they inline only into `target_feature` code).
+            for p in &packs[first..first + count] {
+                if K::tri4_any(p, &self.r, self.tmax) {
+                    self.hit = true;
+                    return false;
+                }
+            }
+        }
+        if self.sp == 0 {
+            return false;
+        }
+        self.sp -= 1;
+        // SAFETY: every slot below `sp` was written before `sp` moved past it.
+        self.cur = unsafe { self.stack[self.sp].assume_init() };
+        true
+    }
+}
+
+#[inline(always)]
+pub(crate) fn closest<K: Kernel>(nodes: &[Node8], packs: &[Tri4], ray: &Ray) -> Option<Hit> {
+    let mut s = Closest::new();
+    if s.start(nodes, ray) {
+        while s.step::<K, false>(nodes, packs) {}
+    }
+    s.hit
+}
+
+#[inline(always)]
+pub(crate) fn any<K: Kernel>(nodes: &[Node8], packs: &[Tri4], ray: &Ray) -> bool {
+    let mut s = Any::new();
+    if s.start(nodes, ray) {
+        while s.step::<K, false>(nodes, packs) {}
+    }
+    s.hit
+}
+
+/// Runs `IN_FLIGHT` traversals round-robin over `rays`, refilling a slot as soon as its ray
+/// finishes; `done(i, state)` receives each finished ray.
+macro_rules! stream {
+    ($state:ident, $nodes:expr, $packs:expr, $rays:expr, $done:expr) => {{
+        let (nodes, packs, rays) = ($nodes, $packs, $rays);
+        let mut slots: [($state, usize, bool); IN_FLIGHT] =
+            std::array::from_fn(|_| ($state::new(), 0, false));
+        let mut next = 0;
+        let mut live = 0;
+        loop {
+            for slot in slots.iter_mut() {
+                if !slot.2 {
+                    // Start the next ray; those with nothing to traverse finish at once.
+                    while next < rays.len() {
+                        let i = next;
+                        next += 1;
+                        if slot.0.start(nodes, &rays[i]) {
+                            (slot.1, slot.2) = (i, true);
+                            live += 1;
+                            break;
+                        }
+                        $done(i, &slot.0);
+                    }
+                    continue;
+                }
+                if !slot.0.step::<K, true>(nodes, packs) {
+                    slot.2 = false;
+                    live -= 1;
+                    $done(slot.1, &slot.0);
+                }
+            }
+            if live == 0 && next >= rays.len() {
+                break;
+            }
+        }
+    }};
+}
+
+#[inline(always)]
+pub(crate) fn closest_stream<K: Kernel>(
+    nodes: &[Node8],
+    packs: &[Tri4],
+    rays: &[Ray],
+    out: &mut [Option<Hit>],
+) {
+    stream!(Closest, nodes, packs, rays, |i: usize, s: &Closest| out[i] = s.hit);
+}
+
+#[inline(always)]
+pub(crate) fn any_stream<K: Kernel>(nodes: &[Node8], packs: &[Tri4], rays: &[Ray], out: &mut [bool]) {
+    stream!(Any, nodes, packs, rays, |i: usize, s: &Any| out[i] = s.hit);
+}

@@ -1,0 +1,254 @@
+//! The commands that load, bake, write and render scenes.
+
+use crate::progress::BakeProgress;
+use crate::{BakeArgs, BakeOptions, CameraArgs, DemoArgs, InfoArgs, RenderArgs, ViewArgs};
+use anyhow::{bail, Context, Result};
+use glam::Vec3;
+use lumel_atlas::{AtlasSettings, GridSettings};
+use lumel_bake::{BakeReport, BakeSettings};
+use lumel_render::{RenderOptions, ViewerOptions};
+use lumel_scene::{atomic, gltf_export, hdr, Camera, Scene};
+use std::path::{Path, PathBuf};
+
+impl BakeOptions {
+    pub fn atlas_settings(&self) -> Result<AtlasSettings> {
+        match self.atlas.as_str() {
+            "grid" => Ok(AtlasSettings::Grid(GridSettings {
+                atlas_size: self.atlas_size,
+                cell_texels: self.cell_texels,
+                ..Default::default()
+            })),
+            other => bail!("unknown atlas mode '{other}' (available: grid)"),
+        }
+    }
+
+    pub fn bake_settings(&self) -> BakeSettings {
+        BakeSettings { threads: self.threads, ..Default::default() }
+    }
+}
+
+/// Loads a scene file or built-in scene.
+pub fn load(spec: &str) -> Result<Scene> {
+    Ok(lumel_scene::load(spec)?)
+}
+
+/// Lays out and bakes a scene with a progress bar.
+pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeReport)> {
+    let progress = BakeProgress::new(opts.quiet);
+    let result =
+        lumel_bake::bake_scene(scene, &opts.atlas_settings()?, &opts.bake_settings(), &|done, total| {
+            progress.update(done, total)
+        });
+    progress.finish();
+    Ok(result?)
+}
+
+fn is_baked(scene: &Scene) -> bool {
+    scene.materials.iter().any(|m| m.lightmap.is_some()) && !scene.lightmaps.is_empty()
+}
+
+/// The scene with lightmaps: as loaded when it already has them, else baked now.
+fn baked(spec: &str, opts: &BakeOptions) -> Result<Scene> {
+    let scene = load(spec)?;
+    if is_baked(&scene) {
+        return Ok(scene);
+    }
+    Ok(bake_scene(&scene, opts)?.0)
+}
+
+/// Refuses an output whose folder does not exist, before any work is done.
+fn check_output(path: &Path) -> Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    if !dir.is_dir() {
+        bail!("{}: output folder does not exist", dir.display());
+    }
+    Ok(())
+}
+
+pub fn bake(a: BakeArgs) -> Result<()> {
+    check_output(&a.output)?;
+    let scene = load(&a.scene)?;
+    let (baked, report) = bake_scene(&scene, &a.bake)?;
+    if let Some(dir) = &a.dump_atlas {
+        dump_atlas(&baked, dir)?;
+    }
+    gltf_export::write_glb(&baked, &a.output)?;
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else if !a.bake.quiet {
+        eprintln!("{}", summary(&report));
+        eprintln!("wrote {}", a.output.display());
+    }
+    Ok(())
+}
+
+/// Writes each page as EXR (exact HDR) and as a tone-mapped PNG preview.
+pub fn dump_atlas(scene: &Scene, dir: &Path) -> Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create folder", dir.display()))?;
+    let mut files = Vec::new();
+    for (i, page) in scene.lightmaps.iter().enumerate() {
+        let exr = dir.join(format!("atlas-{i}.exr"));
+        hdr::write_exr(&exr, page)?;
+        let png = dir.join(format!("atlas-{i}.png"));
+        atomic::write(&png, &hdr::tonemap_png(page))
+            .with_context(|| format!("{}: cannot write", png.display()))?;
+        files.extend([exr, png]);
+    }
+    Ok(files)
+}
+
+pub fn summary(r: &BakeReport) -> String {
+    format!(
+        "{} triangles ({} degenerate skipped), {} batches, {} pages, {} texels ({} baked), {} rays, \
+         {} → {} vertices, {:.2} s on {} threads",
+        r.triangles,
+        r.degenerate_triangles,
+        r.batches,
+        r.pages,
+        r.texels,
+        r.baked_texels,
+        r.rays,
+        r.vertices_in,
+        r.vertices_out,
+        r.seconds,
+        r.threads
+    )
+}
+
+fn parse_vec3(s: &str, what: &str) -> Result<Vec3> {
+    let v: Vec<f32> = s
+        .split(',')
+        .map(|c| c.trim().parse::<f32>())
+        .collect::<Result<_, _>>()
+        .with_context(|| format!("{what} '{s}': expected x,y,z"))?;
+    match v.as_slice() {
+        [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok(Vec3::new(*x, *y, *z)),
+        _ => bail!("{what} '{s}': expected three finite numbers x,y,z"),
+    }
+}
+
+pub fn parse_size(s: &str) -> Result<(u32, u32)> {
+    let (w, h) = s.split_once(['x', 'X']).with_context(|| format!("size '{s}': expected WxH"))?;
+    let (w, h): (u32, u32) = (w.parse()?, h.parse()?);
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        bail!("size '{s}': width and height must be 1..16384");
+    }
+    Ok((w, h))
+}
+
+fn pick_camera(scene: &Scene, c: &CameraArgs) -> Result<Camera> {
+    if let (Some(from), Some(to)) = (&c.look_from, &c.look_at) {
+        let (from, to) = (parse_vec3(from, "--look-from")?, parse_vec3(to, "--look-at")?);
+        if from.distance(to) <= 0.0 {
+            bail!("--look-from and --look-at are the same point");
+        }
+        let mut cam = Camera::look_at("cli", from, to, c.fov.to_radians());
+        if cam.forward.cross(cam.up).length() < 1e-4 {
+            cam.up = Vec3::Z;
+        }
+        return Ok(cam);
+    }
+    match c.camera {
+        Some(i) => scene.cameras.get(i).cloned().with_context(|| {
+            format!("camera {i} does not exist ({} cameras in the scene)", scene.cameras.len())
+        }),
+        None => Ok(scene.cameras.first().cloned().unwrap_or_else(|| scene.default_camera())),
+    }
+}
+
+fn render_options(scene: &Scene, exposure: Option<f32>, unlit: bool) -> RenderOptions {
+    RenderOptions {
+        exposure: exposure.unwrap_or_else(|| lumel_render::auto_exposure(scene)),
+        lightmap: !unlit,
+        // A muted evening sky where nothing is drawn (linear display colour).
+        clear_color: [0.18, 0.26, 0.42, 1.0],
+        ..Default::default()
+    }
+}
+
+/// Renders one view and writes it atomically as PNG.
+fn render_to_png(
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    opts: &RenderOptions,
+    out: &Path,
+) -> Result<()> {
+    let (image, stats) = lumel_render::render_offscreen(scene, camera, size.0, size.1, opts)?;
+    let mut png = Vec::new();
+    image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).context("PNG encoding")?;
+    atomic::write(out, &png).with_context(|| format!("{}: cannot write", out.display()))?;
+    eprintln!(
+        "rendered {}x{}: {} draw calls, {} texture binds, {} triangles",
+        size.0, size.1, stats.draw_calls, stats.texture_binds, stats.triangles
+    );
+    Ok(())
+}
+
+pub fn render(a: RenderArgs) -> Result<()> {
+    check_output(&a.output)?;
+    let size = parse_size(&a.size)?;
+    let scene = if a.unlit { load(&a.scene)? } else { baked(&a.scene, &a.bake)? };
+    let camera = pick_camera(&scene, &a.camera)?;
+    render_to_png(&scene, &camera, size, &render_options(&scene, a.exposure, a.unlit), &a.output)
+}
+
+pub fn view(a: ViewArgs) -> Result<()> {
+    let scene = baked(&a.scene, &a.bake)?;
+    let (width, height) = parse_size(&a.size)?;
+    let opts = ViewerOptions {
+        render: render_options(&scene, a.exposure, false),
+        width,
+        height,
+        exit_after_frames: a.frames,
+        screenshot_on_exit: a.screenshot,
+        ..Default::default()
+    };
+    Ok(lumel_render::run_viewer(scene, opts)?)
+}
+
+pub fn demo(a: DemoArgs) -> Result<()> {
+    let size = parse_size(&a.size)?;
+    std::fs::create_dir_all(&a.out).with_context(|| format!("{}: cannot create folder", a.out.display()))?;
+    let scene = load("builtin:cloister")?;
+    let (baked, report) = bake_scene(&scene, &a.bake)?;
+    gltf_export::write_glb(&baked, &a.out.join("demo.glb"))?;
+    dump_atlas(&baked, &a.out)?;
+    let camera =
+        pick_camera(&baked, &CameraArgs { camera: None, look_from: None, look_at: None, fov: 50.0 })?;
+    render_to_png(&baked, &camera, size, &render_options(&baked, None, false), &a.out.join("demo.png"))?;
+    let text = summary(&report);
+    let json = serde_json::json!({ "scene": "builtin:cloister", "report": report, "summary": text });
+    atomic::write(&a.out.join("summary.json"), serde_json::to_string_pretty(&json)?.as_bytes())?;
+    println!("{text}");
+    println!("wrote {}/{{demo.glb, demo.png, atlas-*.png, atlas-*.exr, summary.json}}", a.out.display());
+    Ok(())
+}
+
+pub fn info(a: InfoArgs) -> Result<()> {
+    let scene = load(&a.scene)?;
+    let atlas = lumel_atlas::layout(&scene, &a.bake.atlas_settings()?)?;
+    let texels: u64 = atlas.pages.iter().map(|p| p.texel_count() as u64).sum();
+    let info = serde_json::json!({
+        "scene": scene.name,
+        "triangles": scene.triangle_count(),
+        "degenerate_triangles": scene.degenerate_triangles,
+        "materials": scene.materials.len(),
+        "lights": scene.lights.len(),
+        "cameras": scene.cameras.len(),
+        "batches": atlas.scene.meshes.len(),
+        "pages": atlas.pages.len(),
+        "page_sizes": atlas.pages.iter().map(|p| format!("{}x{}", p.width, p.height)).collect::<Vec<_>>(),
+        "texels": texels,
+        "vertices_in": atlas.vertices_in,
+        "vertices_out": atlas.vertices_out,
+    });
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&info)?);
+    } else if let Some(map) = info.as_object() {
+        for (k, v) in map {
+            println!("{k:>22}: {v}");
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,149 @@
+//! Bad input through the `lumel` binary: a clear error naming the file, exit ≠ 0, no output.
+
+use std::path::Path;
+use std::process::Command;
+
+fn lumel(args: &[&str]) -> (bool, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_lumel")).args(args).output().unwrap();
+    (out.status.success(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+/// Runs `lumel bake <input> -o out.glb` and checks the failure is clean.
+fn assert_bake_fails(dir: &Path, input: &Path, expect: &[&str]) {
+    let out = dir.join("out.glb");
+    let (ok, err) = lumel(&["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"]);
+    assert!(!ok, "bake of {} should fail", input.display());
+    let name = input.file_name().unwrap().to_str().unwrap();
+    assert!(err.contains(name), "error should name {name}: {err}");
+    for e in expect {
+        assert!(err.to_lowercase().contains(&e.to_lowercase()), "error should say '{e}': {err}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    let left: Vec<_> = std::fs::read_dir(dir).unwrap().flatten().map(|e| e.file_name()).collect();
+    assert!(!out.exists(), "no output file may be left: {left:?}");
+    assert!(
+        !left
+            .iter()
+            .any(|n| n.to_string_lossy().contains("out.glb") || n.to_string_lossy().ends_with(".exr")),
+        "no partial output may be left: {left:?}"
+    );
+}
+
+fn write(dir: &Path, name: &str, bytes: &[u8]) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, bytes).unwrap();
+    p
+}
+
+/// A one-triangle glTF whose POSITION accessor reads from `data`.
+fn gltf_json(data_uri: &str, pos_count: u32, index_max: u32) -> String {
+    format!(
+        r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],"nodes":[{{"mesh":0}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}},"indices":1}}]}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":{pos_count},"type":"VEC3","min":[0,0,0],"max":[1,1,0]}},
+{{"bufferView":1,"componentType":5125,"count":3,"type":"SCALAR","max":[{index_max}],"min":[0]}}],
+"bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":36}},{{"buffer":0,"byteOffset":36,"byteLength":12}}],
+"buffers":[{{"byteLength":48,"uri":"{data_uri}"}}]}}"#
+    )
+}
+
+fn triangle_buffer(first: [f32; 3], index_max: u32) -> Vec<u8> {
+    let mut b = Vec::new();
+    for v in [first, [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]] {
+        for c in v {
+            b.extend(c.to_le_bytes());
+        }
+    }
+    for i in [0u32, 1, index_max] {
+        b.extend(i.to_le_bytes());
+    }
+    b
+}
+
+#[test]
+fn missing_file() {
+    let dir = tempfile::tempdir().unwrap();
+    assert_bake_fails(dir.path(), &dir.path().join("nowhere.gltf"), &[]);
+}
+
+#[test]
+fn malformed_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "broken.gltf", b"{\"asset\": {\"version\": \"2.0\"");
+    assert_bake_fails(dir.path(), &p, &[]);
+}
+
+#[test]
+fn truncated_glb() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut glb = b"glTF".to_vec();
+    glb.extend(2u32.to_le_bytes());
+    glb.extend(1000u32.to_le_bytes());
+    glb.extend(b"\x10\x00\x00\x00JSON{\"asset\"");
+    let p = write(dir.path(), "short.glb", &glb);
+    assert_bake_fails(dir.path(), &p, &[]);
+}
+
+#[test]
+fn accessor_out_of_range() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "tri.bin", &triangle_buffer([0.0; 3], 2));
+    let p = write(dir.path(), "accessor.gltf", gltf_json("tri.bin", 30, 2).as_bytes());
+    assert_bake_fails(dir.path(), &p, &["accessor"]);
+}
+
+#[test]
+fn index_out_of_range() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "tri.bin", &triangle_buffer([0.0; 3], 7));
+    let p = write(dir.path(), "index.gltf", gltf_json("tri.bin", 3, 7).as_bytes());
+    assert_bake_fails(dir.path(), &p, &["index"]);
+}
+
+#[test]
+fn nan_position() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "tri.bin", &triangle_buffer([f32::NAN, 0.0, 0.0], 2));
+    let p = write(dir.path(), "nan.gltf", gltf_json("tri.bin", 3, 2).as_bytes());
+    assert_bake_fails(dir.path(), &p, &["nan"]);
+}
+
+#[test]
+fn missing_buffer_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "nobin.gltf", gltf_json("absent.bin", 3, 2).as_bytes());
+    assert_bake_fails(dir.path(), &p, &["absent.bin"]);
+}
+
+#[test]
+fn missing_texture() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "tri.bin", &triangle_buffer([0.0; 3], 2));
+    let json = gltf_json("tri.bin", 3, 2).replace(
+        r#""meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1}]}],"#,
+        r#""meshes":[{"primitives":[{"attributes":{"POSITION":0},"indices":1,"material":0}]}],
+"materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}],
+"textures":[{"source":0}],"images":[{"uri":"stone.png"}],"#,
+    );
+    let p = write(dir.path(), "notex.gltf", json.as_bytes());
+    assert_bake_fails(dir.path(), &p, &["stone.png"]);
+}
+
+#[test]
+fn obj_index_out_of_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "bad.obj", b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+    assert_bake_fails(dir.path(), &p, &[]);
+}
+
+#[test]
+fn unknown_builtin_and_bad_flags() {
+    let (ok, err) = lumel(&["info", "builtin:atlantis"]);
+    assert!(!ok && err.contains("atlantis") && err.contains("cloister"), "{err}");
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("x.png");
+    let args = ["render", "builtin:cornell", "--size", "0x5", "-o", out.to_str().unwrap()];
+    let (ok, err) = lumel(&args);
+    assert!(!ok && err.contains("size"), "{err}");
+    assert!(!out.exists());
+}

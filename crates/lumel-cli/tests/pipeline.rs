@@ -1,0 +1,80 @@
+//! The whole pipeline on the built-in scenes: bake, export, re-import, render.
+
+use lumel_atlas::AtlasSettings;
+use lumel_bake::BakeSettings;
+use lumel_render::{compare, render_offscreen, RenderOptions};
+use lumel_scene::{gltf_export, Scene};
+use std::path::Path;
+
+fn bake(spec: &str) -> Scene {
+    let scene = lumel_scene::load(spec).unwrap();
+    let (baked, report) =
+        lumel_bake::bake_scene(&scene, &AtlasSettings::default(), &BakeSettings::default(), &|_, _| {})
+            .unwrap();
+    assert_eq!(report.triangles, scene.triangle_count());
+    assert_eq!(report.vertices_out, 3 * report.triangles, "grid mode clones every vertex");
+    baked
+}
+
+#[test]
+fn gltf_round_trip_keeps_triangles_uv2_and_texels() {
+    let baked = bake("builtin:cornell");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("cornell.glb");
+    gltf_export::write_glb(&baked, &path).unwrap();
+    let back = lumel_scene::load(path.to_str().unwrap()).unwrap();
+    assert_eq!(back.triangle_count(), baked.triangle_count());
+    assert_eq!(back.meshes.len(), baked.meshes.len());
+    assert_eq!(back.lightmaps.len(), baked.lightmaps.len());
+    for (a, b) in baked.meshes.iter().zip(&back.meshes) {
+        assert_eq!(a.indices, b.indices);
+        assert_eq!(a.uv1, b.uv1, "UV2 of {}", a.name);
+        for (p, q) in a.positions.iter().zip(&b.positions) {
+            assert!(p.distance(*q) < 1e-6);
+        }
+        let (ma, mb) = (&baked.materials[a.material], &back.materials[b.material]);
+        assert_eq!(ma.lightmap.map(|l| l.page), mb.lightmap.map(|l| l.page));
+    }
+    for (a, b) in baked.lightmaps.iter().zip(&back.lightmaps) {
+        assert_eq!((a.width, a.height, a.filter), (b.width, b.height, b.filter));
+        assert_eq!(a.texels, b.texels, "HDR texels survive exactly (EXR beside the .glb)");
+    }
+}
+
+/// Mean colour of a rectangle of an image, in 0..1 sRGB.
+fn mean(img: &image::RgbaImage, x0: u32, x1: u32, y0: u32, y1: u32) -> [f32; 3] {
+    let mut s = [0.0; 3];
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = img.get_pixel(x, y);
+            for c in 0..3 {
+                s[c] += p[c] as f32 / 255.0;
+            }
+        }
+    }
+    s.map(|v| v / ((x1 - x0) * (y1 - y0)) as f32)
+}
+
+/// The baked Cornell box from its camera against the committed reference (lavapipe).
+/// Tolerance: PSNR ≥ 40 dB. Set LUMEL_UPDATE_REFERENCES=1 to rewrite the reference.
+#[test]
+fn cornell_box_matches_reference_render() {
+    let baked = bake("builtin:cornell");
+    let camera = baked.cameras[0].clone();
+    let opts = RenderOptions { exposure: lumel_render::auto_exposure(&baked), ..Default::default() };
+    let (img, stats) = render_offscreen(&baked, &camera, 256, 256, &opts).expect("a wgpu adapter (lavapipe)");
+    assert_eq!(stats.draw_calls, baked.meshes.len() as u32);
+    assert_eq!(stats.triangles as usize, baked.triangle_count());
+    // Left wall red, right wall green.
+    let left = mean(&img, 8, 30, 100, 160);
+    let right = mean(&img, 226, 248, 100, 160);
+    assert!(left[0] > 2.0 * left[1], "left wall should be red: {left:?}");
+    assert!(right[1] > 1.5 * right[0], "right wall should be green: {right:?}");
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/cornell.png");
+    if std::env::var_os("LUMEL_UPDATE_REFERENCES").is_some() {
+        img.save(&reference).unwrap();
+    }
+    let expected = image::open(&reference).expect("committed reference image").to_rgba8();
+    let psnr = compare::psnr(&img, &expected);
+    assert!(psnr >= 40.0, "PSNR {psnr:.2} dB < 40 dB against {}", reference.display());
+}
