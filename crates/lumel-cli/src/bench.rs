@@ -4,7 +4,6 @@ use crate::commands;
 use anyhow::{Context, Result};
 use clap::Subcommand;
 use lumel_bake::bench as rays;
-use lumel_bake::bvh::Bvh;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -35,23 +34,13 @@ pub fn run(which: BenchCommand) -> Result<()> {
             let tris = rays::read_obj_triangles(&mesh).with_context(|| format!("{}", mesh.display()))?;
             let ray_list = rays::read_rays(&ray_file).with_context(|| format!("{}", ray_file.display()))?;
             let load_s = t0.elapsed().as_secs_f64();
-            let t1 = Instant::now();
-            let bvh = Bvh::build(&tris);
-            let build_s = t1.elapsed().as_secs_f64();
+            let (bvh, build_s) = rays::build_bvh(&tris, threads);
             println!(
                 "lumel: triangles={} rays={} threads={threads} load_s={load_s:.3} build_s={build_s:.3}",
                 tris.len(),
                 ray_list.len()
             );
-            let r = rays::bench_rays(&bvh, &ray_list, threads);
-            println!(
-                "lumel closest: wall_s={:.3} Mrays_per_s={:.2} hits={} sum_t={:.6e}",
-                r.closest_wall_s, r.closest_mrays_s, r.hits_closest, r.sum_t
-            );
-            println!(
-                "lumel occluded: wall_s={:.3} Mrays_per_s={:.2} hits={}",
-                r.occluded_wall_s, r.occluded_mrays_s, r.hits_occluded
-            );
+            println!("{}", rays::bench_rays(&bvh, &ray_list, threads));
             Ok(())
         }
         BenchCommand::Bake { threads, scenes } => {
