@@ -179,8 +179,8 @@ fn render_to_png(
     image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).context("PNG encoding")?;
     atomic::write(out, &png).with_context(|| format!("{}: cannot write", out.display()))?;
     eprintln!(
-        "rendered {}x{}: {} draw calls, {} texture binds, {} triangles",
-        size.0, size.1, stats.draw_calls, stats.texture_binds, stats.triangles
+        "rendered {}x{}: {} draw calls, {} texture binds, {} triangles, exposure {:.4}",
+        size.0, size.1, stats.draw_calls, stats.texture_binds, stats.triangles, opts.exposure
     );
     Ok(())
 }
