@@ -95,7 +95,10 @@ pub fn layout(scene: &Scene, settings: &GridSettings) -> Result<Atlas, AtlasErro
     }
     out.lightmaps = Vec::new();
     let vertices_out = out.meshes.iter().map(|m| m.positions.len()).sum();
-    Ok(Atlas { scene: out, pages, vertices_in, vertices_out })
+    let charts = out.triangle_count();
+    let covered_texels =
+        pages.iter().map(|p| crate::layout::covered_texels(p.width, p.height, &p.footprints)).sum();
+    Ok(Atlas { scene: out, pages, vertices_in, vertices_out, charts, covered_texels })
 }
 
 /// Merges the meshes of one material into one batch mesh, cloning every vertex per triangle

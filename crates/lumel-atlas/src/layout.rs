@@ -20,6 +20,9 @@ pub struct TexelSample {
 pub enum Ownership {
     /// The paper's G.L: a k×k grid of square cells of `cell` texels, triangle i in cell i.
     Grid { k: u32, cell: u32, triangles: u32 },
+    /// Chart atlases: per texel (row-major) the owning triangle or `u32::MAX`, and per batch
+    /// triangle its chart. Every texel a bilinear tap of a chart can read has an owner.
+    Raster { owner: Vec<u32>, chart: Vec<u32> },
 }
 
 /// One lightmap page: a texture of `width × height` texels bound by one batch.
@@ -46,6 +49,18 @@ pub struct Atlas {
     /// Vertices before and after cloning.
     pub vertices_in: usize,
     pub vertices_out: usize,
+    /// Charts laid out (grid mode: one per triangle).
+    pub charts: usize,
+    /// Texels whose square overlaps a triangle footprint, over all pages.
+    pub covered_texels: u64,
+}
+
+impl Atlas {
+    /// Useful texels: covered by a footprint ÷ all page texels.
+    pub fn utilisation(&self) -> f64 {
+        let all: u64 = self.pages.iter().map(|p| p.texel_count() as u64).sum();
+        self.covered_texels as f64 / all.max(1) as f64
+    }
 }
 
 impl Page {
@@ -55,14 +70,18 @@ impl Page {
 
     /// The triangle owning texel (x, y), if any.
     pub fn owner(&self, x: u32, y: u32) -> Option<u32> {
-        match self.ownership {
-            Ownership::Grid { k, cell, triangles } => {
+        match &self.ownership {
+            &Ownership::Grid { k, cell, triangles } => {
                 let (cx, cy) = (x / cell, y / cell);
                 if cx >= k || cy >= k {
                     return None;
                 }
                 let i = cy * k + cx;
                 (i < triangles).then_some(i)
+            }
+            Ownership::Raster { owner, .. } => {
+                let o = *owner.get((y * self.width + x) as usize)?;
+                (o != u32::MAX && x < self.width).then_some(o)
             }
         }
     }
@@ -77,6 +96,59 @@ impl Page {
         let bary = if inside { bary } else { barycentric(closest_point(p, a, b, c), a, b, c) };
         Some(TexelSample { triangle, bary: pull_inside(bary), inside })
     }
+}
+
+/// Texels whose square overlaps one of the footprints (conservative rasterisation).
+pub fn covered_texels(width: u32, height: u32, footprints: &[[Vec2; 3]]) -> u64 {
+    let mut covered = vec![false; (width * height) as usize];
+    for t in footprints {
+        for_covered(t, |x, y| {
+            if x >= 0 && y >= 0 && (x as u32) < width && (y as u32) < height {
+                covered[(y as u32 * width + x as u32) as usize] = true;
+            }
+        });
+    }
+    covered.iter().filter(|&&c| c).count() as u64
+}
+
+/// Calls `f(x, y)` for every texel whose open square overlaps triangle `t` (separating axes:
+/// the two texel axes, then the three edges; touching is not overlapping).
+pub fn for_covered(t: &[Vec2; 3], mut f: impl FnMut(i32, i32)) {
+    let lo = t[0].min(t[1]).min(t[2]);
+    let hi = t[0].max(t[1]).max(t[2]);
+    if !(lo.is_finite() && hi.is_finite()) {
+        return;
+    }
+    let (x0, y0) = (lo.x.floor() as i32, lo.y.floor() as i32);
+    let (x1, y1) = (hi.x.ceil() as i32 - 1, hi.y.ceil() as i32 - 1);
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            if square_overlaps(t, x as f32, y as f32) {
+                f(x, y);
+            }
+        }
+    }
+}
+
+fn square_overlaps(t: &[Vec2; 3], x: f32, y: f32) -> bool {
+    let lo = t[0].min(t[1]).min(t[2]);
+    let hi = t[0].max(t[1]).max(t[2]);
+    if lo.x >= x + 1.0 || hi.x <= x || lo.y >= y + 1.0 || hi.y <= y {
+        return false;
+    }
+    let corners =
+        [Vec2::new(x, y), Vec2::new(x + 1.0, y), Vec2::new(x, y + 1.0), Vec2::new(x + 1.0, y + 1.0)];
+    for e in 0..3 {
+        let (p, q, r) = (t[e], t[(e + 1) % 3], t[(e + 2) % 3]);
+        let side = (q - p).perp_dot(r - p);
+        if side == 0.0 {
+            continue;
+        }
+        if corners.iter().all(|&c| (q - p).perp_dot(c - p) * side <= 0.0) {
+            return false;
+        }
+    }
+    true
 }
 
 /// Barycentric weights of `p` in triangle (a, b, c).

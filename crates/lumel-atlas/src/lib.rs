@@ -4,9 +4,11 @@
 //! and saying which triangle, and which point on it, each texel of each page stands for.
 //! Depends on the scene model only; never on the baker or the renderer.
 
+pub mod charts;
 pub mod grid;
 pub mod layout;
 
+pub use charts::ChartSettings;
 pub use grid::{grid_cells_per_side, GridSettings};
 pub use layout::{Atlas, Page, TexelSample};
 
@@ -17,6 +19,8 @@ use lumel_scene::Scene;
 pub enum AtlasSettings {
     /// The paper's G.L: one cell per triangle in a power-of-two grid, one page per batch.
     Grid(GridSettings),
+    /// Charts of bounded normal deviation, flattened and packed by shape; bilinear.
+    Charts(ChartSettings),
 }
 
 impl Default for AtlasSettings {
@@ -29,6 +33,7 @@ impl Default for AtlasSettings {
 pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasError> {
     match settings {
         AtlasSettings::Grid(g) => grid::layout(scene, g),
+        AtlasSettings::Charts(c) => charts::layout(scene, c),
     }
 }
 
@@ -39,4 +44,8 @@ pub enum AtlasError {
     GridTooFine { material: String, triangles: usize, k: u32, max: u32, cell: u32, min: u32 },
     #[error("atlas size {0} is not a power of two")]
     NotPowerOfTwo(u32),
+    #[error("texel size {0} is not a positive number")]
+    BadTexelSize(f32),
+    #[error("a triangle needs {need} texels but pages are at most {max}; raise --texel-size")]
+    ChartTooLarge { need: u32, max: u32 },
 }

@@ -84,7 +84,7 @@ fn vertices_are_cloned_and_uv2_stays_in_its_cell() {
     assert_eq!(mesh.positions.len(), 3 * 1000);
     assert_eq!(atlas.vertices_out, 3 * 1000);
     let page = &atlas.pages[0];
-    let lumel_atlas::layout::Ownership::Grid { k, cell, .. } = page.ownership;
+    let lumel_atlas::layout::Ownership::Grid { k, cell, .. } = page.ownership else { panic!("grid") };
     assert_eq!(k, 32);
     assert_eq!(page.width, 32 * 32);
     let uv1 = mesh.uv1.as_ref().unwrap();
@@ -104,7 +104,7 @@ fn cell_corners_land_on_texel_boundaries() {
     let atlas = grid::layout(&scene, &settings).unwrap();
     let page = &atlas.pages[0];
     assert_eq!((page.width, page.height), (64, 64));
-    let lumel_atlas::layout::Ownership::Grid { k, cell, .. } = page.ownership;
+    let lumel_atlas::layout::Ownership::Grid { k, cell, .. } = page.ownership else { panic!("grid") };
     assert_eq!((k, cell), (4, 16));
     // Footprint corners are exact in f32 UV: inset 1 texel from integer cell corners.
     for uv in atlas.scene.meshes[0].uv1.as_ref().unwrap() {

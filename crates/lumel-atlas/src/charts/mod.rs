@@ -1,0 +1,369 @@
+//! Chart atlases: triangles grouped into charts of bounded normal deviation, each flattened
+//! with bounded stretch, rasterised at a texel density and packed by shape into pages.
+//! A batch is (material, page); materials are duplicated for their extra pages.
+
+pub mod flatten;
+pub mod grow;
+pub mod pack;
+
+use crate::layout::{Atlas, Ownership, Page};
+use crate::AtlasError;
+use glam::{Vec2, Vec3};
+use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Scene};
+use pack::{ChartRaster, PageBits};
+use std::collections::HashMap;
+
+#[derive(Clone, Copy, Debug)]
+pub struct ChartSettings {
+    /// World units per texel; `None` spreads the scene's area over `texel_budget` texels.
+    pub texel_size: Option<f32>,
+    /// Texels used for the automatic texel size.
+    pub texel_budget: u32,
+    /// Gutter between charts' covered texels (at least 2: each side needs a ring for taps).
+    pub padding: u32,
+    pub max_page_size: u32,
+    /// Half-angle of the cone a chart's normals must stay in.
+    pub normal_deviation_deg: f32,
+    /// Charts whose normals are all within this of their mean are projected on their plane.
+    pub planar_deg: f32,
+    /// Largest singular value (or inverse smallest) of a triangle's flattening.
+    pub max_stretch: f32,
+}
+
+impl Default for ChartSettings {
+    fn default() -> Self {
+        Self {
+            texel_size: None,
+            texel_budget: 1 << 20,
+            padding: 2,
+            max_page_size: 2048,
+            normal_deviation_deg: 30.0,
+            planar_deg: 5.0,
+            max_stretch: 2.0,
+        }
+    }
+}
+
+/// One chart of a batch: triangles (indices into the material's merged triangles), its welded
+/// vertices, their UVs in world units and its triangles in local vertex indices.
+pub struct Chart {
+    pub triangles: Vec<u32>,
+    pub vertices: Vec<u32>,
+    pub uv: Vec<Vec2>,
+    pub local: Vec<[u32; 3]>,
+}
+
+/// The meshes of one material merged: vertex attributes and triangles.
+struct Merged<'a> {
+    members: Vec<&'a Mesh>,
+    /// Per merged triangle (mesh, original vertex indices).
+    tris: Vec<(usize, [u32; 3])>,
+    positions: Vec<[Vec3; 3]>,
+}
+
+pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasError> {
+    let area: f32 = scene.meshes.iter().flat_map(|m| m.indices.chunks_exact(3).map(|t| tri_area(m, t))).sum();
+    let texel_size =
+        settings.texel_size.unwrap_or_else(|| (area / settings.texel_budget as f32).sqrt().max(1e-6));
+    if !(texel_size.is_finite() && texel_size > 0.0) {
+        return Err(AtlasError::BadTexelSize(texel_size));
+    }
+    let padding = settings.padding.max(2);
+    let mut out = Scene { meshes: Vec::new(), lightmaps: Vec::new(), ..scene.clone() };
+    let mut pages = Vec::new();
+    let mut charts_total = 0;
+    let mut covered_total = 0;
+    for mi in 0..scene.materials.len() {
+        let members: Vec<&Mesh> = scene.meshes.iter().filter(|m| m.material == mi).collect();
+        let merged = merge(members);
+        if merged.tris.is_empty() {
+            continue;
+        }
+        let charts = chart_material(&merged, settings, texel_size)?;
+        charts_total += charts.len();
+        let rasters: Vec<[ChartRaster; 2]> = charts
+            .iter()
+            .map(|c| [false, true].map(|r| pack::rasterise(&c.uv, &c.local, texel_size, r)))
+            .collect();
+        let placed = place(&rasters, settings.max_page_size, padding)?;
+        for (pi, on_page) in placed.into_iter().enumerate() {
+            let material = if pi == 0 {
+                mi
+            } else {
+                let mut m = scene.materials[mi].clone();
+                m.name = format!("{} (page {})", m.name, pi + 1);
+                out.materials.push(m);
+                out.materials.len() - 1
+            };
+            out.materials[material].lightmap = Some(LightmapRef { page: pages.len(), intensity: 1.0 });
+            let (mesh, page, covered) =
+                build_batch(&merged, &charts, &rasters, &on_page, material, out.meshes.len());
+            covered_total += covered;
+            out.meshes.push(mesh);
+            pages.push(page);
+        }
+    }
+    let vertices_in = scene.meshes.iter().map(|m| m.positions.len()).sum();
+    let vertices_out = out.meshes.iter().map(|m| m.positions.len()).sum();
+    Ok(Atlas {
+        scene: out,
+        pages,
+        vertices_in,
+        vertices_out,
+        charts: charts_total,
+        covered_texels: covered_total,
+    })
+}
+
+fn tri_area(m: &Mesh, t: &[u32]) -> f32 {
+    let [a, b, c] = [0, 1, 2].map(|i| m.positions[t[i] as usize]);
+    0.5 * (b - a).cross(c - a).length()
+}
+
+fn merge(members: Vec<&Mesh>) -> Merged<'_> {
+    let mut tris = Vec::new();
+    let mut positions = Vec::new();
+    for (k, m) in members.iter().enumerate() {
+        for t in m.indices.chunks_exact(3) {
+            tris.push((k, [t[0], t[1], t[2]]));
+            positions.push([0, 1, 2].map(|i| m.positions[t[i] as usize]));
+        }
+    }
+    Merged { members, tris, positions }
+}
+
+/// Charts of one material, each flattened within the stretch bound and small enough for a page.
+fn chart_material(m: &Merged, s: &ChartSettings, texel_size: f32) -> Result<Vec<Chart>, AtlasError> {
+    let corners: Vec<Vec3> = m.positions.iter().flatten().copied().collect();
+    let (weld, _) = grow::weld(&corners);
+    let tris: Vec<[u32; 3]> = (0..m.tris.len()).map(|t| [0, 1, 2].map(|c| weld[3 * t + c])).collect();
+    let mut welded_pos = HashMap::new();
+    for (i, &w) in weld.iter().enumerate() {
+        welded_pos.entry(w).or_insert(corners[i]);
+    }
+    let adj = grow::neighbours(&tris);
+    let normals: Vec<Vec3> =
+        m.positions.iter().map(|[a, b, c]| (*b - *a).cross(*c - *a).normalize_or_zero()).collect();
+    let areas: Vec<f32> = m.positions.iter().map(|[a, b, c]| (*b - *a).cross(*c - *a).length()).collect();
+    let planar_cos = s.planar_deg.to_radians().cos();
+    let fits = (s.max_page_size as f32 - 4.0) * texel_size;
+    let mut out = Vec::new();
+    let mut todo = vec![((0..tris.len() as u32).collect::<Vec<_>>(), s.normal_deviation_deg)];
+    while let Some((subset, deg)) = todo.pop() {
+        for triangles in grow::grow(&subset, &adj, &normals, &areas, deg.to_radians().cos()) {
+            let mut index = HashMap::new();
+            let mut vertices = Vec::new();
+            let local: Vec<[u32; 3]> = triangles
+                .iter()
+                .map(|&t| {
+                    tris[t as usize].map(|w| {
+                        *index.entry(w).or_insert_with(|| {
+                            vertices.push(w);
+                            vertices.len() as u32 - 1
+                        })
+                    })
+                })
+                .collect();
+            let p: Vec<Vec3> = vertices.iter().map(|w| welded_pos[w]).collect();
+            // Small cones are flattened as planes whatever the stretch: the recursion ends.
+            let last = deg <= s.planar_deg || triangles.len() == 1;
+            let uv = flatten::flatten(&p, &local, if last { -1.0 } else { planar_cos }, s.max_stretch);
+            let uv = uv.map(|uv| align(uv, &local));
+            let ok = uv.as_ref().is_some_and(|uv| extent(uv).max_element() <= fits);
+            match uv {
+                Some(uv) if ok => out.push(Chart { triangles, vertices, uv, local }),
+                Some(uv) if triangles.len() == 1 => {
+                    let need = (extent(&uv).max_element() / texel_size) as u32 + 4;
+                    return Err(AtlasError::ChartTooLarge { need, max: s.max_page_size });
+                }
+                Some(uv) => halves(Chart { triangles, vertices, uv, local }, fits, &mut out),
+                None => todo.push((triangles, deg * 0.5)),
+            }
+        }
+    }
+    out.sort_by_key(|c| c.triangles[0]);
+    Ok(out)
+}
+
+/// Cuts a flattened chart too large for a page across its longer side until the pieces fit;
+/// the pieces keep the accepted flattening.
+fn halves(chart: Chart, fits: f32, out: &mut Vec<Chart>) {
+    let mut todo = vec![chart];
+    while let Some(c) = todo.pop() {
+        let e = extent(&c.uv);
+        if e.max_element() <= fits || c.triangles.len() == 1 {
+            out.push(c);
+            continue;
+        }
+        let axis = if e.x >= e.y { 0 } else { 1 };
+        let centre = |t: &[u32; 3]| t.iter().map(|&v| c.uv[v as usize][axis]).sum::<f32>();
+        let mut order: Vec<usize> = (0..c.local.len()).collect();
+        order.sort_by(|&a, &b| centre(&c.local[a]).total_cmp(&centre(&c.local[b])));
+        let (lo, hi) = order.split_at(order.len() / 2);
+        todo.extend([lo, hi].map(|part| subchart(&c, part)));
+    }
+}
+
+/// The chart made of some of `c`'s triangles, vertices renumbered.
+fn subchart(c: &Chart, part: &[usize]) -> Chart {
+    let mut index = HashMap::new();
+    let (mut vertices, mut uv) = (Vec::new(), Vec::new());
+    let mut sorted = part.to_vec();
+    sorted.sort_unstable();
+    let local = sorted
+        .iter()
+        .map(|&t| {
+            c.local[t].map(|v| {
+                *index.entry(v).or_insert_with(|| {
+                    vertices.push(c.vertices[v as usize]);
+                    uv.push(c.uv[v as usize]);
+                    vertices.len() as u32 - 1
+                })
+            })
+        })
+        .collect();
+    Chart { triangles: sorted.iter().map(|&t| c.triangles[t]).collect(), vertices, uv, local }
+}
+
+fn extent(uv: &[Vec2]) -> Vec2 {
+    let lo = uv.iter().fold(Vec2::splat(f32::INFINITY), |a, &b| a.min(b));
+    let hi = uv.iter().fold(Vec2::splat(f32::NEG_INFINITY), |a, &b| a.max(b));
+    hi - lo
+}
+
+/// Rotates the chart so its bounding box is the smallest among its longest edges' directions
+/// (a wall's box is the wall).
+fn align(uv: Vec<Vec2>, tris: &[[u32; 3]]) -> Vec<Vec2> {
+    let mut edges: Vec<Vec2> = tris
+        .iter()
+        .flat_map(|t| [0, 1, 2].map(|e| uv[t[(e + 1) % 3] as usize] - uv[t[e] as usize]))
+        .collect();
+    edges.sort_by(|a, b| b.length_squared().total_cmp(&a.length_squared()));
+    let area = |d: Vec2| {
+        let e = extent(&uv.iter().map(|&v| d.rotate(v)).collect::<Vec<_>>());
+        e.x * e.y
+    };
+    let best = edges
+        .iter()
+        .take(32)
+        .filter_map(|e| e.try_normalize())
+        .map(|d| Vec2::new(d.x, -d.y)) // rotating by −angle lays the edge along x
+        .chain([Vec2::X])
+        .min_by(|a, b| area(*a).total_cmp(&area(*b)))
+        .unwrap_or(Vec2::X);
+    uv.iter().map(|&v| best.rotate(v)).collect()
+}
+
+/// Per page, the charts on it: (chart, rotated, x, y).
+type Placement = Vec<(usize, bool, u32, u32)>;
+
+/// Places charts tallest first on the first page with room, 0° or 90° whichever sits higher.
+fn place(rasters: &[[ChartRaster; 2]], max: u32, padding: u32) -> Result<Vec<Placement>, AtlasError> {
+    let mut order: Vec<usize> = (0..rasters.len()).collect();
+    let key = |r: &ChartRaster| (r.width.max(r.height), r.covered);
+    order.sort_by(|&a, &b| key(&rasters[b][0]).cmp(&key(&rasters[a][0])).then(a.cmp(&b)));
+    let mut pages: Vec<PageBits> = Vec::new();
+    let mut placed: Vec<Placement> = Vec::new();
+    for c in order {
+        let mut done = false;
+        for (pi, page) in pages.iter_mut().enumerate() {
+            if page.failures > 32 {
+                continue; // nearly full: stop scanning it
+            }
+            let best = (0..2)
+                .filter_map(|r| page.fit(&rasters[c][r]).map(|(x, y)| (y + rasters[c][r].height, x, y, r)))
+                .min();
+            match best {
+                Some((_, x, y, r)) => {
+                    page.place(&rasters[c][r], x, y, padding);
+                    placed[pi].push((c, r == 1, x, y));
+                    done = true;
+                    break;
+                }
+                None => page.failures += 1,
+            }
+        }
+        if !done {
+            let mut page = PageBits::new(max);
+            let r = (0..2).find(|&r| page.fit(&rasters[c][r]).is_some()).ok_or_else(|| {
+                AtlasError::ChartTooLarge { need: rasters[c][0].width.max(rasters[c][0].height), max }
+            })?;
+            page.place(&rasters[c][r], 0, 0, padding);
+            pages.push(page);
+            placed.push(vec![(c, r == 1, 0, 0)]);
+        }
+    }
+    Ok(placed)
+}
+
+/// The batch mesh and page of one (material, page): a vertex per (chart, original vertex), so
+/// vertices split only where charts meet.
+fn build_batch(
+    m: &Merged,
+    charts: &[Chart],
+    rasters: &[[ChartRaster; 2]],
+    on_page: &Placement,
+    material: usize,
+    batch: usize,
+) -> (Mesh, Page, u64) {
+    let width = on_page.iter().map(|&(c, r, x, _)| x + rasters[c][r as usize].width).max().unwrap_or(1);
+    let height = on_page.iter().map(|&(c, r, _, y)| y + rasters[c][r as usize].height).max().unwrap_or(1);
+    let size = Vec2::new(width as f32, height as f32);
+    let mut mesh = Mesh {
+        name: m.members.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join("+"),
+        material,
+        uv1: Some(Vec::new()),
+        ..Default::default()
+    };
+    let mut uv1 = Vec::new();
+    let mut footprints = Vec::new();
+    let mut owner = vec![u32::MAX; (width * height) as usize];
+    let mut chart_of = Vec::new();
+    let mut covered = 0;
+    let mut placements = on_page.clone();
+    placements.sort_unstable();
+    for (ci, &(c, rotated, px, py)) in placements.iter().enumerate() {
+        let chart = &charts[c];
+        let raster = &rasters[c][rotated as usize];
+        covered += raster.covered;
+        let offset = Vec2::new(px as f32, py as f32);
+        let first = footprints.len() as u32;
+        let mut vertex: HashMap<(usize, u32), u32> = HashMap::new();
+        for (lt, &t) in chart.triangles.iter().enumerate() {
+            let (k, orig) = m.tris[t as usize];
+            let src = m.members[k];
+            let fp = raster.footprints[lt].map(|p| p + offset);
+            for corner in 0..3 {
+                let v = orig[corner];
+                let id = *vertex.entry((k, v)).or_insert_with(|| {
+                    mesh.positions.push(src.positions[v as usize]);
+                    mesh.normals.push(src.normals[v as usize]);
+                    mesh.uv0.push(src.uv0[v as usize]);
+                    uv1.push(fp[corner] / size);
+                    mesh.positions.len() as u32 - 1
+                });
+                mesh.indices.push(id);
+            }
+            footprints.push(fp);
+            chart_of.push(ci as u32);
+        }
+        for y in 0..raster.height {
+            for x in 0..raster.width {
+                let o = raster.owner[(y * raster.width + x) as usize];
+                if o != u32::MAX {
+                    owner[((py + y) * width + px + x) as usize] = first + o;
+                }
+            }
+        }
+    }
+    mesh.uv1 = Some(uv1);
+    let page = Page {
+        width,
+        height,
+        batch,
+        ownership: Ownership::Raster { owner, chart: chart_of },
+        footprints,
+        filter: LightmapFilter::Bilinear,
+    };
+    (mesh, page, covered)
+}

@@ -1,0 +1,172 @@
+//! Packing: each chart is rasterised conservatively at the texel density, then placed at the
+//! first position of a page (row-major scan) where its covered rows, dilated by the padding,
+//! meet no other chart; 0° and 90° are tried; a new page opens when none has room.
+
+use crate::layout::{closest_point, for_covered};
+use glam::Vec2;
+
+/// A chart in texel units, its origin snapped to a texel, with one texel of margin all round.
+pub struct ChartRaster {
+    pub width: u32,
+    pub height: u32,
+    /// Per corner of each chart triangle, in the raster's texel coordinates.
+    pub footprints: Vec<[Vec2; 3]>,
+    /// Per texel the chart triangle owning it (covered texels and the ring of one texel
+    /// around them), `u32::MAX` elsewhere.
+    pub owner: Vec<u32>,
+    /// Per row, the first and last covered texel (`None` for empty rows).
+    pub spans: Vec<Option<(u32, u32)>>,
+    pub covered: u64,
+    /// Texel position = `rotate(uv / texel_size) + shift` (before placement).
+    pub rotated: bool,
+    pub shift: Vec2,
+}
+
+/// Rotates (x, y) by 90° when asked.
+pub fn rotate(v: Vec2, rotated: bool) -> Vec2 {
+    if rotated {
+        Vec2::new(-v.y, v.x)
+    } else {
+        v
+    }
+}
+
+/// Rasterises a chart whose vertices sit at `uv` (world units) at `texel_size`.
+pub fn rasterise(uv: &[Vec2], tris: &[[u32; 3]], texel_size: f32, rotated: bool) -> ChartRaster {
+    let scaled: Vec<Vec2> = uv.iter().map(|&v| rotate(v / texel_size, rotated)).collect();
+    let lo = scaled.iter().fold(Vec2::splat(f32::INFINITY), |a, &b| a.min(b));
+    let hi = scaled.iter().fold(Vec2::splat(f32::NEG_INFINITY), |a, &b| a.max(b));
+    let shift = Vec2::ONE - lo.floor();
+    let width = (hi + shift).x.ceil() as u32 + 1;
+    let height = (hi + shift).y.ceil() as u32 + 1;
+    let footprints: Vec<[Vec2; 3]> = tris.iter().map(|t| t.map(|i| scaled[i as usize] + shift)).collect();
+    let n = (width * height) as usize;
+    let mut covered = vec![false; n];
+    let mut dist = vec![f32::INFINITY; n];
+    let mut owner = vec![u32::MAX; n];
+    for (i, t) in footprints.iter().enumerate() {
+        for_covered(t, |x, y| covered[(y as u32 * width + x as u32) as usize] = true);
+        // Nearest triangle for every texel within a texel of this one's box.
+        let tlo = (t[0].min(t[1]).min(t[2]) - 1.5).max(Vec2::ZERO);
+        let thi = (t[0].max(t[1]).max(t[2]) + 1.5).min(Vec2::new(width as f32, height as f32) - 1.0);
+        for y in tlo.y as u32..=thi.y as u32 {
+            for x in tlo.x as u32..=thi.x as u32 {
+                let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+                let d = closest_point_or_inside(c, t);
+                let k = (y * width + x) as usize;
+                if d < dist[k] {
+                    dist[k] = d;
+                    owner[k] = i as u32;
+                }
+            }
+        }
+    }
+    // Owned: covered texels dilated by one (every bilinear tap of a covered point).
+    let mut spans = vec![None; height as usize];
+    let mut count = 0;
+    let mut owned = vec![false; n];
+    for y in 0..height {
+        for x in 0..width {
+            if !covered[(y * width + x) as usize] {
+                continue;
+            }
+            count += 1;
+            let s: &mut Option<(u32, u32)> = &mut spans[y as usize];
+            *s = Some(s.map_or((x, x), |(a, b)| (a.min(x), b.max(x))));
+            for yy in y.saturating_sub(1)..=(y + 1).min(height - 1) {
+                for xx in x.saturating_sub(1)..=(x + 1).min(width - 1) {
+                    owned[(yy * width + xx) as usize] = true;
+                }
+            }
+        }
+    }
+    for (o, keep) in owner.iter_mut().zip(&owned) {
+        if !keep {
+            *o = u32::MAX;
+        }
+    }
+    ChartRaster { width, height, footprints, owner, spans, covered: count, rotated, shift }
+}
+
+/// Distance from `c` to triangle `t` (0 inside).
+fn closest_point_or_inside(c: Vec2, t: &[Vec2; 3]) -> f32 {
+    let b = crate::layout::barycentric(c, t[0], t[1], t[2]);
+    if b.iter().all(|&w| w >= 0.0) {
+        return 0.0;
+    }
+    closest_point(c, t[0], t[1], t[2]).distance(c)
+}
+
+/// A page being filled: per row a bitset of texels blocked (covered, dilated by the padding).
+pub struct PageBits {
+    pub size: u32,
+    words: usize,
+    blocked: Vec<u64>,
+    pub used: (u32, u32),
+    pub failures: u32,
+}
+
+impl PageBits {
+    pub fn new(size: u32) -> Self {
+        let words = size.div_ceil(64) as usize;
+        Self { size, words, blocked: vec![0; words * size as usize], used: (0, 0), failures: 0 }
+    }
+
+    /// Last blocked texel in row `y`, columns `a..=b`.
+    fn last_blocked(&self, y: u32, a: u32, b: u32) -> Option<u32> {
+        let row = &self.blocked[y as usize * self.words..][..self.words];
+        let (wa, wb) = ((a / 64) as usize, (b / 64) as usize);
+        for w in (wa..=wb).rev() {
+            let mut bits = row[w];
+            if w == wb && b % 64 != 63 {
+                bits &= (1u64 << (b % 64 + 1)) - 1;
+            }
+            if w == wa {
+                bits &= !0u64 << (a % 64);
+            }
+            if bits != 0 {
+                return Some(w as u32 * 64 + 63 - bits.leading_zeros());
+            }
+        }
+        None
+    }
+
+    /// First position (row-major) where the chart fits, as (x, y).
+    pub fn fit(&self, c: &ChartRaster) -> Option<(u32, u32)> {
+        if c.width > self.size || c.height > self.size {
+            return None;
+        }
+        for y in 0..=self.size - c.height {
+            let mut x = 0;
+            'scan: while x + c.width <= self.size {
+                for (r, span) in c.spans.iter().enumerate() {
+                    let Some((a, b)) = *span else { continue };
+                    if let Some(hit) = self.last_blocked(y + r as u32, x + a, x + b) {
+                        x = hit + 1 - a;
+                        continue 'scan;
+                    }
+                }
+                return Some((x, y));
+            }
+        }
+        None
+    }
+
+    /// Blocks the chart's covered rows, dilated by `padding` texels, at (x, y).
+    pub fn place(&mut self, c: &ChartRaster, x: u32, y: u32, padding: u32) {
+        for (r, span) in c.spans.iter().enumerate() {
+            let Some((a, b)) = *span else { continue };
+            let y0 = (y + r as u32).saturating_sub(padding);
+            let y1 = (y + r as u32 + padding).min(self.size - 1);
+            let x0 = (x + a).saturating_sub(padding);
+            let x1 = (x + b + padding).min(self.size - 1);
+            for yy in y0..=y1 {
+                let row = &mut self.blocked[yy as usize * self.words..][..self.words];
+                for xx in x0..=x1 {
+                    row[(xx / 64) as usize] |= 1 << (xx % 64);
+                }
+            }
+        }
+        self.used = (self.used.0.max(x + c.width), self.used.1.max(y + c.height));
+    }
+}
