@@ -25,7 +25,7 @@ pub enum AtlasSettings {
 
 impl Default for AtlasSettings {
     fn default() -> Self {
-        AtlasSettings::Grid(GridSettings::default())
+        AtlasSettings::Charts(ChartSettings::default())
     }
 }
 

@@ -51,6 +51,8 @@ pub fn run(which: BenchCommand) -> Result<()> {
             };
             let opts = crate::BakeOptions {
                 atlas: "grid".into(),
+                texel_size: None,
+                max_page_size: 2048,
                 atlas_size: None,
                 cell_texels: 32,
                 threads,

@@ -4,7 +4,7 @@ use crate::progress::BakeProgress;
 use crate::{BakeArgs, BakeOptions, CameraArgs, DemoArgs, InfoArgs, RenderArgs, ViewArgs};
 use anyhow::{bail, Context, Result};
 use glam::Vec3;
-use lumel_atlas::{AtlasSettings, GridSettings};
+use lumel_atlas::{AtlasSettings, ChartSettings, GridSettings};
 use lumel_bake::{BakeReport, BakeSettings};
 use lumel_render::{RenderOptions, ViewerOptions};
 use lumel_scene::{atomic, gltf_export, hdr, Camera, Scene};
@@ -18,7 +18,20 @@ impl BakeOptions {
                 cell_texels: self.cell_texels,
                 ..Default::default()
             })),
-            other => bail!("unknown atlas mode '{other}' (available: grid)"),
+            "charts" => {
+                if let Some(t) = self.texel_size.filter(|t| !(t.is_finite() && *t > 0.0)) {
+                    bail!("--texel-size {t}: expected a positive number of metres per texel");
+                }
+                if self.max_page_size < 16 {
+                    bail!("--max-page-size {}: expected at least 16 texels", self.max_page_size);
+                }
+                Ok(AtlasSettings::Charts(ChartSettings {
+                    texel_size: self.texel_size,
+                    max_page_size: self.max_page_size,
+                    ..Default::default()
+                }))
+            }
+            other => bail!("unknown atlas mode '{other}' (available: charts, grid)"),
         }
     }
 
@@ -227,7 +240,9 @@ pub fn demo(a: DemoArgs) -> Result<()> {
 
 pub fn info(a: InfoArgs) -> Result<()> {
     let scene = load(&a.scene)?;
+    let start = std::time::Instant::now();
     let atlas = lumel_atlas::layout(&scene, &a.bake.atlas_settings()?)?;
+    let layout_seconds = start.elapsed().as_secs_f64();
     let texels: u64 = atlas.pages.iter().map(|p| p.texel_count() as u64).sum();
     let info = serde_json::json!({
         "scene": scene.name,
@@ -239,7 +254,12 @@ pub fn info(a: InfoArgs) -> Result<()> {
         "batches": atlas.scene.meshes.len(),
         "pages": atlas.pages.len(),
         "page_sizes": atlas.pages.iter().map(|p| format!("{}x{}", p.width, p.height)).collect::<Vec<_>>(),
+        "atlas": a.bake.atlas,
+        "charts": atlas.charts,
         "texels": texels,
+        "covered_texels": atlas.covered_texels,
+        "utilisation": (atlas.utilisation() * 1000.0).round() / 1000.0,
+        "layout_seconds": (layout_seconds * 1000.0).round() / 1000.0,
         "vertices_in": atlas.vertices_in,
         "vertices_out": atlas.vertices_out,
     });

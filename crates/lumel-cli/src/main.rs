@@ -41,10 +41,17 @@ enum Command {
 /// Atlas and bake settings shared by every command that bakes.
 #[derive(Args, Clone)]
 pub struct BakeOptions {
-    /// Lightmap layout: `grid` is the paper's G.L (one cell per triangle).
-    #[arg(long, default_value = "grid")]
+    /// Lightmap layout: `charts` (charts packed by shape, bilinear) or `grid` (the paper's
+    /// G.L: one cell per triangle, nearest).
+    #[arg(long, default_value = "charts")]
     pub atlas: String,
-    /// Texels per side of each G.L page (a power of two); automatic by default.
+    /// Charts: world units (metres) per texel; automatic (about 1M texels) by default.
+    #[arg(long)]
+    pub texel_size: Option<f32>,
+    /// Charts: largest page side in texels.
+    #[arg(long, default_value_t = 2048)]
+    pub max_page_size: u32,
+    /// Grid: texels per side of each G.L page (a power of two); automatic by default.
     #[arg(long)]
     pub atlas_size: Option<u32>,
     /// Preferred cell size in texels when the page size is automatic.

@@ -1,16 +1,17 @@
 //! The whole pipeline on the built-in scenes: bake, export, re-import, render.
 
-use lumel_atlas::AtlasSettings;
+use lumel_atlas::{AtlasSettings, GridSettings};
 use lumel_bake::BakeSettings;
 use lumel_render::{compare, render_offscreen, RenderOptions};
 use lumel_scene::{gltf_export, Scene};
 use std::path::Path;
 
+/// Bakes in grid mode: the committed reference was rendered from the G.L.
 fn bake(spec: &str) -> Scene {
     let scene = lumel_scene::load(spec).unwrap();
+    let grid = AtlasSettings::Grid(GridSettings::default());
     let (baked, report) =
-        lumel_bake::bake_scene(&scene, &AtlasSettings::default(), &BakeSettings::default(), &|_, _| {})
-            .unwrap();
+        lumel_bake::bake_scene(&scene, &grid, &BakeSettings::default(), &|_, _| {}).unwrap();
     assert_eq!(report.triangles, scene.triangle_count());
     assert_eq!(report.vertices_out, 3 * report.triangles, "grid mode clones every vertex");
     baked
@@ -77,4 +78,35 @@ fn cornell_box_matches_reference_render() {
     let expected = image::open(&reference).expect("committed reference image").to_rgba8();
     let psnr = compare::psnr(&img, &expected);
     assert!(psnr >= 40.0, "PSNR {psnr:.2} dB < 40 dB against {}", reference.display());
+}
+
+/// The Cornell box through the default chart atlas: bilinear pages, against its own committed
+/// reference (PSNR ≥ 40 dB) and close to the grid render (same lighting, other sampling).
+#[test]
+fn cornell_box_in_chart_mode_matches_its_reference() {
+    let scene = lumel_scene::load("builtin:cornell").unwrap();
+    let (baked, report) =
+        lumel_bake::bake_scene(&scene, &AtlasSettings::default(), &BakeSettings::default(), &|_, _| {})
+            .unwrap();
+    assert!(report.vertices_out < 3 * report.triangles, "charts share vertices inside a chart");
+    assert!(baked.lightmaps.iter().all(|l| l.filter == lumel_scene::LightmapFilter::Bilinear));
+    let camera = baked.cameras[0].clone();
+    let opts = RenderOptions { exposure: lumel_render::auto_exposure(&baked), ..Default::default() };
+    let (img, _) = render_offscreen(&baked, &camera, 256, 256, &opts).expect("a wgpu adapter (lavapipe)");
+    let left = mean(&img, 8, 30, 100, 160);
+    let right = mean(&img, 226, 248, 100, 160);
+    assert!(left[0] > 2.0 * left[1], "left wall should be red: {left:?}");
+    assert!(right[1] > 1.5 * right[0], "right wall should be green: {right:?}");
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/cornell-charts.png");
+    if std::env::var_os("LUMEL_UPDATE_REFERENCES").is_some() {
+        img.save(&reference).unwrap();
+    }
+    let expected = image::open(&reference).expect("committed reference image").to_rgba8();
+    let psnr = compare::psnr(&img, &expected);
+    assert!(psnr >= 40.0, "PSNR {psnr:.2} dB < 40 dB against {}", reference.display());
+    let grid = image::open(reference.with_file_name("cornell.png")).unwrap().to_rgba8();
+    let psnr = compare::psnr(&img, &grid);
+    eprintln!("charts vs grid render: {psnr:.2} dB");
+    // 23 dB when recorded: sharper shadows than the per-triangle cells, no speckles.
+    assert!(psnr >= 20.0, "chart render far from the grid render: {psnr:.2} dB");
 }
