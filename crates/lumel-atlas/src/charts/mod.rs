@@ -257,8 +257,24 @@ fn align(uv: Vec<Vec2>, tris: &[[u32; 3]]) -> Vec<Vec2> {
 /// Per page, the charts on it: (chart, rotated, x, y).
 type Placement = Vec<(usize, bool, u32, u32)>;
 
-/// Places charts tallest first on the first page with room, 0° or 90° whichever sits higher.
+/// Packs on square pages no larger than needed: starts from the charts' padded area and
+/// grows by 15% while they spill onto a second page (cropping alone leaves long strips).
 fn place(rasters: &[[ChartRaster; 2]], max: u32, padding: u32) -> Result<Vec<Placement>, AtlasError> {
+    let padded = |r: &ChartRaster| ((r.width + padding) * (r.height + padding)) as f64;
+    let area: f64 = rasters.iter().map(|r| padded(&r[0])).sum();
+    let largest = rasters.iter().map(|r| r[0].width.max(r[0].height)).max().unwrap_or(1);
+    let mut side = ((area * 1.1).sqrt().ceil() as u32).max(largest).min(max);
+    loop {
+        let placed = place_on(rasters, side, padding)?;
+        if placed.len() == 1 || side >= max {
+            return Ok(placed);
+        }
+        side = ((side as f32 * 1.15).ceil() as u32).min(max);
+    }
+}
+
+/// Places charts tallest first on the first page with room, 0° or 90° whichever sits higher.
+fn place_on(rasters: &[[ChartRaster; 2]], max: u32, padding: u32) -> Result<Vec<Placement>, AtlasError> {
     let mut order: Vec<usize> = (0..rasters.len()).collect();
     let key = |r: &ChartRaster| (r.width.max(r.height), r.covered);
     order.sort_by(|&a, &b| key(&rasters[b][0]).cmp(&key(&rasters[a][0])).then(a.cmp(&b)));
