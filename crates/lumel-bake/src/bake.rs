@@ -47,6 +47,8 @@ pub struct BakeReport {
     pub vertices_out: usize,
     pub tiles: usize,
     pub threads: usize,
+    /// Chart-border edges stitched after the bake (chart atlases).
+    pub seam_edges: usize,
     pub bvh_seconds: f64,
     /// Wall time of the whole bake (BVH build included).
     pub seconds: f64,
@@ -125,6 +127,7 @@ fn bake_in_pool(
         report.baked_texels += baked;
         report.rays += rays;
     }
+    report.seam_edges = crate::seams::stitch(atlas, &mut pages, 8);
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
 }

@@ -7,6 +7,7 @@ pub mod bench;
 pub mod bvh;
 pub mod direct;
 pub mod pipeline;
+pub mod seams;
 pub mod surface;
 pub mod tiles;
 
