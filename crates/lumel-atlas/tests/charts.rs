@@ -6,17 +6,8 @@ use lumel_atlas::{layout, AtlasSettings, ChartSettings, GridSettings};
 use lumel_scene::{Material, Mesh, Scene};
 use std::collections::HashMap;
 
-/// SplitMix64, so the tests need no extra crate.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
-    }
-}
+mod common;
+use common::Rng;
 
 /// An indexed (vertex-sharing) grid of `n × n` quads over `f(s, t)`, s, t ∈ [0, 1].
 fn sheet(n: u32, f: impl Fn(f32, f32) -> Vec3) -> Mesh {

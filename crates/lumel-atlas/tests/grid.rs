@@ -4,26 +4,19 @@ use glam::{Vec2, Vec3};
 use lumel_atlas::{grid, GridSettings};
 use lumel_scene::{Material, Mesh, Scene};
 
-/// Small deterministic generator (SplitMix64) so the tests need no extra crate.
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f32 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
-    }
-    fn vec3(&mut self) -> Vec3 {
-        Vec3::new(self.next(), self.next(), self.next()) * 10.0
-    }
+mod common;
+use common::Rng;
+
+/// A random point in [0, 10)³.
+fn vec3(rng: &mut Rng) -> Vec3 {
+    Vec3::new(rng.next(), rng.next(), rng.next()) * 10.0
 }
 
 fn random_soup(n: usize, seed: u64) -> Scene {
     let mut rng = Rng(seed);
     let mut mesh = Mesh { name: "soup".into(), ..Default::default() };
     for t in 0..n {
-        let p = [rng.vec3(), rng.vec3(), rng.vec3()];
+        let p = [vec3(&mut rng), vec3(&mut rng), vec3(&mut rng)];
         let nrm = (p[1] - p[0]).cross(p[2] - p[0]).normalize();
         for c in p {
             mesh.positions.push(c);

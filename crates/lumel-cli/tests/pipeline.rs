@@ -56,6 +56,24 @@ fn mean(img: &image::RgbaImage, x0: u32, x1: u32, y0: u32, y1: u32) -> [f32; 3] 
     s.map(|v| v / ((x1 - x0) * (y1 - y0)) as f32)
 }
 
+/// Checks the wall colours of a 256² Cornell render and compares it with a committed reference
+/// (PSNR ≥ 40 dB); LUMEL_UPDATE_REFERENCES=1 rewrites the reference.
+fn check_cornell(img: &image::RgbaImage, name: &str) -> std::path::PathBuf {
+    // Left wall red, right wall green.
+    let left = mean(img, 8, 30, 100, 160);
+    let right = mean(img, 226, 248, 100, 160);
+    assert!(left[0] > 2.0 * left[1], "left wall should be red: {left:?}");
+    assert!(right[1] > 1.5 * right[0], "right wall should be green: {right:?}");
+    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference").join(name);
+    if std::env::var_os("LUMEL_UPDATE_REFERENCES").is_some() {
+        img.save(&reference).unwrap();
+    }
+    let expected = image::open(&reference).expect("committed reference image").to_rgba8();
+    let psnr = compare::psnr(img, &expected);
+    assert!(psnr >= 40.0, "PSNR {psnr:.2} dB < 40 dB against {}", reference.display());
+    reference
+}
+
 /// The baked Cornell box from its camera against the committed reference (lavapipe).
 /// Tolerance: PSNR ≥ 40 dB. Set LUMEL_UPDATE_REFERENCES=1 to rewrite the reference.
 #[test]
@@ -66,18 +84,7 @@ fn cornell_box_matches_reference_render() {
     let (img, stats) = render_offscreen(&baked, &camera, 256, 256, &opts).expect("a wgpu adapter (lavapipe)");
     assert_eq!(stats.draw_calls, baked.meshes.len() as u32);
     assert_eq!(stats.triangles as usize, baked.triangle_count());
-    // Left wall red, right wall green.
-    let left = mean(&img, 8, 30, 100, 160);
-    let right = mean(&img, 226, 248, 100, 160);
-    assert!(left[0] > 2.0 * left[1], "left wall should be red: {left:?}");
-    assert!(right[1] > 1.5 * right[0], "right wall should be green: {right:?}");
-    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/cornell.png");
-    if std::env::var_os("LUMEL_UPDATE_REFERENCES").is_some() {
-        img.save(&reference).unwrap();
-    }
-    let expected = image::open(&reference).expect("committed reference image").to_rgba8();
-    let psnr = compare::psnr(&img, &expected);
-    assert!(psnr >= 40.0, "PSNR {psnr:.2} dB < 40 dB against {}", reference.display());
+    check_cornell(&img, "cornell.png");
 }
 
 /// The Cornell box through the default chart atlas: bilinear pages, against its own committed
@@ -93,17 +100,7 @@ fn cornell_box_in_chart_mode_matches_its_reference() {
     let camera = baked.cameras[0].clone();
     let opts = RenderOptions { exposure: lumel_render::auto_exposure(&baked), ..Default::default() };
     let (img, _) = render_offscreen(&baked, &camera, 256, 256, &opts).expect("a wgpu adapter (lavapipe)");
-    let left = mean(&img, 8, 30, 100, 160);
-    let right = mean(&img, 226, 248, 100, 160);
-    assert!(left[0] > 2.0 * left[1], "left wall should be red: {left:?}");
-    assert!(right[1] > 1.5 * right[0], "right wall should be green: {right:?}");
-    let reference = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/cornell-charts.png");
-    if std::env::var_os("LUMEL_UPDATE_REFERENCES").is_some() {
-        img.save(&reference).unwrap();
-    }
-    let expected = image::open(&reference).expect("committed reference image").to_rgba8();
-    let psnr = compare::psnr(&img, &expected);
-    assert!(psnr >= 40.0, "PSNR {psnr:.2} dB < 40 dB against {}", reference.display());
+    let reference = check_cornell(&img, "cornell-charts.png");
     let grid = image::open(reference.with_file_name("cornell.png")).unwrap().to_rgba8();
     let psnr = compare::psnr(&img, &grid);
     eprintln!("charts vs grid render: {psnr:.2} dB");
