@@ -46,6 +46,8 @@ pub enum AtlasError {
     NotPowerOfTwo(u32),
     #[error("texel size {0} is not a positive number")]
     BadTexelSize(f32),
+    #[error("texel size {texel_size} m needs about {texels} texels of surface, more than {max}; raise --texel-size")]
+    TooManyTexels { texels: u64, max: u64, texel_size: f32 },
     #[error("a triangle needs {need} texels but pages are at most {max}; raise --texel-size")]
     ChartTooLarge { need: u32, max: u32 },
 }

@@ -147,3 +147,9 @@ fn unknown_builtin_and_bad_flags() {
     assert!(!ok && err.contains("size"), "{err}");
     assert!(!out.exists());
 }
+
+#[test]
+fn a_texel_size_too_small_for_the_scene_is_refused() {
+    let (ok, err) = lumel(&["info", "builtin:cornell", "--texel-size", "0.00001"]);
+    assert!(!ok && err.contains("--texel-size") && err.contains("texels"), "{err}");
+}

@@ -61,12 +61,20 @@ struct Merged<'a> {
     positions: Vec<[Vec3; 3]>,
 }
 
+/// The most surface texels one layout may need (2²⁸ ≈ 3 GiB of f32 RGB).
+pub const MAX_TEXELS: u64 = 1 << 28;
+
 pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasError> {
     let area: f32 = scene.meshes.iter().flat_map(|m| m.indices.chunks_exact(3).map(|t| tri_area(m, t))).sum();
     let texel_size =
         settings.texel_size.unwrap_or_else(|| (area / settings.texel_budget as f32).sqrt().max(1e-6));
     if !(texel_size.is_finite() && texel_size > 0.0) {
         return Err(AtlasError::BadTexelSize(texel_size));
+    }
+    // Refuse before packing runs for hours or exhausts memory.
+    let texels = (area as f64 / (texel_size as f64).powi(2)).ceil() as u64;
+    if texels > MAX_TEXELS {
+        return Err(AtlasError::TooManyTexels { texels, max: MAX_TEXELS, texel_size });
     }
     let padding = settings.padding.max(2);
     let mut out = Scene { meshes: Vec::new(), lightmaps: Vec::new(), ..scene.clone() };
