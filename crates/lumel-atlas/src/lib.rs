@@ -48,6 +48,8 @@ pub enum AtlasError {
     BadTexelSize(f32),
     #[error("texel size {texel_size} m needs about {texels} texels of surface, more than {max}; raise --texel-size")]
     TooManyTexels { texels: u64, max: u64, texel_size: f32 },
+    #[error("the layout needs {pages} pages, more than the {max} allowed; raise --max-pages, --max-page-size or --texel-size")]
+    TooManyPages { pages: usize, max: u32 },
     #[error("a triangle needs {need} texels but pages are at most {max}; raise --texel-size")]
     ChartTooLarge { need: u32, max: u32 },
 }

@@ -3,40 +3,11 @@
 use glam::{Vec2, Vec3};
 use lumel_atlas::layout::{Atlas, Ownership, Page};
 use lumel_atlas::{layout, AtlasSettings, ChartSettings, GridSettings};
-use lumel_scene::{Material, Mesh, Scene};
+use lumel_scene::{Mesh, Scene};
 use std::collections::HashMap;
 
 mod common;
-use common::Rng;
-
-/// An indexed (vertex-sharing) grid of `n × n` quads over `f(s, t)`, s, t ∈ [0, 1].
-fn sheet(n: u32, f: impl Fn(f32, f32) -> Vec3) -> Mesh {
-    let mut m = Mesh { name: "sheet".into(), ..Default::default() };
-    for j in 0..=n {
-        for i in 0..=n {
-            let (s, t) = (i as f32 / n as f32, j as f32 / n as f32);
-            m.positions.push(f(s, t));
-            m.uv0.push(Vec2::new(s, t));
-        }
-    }
-    let id = |i: u32, j: u32| j * (n + 1) + i;
-    for j in 0..n {
-        for i in 0..n {
-            let (a, b, c, d) = (id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1));
-            m.indices.extend([a, b, c, a, c, d]);
-        }
-    }
-    // Vertex normals: sum of face normals.
-    let mut normals = vec![Vec3::ZERO; m.positions.len()];
-    for t in m.indices.chunks_exact(3) {
-        let [a, b, c] = [0, 1, 2].map(|k| m.positions[t[k] as usize]);
-        for k in 0..3 {
-            normals[t[k] as usize] += (b - a).cross(c - a);
-        }
-    }
-    m.normals = normals.into_iter().map(|n| n.normalize_or(Vec3::Z)).collect();
-    m
-}
+use common::{scene, sheet, Rng};
 
 fn wall() -> Mesh {
     sheet(10, |s, t| Vec3::new(4.0 * s, 3.0 * t, 0.0))
@@ -58,13 +29,6 @@ fn cylinder(segments: u32) -> Mesh {
 
 fn bumpy() -> Mesh {
     sheet(10, |s, t| Vec3::new(3.0 * s, 0.6 * (5.0 * s).sin() * (4.0 * t).cos(), 3.0 * t))
-}
-
-fn scene(meshes: Vec<Mesh>) -> Scene {
-    let materials =
-        (0..meshes.len()).map(|i| Material { name: format!("m{i}"), ..Default::default() }).collect();
-    let meshes = meshes.into_iter().enumerate().map(|(i, m)| Mesh { material: i, ..m }).collect();
-    Scene { meshes, materials, ..Default::default() }
 }
 
 fn charts(scene: &Scene, s: ChartSettings) -> Atlas {

@@ -53,6 +53,7 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 atlas: "grid".into(),
                 texel_size: None,
                 max_page_size: 2048,
+                max_pages: None,
                 atlas_size: None,
                 cell_texels: 32,
                 threads,

@@ -28,6 +28,7 @@ impl BakeOptions {
                 Ok(AtlasSettings::Charts(ChartSettings {
                     texel_size: self.texel_size,
                     max_page_size: self.max_page_size,
+                    max_pages: self.max_pages,
                     ..Default::default()
                 }))
             }

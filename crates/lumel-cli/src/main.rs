@@ -46,11 +46,15 @@ pub struct BakeOptions {
     #[arg(long, default_value = "charts")]
     pub atlas: String,
     /// Charts: world units (metres) per texel; automatic (about 1M texels) by default.
+    /// A glTF node, mesh or material with `extras.lumel_texel_size` keeps its own.
     #[arg(long)]
     pub texel_size: Option<f32>,
     /// Charts: largest page side in texels.
     #[arg(long, default_value_t = 2048)]
     pub max_page_size: u32,
+    /// Charts: most atlas pages allowed (the layout fails with a clear error beyond).
+    #[arg(long)]
+    pub max_pages: Option<u32>,
     /// Grid: texels per side of each G.L page (a power of two); automatic by default.
     #[arg(long)]
     pub atlas_size: Option<u32>,

@@ -26,6 +26,7 @@ fn main() {
         uv0: uv.clone(),
         uv1: Some(uv),
         indices: vec![0, 1, 2, 0, 2, 3],
+        ..Default::default()
     };
     let mut lm = Lightmap::new(8, 8, LightmapFilter::Nearest);
     for y in 0..8 {

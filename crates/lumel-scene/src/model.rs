@@ -45,6 +45,9 @@ pub struct Mesh {
     pub uv1: Option<Vec<Vec2>>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
+    /// Lightmap texel size (world units per texel) for this mesh, overriding the scene's;
+    /// from glTF `extras.lumel_texel_size` on its node, mesh or material.
+    pub texel_size: Option<f32>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

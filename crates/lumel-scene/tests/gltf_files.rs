@@ -178,3 +178,27 @@ fn position_bounds_are_optional() {
     assert_eq!(scene.triangle_count(), 2);
     assert_eq!(scene.bounds(), Some((Vec3::ZERO, Vec3::new(1.0, 1.0, 0.0))));
 }
+
+#[test]
+fn texel_size_extras_of_node_mesh_and_material_in_that_order() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut d = Doc::new();
+    let m = d.mesh("ramp", &RAMP, None, &[0, 1, 2]);
+    d.json["meshes"][m]["primitives"][0]["material"] = json!(0);
+    d.json["materials"] = json!([{ "name": "stone", "extras": { "lumel_texel_size": 0.2 } }]);
+    d.node(json!({ "name": "plain", "mesh": m }), true);
+    d.node(json!({ "name": "own", "mesh": m, "extras": { "lumel_texel_size": 0.05 } }), true);
+    let path = d.write_glb(dir.path(), "extras");
+    let sizes: Vec<_> = gltf_import::load(&path).unwrap().meshes.iter().map(|m| m.texel_size).collect();
+    assert_eq!(sizes, [Some(0.2), Some(0.05)]);
+
+    d.json["meshes"][m]["extras"] = json!({ "lumel_texel_size": 0.1 });
+    let path = d.write_glb(dir.path(), "extras");
+    let sizes: Vec<_> = gltf_import::load(&path).unwrap().meshes.iter().map(|m| m.texel_size).collect();
+    assert_eq!(sizes, [Some(0.1), Some(0.05)]);
+
+    d.json["nodes"][1]["extras"] = json!({ "lumel_texel_size": "fine" });
+    let path = d.write_glb(dir.path(), "extras");
+    let e = gltf_import::load(&path).unwrap_err().to_string();
+    assert!(e.contains("extras.glb") && e.contains("node 1 extras.lumel_texel_size"), "{e}");
+}

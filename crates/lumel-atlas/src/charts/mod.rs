@@ -4,6 +4,7 @@
 
 pub mod flatten;
 pub mod grow;
+pub mod overlap;
 pub mod pack;
 
 use crate::layout::{Atlas, Ownership, Page};
@@ -16,12 +17,15 @@ use std::collections::HashMap;
 #[derive(Clone, Copy, Debug)]
 pub struct ChartSettings {
     /// World units per texel; `None` spreads the scene's area over `texel_budget` texels.
+    /// A mesh's own [`Mesh::texel_size`] overrides it.
     pub texel_size: Option<f32>,
     /// Texels used for the automatic texel size.
     pub texel_budget: u32,
     /// Gutter between charts' covered texels (at least 2: each side needs a ring for taps).
     pub padding: u32,
     pub max_page_size: u32,
+    /// Most pages the layout may use; `None` for no limit.
+    pub max_pages: Option<u32>,
     /// Half-angle of the cone a chart's normals must stay in.
     pub normal_deviation_deg: f32,
     /// Charts whose normals are all within this of their mean are projected on their plane.
@@ -37,6 +41,7 @@ impl Default for ChartSettings {
             texel_budget: 1 << 20,
             padding: 2,
             max_page_size: 2048,
+            max_pages: None,
             normal_deviation_deg: 30.0,
             planar_deg: 5.0,
             max_stretch: 2.0,
@@ -65,16 +70,20 @@ struct Merged<'a> {
 pub const MAX_TEXELS: u64 = 1 << 28;
 
 pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasError> {
-    let area: f32 = scene.meshes.iter().flat_map(|m| m.indices.chunks_exact(3).map(|t| tri_area(m, t))).sum();
+    let area: f32 = scene.meshes.iter().map(mesh_area).sum();
     let texel_size =
         settings.texel_size.unwrap_or_else(|| (area / settings.texel_budget as f32).sqrt().max(1e-6));
-    if !(texel_size.is_finite() && texel_size > 0.0) {
-        return Err(AtlasError::BadTexelSize(texel_size));
+    let size_of = |m: &Mesh| m.texel_size.unwrap_or(texel_size);
+    if let Some(bad) = std::iter::once(texel_size)
+        .chain(scene.meshes.iter().map(size_of))
+        .find(|t| !(t.is_finite() && *t > 0.0))
+    {
+        return Err(AtlasError::BadTexelSize(bad));
     }
     // Refuse before packing runs for hours or exhausts memory.
-    let texels = (area as f64 / (texel_size as f64).powi(2)).ceil() as u64;
-    if texels > MAX_TEXELS {
-        return Err(AtlasError::TooManyTexels { texels, max: MAX_TEXELS, texel_size });
+    let texels: f64 = scene.meshes.iter().map(|m| mesh_area(m) as f64 / (size_of(m) as f64).powi(2)).sum();
+    if texels.ceil() as u64 > MAX_TEXELS {
+        return Err(AtlasError::TooManyTexels { texels: texels.ceil() as u64, max: MAX_TEXELS, texel_size });
     }
     let padding = settings.padding.max(2);
     let mut out = Scene { meshes: Vec::new(), lightmaps: Vec::new(), ..scene.clone() };
@@ -82,17 +91,30 @@ pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasErr
     let mut charts_total = 0;
     let mut covered_total = 0;
     for mi in 0..scene.materials.len() {
-        let members: Vec<&Mesh> = scene.meshes.iter().filter(|m| m.material == mi).collect();
-        let merged = merge(members);
-        if merged.tris.is_empty() {
-            continue;
+        // One group of merged meshes per texel size of this material.
+        let mut sizes: Vec<f32> = Vec::new();
+        for m in scene.meshes.iter().filter(|m| m.material == mi) {
+            if !sizes.contains(&size_of(m)) {
+                sizes.push(size_of(m));
+            }
         }
-        let charts = chart_material(&merged, settings, texel_size)?;
+        let mut groups = Vec::new();
+        let mut charts = Vec::new();
+        let mut rasters: Vec<[ChartRaster; 2]> = Vec::new();
+        for &size in &sizes {
+            let members: Vec<&Mesh> =
+                scene.meshes.iter().filter(|m| m.material == mi && size_of(m) == size).collect();
+            let merged = merge(members);
+            if merged.tris.is_empty() {
+                continue;
+            }
+            for c in chart_material(&merged, settings, size)? {
+                rasters.push([false, true].map(|r| pack::rasterise(&c.uv, &c.local, size, r)));
+                charts.push((groups.len(), c));
+            }
+            groups.push(merged);
+        }
         charts_total += charts.len();
-        let rasters: Vec<[ChartRaster; 2]> = charts
-            .iter()
-            .map(|c| [false, true].map(|r| pack::rasterise(&c.uv, &c.local, texel_size, r)))
-            .collect();
         let placed = place(&rasters, settings.max_page_size, padding)?;
         for (pi, on_page) in placed.into_iter().enumerate() {
             let material = if pi == 0 {
@@ -105,11 +127,14 @@ pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasErr
             };
             out.materials[material].lightmap = Some(LightmapRef { page: pages.len(), intensity: 1.0 });
             let (mesh, page, covered) =
-                build_batch(&merged, &charts, &rasters, &on_page, material, out.meshes.len());
+                build_batch(&groups, &charts, &rasters, &on_page, material, out.meshes.len());
             covered_total += covered;
             out.meshes.push(mesh);
             pages.push(page);
         }
+    }
+    if let Some(max) = settings.max_pages.filter(|&max| pages.len() > max as usize) {
+        return Err(AtlasError::TooManyPages { pages: pages.len(), max });
     }
     let vertices_in = scene.meshes.iter().map(|m| m.positions.len()).sum();
     let vertices_out = out.meshes.iter().map(|m| m.positions.len()).sum();
@@ -121,6 +146,10 @@ pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasErr
         charts: charts_total,
         covered_texels: covered_total,
     })
+}
+
+fn mesh_area(m: &Mesh) -> f32 {
+    m.indices.chunks_exact(3).map(|t| tri_area(m, t)).sum()
 }
 
 fn tri_area(m: &Mesh, t: &[u32]) -> f32 {
@@ -175,16 +204,17 @@ fn chart_material(m: &Merged, s: &ChartSettings, texel_size: f32) -> Result<Vec<
             let p: Vec<Vec3> = vertices.iter().map(|w| welded_pos[w]).collect();
             // Small cones are flattened as planes whatever the stretch: the recursion ends.
             let last = deg <= s.planar_deg || triangles.len() == 1;
-            let uv = flatten::flatten(&p, &local, if last { -1.0 } else { planar_cos }, s.max_stretch);
-            let uv = uv.map(|uv| align(uv, &local));
-            let ok = uv.as_ref().is_some_and(|uv| extent(uv).max_element() <= fits);
+            let uv = flatten::flatten(&p, &local, if last { -1.0 } else { planar_cos }, s.max_stretch)
+                .map(|uv| align(uv, &local))
+                // A fold is curvature the cone let through: regrow with a tighter cone; at the
+                // last level the chart is cut until its pieces lie flat.
+                .filter(|uv| last || !overlap::overlaps(uv, &local));
             match uv {
-                Some(uv) if ok => out.push(Chart { triangles, vertices, uv, local }),
-                Some(uv) if triangles.len() == 1 => {
+                Some(uv) if triangles.len() == 1 && extent(&uv).max_element() > fits => {
                     let need = (extent(&uv).max_element() / texel_size) as u32 + 4;
                     return Err(AtlasError::ChartTooLarge { need, max: s.max_page_size });
                 }
-                Some(uv) => halves(Chart { triangles, vertices, uv, local }, fits, &mut out),
+                Some(uv) => halves(Chart { triangles, vertices, uv, local }, fits, last, &mut out),
                 None => todo.push((triangles, deg * 0.5)),
             }
         }
@@ -193,23 +223,80 @@ fn chart_material(m: &Merged, s: &ChartSettings, texel_size: f32) -> Result<Vec<
     Ok(out)
 }
 
-/// Cuts a flattened chart too large for a page across its longer side until the pieces fit;
-/// the pieces keep the accepted flattening.
-fn halves(chart: Chart, fits: f32, out: &mut Vec<Chart>) {
+/// Cuts a flattened chart in halves until the pieces fit a page and, with `check_overlap`,
+/// until no two of their triangles overlap; the pieces keep the flattening. Too large: cut
+/// across the longer side. Folded: cut along the surface, where the layers lying over each
+/// other are far apart.
+fn halves(chart: Chart, fits: f32, check_overlap: bool, out: &mut Vec<Chart>) {
     let mut todo = vec![chart];
     while let Some(c) = todo.pop() {
         let e = extent(&c.uv);
-        if e.max_element() <= fits || c.triangles.len() == 1 {
-            out.push(c);
+        let order = if c.triangles.len() == 1 {
+            None
+        } else if e.max_element() > fits {
+            let axis = if e.x >= e.y { 0 } else { 1 };
+            let centre = |t: &[u32; 3]| t.iter().map(|&v| c.uv[v as usize][axis]).sum::<f32>();
+            let mut order: Vec<usize> = (0..c.local.len()).collect();
+            order.sort_by(|&a, &b| centre(&c.local[a]).total_cmp(&centre(&c.local[b])));
+            Some(order)
+        } else if check_overlap && overlap::overlaps(&c.uv, &c.local) {
+            let far = surface_order(&c, 0);
+            Some(surface_order(&c, *far.last().unwrap_or(&0)))
+        } else {
+            None
+        };
+        match order {
+            Some(order) => {
+                let (lo, hi) = order.split_at(order.len() / 2);
+                todo.extend([lo, hi].map(|part| subchart(&c, part)));
+            }
+            None => out.push(c),
+        }
+    }
+}
+
+/// The chart's triangles by distance along the chart from `seed` (Dijkstra over shared
+/// edges, steps between centroids measured in the flattening), then those it does not reach.
+fn surface_order(c: &Chart, seed: usize) -> Vec<usize> {
+    use std::cmp::Reverse;
+    let tris = &c.local;
+    let centre: Vec<Vec2> =
+        tris.iter().map(|t| t.iter().map(|&v| c.uv[v as usize]).sum::<Vec2>() / 3.0).collect();
+    let mut by_edge: HashMap<(u32, u32), Vec<usize>> = HashMap::new();
+    for (t, v) in tris.iter().enumerate() {
+        for e in 0..3 {
+            let (a, b) = (v[e], v[(e + 1) % 3]);
+            by_edge.entry((a.min(b), a.max(b))).or_default().push(t);
+        }
+    }
+    let mut dist = vec![f32::INFINITY; tris.len()];
+    let mut done = vec![false; tris.len()];
+    let mut order = Vec::with_capacity(tris.len());
+    for start in std::iter::once(seed).chain(0..tris.len()) {
+        if done[start] {
             continue;
         }
-        let axis = if e.x >= e.y { 0 } else { 1 };
-        let centre = |t: &[u32; 3]| t.iter().map(|&v| c.uv[v as usize][axis]).sum::<f32>();
-        let mut order: Vec<usize> = (0..c.local.len()).collect();
-        order.sort_by(|&a, &b| centre(&c.local[a]).total_cmp(&centre(&c.local[b])));
-        let (lo, hi) = order.split_at(order.len() / 2);
-        todo.extend([lo, hi].map(|part| subchart(&c, part)));
+        dist[start] = 0.0;
+        // Non-negative f32s order as their bits.
+        let mut heap = std::collections::BinaryHeap::from([Reverse((0u32, start))]);
+        while let Some(Reverse((_, t))) = heap.pop() {
+            if std::mem::replace(&mut done[t], true) {
+                continue;
+            }
+            order.push(t);
+            for e in 0..3 {
+                let (a, b) = (tris[t][e], tris[t][(e + 1) % 3]);
+                for &n in &by_edge[&(a.min(b), a.max(b))] {
+                    let d = dist[t] + centre[t].distance(centre[n]);
+                    if !done[n] && d < dist[n] {
+                        dist[n] = d;
+                        heap.push(Reverse((d.to_bits(), n)));
+                    }
+                }
+            }
+        }
     }
+    order
 }
 
 /// The chart made of some of `c`'s triangles, vertices renumbered.
@@ -323,8 +410,8 @@ fn place_on(rasters: &[[ChartRaster; 2]], max: u32, padding: u32) -> Result<Vec<
 /// The batch mesh and page of one (material, page): a vertex per (chart, original vertex), so
 /// vertices split only where charts meet.
 fn build_batch(
-    m: &Merged,
-    charts: &[Chart],
+    groups: &[Merged],
+    charts: &[(usize, Chart)],
     rasters: &[[ChartRaster; 2]],
     on_page: &Placement,
     material: usize,
@@ -334,7 +421,7 @@ fn build_batch(
     let height = on_page.iter().map(|&(c, r, _, y)| y + rasters[c][r as usize].height).max().unwrap_or(1);
     let size = Vec2::new(width as f32, height as f32);
     let mut mesh = Mesh {
-        name: m.members.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join("+"),
+        name: groups.iter().flat_map(|g| &g.members).map(|m| m.name.as_str()).collect::<Vec<_>>().join("+"),
         material,
         uv1: Some(Vec::new()),
         ..Default::default()
@@ -347,7 +434,8 @@ fn build_batch(
     let mut placements = on_page.clone();
     placements.sort_unstable();
     for (ci, &(c, rotated, px, py)) in placements.iter().enumerate() {
-        let chart = &charts[c];
+        let (g, chart) = &charts[c];
+        let m = &groups[*g];
         let raster = &rasters[c][rotated as usize];
         covered += raster.covered;
         let offset = Vec2::new(px as f32, py as f32);

@@ -1,6 +1,8 @@
 //! Packing: each chart is rasterised conservatively at the texel density, then placed at the
-//! first position of a page (row-major scan) where its covered rows, dilated by the padding,
-//! meet no other chart; 0° and 90° are tried; a new page opens when none has room.
+//! first position of a page (row-major scan) where its covered texels, dilated by the padding,
+//! meet no other chart's; 0° and 90° are tried; a new page opens when none has room. Charts
+//! are kept as runs of covered texels per row, so they nest into each other's concavities
+//! and holes, not only beside their bounding boxes.
 
 use crate::layout::{closest_point, for_covered};
 use glam::Vec2;
@@ -14,8 +16,8 @@ pub struct ChartRaster {
     /// Per texel the chart triangle owning it (covered texels and the ring of one texel
     /// around them), `u32::MAX` elsewhere.
     pub owner: Vec<u32>,
-    /// Per row, the first and last covered texel (`None` for empty rows).
-    pub spans: Vec<Option<(u32, u32)>>,
+    /// Runs of covered texels: (row, first, last), row-major.
+    pub runs: Vec<[u32; 3]>,
     pub covered: u64,
     /// Texel position = `rotate(uv / texel_size) + shift` (before placement).
     pub rotated: bool,
@@ -62,7 +64,7 @@ pub fn rasterise(uv: &[Vec2], tris: &[[u32; 3]], texel_size: f32, rotated: bool)
         }
     }
     // Owned: covered texels dilated by one (every bilinear tap of a covered point).
-    let mut spans = vec![None; height as usize];
+    let mut runs: Vec<[u32; 3]> = Vec::new();
     let mut count = 0;
     let mut owned = vec![false; n];
     for y in 0..height {
@@ -71,8 +73,10 @@ pub fn rasterise(uv: &[Vec2], tris: &[[u32; 3]], texel_size: f32, rotated: bool)
                 continue;
             }
             count += 1;
-            let s: &mut Option<(u32, u32)> = &mut spans[y as usize];
-            *s = Some(s.map_or((x, x), |(a, b)| (a.min(x), b.max(x))));
+            match runs.last_mut() {
+                Some(r) if r[0] == y && r[2] + 1 == x => r[2] = x,
+                _ => runs.push([y, x, x]),
+            }
             for yy in y.saturating_sub(1)..=(y + 1).min(height - 1) {
                 for xx in x.saturating_sub(1)..=(x + 1).min(width - 1) {
                     owned[(yy * width + xx) as usize] = true;
@@ -85,7 +89,7 @@ pub fn rasterise(uv: &[Vec2], tris: &[[u32; 3]], texel_size: f32, rotated: bool)
             *o = u32::MAX;
         }
     }
-    ChartRaster { width, height, footprints, owner, spans, covered: count, rotated, shift }
+    ChartRaster { width, height, footprints, owner, runs, covered: count, rotated, shift }
 }
 
 /// Distance from `c` to triangle `t` (0 inside).
@@ -139,9 +143,8 @@ impl PageBits {
         for y in 0..=self.size - c.height {
             let mut x = 0;
             'scan: while x + c.width <= self.size {
-                for (r, span) in c.spans.iter().enumerate() {
-                    let Some((a, b)) = *span else { continue };
-                    if let Some(hit) = self.last_blocked(y + r as u32, x + a, x + b) {
+                for &[r, a, b] in &c.runs {
+                    if let Some(hit) = self.last_blocked(y + r, x + a, x + b) {
                         x = hit + 1 - a;
                         continue 'scan;
                     }
@@ -152,12 +155,11 @@ impl PageBits {
         None
     }
 
-    /// Blocks the chart's covered rows, dilated by `padding` texels, at (x, y).
+    /// Blocks the chart's covered texels, dilated by `padding` texels, at (x, y).
     pub fn place(&mut self, c: &ChartRaster, x: u32, y: u32, padding: u32) {
-        for (r, span) in c.spans.iter().enumerate() {
-            let Some((a, b)) = *span else { continue };
-            let y0 = (y + r as u32).saturating_sub(padding);
-            let y1 = (y + r as u32 + padding).min(self.size - 1);
+        for &[r, a, b] in &c.runs {
+            let y0 = (y + r).saturating_sub(padding);
+            let y1 = (y + r + padding).min(self.size - 1);
             let x0 = (x + a).saturating_sub(padding);
             let x1 = (x + b + padding).min(self.size - 1);
             for yy in y0..=y1 {

@@ -33,6 +33,7 @@ pub fn quad(name: &str, material: usize, x0: f32, x1: f32, y0: f32, y1: f32, z: 
         uv0: uv.clone(),
         uv1: Some(uv),
         indices: vec![0, 1, 2, 0, 2, 3],
+        ..Default::default()
     }
 }
 

@@ -46,6 +46,7 @@ pub fn load(path: &Path) -> Result<Scene> {
     let mut walk = Walk {
         path,
         accessors: Accessors { path, buffers: &buffers },
+        json: &json,
         lightmap_on_uv0: &mats.lightmap_on_uv0,
         default_material: None,
         skipped_primitives: 0,
@@ -81,6 +82,7 @@ fn parse_document(json: &[u8]) -> std::result::Result<gltf::Document, String> {
 struct Walk<'a> {
     path: &'a Path,
     accessors: Accessors<'a>,
+    json: &'a serde_json::Value,
     lightmap_on_uv0: &'a [bool],
     default_material: Option<usize>,
     /// Points and lines: nothing to bake.
@@ -131,7 +133,8 @@ impl Walk<'_> {
                 if many {
                     name = format!("{name}.{}", prim.index());
                 }
-                if let Some(m) = self.primitive(&mesh, &prim, name, world, scene)? {
+                if let Some(mut m) = self.primitive(&mesh, &prim, name, world, scene)? {
+                    m.texel_size = self.texel_size(node.index(), mesh.index(), prim.material().index())?;
                     scene.meshes.push(m);
                 }
             }
@@ -168,6 +171,33 @@ impl Walk<'_> {
             }
         }
         Ok(())
+    }
+
+    /// The lightmap texel size override of a primitive: `extras.lumel_texel_size` of its node,
+    /// else of its mesh, else of its material.
+    fn texel_size(&self, node: usize, mesh: usize, material: Option<usize>) -> Result<Option<f32>> {
+        let j = self.json;
+        let mut places =
+            vec![(&j["nodes"][node], format!("node {node}")), (&j["meshes"][mesh], format!("mesh {mesh}"))];
+        if let Some(m) = material {
+            places.push((&j["materials"][m], format!("material {m}")));
+        }
+        for (value, what) in places {
+            let v = &value["extras"]["lumel_texel_size"];
+            if v.is_null() {
+                continue;
+            }
+            return match v.as_f64() {
+                Some(t) if t.is_finite() && t > 0.0 && (t as f32) > 0.0 => Ok(Some(t as f32)),
+                _ => Err(SceneError::invalid(
+                    self.path,
+                    format!(
+                        "{what} extras.lumel_texel_size {v} is not a positive number of metres per texel"
+                    ),
+                )),
+            };
+        }
+        Ok(None)
     }
 
     fn primitive(
@@ -270,7 +300,8 @@ impl Walk<'_> {
         if self.lightmap_on_uv0.get(material).copied().unwrap_or(false) {
             uv1 = Some(uv0.clone());
         }
-        let mut out = Mesh { name, material, positions: world_positions, normals, uv0, uv1, indices };
+        let mut out =
+            Mesh { name, material, positions: world_positions, normals, uv0, uv1, indices, texel_size: None };
         finish_normals(&mut out);
         Ok(Some(out))
     }
