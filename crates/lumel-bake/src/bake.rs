@@ -22,11 +22,14 @@ pub struct BakeSettings {
     pub tile_size: u32,
     /// Ray offset as a fraction of the scene's bounding-box diagonal.
     pub relative_eps: f32,
+    /// Relaxation sweeps of seam stitching after the bake (chart atlases, `seams.rs`);
+    /// 0 leaves chart borders as baked.
+    pub seam_sweeps: u32,
 }
 
 impl Default for BakeSettings {
     fn default() -> Self {
-        Self { threads: None, tile_size: 64, relative_eps: 1e-4 }
+        Self { threads: None, tile_size: 64, relative_eps: 1e-4, seam_sweeps: 8 }
     }
 }
 
@@ -47,7 +50,8 @@ pub struct BakeReport {
     pub vertices_out: usize,
     pub tiles: usize,
     pub threads: usize,
-    /// Chart-border edges stitched after the bake (chart atlases).
+    /// Smooth chart-border edges stitched after the bake (chart atlases), within and across
+    /// pages; 0 when stitching is off.
     pub seam_edges: usize,
     pub bvh_seconds: f64,
     /// Wall time of the whole bake (BVH build included).
@@ -127,7 +131,7 @@ fn bake_in_pool(
         report.baked_texels += baked;
         report.rays += rays;
     }
-    report.seam_edges = crate::seams::stitch(atlas, &mut pages, 8);
+    report.seam_edges = crate::seams::stitch(atlas, &mut pages, settings.seam_sweeps);
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
 }
