@@ -53,6 +53,8 @@ pub struct Atlas {
     pub charts: usize,
     /// Texels whose square overlaps a triangle footprint, over all pages.
     pub covered_texels: u64,
+    /// From-file mode: the check of the file's TEXCOORD_1 (also when it fell back).
+    pub uv2: Option<crate::Uv2Report>,
 }
 
 impl Atlas {
@@ -113,7 +115,13 @@ pub fn covered_texels(width: u32, height: u32, footprints: &[[Vec2; 3]]) -> u64 
 
 /// Calls `f(x, y)` for every texel whose open square overlaps triangle `t` (separating axes:
 /// the two texel axes, then the three edges; touching is not overlapping).
-pub fn for_covered(t: &[Vec2; 3], mut f: impl FnMut(i32, i32)) {
+pub fn for_covered(t: &[Vec2; 3], f: impl FnMut(i32, i32)) {
+    for_covered_inset(t, 0.0, f)
+}
+
+/// [`for_covered`] with each square shrunk by `inset` texels on every side, so that slivers
+/// thinner than `inset` (float noise at a texel border) do not cover a texel.
+pub fn for_covered_inset(t: &[Vec2; 3], inset: f32, mut f: impl FnMut(i32, i32)) {
     let lo = t[0].min(t[1]).min(t[2]);
     let hi = t[0].max(t[1]).max(t[2]);
     if !(lo.is_finite() && hi.is_finite()) {
@@ -123,21 +131,21 @@ pub fn for_covered(t: &[Vec2; 3], mut f: impl FnMut(i32, i32)) {
     let (x1, y1) = (hi.x.ceil() as i32 - 1, hi.y.ceil() as i32 - 1);
     for y in y0..=y1 {
         for x in x0..=x1 {
-            if square_overlaps(t, x as f32, y as f32) {
+            if square_overlaps(t, x as f32 + inset, y as f32 + inset, 1.0 - 2.0 * inset) {
                 f(x, y);
             }
         }
     }
 }
 
-fn square_overlaps(t: &[Vec2; 3], x: f32, y: f32) -> bool {
+fn square_overlaps(t: &[Vec2; 3], x: f32, y: f32, side: f32) -> bool {
     let lo = t[0].min(t[1]).min(t[2]);
     let hi = t[0].max(t[1]).max(t[2]);
-    if lo.x >= x + 1.0 || hi.x <= x || lo.y >= y + 1.0 || hi.y <= y {
+    if lo.x >= x + side || hi.x <= x || lo.y >= y + side || hi.y <= y {
         return false;
     }
     let corners =
-        [Vec2::new(x, y), Vec2::new(x + 1.0, y), Vec2::new(x, y + 1.0), Vec2::new(x + 1.0, y + 1.0)];
+        [Vec2::new(x, y), Vec2::new(x + side, y), Vec2::new(x, y + side), Vec2::new(x + side, y + side)];
     for e in 0..3 {
         let (p, q, r) = (t[e], t[(e + 1) % 3], t[(e + 2) % 3]);
         let side = (q - p).perp_dot(r - p);

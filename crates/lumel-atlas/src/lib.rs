@@ -5,10 +5,12 @@
 //! Depends on the scene model only; never on the baker or the renderer.
 
 pub mod charts;
+pub mod from_file;
 pub mod grid;
 pub mod layout;
 
 pub use charts::ChartSettings;
+pub use from_file::{FromFileSettings, OnInvalid, Uv2Report};
 pub use grid::{grid_cells_per_side, GridSettings};
 pub use layout::{Atlas, Page, TexelSample};
 
@@ -21,6 +23,8 @@ pub enum AtlasSettings {
     Grid(GridSettings),
     /// Charts of bounded normal deviation, flattened and packed by shape; bilinear.
     Charts(ChartSettings),
+    /// The file's own lightmap UV (TEXCOORD_1), checked and kept; bilinear.
+    FromFile(FromFileSettings),
 }
 
 impl Default for AtlasSettings {
@@ -34,6 +38,7 @@ pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasErr
     match settings {
         AtlasSettings::Grid(g) => grid::layout(scene, g),
         AtlasSettings::Charts(c) => charts::layout(scene, c),
+        AtlasSettings::FromFile(f) => from_file::layout(scene, f),
     }
 }
 
@@ -50,4 +55,8 @@ pub enum AtlasError {
     TooManyTexels { texels: u64, max: u64, texel_size: f32 },
     #[error("a triangle needs {need} texels but pages are at most {max}; raise --texel-size")]
     ChartTooLarge { need: u32, max: u32 },
+    /// The file's TEXCOORD_1 failed the check (`--uv2 from-file`); the report names the file,
+    /// the meshes and their problems.
+    #[error("{0}")]
+    InvalidUv2(Box<Uv2Report>),
 }

@@ -51,6 +51,8 @@ pub fn run(which: BenchCommand) -> Result<()> {
             };
             let opts = crate::BakeOptions {
                 atlas: "grid".into(),
+                uv2: crate::Uv2Source::Generate,
+                uv2_invalid: crate::Uv2Invalid::Error,
                 texel_size: None,
                 max_page_size: 2048,
                 atlas_size: None,

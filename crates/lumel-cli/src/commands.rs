@@ -1,10 +1,12 @@
 //! The commands that load, bake, write and render scenes.
 
 use crate::progress::BakeProgress;
-use crate::{BakeArgs, BakeOptions, CameraArgs, DemoArgs, InfoArgs, RenderArgs, ViewArgs};
+use crate::{
+    BakeArgs, BakeOptions, CameraArgs, DemoArgs, InfoArgs, RenderArgs, Uv2Invalid, Uv2Source, ViewArgs,
+};
 use anyhow::{bail, Context, Result};
 use glam::Vec3;
-use lumel_atlas::{AtlasSettings, ChartSettings, GridSettings};
+use lumel_atlas::{Atlas, AtlasSettings, ChartSettings, FromFileSettings, GridSettings, OnInvalid};
 use lumel_bake::{BakeReport, BakeSettings};
 use lumel_render::{RenderOptions, ViewerOptions};
 use lumel_scene::{atomic, gltf_export, hdr, Camera, Scene};
@@ -12,6 +14,24 @@ use std::path::{Path, PathBuf};
 
 impl BakeOptions {
     pub fn atlas_settings(&self) -> Result<AtlasSettings> {
+        let generated = self.generated_settings()?;
+        if self.uv2 == Uv2Source::Generate {
+            return Ok(generated);
+        }
+        self.check_texel_options()?;
+        Ok(AtlasSettings::FromFile(FromFileSettings {
+            texel_size: self.texel_size,
+            max_page_size: self.max_page_size,
+            on_invalid: match self.uv2_invalid {
+                Uv2Invalid::Error => OnInvalid::Error,
+                Uv2Invalid::Fallback => OnInvalid::Fallback(Box::new(generated)),
+            },
+            ..Default::default()
+        }))
+    }
+
+    /// The layout `--atlas` names.
+    fn generated_settings(&self) -> Result<AtlasSettings> {
         match self.atlas.as_str() {
             "grid" => Ok(AtlasSettings::Grid(GridSettings {
                 atlas_size: self.atlas_size,
@@ -19,12 +39,7 @@ impl BakeOptions {
                 ..Default::default()
             })),
             "charts" => {
-                if let Some(t) = self.texel_size.filter(|t| !(t.is_finite() && *t > 0.0)) {
-                    bail!("--texel-size {t}: expected a positive number of metres per texel");
-                }
-                if self.max_page_size < 16 {
-                    bail!("--max-page-size {}: expected at least 16 texels", self.max_page_size);
-                }
+                self.check_texel_options()?;
                 Ok(AtlasSettings::Charts(ChartSettings {
                     texel_size: self.texel_size,
                     max_page_size: self.max_page_size,
@@ -33,6 +48,16 @@ impl BakeOptions {
             }
             other => bail!("unknown atlas mode '{other}' (available: charts, grid)"),
         }
+    }
+
+    fn check_texel_options(&self) -> Result<()> {
+        if let Some(t) = self.texel_size.filter(|t| !(t.is_finite() && *t > 0.0)) {
+            bail!("--texel-size {t}: expected a positive number of metres per texel");
+        }
+        if self.max_page_size < 16 {
+            bail!("--max-page-size {}: expected at least 16 texels", self.max_page_size);
+        }
+        Ok(())
     }
 
     pub fn bake_settings(&self) -> BakeSettings {
@@ -45,15 +70,25 @@ pub fn load(spec: &str) -> Result<Scene> {
     Ok(lumel_scene::load(spec)?)
 }
 
+/// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.
+pub fn layout(scene: &Scene, opts: &BakeOptions) -> Result<Atlas> {
+    let atlas = lumel_atlas::layout(scene, &opts.atlas_settings()?)?;
+    for w in atlas.uv2.iter().flat_map(|r| r.warning_lines()) {
+        eprintln!("warning: {w}");
+    }
+    Ok(atlas)
+}
+
 /// Lays out and bakes a scene with a progress bar.
 pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeReport)> {
+    let atlas = layout(scene, opts)?;
     let progress = BakeProgress::new(opts.quiet);
-    let result =
-        lumel_bake::bake_scene(scene, &opts.atlas_settings()?, &opts.bake_settings(), &|done, total| {
-            progress.update(done, total)
-        });
+    let result = lumel_bake::bake(&atlas, &opts.bake_settings(), &|done, total| progress.update(done, total));
     progress.finish();
-    Ok(result?)
+    let (pages, mut report) = result?;
+    report.vertices_in = atlas.vertices_in;
+    report.vertices_out = atlas.vertices_out;
+    Ok((lumel_bake::baked_scene(&atlas, pages), report))
 }
 
 fn is_baked(scene: &Scene) -> bool {
@@ -241,10 +276,10 @@ pub fn demo(a: DemoArgs) -> Result<()> {
 pub fn info(a: InfoArgs) -> Result<()> {
     let scene = load(&a.scene)?;
     let start = std::time::Instant::now();
-    let atlas = lumel_atlas::layout(&scene, &a.bake.atlas_settings()?)?;
+    let atlas = layout(&scene, &a.bake)?;
     let layout_seconds = start.elapsed().as_secs_f64();
     let texels: u64 = atlas.pages.iter().map(|p| p.texel_count() as u64).sum();
-    let info = serde_json::json!({
+    let mut info = serde_json::json!({
         "scene": scene.name,
         "triangles": scene.triangle_count(),
         "degenerate_triangles": scene.degenerate_triangles,
@@ -254,7 +289,12 @@ pub fn info(a: InfoArgs) -> Result<()> {
         "batches": atlas.scene.meshes.len(),
         "pages": atlas.pages.len(),
         "page_sizes": atlas.pages.iter().map(|p| format!("{}x{}", p.width, p.height)).collect::<Vec<_>>(),
-        "atlas": a.bake.atlas,
+        "uv2": match &atlas.uv2 {
+            None => "generate".to_string(),
+            Some(r) if r.fell_back => "generate (fallback: the file's TEXCOORD_1 failed the check)".into(),
+            Some(_) => "from-file (TEXCOORD_1)".into(),
+        },
+        "atlas": if atlas.uv2.as_ref().is_some_and(|r| !r.fell_back) { "from-file" } else { a.bake.atlas.as_str() },
         "charts": atlas.charts,
         "texels": texels,
         "covered_texels": atlas.covered_texels,
@@ -263,6 +303,10 @@ pub fn info(a: InfoArgs) -> Result<()> {
         "vertices_in": atlas.vertices_in,
         "vertices_out": atlas.vertices_out,
     });
+    if let (Some(r), Some(map)) = (&atlas.uv2, info.as_object_mut()) {
+        map.insert("uv2_check".into(), r.summary().into());
+        map.insert("uv2_problems".into(), r.lines().into());
+    }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&info)?);
     } else if let Some(map) = info.as_object() {

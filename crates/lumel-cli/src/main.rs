@@ -4,7 +4,7 @@ mod bench;
 mod commands;
 mod progress;
 
-use clap::{Args, Parser, Subcommand};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -45,10 +45,24 @@ pub struct BakeOptions {
     /// G.L: one cell per triangle, nearest).
     #[arg(long, default_value = "charts")]
     pub atlas: String,
-    /// Charts: world units (metres) per texel; automatic (about 1M texels) by default.
+    /// Lightmap UV (TEXCOORD_1): `generate` lays it out with --atlas; `from-file` keeps the
+    /// file's own TEXCOORD_1 (e.g. Blender's Lightmap Pack) after checking it: every mesh needs
+    /// one, with finite UVs in [0,1], no zero-area and no overlapping triangles (errors), and
+    /// islands at least about 2 texels apart at the page size (a warning). Meshes of a material
+    /// share a page unless their UVs overlap each other. A page keeps the size of the lightmap
+    /// the file already has unless --texel-size is given; otherwise it follows the texel size
+    /// and the ratio of 3D to UV area, clamped to --max-page-size.
+    #[arg(long, value_enum, default_value_t = Uv2Source::Generate)]
+    pub uv2: Uv2Source,
+    /// With --uv2 from-file, when TEXCOORD_1 fails the check: `error` stops, naming the file, the
+    /// meshes and the problems; `fallback` prints a warning and lays the scene out with --atlas.
+    #[arg(long, value_enum, default_value_t = Uv2Invalid::Error)]
+    pub uv2_invalid: Uv2Invalid,
+    /// Charts and from-file: world units (metres) per texel; automatic (about 1M texels, or
+    /// from-file: the file's lightmap size) by default.
     #[arg(long)]
     pub texel_size: Option<f32>,
-    /// Charts: largest page side in texels.
+    /// Charts and from-file: largest page side in texels.
     #[arg(long, default_value_t = 2048)]
     pub max_page_size: u32,
     /// Grid: texels per side of each G.L page (a power of two); automatic by default.
@@ -63,6 +77,20 @@ pub struct BakeOptions {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// Where the lightmap UV comes from.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Uv2Source {
+    Generate,
+    FromFile,
+}
+
+/// What `--uv2 from-file` does with a TEXCOORD_1 that fails the check.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Uv2Invalid {
+    Error,
+    Fallback,
 }
 
 #[derive(Args)]

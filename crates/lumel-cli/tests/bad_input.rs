@@ -10,8 +10,15 @@ fn lumel(args: &[&str]) -> (bool, String) {
 
 /// Runs `lumel bake <input> -o out.glb` and checks the failure is clean.
 fn assert_bake_fails(dir: &Path, input: &Path, expect: &[&str]) {
+    assert_bake_fails_with(dir, input, &[], expect)
+}
+
+/// [`assert_bake_fails`] with more arguments.
+fn assert_bake_fails_with(dir: &Path, input: &Path, extra: &[&str], expect: &[&str]) {
     let out = dir.join("out.glb");
-    let (ok, err) = lumel(&["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"]);
+    let mut args = vec!["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"];
+    args.extend(extra);
+    let (ok, err) = lumel(&args);
     assert!(!ok, "bake of {} should fail", input.display());
     let name = input.file_name().unwrap().to_str().unwrap();
     assert!(err.contains(name), "error should name {name}: {err}");
@@ -152,4 +159,58 @@ fn unknown_builtin_and_bad_flags() {
 fn a_texel_size_too_small_for_the_scene_is_refused() {
     let (ok, err) = lumel(&["info", "builtin:cornell", "--texel-size", "0.00001"]);
     assert!(!ok && err.contains("--texel-size") && err.contains("texels"), "{err}");
+}
+
+/// A 1 m quad named "Floor" whose two triangles lie on each other in TEXCOORD_1.
+fn overlapping_uv1_gltf(dir: &Path) -> std::path::PathBuf {
+    let mut b = Vec::new();
+    for v in [[0.0f32, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 0.0], [0.0, 1.0, 0.0]] {
+        b.extend(v.iter().flat_map(|c| c.to_le_bytes()));
+    }
+    for uv in [[0.1f32, 0.1], [0.9, 0.1], [0.9, 0.9], [0.9, 0.1]] {
+        b.extend(uv.iter().flat_map(|c| c.to_le_bytes()));
+    }
+    for i in [0u32, 1, 2, 0, 2, 3] {
+        b.extend(i.to_le_bytes());
+    }
+    write(dir, "floor.bin", &b);
+    let json = r#"{"asset":{"version":"2.0"},"scene":0,"scenes":[{"nodes":[0]}],"nodes":[{"mesh":0}],
+"meshes":[{"name":"Floor","primitives":[{"attributes":{"POSITION":0,"TEXCOORD_1":1},"indices":2}]}],
+"accessors":[{"bufferView":0,"componentType":5126,"count":4,"type":"VEC3","min":[0,0,0],"max":[1,1,0]},
+{"bufferView":1,"componentType":5126,"count":4,"type":"VEC2"},
+{"bufferView":2,"componentType":5125,"count":6,"type":"SCALAR"}],
+"bufferViews":[{"buffer":0,"byteOffset":0,"byteLength":48},{"buffer":0,"byteOffset":48,"byteLength":32},
+{"buffer":0,"byteOffset":80,"byteLength":24}],
+"buffers":[{"byteLength":104,"uri":"floor.bin"}]}"#;
+    write(dir, "overlap.gltf", json.as_bytes())
+}
+
+#[test]
+fn overlapping_texcoord_1_is_refused_with_uv2_from_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = overlapping_uv1_gltf(dir.path());
+    assert_bake_fails_with(dir.path(), &p, &["--uv2", "from-file"], &["overlap", "'Floor'", "TEXCOORD_1"]);
+    // Render refuses it the same way before opening a GPU.
+    let png = dir.path().join("x.png");
+    let (ok, err) =
+        lumel(&["render", p.to_str().unwrap(), "--uv2", "from-file", "-o", png.to_str().unwrap()]);
+    assert!(!ok && err.contains("overlap.gltf") && err.contains("overlap"), "{err}");
+    assert!(!png.exists());
+}
+
+#[test]
+fn overlapping_texcoord_1_falls_back_to_charts_with_a_warning() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = overlapping_uv1_gltf(dir.path());
+    let out = dir.path().join("out.glb");
+    let args = ["bake", p.to_str().unwrap(), "--uv2", "from-file", "--uv2-invalid", "fallback", "-q"];
+    let (ok, err) = lumel(&[&args[..], &["-o", out.to_str().unwrap()]].concat());
+    assert!(ok, "{err}");
+    assert!(err.contains("warning:") && err.contains("overlap.gltf") && err.contains("overlap"), "{err}");
+    assert!(out.exists());
+    // The default (generated UV2) never reads TEXCOORD_1.
+    let (ok, err) = lumel(&["bake", p.to_str().unwrap(), "-q", "-o", out.to_str().unwrap()]);
+    assert!(ok && !err.contains("warning"), "{err}");
+    let (ok, err) = lumel(&["info", p.to_str().unwrap(), "--uv2", "sideways"]);
+    assert!(!ok && err.contains("from-file"), "{err}");
 }
