@@ -61,6 +61,7 @@ fn point_light(position: Vec3, intensity: f32) -> Light {
         range: None,
         position,
         direction: Vec3::NEG_Y,
+        radius: 0.0,
     }
 }
 

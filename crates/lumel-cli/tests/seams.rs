@@ -72,6 +72,7 @@ fn plane(split: Split) -> Scene {
         range: None,
         position: Vec3::new(0.5, 0.5, 0.3),
         direction: Vec3::NEG_Y,
+        radius: 0.0,
     };
     Scene { name: format!("plane {split:?}"), meshes, materials, lights: vec![light], ..Default::default() }
 }

@@ -153,20 +153,28 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
 
     let mut lights = Vec::new();
     for l in &scene.lights {
-        let mut light = json!({ "name": l.name, "color": l.color.to_array(), "intensity": l.intensity });
-        light["type"] = json!(match l.kind {
+        let rotation = Quat::from_rotation_arc(Vec3::NEG_Z, l.direction.normalize_or(Vec3::NEG_Z));
+        let kind = match l.kind {
             LightKind::Point => "point",
             LightKind::Spot { .. } => "spot",
             LightKind::Directional => "directional",
-        });
+            LightKind::Rect { .. } | LightKind::Disk { .. } => {
+                nodes.push(area_light_node(l, rotation));
+                continue;
+            }
+        };
+        let mut light = json!({ "name": l.name, "color": l.color.to_array(), "intensity": l.intensity });
+        light["type"] = json!(kind);
         if let LightKind::Spot { inner_cone, outer_cone } = l.kind {
             light["spot"] = json!({ "innerConeAngle": inner_cone, "outerConeAngle": outer_cone });
         }
         if let Some(r) = l.range {
             light["range"] = json!(r);
         }
+        if l.radius > 0.0 {
+            light["extras"] = json!({ "lumel_radius": l.radius });
+        }
         lights.push(light);
-        let rotation = Quat::from_rotation_arc(Vec3::NEG_Z, l.direction.normalize_or(Vec3::NEG_Z));
         nodes.push(json!({
             "name": l.name,
             "translation": l.position.to_array(),
@@ -432,4 +440,32 @@ fn validate(scene: &Scene, path: &Path) -> Result<()> {
         }
     }
     Ok(())
+}
+
+/// An area light as a node whose extras describe it (glTF has no area lights): emits along
+/// the node's −Z, a rectangle's width along its +X.
+fn area_light_node(l: &crate::Light, rotation: Quat) -> serde_json::Value {
+    let mut area = json!({ "color": l.color.to_array(), "luminance": l.intensity });
+    let rotation = match l.kind {
+        LightKind::Rect { width, height, right } => {
+            area["type"] = json!("rect");
+            area["width"] = json!(width);
+            area["height"] = json!(height);
+            // The node's −Z along the light's direction, its +X along `right`.
+            let z = -l.direction.normalize_or(Vec3::NEG_Z);
+            Quat::from_mat3(&Mat3::from_cols(right, z.cross(right), z))
+        }
+        LightKind::Disk { radius } => {
+            area["type"] = json!("disk");
+            area["radius"] = json!(radius);
+            rotation
+        }
+        _ => rotation,
+    };
+    json!({
+        "name": l.name,
+        "translation": l.position.to_array(),
+        "rotation": rotation.normalize().to_array(),
+        "extras": { "lumel_area_light": area },
+    })
 }

@@ -84,6 +84,7 @@ pub(crate) fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> 
                     height: size.height().try_into().unwrap_or(u32::MAX),
                     texels: vec![[0.0; 3]; n.unwrap_or(0)],
                     filter: LightmapFilter::Nearest,
+                    ao: None,
                 }
             },
             |lm: &mut Lightmap, pos, (r, g, b): (f32, f32, f32)| {

@@ -24,6 +24,8 @@ pub struct Scene {
     pub cameras: Vec<Camera>,
     /// Baked lightmap pages (the paper's G.L), referenced by [`Material::lightmap`].
     pub lightmaps: Vec<Lightmap>,
+    /// Light from the sky; `None` is black.
+    pub sky: Option<Sky>,
     /// Triangles dropped on import because their area was zero.
     pub degenerate_triangles: usize,
     /// Primitives skipped on import because they are points or lines.
@@ -159,6 +161,11 @@ pub enum LightKind {
     Spot { inner_cone: f32, outer_cone: f32 },
     /// Intensity in lux.
     Directional,
+    /// A one-sided rectangle centred on `position`, emitting towards `direction`, `width` along
+    /// `right` (unit, perpendicular to `direction`); intensity is its luminance in cd/m².
+    Rect { width: f32, height: f32, right: Vec3 },
+    /// A one-sided disk centred on `position`, emitting towards `direction`; luminance in cd/m².
+    Disk { radius: f32 },
 }
 
 #[derive(Clone, Debug)]
@@ -174,6 +181,68 @@ pub struct Light {
     pub position: Vec3,
     /// Unit direction the light travels (the node's −Z), for spot and directional lights.
     pub direction: Vec3,
+    /// Size for soft shadows; 0 is sharp. Point and spot: radius in metres of the emitting
+    /// sphere (a sphere light, intensity still in candela); directional: angular radius in
+    /// radians of the source disc (the sun's is 0.0047). Unused by area lights.
+    pub radius: f32,
+}
+
+impl Default for Light {
+    fn default() -> Self {
+        Self {
+            name: String::new(),
+            kind: LightKind::Point,
+            color: Vec3::ONE,
+            intensity: 1.0,
+            range: None,
+            position: Vec3::ZERO,
+            direction: Vec3::NEG_Z,
+            radius: 0.0,
+        }
+    }
+}
+
+/// Light arriving from infinitely far away in every direction not blocked by the scene.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Sky {
+    /// The same radiance (cd/m², linear RGB) from every direction: E = π·L on open ground.
+    Uniform(Vec3),
+    /// An equirectangular radiance map (cd/m² after `intensity`), laid out as
+    /// [`EnvironmentMap::direction`] says; row 0 looks straight up (+Y).
+    Map(EnvironmentMap),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct EnvironmentMap {
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<[f32; 3]>,
+    pub intensity: f32,
+}
+
+impl EnvironmentMap {
+    /// The unit direction at the centre of texel-space point (u, v) ∈ [0,1]²: u = 0 at −X
+    /// turning through −Z, +X, +Z (φ = 2πu − π about +Y), v = 0 straight up.
+    pub fn direction(u: f32, v: f32) -> Vec3 {
+        let phi = std::f32::consts::TAU * u - std::f32::consts::PI;
+        let theta = std::f32::consts::PI * v;
+        Vec3::new(-theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+    }
+
+    /// The (u, v) of a unit direction, inverse of [`EnvironmentMap::direction`].
+    pub fn uv(d: Vec3) -> (f32, f32) {
+        let theta = d.y.clamp(-1.0, 1.0).acos();
+        let phi = d.z.atan2(-d.x);
+        ((phi + std::f32::consts::PI) / std::f32::consts::TAU, theta / std::f32::consts::PI)
+    }
+
+    /// Radiance towards direction `d` (nearest texel).
+    pub fn radiance(&self, d: Vec3) -> Vec3 {
+        let (u, v) = Self::uv(d);
+        let x = ((u * self.width as f32) as u32).min(self.width - 1);
+        let y = ((v * self.height as f32) as u32).min(self.height - 1);
+        Vec3::from(self.texels[(y * self.width + x) as usize]) * self.intensity
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -228,11 +297,13 @@ pub struct Lightmap {
     pub height: u32,
     pub texels: Vec<[f32; 3]>,
     pub filter: LightmapFilter,
+    /// Ambient occlusion per texel (1 open, 0 fully occluded), when baked: same layout.
+    pub ao: Option<Vec<f32>>,
 }
 
 impl Lightmap {
     pub fn new(width: u32, height: u32, filter: LightmapFilter) -> Self {
-        Self { width, height, texels: vec![[0.0; 3]; (width * height) as usize], filter }
+        Self { width, height, texels: vec![[0.0; 3]; (width * height) as usize], filter, ao: None }
     }
 
     pub fn get(&self, x: u32, y: u32) -> [f32; 3] {

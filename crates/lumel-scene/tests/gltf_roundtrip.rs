@@ -90,11 +90,22 @@ fn scene() -> Scene {
         range: None,
         position,
         direction: direction.normalize(),
+        radius: 0.0,
     };
     let mut point = light("bulb", LightKind::Point, 120.0, Vec3::new(0.0, 1.5, 0.0), Vec3::NEG_Z);
     point.range = Some(10.0);
+    point.radius = 0.05;
+    let panel = LightKind::Rect { width: 0.6, height: 0.25, right: Vec3::new(0.0, 0.0, 1.0) };
     let lights = vec![
         point,
+        light("panel", panel, 2000.0, Vec3::new(0.5, 2.5, 0.0), Vec3::NEG_Y),
+        light(
+            "disk",
+            LightKind::Disk { radius: 0.2 },
+            800.0,
+            Vec3::new(-0.5, 2.0, 1.0),
+            Vec3::new(0.3, -1.0, 0.1),
+        ),
         light(
             "spot",
             LightKind::Spot { inner_cone: 0.3, outer_cone: 0.6 },
@@ -181,10 +192,18 @@ fn glb_round_trip_keeps_everything() {
     assert!((r1.intensity - 2.0).abs() < 1e-6);
 
     // Lights and camera.
-    assert_eq!(back.lights.len(), 3);
+    assert_eq!(back.lights.len(), 5);
     for (a, b) in original.lights.iter().zip(&back.lights) {
         assert_eq!(a.name, b.name);
-        assert_eq!(a.kind, b.kind);
+        match (a.kind, b.kind) {
+            (LightKind::Rect { width, height, right }, LightKind::Rect { width: w, height: h, right: r }) => {
+                assert!((width - w).abs() < 1e-6 && (height - h).abs() < 1e-6, "{w} × {h}");
+                assert!(close(right, r, 1e-5), "{right} vs {r}");
+            }
+            (LightKind::Disk { radius }, LightKind::Disk { radius: r }) => assert!((radius - r).abs() < 1e-6),
+            (ka, kb) => assert_eq!(ka, kb),
+        }
+        assert_eq!(a.radius, b.radius);
         assert_eq!(a.intensity, b.intensity);
         assert_eq!(a.color, b.color);
         assert_eq!(a.range, b.range);

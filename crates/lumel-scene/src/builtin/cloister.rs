@@ -319,6 +319,7 @@ pub fn scene() -> Scene {
         range: None,
         position: Vec3::ZERO,
         direction: v(-az.sin() * el.cos(), -el.sin(), -az.cos() * el.cos()).normalize(),
+        radius: 0.0,
     };
     let lantern = |name: &str, position: Vec3| Light {
         name: name.into(),
@@ -328,6 +329,7 @@ pub fn scene() -> Scene {
         range: None,
         position,
         direction: -Vec3::Y,
+        radius: 0.0,
     };
     let mid = (ARCADE + BACK) / 2.0;
     let lights = vec![

@@ -178,6 +178,7 @@ pub fn scene(n: u32) -> Scene {
                     LIGHT_MIN.z + size.z * f(j),
                 ),
                 direction: -Vec3::Y,
+                radius: 0.0,
             });
         }
     }

@@ -5,6 +5,7 @@
 
 mod buffers;
 pub(crate) mod geometry;
+mod lights;
 mod materials;
 
 use crate::{Camera, Light, LightKind, Material, Mesh, Result, Scene, SceneError};
@@ -155,7 +156,13 @@ impl Walk<'_> {
                 range: light.range(),
                 position,
                 direction: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
+                radius: lights::punctual_radius(self.json, light.index())
+                    .map_err(|m| SceneError::invalid(self.path, m))?,
             });
+        }
+        let area = lights::area_light(self.json, node.index(), &node_name, world);
+        if let Some(light) = area.map_err(|m| SceneError::invalid(self.path, m))? {
+            scene.lights.push(light);
         }
         if let Some(camera) = node.camera() {
             if let gltf::camera::Projection::Perspective(p) = camera.projection() {
