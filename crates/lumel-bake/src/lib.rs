@@ -6,8 +6,10 @@ pub mod bake;
 pub mod bench;
 pub mod bvh;
 pub mod direct;
+pub mod geometry;
 pub mod pipeline;
 pub mod seams;
+pub mod shading;
 pub mod surface;
 pub mod tiles;
 

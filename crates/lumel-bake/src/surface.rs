@@ -15,9 +15,13 @@ pub struct SurfacePoint {
 impl SurfacePoint {
     /// Interpolates the batch mesh at a texel's sample point.
     pub fn at(mesh: &Mesh, sample: &TexelSample) -> Self {
-        let i = sample.triangle as usize * 3;
+        Self::on(mesh, sample.triangle as usize, sample.bary)
+    }
+
+    /// Interpolates triangle `triangle` of `mesh` at barycentrics `w` (of vertices 0, 1, 2).
+    pub fn on(mesh: &Mesh, triangle: usize, w: [f32; 3]) -> Self {
+        let i = triangle * 3;
         let v = [0, 1, 2].map(|c| mesh.indices[i + c] as usize);
-        let w = sample.bary;
         let position = (0..3).map(|c| mesh.positions[v[c]] * w[c]).sum::<Vec3>();
         let shading = (0..3).map(|c| mesh.normals[v[c]] * w[c]).sum::<Vec3>();
         let [a, b, c] = v.map(|i| mesh.positions[i]);
