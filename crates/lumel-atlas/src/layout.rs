@@ -90,12 +90,37 @@ impl Page {
 
     /// The surface point texel (x, y) is baked at, or `None` for texels no triangle owns.
     pub fn sample(&self, x: u32, y: u32) -> Option<TexelSample> {
-        let triangle = self.owner(x, y)?;
-        let [a, b, c] = self.footprints[triangle as usize];
-        let p = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-        let bary = barycentric(p, a, b, c);
-        let inside = bary.iter().all(|&w| w >= 0.0);
-        let bary = if inside { bary } else { barycentric(closest_point(p, a, b, c), a, b, c) };
+        self.sample_at(x, y, Vec2::splat(0.5))
+    }
+
+    /// The surface point of texel (x, y) at `offset` ∈ [0,1]² within the texel (the centre is
+    /// (0.5, 0.5)): on the owning triangle, or on the chart triangle of a neighbouring texel
+    /// that contains it, else clamped onto the owning triangle.
+    pub fn sample_at(&self, x: u32, y: u32, offset: Vec2) -> Option<TexelSample> {
+        let owner = self.owner(x, y)?;
+        let p = Vec2::new(x as f32, y as f32) + offset;
+        let inside = |t: u32| {
+            let [a, b, c] = self.footprints[t as usize];
+            let bary = barycentric(p, a, b, c);
+            bary.iter().all(|&w| w >= 0.0).then_some(bary)
+        };
+        let mut found = inside(owner).map(|b| (owner, b));
+        if found.is_none() {
+            if let Ownership::Raster { chart, .. } = &self.ownership {
+                let near = (-1i32..=1).flat_map(|dy| (-1i32..=1).map(move |dx| (dx, dy)));
+                found = near
+                    .filter_map(|(dx, dy)| self.owner(x.checked_add_signed(dx)?, y.checked_add_signed(dy)?))
+                    .filter(|&t| t != owner && chart[t as usize] == chart[owner as usize])
+                    .find_map(|t| inside(t).map(|b| (t, b)));
+            }
+        }
+        let (triangle, bary, inside) = match found {
+            Some((t, b)) => (t, b, true),
+            None => {
+                let [a, b, c] = self.footprints[owner as usize];
+                (owner, barycentric(closest_point(p, a, b, c), a, b, c), false)
+            }
+        };
         Some(TexelSample { triangle, bary: pull_inside(bary), inside })
     }
 }

@@ -1,12 +1,16 @@
-//! The bake driver: builds the BVH, walks every tile's texels in parallel, assembles pages.
+//! The bake driver: builds the BVH, runs the integrator's passes (direct light, then one per
+//! bounce) over every tile's texels in parallel, assembles pages, fills texels inside
+//! geometry, stitches seams.
 //!
-//! Output is deterministic: each texel depends only on its own sample point, so the bytes are
-//! identical whatever the thread count or tile order.
+//! Output is deterministic: each texel depends only on its own samples (hashed from its page,
+//! position and pass) and the previous pass, so the bytes are identical whatever the thread
+//! count or tile order.
 
-use crate::bvh::Bvh;
-use crate::direct::DirectContext;
-use crate::surface::SurfacePoint;
-use crate::tiles::{tiles, Tile};
+use crate::geometry::SceneGeometry;
+use crate::integrator::lights::DirectLight;
+use crate::integrator::{fill_invalid, Integrator, TexelResult};
+pub use crate::integrator::{AoSettings, Samples};
+use crate::tiles::tiles;
 use glam::Vec3;
 use lumel_atlas::Atlas;
 use lumel_scene::{Lightmap, Scene};
@@ -22,14 +26,50 @@ pub struct BakeSettings {
     pub tile_size: u32,
     /// Ray offset as a fraction of the scene's bounding-box diagonal.
     pub relative_eps: f32,
-    /// Relaxation sweeps of seam stitching after the bake (chart atlases, `seams.rs`);
+    /// Relaxation sweeps of seam stitching after the bake (chart atlases, `seams/`);
     /// 0 leaves chart borders as baked.
     pub seam_sweeps: u32,
+    /// Points per texel at which direct light is sampled (one sample of every light each).
+    pub direct_samples: Samples,
+    /// Diffuse bounces after direct light (0: direct only).
+    pub bounces: u32,
+    /// Gather rays per texel for each bounce.
+    pub indirect_samples: Samples,
+    /// Bake the AO channel.
+    pub ao: Option<AoSettings>,
+    /// Probe rays per texel deciding whether its point lies inside geometry (0: no test).
+    pub leak_probes: u32,
+    /// Emissive surfaces light the scene (sampled as area lights).
+    pub emissive_lights: bool,
 }
 
 impl Default for BakeSettings {
     fn default() -> Self {
-        Self { threads: None, tile_size: 64, relative_eps: 1e-4, seam_sweeps: 8 }
+        Self {
+            threads: None,
+            tile_size: 64,
+            relative_eps: 1e-4,
+            seam_sweeps: 8,
+            direct_samples: Samples { min: 4, max: 16, target: 0.05 },
+            bounces: 2,
+            indirect_samples: Samples { min: 8, max: 32, target: 0.15 },
+            ao: None,
+            leak_probes: 4,
+            emissive_lights: true,
+        }
+    }
+}
+
+impl BakeSettings {
+    /// The paper's bake: one point per texel, direct light from the scene's lights only.
+    pub fn direct_only() -> Self {
+        Self {
+            direct_samples: Samples { min: 1, max: 1, target: 0.0 },
+            bounces: 0,
+            leak_probes: 0,
+            emissive_lights: false,
+            ..Default::default()
+        }
     }
 }
 
@@ -45,6 +85,12 @@ pub struct BakeReport {
     /// Texels owned by a triangle (inside a footprint or filled).
     pub baked_texels: u64,
     pub rays: u64,
+    /// Samples taken over all texels and passes (points for direct light, rays for bounces).
+    pub samples: u64,
+    /// Diffuse bounces baked.
+    pub bounces: u32,
+    /// Texels whose point lies inside geometry, filled from their neighbours.
+    pub inside_texels: u64,
     /// Vertices before and after the atlas cloned shared ones.
     pub vertices_in: usize,
     pub vertices_out: usize,
@@ -86,81 +132,130 @@ fn bake_in_pool(
 ) -> Result<(Vec<Lightmap>, BakeReport), BakeError> {
     let start = Instant::now();
     let scene = &atlas.scene;
-    let bvh = Bvh::build(&world_triangles(scene));
+    let geo = SceneGeometry::new(scene, settings.relative_eps);
     let bvh_seconds = start.elapsed().as_secs_f64();
-    let diagonal = scene.bounds().map(|(lo, hi)| (hi - lo).length()).unwrap_or(1.0).max(1e-6);
-    let ctx = DirectContext {
-        bvh: &bvh,
-        lights: &scene.lights,
-        eps: diagonal * settings.relative_eps,
-        far: diagonal * 4.0,
+    let integrator = Integrator {
+        atlas,
+        geo: &geo,
+        direct: DirectLight::new(&geo, settings.emissive_lights),
+        direct_samples: settings.direct_samples,
+        indirect_samples: settings.indirect_samples,
+        ao: settings.ao,
+        leak_probes: settings.leak_probes,
     };
     let work = tiles(&atlas.pages, settings.tile_size);
-    let total = work.len() as u64;
+    let total = work.len() as u64 * (1 + settings.bounces as u64);
     let done = AtomicU64::new(0);
-    let results: Vec<(Vec<[f32; 3]>, u64, u64)> = work
-        .par_iter()
-        .map(|tile| {
-            let r = bake_tile(atlas, &ctx, tile);
-            progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-            r
-        })
-        .collect();
-
-    let mut pages: Vec<Lightmap> =
-        atlas.pages.iter().map(|p| Lightmap::new(p.width, p.height, p.filter)).collect();
     let mut report = BakeReport {
         triangles: scene.triangle_count(),
         degenerate_triangles: scene.degenerate_triangles,
         batches: scene.meshes.len(),
-        pages: pages.len(),
+        pages: atlas.pages.len(),
         texels: atlas.pages.iter().map(|p| p.texel_count() as u64).sum(),
         tiles: work.len(),
         threads: rayon::current_num_threads(),
+        bounces: settings.bounces,
         bvh_seconds,
         ..Default::default()
     };
-    for (tile, (texels, baked, rays)) in work.iter().zip(results) {
-        let page = &mut pages[tile.page as usize];
-        for row in 0..tile.height {
-            let dst = ((tile.y + row) * page.width + tile.x) as usize;
-            let src = (row * tile.width) as usize;
-            page.texels[dst..dst + tile.width as usize]
-                .copy_from_slice(&texels[src..src + tile.width as usize]);
+    let run_pass = |texel: &(dyn Fn(usize, u32, u32) -> Option<TexelResult> + Sync)| {
+        let results: Vec<Vec<Option<TexelResult>>> = work
+            .par_iter()
+            .map(|tile| {
+                let mut out = Vec::with_capacity((tile.width * tile.height) as usize);
+                for y in tile.y..tile.y + tile.height {
+                    for x in tile.x..tile.x + tile.width {
+                        out.push(texel(tile.page as usize, x, y));
+                    }
+                }
+                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+                out
+            })
+            .collect();
+        let mut pages: Vec<Vec<TexelResult>> =
+            atlas.pages.iter().map(|p| vec![TexelResult::default(); p.texel_count()]).collect();
+        for (tile, texels) in work.iter().zip(results) {
+            let page = &mut pages[tile.page as usize];
+            let width = atlas.pages[tile.page as usize].width;
+            for (k, r) in texels.into_iter().enumerate() {
+                let (x, y) = (tile.x + k as u32 % tile.width, tile.y + k as u32 / tile.width);
+                if let Some(r) = r {
+                    page[(y * width + x) as usize] = r;
+                }
+            }
         }
-        report.baked_texels += baked;
-        report.rays += rays;
+        pages
+    };
+    let to_lightmaps = |results: &[Vec<TexelResult>], base: Option<&[Lightmap]>| -> Vec<Lightmap> {
+        atlas
+            .pages
+            .iter()
+            .enumerate()
+            .map(|(pi, p)| {
+                let mut lm = Lightmap::new(p.width, p.height, p.filter);
+                for (i, r) in results[pi].iter().enumerate() {
+                    let under = base.map_or(Vec3::ZERO, |b| Vec3::from(b[pi].texels[i]));
+                    lm.texels[i] = (under + r.irradiance).to_array();
+                }
+                lm
+            })
+            .collect()
+    };
+
+    // Pass 0: direct light, AO, points inside geometry.
+    let first = run_pass(&|pi, x, y| integrator.direct_texel(pi, x, y));
+    let tally = |report: &mut BakeReport, results: &[Vec<TexelResult>]| {
+        for r in results.iter().flatten() {
+            report.rays += r.rays as u64;
+            report.samples += r.samples as u64;
+        }
+    };
+    tally(&mut report, &first);
+    report.baked_texels = atlas
+        .pages
+        .iter()
+        .map(|p| {
+            (0..p.texel_count() as u32).filter(|&i| p.owner(i % p.width, i / p.width).is_some()).count()
+                as u64
+        })
+        .sum();
+    let valid: Vec<Vec<bool>> = first
+        .iter()
+        .zip(&atlas.pages)
+        .map(|(r, p)| {
+            (0..r.len())
+                .map(|i| r[i].valid || p.owner(i as u32 % p.width, i as u32 / p.width).is_none())
+                .collect()
+        })
+        .collect();
+    report.inside_texels = valid.iter().flatten().filter(|v| !**v).count() as u64;
+    let direct = to_lightmaps(&first, None);
+    let mut pages = direct.clone();
+    fill(atlas, &mut pages, &valid);
+    // Passes 1..: one bounce each over the previous pass's pages.
+    for pass in 1..=settings.bounces {
+        let previous = pages;
+        let gathered = run_pass(&|pi, x, y| integrator.gather_texel(&previous, pass, pi, x, y));
+        tally(&mut report, &gathered);
+        pages = to_lightmaps(&gathered, Some(&direct));
+        fill(atlas, &mut pages, &valid);
+    }
+    for (pi, lm) in pages.iter_mut().enumerate() {
+        if settings.ao.is_some() {
+            lm.ao = Some(first[pi].iter().map(|r| r.ao).collect());
+        }
     }
     report.seam_edges = crate::seams::stitch(atlas, &mut pages, settings.seam_sweeps);
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
 }
 
-/// Irradiance of each texel of one tile (row-major), texels baked and rays cast.
-/// Shadow rays are traced one at a time in texel order: neighbouring texels' rays towards one
-/// light are coherent, and on the cloister this beats the BVH's interleaved stream (which wins
-/// on incoherent rays) by 1.4× (`lumel bench bake --threads 1`: 6.1–6.6 s against 8.8 s).
-fn bake_tile(atlas: &Atlas, ctx: &DirectContext, tile: &Tile) -> (Vec<[f32; 3]>, u64, u64) {
-    let page = &atlas.pages[tile.page as usize];
-    let mesh = &atlas.scene.meshes[page.batch];
-    let mut queries = Vec::new();
-    let mut owner = Vec::new();
-    let mut baked = 0;
-    for y in 0..tile.height {
-        for x in 0..tile.width {
-            let Some(sample) = page.sample(tile.x + x, tile.y + y) else { continue };
-            ctx.shadow_queries(&SurfacePoint::at(mesh, &sample), &mut queries);
-            owner.resize(queries.len(), y * tile.width + x);
-            baked += 1;
-        }
+/// Texels inside geometry take their chart neighbours' values.
+fn fill(atlas: &Atlas, pages: &mut [Lightmap], valid: &[Vec<bool>]) {
+    for ((page, lm), valid) in atlas.pages.iter().zip(pages.iter_mut()).zip(valid) {
+        let mut v = valid.clone();
+        fill_invalid(page, lm, &mut v, 16);
     }
-    let mut out = vec![Vec3::ZERO; (tile.width * tile.height) as usize];
-    for (q, &texel) in queries.iter().zip(&owner) {
-        if q.ray.tmax > 0.0 && !ctx.bvh.occluded(&q.ray) {
-            out[texel as usize] += q.irradiance;
-        }
-    }
-    (out.iter().map(Vec3::to_array).collect(), baked, queries.len() as u64)
 }
 
 /// Every triangle of the scene in world space, mesh by mesh.

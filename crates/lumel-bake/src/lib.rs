@@ -7,11 +7,12 @@ pub mod bench;
 pub mod bvh;
 pub mod direct;
 pub mod geometry;
+pub mod integrator;
 pub mod pipeline;
 pub mod seams;
 pub mod shading;
 pub mod surface;
 pub mod tiles;
 
-pub use bake::{bake, baked_scene, BakeError, BakeReport, BakeSettings};
+pub use bake::{bake, baked_scene, AoSettings, BakeError, BakeReport, BakeSettings, Samples};
 pub use pipeline::{bake_scene, PipelineError};

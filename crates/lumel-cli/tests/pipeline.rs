@@ -1,17 +1,17 @@
 //! The whole pipeline on the built-in scenes: bake, export, re-import, render.
 
-use lumel_atlas::{AtlasSettings, GridSettings};
+use lumel_atlas::{AtlasSettings, ChartSettings, GridSettings};
 use lumel_bake::BakeSettings;
 use lumel_render::{compare, render_offscreen, RenderOptions};
 use lumel_scene::{gltf_export, Scene};
 use std::path::Path;
 
-/// Bakes in grid mode: the committed reference was rendered from the G.L.
-fn bake(spec: &str) -> Scene {
-    let scene = lumel_scene::load(spec).unwrap();
+/// The paper's bake: the Cornell box lit by its 4×4 point grid, G.L grid, direct light only.
+fn bake_paper() -> Scene {
+    let scene = lumel_scene::builtin::cornell::scene(4);
     let grid = AtlasSettings::Grid(GridSettings::default());
     let (baked, report) =
-        lumel_bake::bake_scene(&scene, &grid, &BakeSettings::default(), &|_, _| {}).unwrap();
+        lumel_bake::bake_scene(&scene, &grid, &BakeSettings::direct_only(), &|_, _| {}).unwrap();
     assert_eq!(report.triangles, scene.triangle_count());
     assert_eq!(report.vertices_out, 3 * report.triangles, "grid mode clones every vertex");
     baked
@@ -19,7 +19,7 @@ fn bake(spec: &str) -> Scene {
 
 #[test]
 fn gltf_round_trip_keeps_triangles_uv2_and_texels() {
-    let baked = bake("builtin:cornell");
+    let baked = bake_paper();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cornell.glb");
     gltf_export::write_glb(&baked, &path).unwrap();
@@ -78,7 +78,7 @@ fn check_cornell(img: &image::RgbaImage, name: &str) -> std::path::PathBuf {
 /// Tolerance: PSNR ≥ 40 dB. Set LUMEL_UPDATE_REFERENCES=1 to rewrite the reference.
 #[test]
 fn cornell_box_matches_reference_render() {
-    let baked = bake("builtin:cornell");
+    let baked = bake_paper();
     let camera = baked.cameras[0].clone();
     let opts = RenderOptions { exposure: lumel_render::auto_exposure(&baked), ..Default::default() };
     let (img, stats) = render_offscreen(&baked, &camera, 256, 256, &opts).expect("a wgpu adapter (lavapipe)");
@@ -87,23 +87,19 @@ fn cornell_box_matches_reference_render() {
     check_cornell(&img, "cornell.png");
 }
 
-/// The Cornell box through the default chart atlas: bilinear pages, against its own committed
-/// reference (PSNR ≥ 40 dB) and close to the grid render (same lighting, other sampling).
+/// The Cornell box as lumel bakes it by default (chart atlas, bilinear pages, its area light,
+/// two diffuse bounces) at 5 mm texels, against its own committed reference (PSNR ≥ 40 dB).
 #[test]
 fn cornell_box_in_chart_mode_matches_its_reference() {
     let scene = lumel_scene::load("builtin:cornell").unwrap();
+    let charts = AtlasSettings::Charts(ChartSettings { texel_size: Some(0.005), ..Default::default() });
     let (baked, report) =
-        lumel_bake::bake_scene(&scene, &AtlasSettings::default(), &BakeSettings::default(), &|_, _| {})
-            .unwrap();
+        lumel_bake::bake_scene(&scene, &charts, &BakeSettings::default(), &|_, _| {}).unwrap();
+    assert_eq!(report.bounces, 2);
     assert!(report.vertices_out < 3 * report.triangles, "charts share vertices inside a chart");
     assert!(baked.lightmaps.iter().all(|l| l.filter == lumel_scene::LightmapFilter::Bilinear));
     let camera = baked.cameras[0].clone();
     let opts = RenderOptions { exposure: lumel_render::auto_exposure(&baked), ..Default::default() };
     let (img, _) = render_offscreen(&baked, &camera, 256, 256, &opts).expect("a wgpu adapter (lavapipe)");
-    let reference = check_cornell(&img, "cornell-charts.png");
-    let grid = image::open(reference.with_file_name("cornell.png")).unwrap().to_rgba8();
-    let psnr = compare::psnr(&img, &grid);
-    eprintln!("charts vs grid render: {psnr:.2} dB");
-    // 23 dB when recorded: sharper shadows than the per-triangle cells, no speckles.
-    assert!(psnr >= 20.0, "chart render far from the grid render: {psnr:.2} dB");
+    check_cornell(&img, "cornell-charts.png");
 }

@@ -85,7 +85,7 @@ fn charts() -> AtlasSettings {
 /// page counts and the seam edges stitched.
 fn bake(scene: &Scene, atlas: &AtlasSettings, sweeps: u32) -> (Scene, usize, usize, usize) {
     let laid = lumel_atlas::layout(scene, atlas).unwrap();
-    let settings = BakeSettings { seam_sweeps: sweeps, ..Default::default() };
+    let settings = BakeSettings { seam_sweeps: sweeps, ..BakeSettings::direct_only() };
     let (baked, report) = lumel_bake::bake_scene(scene, atlas, &settings, &|_, _| {}).unwrap();
     (baked, laid.charts, laid.pages.len(), report.seam_edges)
 }

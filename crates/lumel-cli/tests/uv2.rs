@@ -47,30 +47,32 @@ fn a_baked_glb_rebakes_on_its_own_texcoord_1() {
 }
 
 /// The chart-baked Cornell box, written and read back, re-baked on its own TEXCOORD_1, renders
-/// like the committed chart reference (PSNR ≥ 40 dB, lavapipe).
+/// like the first bake (PSNR ≥ 40 dB, lavapipe): same pages, same samples.
 #[test]
-fn a_rebaked_cornell_box_renders_like_the_chart_reference() {
-    use lumel_atlas::{AtlasSettings, FromFileSettings};
+fn a_rebaked_cornell_box_renders_like_the_first_bake() {
+    use lumel_atlas::{AtlasSettings, ChartSettings, FromFileSettings};
     use lumel_bake::BakeSettings;
     let scene = lumel_scene::load("builtin:cornell").unwrap();
     let none = |_, _| {};
-    let (baked, _) =
-        lumel_bake::bake_scene(&scene, &AtlasSettings::default(), &BakeSettings::default(), &none).unwrap();
+    let settings = BakeSettings { bounces: 0, ..Default::default() };
+    let charts = AtlasSettings::Charts(ChartSettings { texel_size: Some(0.005), ..Default::default() });
+    let (baked, _) = lumel_bake::bake_scene(&scene, &charts, &settings, &none).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cornell.glb");
     lumel_scene::gltf_export::write_glb(&baked, &path).unwrap();
     let back = lumel_scene::load(path.to_str().unwrap()).unwrap();
     let from_file = AtlasSettings::FromFile(FromFileSettings::default());
-    let (again, report) = lumel_bake::bake_scene(&back, &from_file, &BakeSettings::default(), &none).unwrap();
+    let (again, report) = lumel_bake::bake_scene(&back, &from_file, &settings, &none).unwrap();
     assert_eq!(report.vertices_in, report.vertices_out, "no vertex is split");
-    let camera = again.cameras[0].clone();
-    let opts =
-        lumel_render::RenderOptions { exposure: lumel_render::auto_exposure(&again), ..Default::default() };
-    let (img, _) =
-        lumel_render::render_offscreen(&again, &camera, 256, 256, &opts).expect("a wgpu adapter (lavapipe)");
-    let reference =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/reference/cornell-charts.png");
-    let expected = image::open(&reference).unwrap().to_rgba8();
-    let psnr = lumel_render::compare::psnr(&img, &expected);
-    assert!(psnr >= 40.0, "PSNR {psnr:.2} dB against {}", reference.display());
+    let render = |s: &lumel_scene::Scene| {
+        let opts = lumel_render::RenderOptions {
+            exposure: lumel_render::auto_exposure(&baked),
+            ..Default::default()
+        };
+        lumel_render::render_offscreen(s, &s.cameras[0], 256, 256, &opts)
+            .expect("a wgpu adapter (lavapipe)")
+            .0
+    };
+    let psnr = lumel_render::compare::psnr(&render(&again), &render(&baked));
+    assert!(psnr >= 40.0, "PSNR {psnr:.2} dB against the first bake");
 }

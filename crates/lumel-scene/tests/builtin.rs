@@ -139,7 +139,12 @@ fn cornell_materials() {
 
 #[test]
 fn cornell_light_grid() {
-    let s = load("cornell");
+    // The built-in box is lit by its emissive opening; the paper's point grid on request.
+    let open = load("cornell");
+    assert!(open.lights.is_empty());
+    let light = &open.materials[open.meshes.iter().find(|m| m.name == "light").unwrap().material];
+    assert_eq!(light.emissive, Vec3::splat(10_000.0));
+    let s = cornell::scene(4);
     assert_eq!(s.lights.len(), 16);
     // L·A: 10 000 cd/m² over 0.130 × 0.105 m.
     let total: f32 = s.lights.iter().map(|l| l.intensity).sum();

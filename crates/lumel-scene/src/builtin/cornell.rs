@@ -32,8 +32,9 @@ pub const LIGHT_AREA: f32 = 0.130 * 0.105;
 /// path-tracing versions is an orange radiance in other units; we keep the light white.)
 pub const LIGHT_LUMINANCE: f32 = 10_000.0;
 
-/// The published grid of point lights stands in for the area light (until GI): N×N.
-pub const DEFAULT_GRID: u32 = 4;
+/// Point lights standing in for the area light, N×N; 0 (the default) keeps the real light:
+/// the emissive opening, which the baker samples as an area light.
+pub const DEFAULT_GRID: u32 = 0;
 
 /// Points hang this far below the light quad so its own triangles do not shadow them.
 pub const GRID_DROP: f32 = 0.001;
@@ -118,7 +119,8 @@ fn block_centre(block: &[[[f32; 3]; 4]; 5]) -> Vec3 {
     Vec3::new(c.x, c.y / 2.0, c.z)
 }
 
-/// The Cornell box with an `n`×`n` grid of point lights standing in for the area light.
+/// The Cornell box; with `n` > 0, an `n`×`n` grid of point lights stands in for its light
+/// (the paper's way, before area lights), else the emissive opening is the light.
 ///
 /// The light is a Lambertian emitter of luminance L = [`LIGHT_LUMINANCE`]; a patch of area
 /// A/n² emits I(θ) = L·(A/n²)·cosθ, so each point gets the on-axis value I = L·A/n² candela
@@ -126,7 +128,6 @@ fn block_centre(block: &[[[f32; 3]; 4]; 5]) -> Vec3 {
 /// overestimate emission toward grazing directions (the upper walls near the ceiling get
 /// too much light, up to 1/cosθ times) compared with the real cosine emitter.
 pub fn scene(n: u32) -> Scene {
-    let n = n.max(1);
     let mut meshes = Vec::new();
     let mut add = |name: &str, material: usize, quads: &[[[f32; 3]; 4]], reference: Vec3, toward: bool| {
         let mut b = MeshBuilder::default();
@@ -150,8 +151,8 @@ pub fn scene(n: u32) -> Scene {
         diffuse("white", WHITE),
         diffuse("red", RED),
         diffuse("green", GREEN),
-        // Black base: the grid points 1 mm below would light it at ~10⁶ lux; an emitter's
-        // reflection is negligible next to its emission anyway.
+        // Black base: an emitter's reflection is negligible next to its emission (and the grid
+        // points 1 mm below would light it at ~10⁶ lux).
         Material {
             name: "light".into(),
             base_color: Vec4::new(0.0, 0.0, 0.0, 1.0),

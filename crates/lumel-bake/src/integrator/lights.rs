@@ -1,0 +1,225 @@
+//! Direct light, one sample of every light per call: punctual lights (sharp, or spheres and a
+//! sun disc with a radius), rect and disk area lights, emissive triangles (one chosen by
+//! power, combined by multiple importance sampling with a cosine-distributed ray that also
+//! brings the sky). Each estimate is irradiance in lux with the shadow ray's transmittance.
+
+use super::sampling::{concentric_disk, cosine_hemisphere, uniform_cone, uniform_triangle, TexelSampler};
+use crate::bvh::Ray;
+use crate::direct::incidence;
+use crate::geometry::SceneGeometry;
+use crate::surface::SurfacePoint;
+use glam::{Vec2, Vec3};
+use lumel_scene::{Light, LightKind, Sky};
+
+/// Sample dimensions: 0 is the point within the texel, 1 the bounce direction, then these.
+const DIM_LIGHTS: u32 = 8;
+
+/// Emissive triangles of the scene, chosen in proportion to their emitted power.
+struct Emitters {
+    /// (mesh, triangle, area).
+    tris: Vec<(usize, usize, f32)>,
+    /// Cumulative power, normalised to end at 1.
+    cdf: Vec<f32>,
+    /// Probability of each triangle.
+    pmf: Vec<f32>,
+    /// Index into `tris` of each emissive (mesh, triangle).
+    index: std::collections::HashMap<(usize, usize), usize>,
+}
+
+pub struct DirectLight<'a> {
+    geo: &'a SceneGeometry<'a>,
+    lights: &'a [Light],
+    emitters: Emitters,
+    sky: Option<&'a Sky>,
+}
+
+impl<'a> DirectLight<'a> {
+    /// `emissive`: whether emissive triangles are lights.
+    pub fn new(geo: &'a SceneGeometry<'a>, emissive: bool) -> Self {
+        let scene = geo.scene;
+        let mut tris = Vec::new();
+        let mut power = Vec::new();
+        for (mi, m) in scene.meshes.iter().enumerate() {
+            let e = scene.materials[m.material].emissive;
+            if !emissive || e.max_element() <= 0.0 {
+                continue;
+            }
+            for t in 0..m.indices.len() / 3 {
+                let [a, b, c] = [0, 1, 2].map(|k| m.positions[m.indices[3 * t + k] as usize]);
+                let area = 0.5 * (b - a).cross(c - a).length();
+                if area > 0.0 {
+                    tris.push((mi, t, area));
+                    power.push(area * (e.x + e.y + e.z));
+                }
+            }
+        }
+        let total: f32 = power.iter().sum();
+        let mut acc = 0.0;
+        let cdf = power
+            .iter()
+            .map(|p| {
+                acc += p / total;
+                acc
+            })
+            .collect();
+        let pmf = power.iter().map(|p| p / total).collect();
+        let index = tris.iter().enumerate().map(|(i, &(m, t, _))| ((m, t), i)).collect();
+        let emitters = Emitters { tris, cdf, pmf, index };
+        Self { geo, lights: &scene.lights, emitters, sky: scene.sky.as_ref() }
+    }
+
+    /// Irradiance at `sp` from one sample (`i` of `n`) of every light, and the rays cast.
+    pub fn sample(&self, sp: &SurfacePoint, s: &TexelSampler, i: u32, n: u32) -> (Vec3, u32) {
+        let mut e = Vec3::ZERO;
+        let mut rays = 0;
+        for (k, light) in self.lights.iter().enumerate() {
+            let u = s.get2(DIM_LIGHTS + k as u32, i, n);
+            if let Some((dir, dist, irradiance)) = self.light(light, sp, u) {
+                e += irradiance * self.visible(sp, dir, dist);
+                rays += 1;
+            }
+        }
+        let dim = DIM_LIGHTS + self.lights.len() as u32;
+        let emissive = !self.emitters.tris.is_empty();
+        if emissive {
+            // Emitters by light sampling, weighted against the cosine ray below (balance heuristic).
+            let pick = s.get1(dim, i, n);
+            let u = s.get2(dim + 1, i, n);
+            if let Some((dir, dist, irradiance, pdf_light)) = self.emitter(sp, pick, u) {
+                let pdf_cos = sp.normal.dot(dir) / std::f32::consts::PI;
+                let w = pdf_light / (pdf_light + pdf_cos);
+                e += irradiance * w * self.visible(sp, dir, dist);
+                rays += 1;
+            }
+        }
+        if emissive || self.sky.is_some() {
+            // One cosine-distributed ray: emission it hits (weighted) and sky it escapes to.
+            let dir = cosine_hemisphere(sp.normal, s.get2(dim + 2, i, n));
+            if sp.geometric_normal.dot(dir) > 0.0 {
+                rays += 1;
+                let ray = Ray { origin: sp.ray_origin(dir, self.geo.eps), dir, tmax: self.geo.far };
+                match self.geo.intersect(&ray) {
+                    Some(hit) if emissive && !hit.back => {
+                        if let Some(&k) = self.emitters.index.get(&(hit.mesh, hit.triangle)) {
+                            let (_, _, area) = self.emitters.tris[k];
+                            let cos_light = hit.point.geometric_normal.dot(-dir).abs().max(1e-8);
+                            let pdf_light = self.emitters.pmf[k] / area * hit.t * hit.t / cos_light;
+                            let pdf_cos = sp.normal.dot(dir) / std::f32::consts::PI;
+                            let w = pdf_cos / (pdf_light + pdf_cos);
+                            let le = self.geo.shading.emission(hit.mesh, hit.triangle, hit.bary);
+                            e += std::f32::consts::PI * le * w;
+                        }
+                    }
+                    None => {
+                        if let Some(sky) = self.sky {
+                            let radiance = match sky {
+                                Sky::Uniform(l) => *l,
+                                Sky::Map(map) => map.radiance(dir),
+                            };
+                            e += std::f32::consts::PI * radiance;
+                        }
+                    }
+                    _ => {}
+                }
+            }
+        }
+        (e, rays)
+    }
+
+    /// Transmittance from `sp` along unit `dir` for `dist` (short of the light by ε).
+    fn visible(&self, sp: &SurfacePoint, dir: Vec3, dist: f32) -> Vec3 {
+        let origin = sp.ray_origin(dir, self.geo.eps);
+        let tmax = (dist - 2.0 * self.geo.eps).max(0.0);
+        self.geo.transmittance(&Ray { origin, dir, tmax })
+    }
+
+    /// Direction, distance and unshadowed irradiance of one sample of a light, if it faces `sp`.
+    fn light(&self, light: &Light, sp: &SurfacePoint, u: Vec2) -> Option<(Vec3, f32, Vec3)> {
+        let p = sp.position;
+        let facing = |l: Vec3| {
+            let cos = sp.normal.dot(l);
+            (cos > 0.0 && sp.geometric_normal.dot(l) > 0.0).then_some(cos)
+        };
+        let colour = light.color * light.intensity;
+        match light.kind {
+            LightKind::Directional => {
+                let axis = -light.direction.normalize();
+                let l = if light.radius > 0.0 { uniform_cone(axis, light.radius.cos(), u) } else { axis };
+                Some((l, f32::INFINITY, colour * facing(l)?))
+            }
+            LightKind::Point | LightKind::Spot { .. } => {
+                let (to, d, scale) = incidence(light, p)?;
+                if scale <= 0.0 {
+                    return None;
+                }
+                if light.radius <= 0.0 || d <= light.radius * 1.001 {
+                    return Some((to, d, colour * (scale * facing(to)?)));
+                }
+                // A sphere of radiance I / (π r²): uniform over the cone it subtends.
+                let sin2 = (light.radius / d).powi(2);
+                let cos_max = (1.0 - sin2).max(0.0).sqrt();
+                let l = uniform_cone(to, cos_max, u);
+                let solid = std::f32::consts::TAU * (1.0 - cos_max);
+                let radiance = scale * d * d / (std::f32::consts::PI * light.radius * light.radius);
+                Some((l, d - light.radius, colour * (radiance * solid * facing(l)?)))
+            }
+            LightKind::Rect { width, height, right } => {
+                let up = light.direction.normalize().cross(right);
+                let q = light.position + right * ((u.x - 0.5) * width) + up * ((u.y - 0.5) * height);
+                self.area_point(sp, q, light.direction.normalize(), width * height, colour, facing)
+            }
+            LightKind::Disk { radius } => {
+                let n = light.direction.normalize();
+                let (t, b) = super::sampling::basis(n);
+                let d = concentric_disk(u) * radius;
+                let q = light.position + t * d.x + b * d.y;
+                self.area_point(sp, q, n, std::f32::consts::PI * radius * radius, colour, facing)
+            }
+        }
+    }
+
+    /// One area sample at `q` of a one-sided emitter facing `n`, of total `area`, radiance `l`.
+    fn area_point(
+        &self,
+        sp: &SurfacePoint,
+        q: Vec3,
+        n: Vec3,
+        area: f32,
+        radiance: Vec3,
+        facing: impl Fn(Vec3) -> Option<f32>,
+    ) -> Option<(Vec3, f32, Vec3)> {
+        let to = q - sp.position;
+        let d2 = to.length_squared();
+        if d2 <= 0.0 {
+            return None;
+        }
+        let d = d2.sqrt();
+        let l = to / d;
+        let cos_light = n.dot(-l);
+        if cos_light <= 0.0 {
+            return None;
+        }
+        Some((l, d, radiance * (facing(l)? * cos_light * area / d2)))
+    }
+
+    /// One sample of the emissive triangles: one chosen by power, a uniform point on it; with
+    /// its density in solid angle.
+    fn emitter(&self, sp: &SurfacePoint, pick: f32, u: Vec2) -> Option<(Vec3, f32, Vec3, f32)> {
+        let em = &self.emitters;
+        let k = em.cdf.partition_point(|&c| c < pick).min(em.tris.len() - 1);
+        let (mesh, tri, area) = em.tris[k];
+        let m = &self.geo.scene.meshes[mesh];
+        let [a, b, c] = [0, 1, 2].map(|j| m.positions[m.indices[3 * tri + j] as usize]);
+        let w = uniform_triangle(u);
+        let q = a * w[0] + b * w[1] + c * w[2];
+        let n = (b - a).cross(c - a).normalize_or_zero();
+        let radiance = self.geo.shading.emission(mesh, tri, w);
+        let facing = |l: Vec3| {
+            let cos = sp.normal.dot(l);
+            (cos > 0.0 && sp.geometric_normal.dot(l) > 0.0).then_some(cos)
+        };
+        let (l, d, e) = self.area_point(sp, q, n, area / em.pmf[k], radiance, facing)?;
+        let pdf = em.pmf[k] / area * d * d / n.dot(-l);
+        Some((l, d, e, pdf))
+    }
+}

@@ -1,0 +1,366 @@
+//! The lightmap integrator. Pass 0 estimates, per texel, direct irradiance from every light
+//! (stratified over points within the texel, so shadow edges are anti-aliased), the AO channel
+//! and whether the texel's point lies inside geometry. Each later pass adds one bounce of
+//! diffuse interreflection by gathering: cosine-distributed rays from points in the texel,
+//! and at each hit y the radiance ρ(y)·E(y)/π read from the previous pass's pages, so
+//!
+//!   E₀ = E_direct,   E_k = E_direct + ∫ ρ(y) E_{k−1}(y)/π cos θ dω,
+//!
+//! the Neumann series of diffuse light transport cut after `bounces` terms (energy conserving
+//! for ρ ≤ 1). Emission reaches texels only through E_direct (emissive triangles are sampled
+//! as lights), so no light is counted twice. Samples come from a hash of (page, texel, pass):
+//! the bytes do not depend on threads or tile order.
+
+pub mod lights;
+pub mod sampling;
+
+use crate::bvh::Ray;
+use crate::geometry::SceneGeometry;
+use crate::surface::SurfacePoint;
+use glam::{Vec2, Vec3};
+use lights::DirectLight;
+use lumel_atlas::layout::Ownership;
+use lumel_atlas::{Atlas, Page};
+use lumel_scene::{Lightmap, LightmapFilter};
+use sampling::{cosine_hemisphere, TexelSampler};
+
+/// Ambient occlusion as a separate channel.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AoSettings {
+    /// Occluders farther than this (metres) do not count.
+    pub distance: f32,
+    /// 1 is the physical value; 0 turns occlusion off; in between blends towards open.
+    pub strength: f32,
+    pub samples: u32,
+}
+
+impl Default for AoSettings {
+    fn default() -> Self {
+        Self { distance: 1.0, strength: 1.0, samples: 64 }
+    }
+}
+
+/// Sample counts of one texel: `min` per round; rounds continue while the standard error of
+/// the texel's mean is over `target` of the mean, up to `max`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Samples {
+    pub min: u32,
+    pub max: u32,
+    /// Relative standard error to reach (0 stops after the first round).
+    pub target: f32,
+}
+
+/// What one pass produced for one texel.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct TexelResult {
+    pub irradiance: Vec3,
+    /// Variance of the irradiance estimate (luminance).
+    pub variance: f32,
+    pub ao: f32,
+    /// False when the texel's point lies inside geometry: filled from its neighbours.
+    pub valid: bool,
+    pub rays: u32,
+    pub samples: u32,
+}
+
+pub struct Integrator<'a> {
+    pub atlas: &'a Atlas,
+    pub geo: &'a SceneGeometry<'a>,
+    pub direct: DirectLight<'a>,
+    pub direct_samples: Samples,
+    pub indirect_samples: Samples,
+    pub ao: Option<AoSettings>,
+    /// Rays from each texel's centre that decide whether it lies inside geometry.
+    pub leak_probes: u32,
+}
+
+/// Luminance weights (Rec. 709).
+fn luminance(c: Vec3) -> f32 {
+    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// Running mean and variance of a texel's samples.
+#[derive(Default)]
+struct Accumulator {
+    sum: Vec3,
+    sum_lum2: f64,
+    n: u32,
+}
+
+impl Accumulator {
+    fn add(&mut self, v: Vec3) {
+        self.sum += v;
+        self.sum_lum2 += (luminance(v) as f64).powi(2);
+        self.n += 1;
+    }
+
+    fn mean(&self) -> Vec3 {
+        if self.n == 0 {
+            Vec3::ZERO
+        } else {
+            self.sum / self.n as f32
+        }
+    }
+
+    /// Variance of the mean.
+    fn variance(&self) -> f32 {
+        if self.n < 2 {
+            return 0.0;
+        }
+        let n = self.n as f64;
+        let m = luminance(self.mean()) as f64;
+        ((self.sum_lum2 / n - m * m).max(0.0) / (n - 1.0)) as f32
+    }
+
+    fn converged(&self, s: &Samples) -> bool {
+        let m = luminance(self.mean());
+        self.n >= s.max || s.target <= 0.0 || self.variance().sqrt() <= s.target * m.max(1e-6)
+    }
+}
+
+impl<'a> Integrator<'a> {
+    fn surface(&self, page: &Page, x: u32, y: u32, offset: Vec2) -> Option<SurfacePoint> {
+        let sample = page.sample_at(x, y, offset)?;
+        Some(SurfacePoint::at(&self.atlas.scene.meshes[page.batch], &sample))
+    }
+
+    /// A point of the texel at `offset`, if the texel's centre sees it: a point on the far
+    /// side of a wall standing on the texel belongs to another room and is not sampled.
+    fn texel_point(
+        &self,
+        page: &Page,
+        x: u32,
+        y: u32,
+        centre: &SurfacePoint,
+        offset: Vec2,
+    ) -> Option<SurfacePoint> {
+        let sp = self.surface(page, x, y, offset)?;
+        let d = sp.position - centre.position;
+        let len = d.length();
+        if len <= 4.0 * self.geo.eps {
+            return Some(sp);
+        }
+        let lift = centre.geometric_normal * self.geo.eps;
+        let origin = centre.position + lift;
+        let ray = Ray { origin, dir: (sp.position + lift - origin) / len, tmax: len };
+        (self.geo.transmittance(&ray).max_element() > 0.0).then_some(sp)
+    }
+
+    /// Pass 0 for texel (x, y) of page `pi`: direct light, AO, inside-geometry test.
+    pub fn direct_texel(&self, pi: usize, x: u32, y: u32) -> Option<TexelResult> {
+        let page = &self.atlas.pages[pi];
+        let centre = self.surface(page, x, y, Vec2::splat(0.5))?;
+        let s = TexelSampler::new(pi as u32, x, y, 0);
+        let mut out = TexelResult { valid: self.outside(&centre, &s, &mut 0), ..Default::default() };
+        let mut acc = Accumulator::default();
+        let n = self.direct_samples.min.max(1);
+        let mut i = 0;
+        loop {
+            for _ in 0..n {
+                // One point per texel (the paper's bake) is the texel's centre.
+                let offset = if self.direct_samples.max <= 1 { Vec2::splat(0.5) } else { s.get2(0, i, n) };
+                let sp = self.texel_point(page, x, y, &centre, offset);
+                i += 1;
+                out.rays += 1;
+                let Some(sp) = sp else { continue };
+                let (e, rays) = self.direct.sample(&sp, &s, i - 1, n);
+                acc.add(e);
+                out.rays += rays;
+            }
+            if acc.n == 0 && i >= self.direct_samples.max.max(n) {
+                acc.add(self.direct.sample(&centre, &s, 0, 1).0);
+            }
+            if acc.converged(&self.direct_samples) || i >= self.direct_samples.max.max(n) {
+                break;
+            }
+        }
+        if let Some(ao) = &self.ao {
+            out.ao = self.occlusion(page, x, y, &s, ao, &mut out.rays);
+        }
+        out.irradiance = acc.mean();
+        out.variance = acc.variance();
+        out.samples = acc.n;
+        Some(out)
+    }
+
+    /// Whether the point is outside geometry: at most half of the probe rays meet the back of
+    /// a single-sided surface first (from inside a wall or a closed object, they all do).
+    fn outside(&self, sp: &SurfacePoint, s: &TexelSampler, rays: &mut u32) -> bool {
+        let n = self.leak_probes;
+        let mut back = 0;
+        for i in 0..n {
+            let dir = cosine_hemisphere(sp.normal, s.get2(2, i, n));
+            let ray = Ray { origin: sp.ray_origin(dir, self.geo.eps), dir, tmax: self.geo.far };
+            if let Some(hit) = self.geo.intersect(&ray) {
+                back += (hit.back && !self.double_sided(hit.mesh)) as u32;
+            }
+        }
+        *rays += n;
+        2 * back <= n
+    }
+
+    fn double_sided(&self, mesh: usize) -> bool {
+        let m = &self.atlas.scene.meshes[mesh];
+        self.atlas.scene.materials[m.material].double_sided
+    }
+
+    /// Cosine-weighted fraction of directions open to `ao.distance`, blended by its strength.
+    fn occlusion(
+        &self,
+        page: &Page,
+        x: u32,
+        y: u32,
+        s: &TexelSampler,
+        ao: &AoSettings,
+        rays: &mut u32,
+    ) -> f32 {
+        let n = ao.samples.max(1);
+        let mut open = 0;
+        let mut cast = 0;
+        for i in 0..n {
+            let Some(sp) = self.surface(page, x, y, s.get2(3, i, n)) else { continue };
+            let dir = cosine_hemisphere(sp.normal, s.get2(4, i, n));
+            cast += 1;
+            if sp.geometric_normal.dot(dir) <= 0.0 {
+                continue;
+            }
+            let ray = Ray { origin: sp.ray_origin(dir, self.geo.eps), dir, tmax: ao.distance };
+            open += (self.geo.transmittance(&ray).max_element() > 0.5) as u32;
+        }
+        *rays += cast;
+        let visible = open as f32 / cast.max(1) as f32;
+        1.0 - ao.strength * (1.0 - visible)
+    }
+
+    /// Pass `pass` ≥ 1 for texel (x, y): the irradiance reflected onto it by one bounce off the
+    /// surfaces it sees, lit as `previous` says.
+    pub fn gather_texel(
+        &self,
+        previous: &[Lightmap],
+        pass: u32,
+        pi: usize,
+        x: u32,
+        y: u32,
+    ) -> Option<TexelResult> {
+        let page = &self.atlas.pages[pi];
+        let centre = self.surface(page, x, y, Vec2::splat(0.5))?;
+        let s = TexelSampler::new(pi as u32, x, y, pass);
+        let mut out = TexelResult { valid: true, ..Default::default() };
+        let mut acc = Accumulator::default();
+        let n = self.indirect_samples.min.max(1);
+        let mut i = 0;
+        loop {
+            for _ in 0..n {
+                let sp = self.texel_point(page, x, y, &centre, s.get2(0, i, n));
+                let dir = sp.map(|sp| cosine_hemisphere(sp.normal, s.get2(1, i, n)));
+                i += 1;
+                let (Some(sp), Some(dir)) = (sp, dir) else { continue };
+                if sp.geometric_normal.dot(dir) <= 0.0 {
+                    acc.add(Vec3::ZERO);
+                    continue;
+                }
+                out.rays += 1;
+                let ray = Ray { origin: sp.ray_origin(dir, self.geo.eps), dir, tmax: self.geo.far };
+                let e = match self.geo.intersect(&ray) {
+                    Some(hit) if !hit.back || self.double_sided(hit.mesh) => {
+                        // Estimator of ∫ ρE/π cos dω with pdf cos/π: ρ·E.
+                        self.geo.shading.albedo(hit.mesh, hit.triangle, hit.bary)
+                            * self.irradiance_at(previous, hit.mesh, hit.triangle, hit.bary)
+                    }
+                    _ => Vec3::ZERO,
+                };
+                acc.add(e);
+            }
+            if acc.converged(&self.indirect_samples) || i >= self.indirect_samples.max.max(n) {
+                break;
+            }
+        }
+        out.irradiance = acc.mean();
+        out.variance = acc.variance();
+        out.samples = acc.n;
+        Some(out)
+    }
+
+    /// The irradiance `pages` hold at a point of a batch triangle, read as the renderer reads it.
+    fn irradiance_at(&self, pages: &[Lightmap], mesh: usize, triangle: usize, bary: [f32; 3]) -> Vec3 {
+        let m = &self.atlas.scene.meshes[mesh];
+        let Some(lm) = self.atlas.scene.materials[m.material].lightmap else { return Vec3::ZERO };
+        let Some(uv1) = m.uv1.as_deref() else { return Vec3::ZERO };
+        let page = &pages[lm.page];
+        let uv: Vec2 = (0..3).map(|c| uv1[m.indices[3 * triangle + c] as usize] * bary[c]).sum();
+        sample_page(page, uv * Vec2::new(page.width as f32, page.height as f32))
+    }
+}
+
+/// Bilinear or nearest read of a page at texel-space point `p`, as the renderer samples it.
+pub fn sample_page(lm: &Lightmap, p: Vec2) -> Vec3 {
+    let at = |x: i32, y: i32| {
+        let x = x.clamp(0, lm.width as i32 - 1) as u32;
+        let y = y.clamp(0, lm.height as i32 - 1) as u32;
+        Vec3::from(lm.get(x, y))
+    };
+    match lm.filter {
+        LightmapFilter::Nearest => at(p.x.floor() as i32, p.y.floor() as i32),
+        LightmapFilter::Bilinear => {
+            let q = p - 0.5;
+            let (x, y) = (q.x.floor(), q.y.floor());
+            let (fx, fy) = (q.x - x, q.y - y);
+            let (x, y) = (x as i32, y as i32);
+            let top = at(x, y).lerp(at(x + 1, y), fx);
+            let bottom = at(x, y + 1).lerp(at(x + 1, y + 1), fx);
+            top.lerp(bottom, fy)
+        }
+    }
+}
+
+/// The chart of texel (x, y): its raster chart, or its triangle's cell in the grid.
+pub fn chart_of(page: &Page, x: u32, y: u32) -> Option<u32> {
+    let t = page.owner(x, y)?;
+    Some(match &page.ownership {
+        Ownership::Raster { chart, .. } => chart[t as usize],
+        Ownership::Grid { .. } => t,
+    })
+}
+
+/// Replaces invalid texels (inside geometry) by the mean of their valid 8-neighbours of the
+/// same chart, growing inwards for up to `rounds` rings; returns how many were filled.
+pub fn fill_invalid(page: &Page, lm: &mut Lightmap, valid: &mut [bool], rounds: u32) -> usize {
+    let (w, h) = (page.width as i32, page.height as i32);
+    let mut filled = 0;
+    for _ in 0..rounds {
+        let mut updates = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                let i = (y * w + x) as usize;
+                if valid[i] {
+                    continue;
+                }
+                let Some(chart) = chart_of(page, x as u32, y as u32) else { continue };
+                let (mut sum, mut n) = (Vec3::ZERO, 0);
+                for (dx, dy) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
+                    let (nx, ny) = (x + dx, y + dy);
+                    if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                        continue;
+                    }
+                    let j = (ny * w + nx) as usize;
+                    if valid[j] && chart_of(page, nx as u32, ny as u32) == Some(chart) {
+                        sum += Vec3::from(lm.texels[j]);
+                        n += 1;
+                    }
+                }
+                if n > 0 {
+                    updates.push((i, sum / n as f32));
+                }
+            }
+        }
+        if updates.is_empty() {
+            break;
+        }
+        for (i, v) in updates {
+            lm.texels[i] = v.to_array();
+            valid[i] = true;
+            filled += 1;
+        }
+    }
+    filled
+}

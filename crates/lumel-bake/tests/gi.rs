@@ -1,0 +1,213 @@
+//! The integrator against closed forms: the furnace's geometric series, a rectangle's form
+//! factor, AO at a corner; light that must not leak through a thin wall; determinism.
+
+use glam::{Vec3, Vec4};
+use lumel_atlas::{layout, Atlas, AtlasSettings, ChartSettings};
+use lumel_bake::surface::SurfacePoint;
+use lumel_bake::{bake, AoSettings, BakeSettings, Samples};
+use lumel_scene::{Light, LightKind, Lightmap, Material, Mesh, Scene};
+use std::f32::consts::PI;
+
+mod common;
+use common::{cuboid, plane, room};
+
+fn charts(scene: &Scene, texel: f32) -> Atlas {
+    layout(scene, &AtlasSettings::Charts(ChartSettings { texel_size: Some(texel), ..Default::default() }))
+        .unwrap()
+}
+
+fn fixed(n: u32) -> Samples {
+    Samples { min: n, max: n, target: 0.0 }
+}
+
+/// (world point of the texel centre, value, AO, centre inside its triangle) of every owned texel.
+fn texels(atlas: &Atlas, pages: &[Lightmap]) -> Vec<(Vec3, Vec3, f32, bool)> {
+    let mut out = Vec::new();
+    for (page, lm) in atlas.pages.iter().zip(pages) {
+        let mesh = &atlas.scene.meshes[page.batch];
+        for y in 0..page.height {
+            for x in 0..page.width {
+                let Some(s) = page.sample(x, y) else { continue };
+                let p = SurfacePoint::at(mesh, &s).position;
+                let i = (y * page.width + x) as usize;
+                let ao = lm.ao.as_ref().map_or(1.0, |a| a[i]);
+                out.push((p, Vec3::from(lm.texels[i]), ao, s.inside));
+            }
+        }
+    }
+    out
+}
+
+fn grey(rho: f32, emission: f32) -> Material {
+    Material {
+        base_color: Vec4::new(rho, rho, rho, 1.0),
+        emissive: Vec3::splat(emission),
+        ..Default::default()
+    }
+}
+
+#[test]
+fn furnace_matches_the_geometric_series_of_bounces() {
+    // Inside a closed box every wall emits L = 1 and reflects ρ = 0.5: after k bounces the
+    // irradiance is π·L·(1 + ρ + … + ρ^k) everywhere.
+    let rho = 0.5;
+    let scene = Scene {
+        meshes: vec![room(Vec3::ZERO, Vec3::ONE, 0)],
+        materials: vec![grey(rho, 1.0)],
+        ..Default::default()
+    };
+    let atlas = charts(&scene, 0.05);
+    for bounces in [0, 1, 3] {
+        let settings = BakeSettings {
+            bounces,
+            direct_samples: fixed(64),
+            indirect_samples: fixed(64),
+            ..Default::default()
+        };
+        let (pages, report) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+        assert_eq!(report.inside_texels, 0);
+        let all = texels(&atlas, &pages);
+        let mean = all.iter().map(|t| t.1.x).sum::<f32>() / all.len() as f32;
+        let expected = PI * (0..=bounces).map(|k| rho.powi(k as i32)).sum::<f32>();
+        assert!((mean / expected - 1.0).abs() < 0.01, "{bounces} bounces: {mean} vs {expected}");
+    }
+}
+
+/// Irradiance under the corner of an a × b rectangle of radiance L at height h, parallel.
+fn corner(a: f32, b: f32, h: f32, l: f32) -> f32 {
+    if a == 0.0 || b == 0.0 {
+        return 0.0;
+    }
+    let (x, y) = (a.abs() / h, b.abs() / h);
+    let f = (x / (1.0 + x * x).sqrt() * (y / (1.0 + x * x).sqrt()).atan()
+        + y / (1.0 + y * y).sqrt() * (x / (1.0 + y * y).sqrt()).atan())
+        / (2.0 * PI);
+    PI * l * f * a.signum() * b.signum()
+}
+
+#[test]
+fn rectangle_light_over_a_plane_matches_its_form_factor() {
+    let (w, d, h, l) = (1.0, 0.5, 1.0, 1000.0);
+    let light = Light {
+        name: "panel".into(),
+        kind: LightKind::Rect { width: w, height: d, right: Vec3::X },
+        intensity: l,
+        position: Vec3::new(0.0, h, 0.0),
+        direction: Vec3::NEG_Y,
+        ..Default::default()
+    };
+    let scene = Scene {
+        meshes: vec![plane(1.5, 6, 0.0, 0)],
+        materials: vec![grey(0.5, 0.0)],
+        lights: vec![light],
+        ..Default::default()
+    };
+    let atlas = charts(&scene, 0.04);
+    let settings = BakeSettings { bounces: 0, direct_samples: fixed(1024), ..Default::default() };
+    let (pages, _) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+    let mut worst: f32 = 0.0;
+    for (p, e, _, inside) in texels(&atlas, &pages) {
+        if !inside || p.x.abs() > 1.2 || p.z.abs() > 1.2 {
+            continue;
+        }
+        // Four corner rectangles from the point to the light's corners (signed).
+        let (x0, x1) = (-w / 2.0 - p.x, w / 2.0 - p.x);
+        let (z0, z1) = (-d / 2.0 - p.z, d / 2.0 - p.z);
+        let analytic =
+            corner(x1, z1, h, l) - corner(x0, z1, h, l) - corner(x1, z0, h, l) + corner(x0, z0, h, l);
+        worst = worst.max((e.x - analytic).abs() / analytic);
+    }
+    eprintln!("worst relative error {worst}");
+    assert!(worst < 0.01, "worst relative error {worst}");
+}
+
+#[test]
+fn ao_beside_a_wall_matches_the_occluded_disk_fraction() {
+    // Floor y = 0, x ∈ [0, 2]; a wall at x = 0 rising 2 m. For AO distance D, a floor point at
+    // distance x from the wall sees it within D for directions with ω_x < −x/D: projected on
+    // the disk (cosine weighting), the segment beyond c = x/D, of area (acos c − c√(1−c²)).
+    let floor = plane(1.0, 4, 0.0, 0);
+    let floor =
+        Mesh { positions: floor.positions.iter().map(|p| *p + Vec3::new(1.0, 0.0, 0.0)).collect(), ..floor };
+    let wall = cuboid(Vec3::new(-0.1, 0.0, -1.5), Vec3::new(0.0, 2.0, 1.5), 0);
+    let scene = Scene { meshes: vec![floor, wall], materials: vec![grey(0.5, 0.0)], ..Default::default() };
+    let atlas = charts(&scene, 0.05);
+    let ao = AoSettings { distance: 1.0, strength: 1.0, samples: 1024 };
+    let settings = BakeSettings { bounces: 0, direct_samples: fixed(1), ao: Some(ao), ..Default::default() };
+    let (pages, _) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+    // Rows of floor texels at equal distance from the wall, away from the floor's ends.
+    let mut rows: std::collections::BTreeMap<u32, (f32, f32, u32)> = Default::default();
+    for (p, _, a, inside) in texels(&atlas, &pages) {
+        if p.y.abs() > 1e-4 || !inside || p.z.abs() > 0.5 || p.x < 0.0 || p.x > 1.2 {
+            continue;
+        }
+        let r = rows.entry((p.x * 1000.0).round() as u32).or_default();
+        *r = (r.0 + p.x, r.1 + a, r.2 + 1);
+    }
+    assert!(rows.len() > 10);
+    for (x, sum, n) in rows.into_values() {
+        let (x, measured) = (x / n as f32, sum / n as f32);
+        let c = x.min(1.0);
+        let expected = 1.0 - (c.acos() - c * (1.0 - c * c).sqrt()) / PI;
+        assert!((measured - expected).abs() < 0.01, "x = {x}: AO {measured} vs {expected}");
+    }
+}
+
+/// Two rooms side by side, joined by a doorway at the far end of the thin wall between them;
+/// a lamp in the left one.
+fn two_rooms() -> Scene {
+    let wall_a = cuboid(Vec3::new(-0.01, 0.0, -1.0), Vec3::new(0.01, 2.0, 0.6), 1);
+    let lamp = Light {
+        name: "lamp".into(),
+        intensity: 50.0,
+        position: Vec3::new(-1.0, 1.5, -0.5),
+        ..Default::default()
+    };
+    Scene {
+        meshes: vec![room(Vec3::new(-2.0, 0.0, -1.0), Vec3::new(2.0, 2.0, 1.0), 0), wall_a],
+        materials: vec![grey(0.7, 0.0), grey(0.7, 0.0)],
+        lights: vec![lamp],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn no_light_leaks_through_a_thin_wall() {
+    let scene = two_rooms();
+    let atlas = charts(&scene, 0.05);
+    let direct = BakeSettings { bounces: 0, ..Default::default() };
+    let (pages, _) = bake(&atlas, &direct, &|_, _| {}).unwrap();
+    // The right room's floor, left of the doorway: no direct light at all, even hard by the wall.
+    let dark = |p: Vec3| p.y.abs() < 1e-4 && p.x > 0.0 && p.z < 0.5;
+    let all = texels(&atlas, &pages);
+    let lit_dark: Vec<_> = all.iter().filter(|t| dark(t.0) && t.1.max_element() > 0.0).collect();
+    assert!(lit_dark.is_empty(), "{} dark-side texels lit, first {:?}", lit_dark.len(), lit_dark.first());
+    // With bounces, light goes round through the doorway: the dark room gets some, far less.
+    let gi = BakeSettings { bounces: 2, ..Default::default() };
+    let (pages, _) = bake(&atlas, &gi, &|_, _| {}).unwrap();
+    let all = texels(&atlas, &pages);
+    let mean = |f: &dyn Fn(Vec3) -> bool| {
+        let v: Vec<f32> = all.iter().filter(|t| f(t.0)).map(|t| t.1.x).collect();
+        v.iter().sum::<f32>() / v.len() as f32
+    };
+    let dark_mean = mean(&|p| dark(p) && p.x > 0.1);
+    let lit_mean = mean(&|p| p.y.abs() < 1e-4 && p.x < -0.1 && p.z < 0.5);
+    assert!(dark_mean > 0.0 && dark_mean < 0.2 * lit_mean, "dark {dark_mean}, lit {lit_mean}");
+}
+
+#[test]
+fn bakes_are_identical_with_one_and_two_threads() {
+    let scene = two_rooms();
+    let atlas = charts(&scene, 0.1);
+    let run = |threads| {
+        let s =
+            BakeSettings { threads: Some(threads), ao: Some(AoSettings::default()), ..Default::default() };
+        bake(&atlas, &s, &|_, _| {}).unwrap().0
+    };
+    let (a, b) = (run(1), run(2));
+    for (p, q) in a.iter().zip(&b) {
+        let bits = |l: &Lightmap| l.texels.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(p), bits(q));
+        assert_eq!(p.ao, q.ao);
+    }
+}
