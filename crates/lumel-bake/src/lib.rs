@@ -11,6 +11,7 @@ pub mod pipeline;
 pub mod seams;
 pub mod shading;
 pub mod surface;
+pub mod texture;
 pub mod tiles;
 
 pub use bake::{bake, baked_scene, BakeError, BakeReport, BakeSettings};

@@ -1,33 +1,64 @@
-//! What light transport needs to know of a surface: its diffuse albedo and its emission,
-//! from the material's factors and textures (linear RGB).
+//! What light transport needs to know of a surface: its diffuse albedo, its coverage (alpha)
+//! and its emission, from the material's factors and textures (linear RGB).
+//!
+//! Textures are read bilinearly with wrap from a mip pyramid (`texture.rs`). Bounce rays can
+//! average the base colour over their footprint: the level comes from the ray cone's width
+//! and the triangle's texel density (ray cones, Akenine-Möller et al., Ray Tracing Gems ch. 20:
+//! λ = log₂(width · √(texel area / world area))).
 
-use glam::{Vec2, Vec3};
-use lumel_scene::{Material, Mesh, Scene, Texture, TextureRef};
+use glam::{Vec2, Vec3, Vec4};
+use lumel_scene::{Material, Mesh, Scene, TextureRef};
 
-/// Per texture, its bytes decoded to linear floats once.
+use crate::texture::MipTexture;
+
+/// Per texture, its mip pyramid (built once).
 pub struct Shading<'a> {
     scene: &'a Scene,
-    linear: Vec<Vec<[f32; 4]>>,
+    textures: Vec<MipTexture<'a>>,
 }
 
 impl<'a> Shading<'a> {
     pub fn new(scene: &'a Scene) -> Self {
-        Self { scene, linear: scene.textures.iter().map(decode).collect() }
+        Self { scene, textures: scene.textures.iter().map(MipTexture::new).collect() }
     }
 
     fn material(&self, mesh: &Mesh) -> &Material {
         &self.scene.materials[mesh.material]
     }
 
-    /// Diffuse reflectance ρ at barycentrics `bary` of a triangle, each channel in [0, 1].
+    /// Diffuse reflectance ρ at barycentrics `bary` of a triangle, each channel in [0, 1]
+    /// (finest texture level).
     pub fn albedo(&self, mesh: usize, triangle: usize, bary: [f32; 3]) -> Vec3 {
+        self.albedo_footprint(mesh, triangle, bary, 0.0)
+    }
+
+    /// ρ averaged over a footprint `width` metres across on the surface (a ray cone's width at
+    /// the hit, divided by |cos θ| for the slant if the caller wants it); 0 reads the finest
+    /// level, a footprint covering the whole texture its mean.
+    pub fn albedo_footprint(&self, mesh: usize, triangle: usize, bary: [f32; 3], width: f32) -> Vec3 {
         let m = &self.scene.meshes[mesh];
         let mat = self.material(m);
         let mut rho = mat.base_color.truncate();
         if let Some(t) = &mat.base_color_texture {
-            rho *= self.lookup(t, m, triangle, bary).truncate();
+            rho *= self.lookup(t, m, triangle, bary, width).truncate();
         }
         rho.clamp(Vec3::ZERO, Vec3::ONE)
+    }
+
+    /// Base colour with alpha (factor × texture, finest level), unclamped.
+    pub fn base_color(&self, mesh: usize, triangle: usize, bary: [f32; 3]) -> Vec4 {
+        let m = &self.scene.meshes[mesh];
+        let mat = self.material(m);
+        match &mat.base_color_texture {
+            Some(t) => mat.base_color * self.lookup(t, m, triangle, bary, 0.0),
+            None => mat.base_color,
+        }
+    }
+
+    /// Coverage α (alpha factor × texture alpha, finest level) at a triangle point, what
+    /// alpha-mask and blend modes compare and weigh.
+    pub fn alpha(&self, mesh: usize, triangle: usize, bary: [f32; 3]) -> f32 {
+        self.base_color(mesh, triangle, bary).w
     }
 
     /// Emitted radiance (cd/m², linear RGB) at barycentrics `bary` of a triangle.
@@ -38,7 +69,7 @@ impl<'a> Shading<'a> {
             return Vec3::ZERO;
         }
         match &mat.emissive_texture {
-            Some(t) => mat.emissive * self.lookup(t, m, triangle, bary).truncate(),
+            Some(t) => mat.emissive * self.lookup(t, m, triangle, bary, 0.0).truncate(),
             None => mat.emissive,
         }
     }
@@ -48,27 +79,39 @@ impl<'a> Shading<'a> {
         self.scene.materials.iter().any(|m| m.emissive != Vec3::ZERO)
     }
 
-    /// Nearest texel of texture `t` at the triangle point, linear RGBA.
-    fn lookup(&self, t: &TextureRef, m: &Mesh, triangle: usize, bary: [f32; 3]) -> glam::Vec4 {
-        let tex = &self.scene.textures[t.texture];
-        let uvs = if t.tex_coord == 1 { m.uv1.as_deref().unwrap_or(&m.uv0) } else { &m.uv0 };
-        let uv: Vec2 = (0..3).map(|c| uvs[m.indices[3 * triangle + c] as usize] * bary[c]).sum();
-        let uv = t.transform.apply(uv);
-        let wrap = |x: f32, n: u32| ((x - x.floor()) * n as f32).min(n as f32 - 1.0) as u32;
-        let (x, y) = (wrap(uv.x, tex.width), wrap(uv.y, tex.height));
-        glam::Vec4::from(self.linear[t.texture][(y * tex.width + x) as usize])
+    /// Level of detail of texture `t` on a triangle for a footprint `width` metres across:
+    /// log₂ of the texels the footprint spans, 0 at one texel or less.
+    pub fn texture_lod(&self, t: &TextureRef, mesh: usize, triangle: usize, width: f32) -> f32 {
+        self.lod(t, &self.scene.meshes[mesh], triangle, width)
+    }
+
+    fn lod(&self, t: &TextureRef, m: &Mesh, triangle: usize, width: f32) -> f32 {
+        let uv = tex_uvs(t, m, triangle);
+        let (w, h) = self.textures[t.texture].size();
+        let texel_area = 0.5 * (uv[1] - uv[0]).perp_dot(uv[2] - uv[0]).abs() * (w * h) as f32;
+        let [a, b, c] = [0, 1, 2].map(|k| m.positions[m.indices[3 * triangle + k] as usize]);
+        let world_area = 0.5 * (b - a).cross(c - a).length();
+        if !(width > 0.0 && texel_area > 0.0 && world_area > 0.0) {
+            return 0.0;
+        }
+        (width * (texel_area / world_area).sqrt()).log2().max(0.0)
+    }
+
+    /// Texture `t` at the triangle point, linear RGBA, over a footprint `width` metres across.
+    fn lookup(&self, t: &TextureRef, m: &Mesh, triangle: usize, bary: [f32; 3], width: f32) -> Vec4 {
+        let tex = &self.textures[t.texture];
+        let uvs = tex_uvs(t, m, triangle);
+        let uv: Vec2 = (0..3).map(|c| uvs[c] * bary[c]).sum();
+        if width > 0.0 {
+            tex.trilinear(uv, self.lod(t, m, triangle, width))
+        } else {
+            tex.bilinear(0, uv)
+        }
     }
 }
 
-/// Texture bytes to linear floats (sRGB colour channels decoded; alpha is always linear).
-fn decode(t: &Texture) -> Vec<[f32; 4]> {
-    let srgb = |v: f32| if v <= 0.04045 { v / 12.92 } else { ((v + 0.055) / 1.055).powf(2.4) };
-    t.rgba8
-        .chunks_exact(4)
-        .map(|p| {
-            let f = p.iter().map(|&b| b as f32 / 255.0).collect::<Vec<_>>();
-            let c = |i: usize| if t.srgb { srgb(f[i]) } else { f[i] };
-            [c(0), c(1), c(2), f[3]]
-        })
-        .collect()
+/// The triangle's texture coordinates for `t` (its UV set, KHR_texture_transform applied).
+fn tex_uvs(t: &TextureRef, m: &Mesh, triangle: usize) -> [Vec2; 3] {
+    let uvs = if t.tex_coord == 1 { m.uv1.as_deref().unwrap_or(&m.uv0) } else { &m.uv0 };
+    [0, 1, 2].map(|c| t.transform.apply(uvs[m.indices[3 * triangle + c] as usize]))
 }

@@ -1,10 +1,14 @@
-//! Bounding volume hierarchy over world-space triangles: closest-hit and any-hit queries.
+//! Bounding volume hierarchy over world-space triangles: closest-hit and any-hit queries,
+//! plain or filtered (a callback keeps or passes through each hit, for alpha-tested and
+//! translucent casters).
 //!
 //! A binned-SAH build fills 8-wide nodes with SoA child boxes; leaves hold triangles in SoA
 //! packs of 4, stored in leaf order and tested with a watertight ray/triangle test.
 //! Queries run an AVX2 kernel when the CPU has it and a scalar one on the same data otherwise.
 
 mod build;
+#[cfg(test)]
+mod filter_tests;
 mod layout;
 #[cfg(target_arch = "x86_64")]
 mod simd;
@@ -98,6 +102,33 @@ impl Bvh {
             // SAFETY: as in `intersect`.
             Kernel::Avx2 => unsafe { simd::any(&self.nodes, &self.packs, ray) },
             _ => traverse::any::<traverse::Scalar>(&self.nodes, &self.packs, ray),
+        }
+    }
+
+    /// Closest hit with `t` in `(0, tmax)` that `accept` keeps; hits it rejects are passed
+    /// through (alpha-tested cutouts). `accept` sees only real hits, each triangle at most once
+    /// per query, not in distance order, and may see hits farther than the one returned; it
+    /// should be a pure test. With `|_| true` the result is `intersect`'s.
+    pub fn intersect_filtered(&self, ray: &Ray, accept: impl FnMut(&Hit) -> bool) -> Option<Hit> {
+        let mut f = traverse::Accept(accept);
+        match self.kernel {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as in `intersect`.
+            Kernel::Avx2 => unsafe { simd::closest_filtered(&self.nodes, &self.packs, ray, &mut f) },
+            _ => traverse::closest_filtered::<traverse::Scalar, _>(&self.nodes, &self.packs, ray, &mut f),
+        }
+    }
+
+    /// Whether any hit with `t` in `(0, tmax)` is one `accept` keeps; stops at the first.
+    /// `accept` sees each triangle the ray hits at most once, in no set order, until it keeps
+    /// one, so it may gather along the way (a product of transmittances, say).
+    pub fn occluded_filtered(&self, ray: &Ray, accept: impl FnMut(&Hit) -> bool) -> bool {
+        let mut f = traverse::Accept(accept);
+        match self.kernel {
+            #[cfg(target_arch = "x86_64")]
+            // SAFETY: as in `intersect`.
+            Kernel::Avx2 => unsafe { simd::any_filtered(&self.nodes, &self.packs, ray, &mut f) },
+            _ => traverse::any_filtered::<traverse::Scalar, _>(&self.nodes, &self.packs, ray, &mut f),
         }
     }
 

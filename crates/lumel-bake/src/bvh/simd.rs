@@ -5,7 +5,7 @@
 use std::arch::x86_64::*;
 
 use super::layout::{leaf_range, Node8, Tri4, LEAF_BIT, WIDTH};
-use super::traverse::{self, Kernel};
+use super::traverse::{self, Filter, Kernel, Lanes};
 use super::triangle::{PreRay, FAR_SCALE};
 use super::{Hit, Ray};
 
@@ -37,6 +37,30 @@ pub(crate) unsafe fn closest_stream(nodes: &[Node8], packs: &[Tri4], rays: &[Ray
 #[target_feature(enable = "avx2,fma")]
 pub(crate) unsafe fn any_stream(nodes: &[Node8], packs: &[Tri4], rays: &[Ray], out: &mut [bool]) {
     traverse::any_stream::<Avx2>(nodes, packs, rays, out)
+}
+
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
+pub(crate) unsafe fn closest_filtered<F: Filter>(
+    nodes: &[Node8],
+    packs: &[Tri4],
+    ray: &Ray,
+    filter: &mut F,
+) -> Option<Hit> {
+    traverse::closest_filtered::<Avx2, F>(nodes, packs, ray, filter)
+}
+
+/// # Safety
+/// The CPU must support AVX2 and FMA.
+#[target_feature(enable = "avx2,fma")]
+pub(crate) unsafe fn any_filtered<F: Filter>(
+    nodes: &[Node8],
+    packs: &[Tri4],
+    ray: &Ray,
+    filter: &mut F,
+) -> bool {
+    traverse::any_filtered::<Avx2, F>(nodes, packs, ray, filter)
 }
 
 /// The watertight test of `triangle::lane_test` on 4 lanes. Returns the mask of lanes hit in
@@ -151,6 +175,31 @@ impl Kernel for Avx2 {
                 }
             }
             best
+        }
+    }
+
+    #[inline(always)]
+    fn tri4_hits(p: &Tri4, r: &PreRay, tmax: f32) -> Lanes {
+        // SAFETY: as in `node`.
+        unsafe {
+            let (mask, [t, v, w, det]) = tri4(p, r, tmax);
+            let mut l = Lanes { mask: 0, t: [0.0; 4], u: [0.0; 4], v: [0.0; 4] };
+            if mask == 0 {
+                return l;
+            }
+            _mm_storeu_ps(l.t.as_mut_ptr(), _mm_div_ps(t, _mm_andnot_ps(_mm_set1_ps(-0.0), det)));
+            _mm_storeu_ps(l.u.as_mut_ptr(), _mm_div_ps(v, det));
+            _mm_storeu_ps(l.v.as_mut_ptr(), _mm_div_ps(w, det));
+            let mut m = mask as u32;
+            while m != 0 {
+                let i = m.trailing_zeros() as usize;
+                m &= m - 1;
+                // The open interval again after the division, as in `tri4_closest`.
+                if l.t[i] > 0.0 && l.t[i] < tmax {
+                    l.mask |= 1 << i;
+                }
+            }
+            l
         }
     }
 

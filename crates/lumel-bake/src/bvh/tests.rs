@@ -4,17 +4,17 @@ use super::layout::{STACK, WIDTH};
 use super::{Bvh, Hit, Kernel, Ray};
 
 /// splitmix64: a tiny seeded generator so the soups are the same on every run.
-struct Rng(u64);
+pub(super) struct Rng(pub u64);
 
 impl Rng {
-    fn next(&mut self) -> u64 {
+    pub fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
     }
-    fn f(&mut self) -> f32 {
+    pub fn f(&mut self) -> f32 {
         (self.next() >> 40) as f32 / (1u64 << 24) as f32
     }
     fn v(&mut self) -> Vec3 {
@@ -22,7 +22,7 @@ impl Rng {
     }
 }
 
-fn soup(rng: &mut Rng, n: usize, size: f32) -> Vec<[Vec3; 3]> {
+pub(super) fn soup(rng: &mut Rng, n: usize, size: f32) -> Vec<[Vec3; 3]> {
     (0..n)
         .map(|_| {
             let c = rng.v() * 10.0;
@@ -32,7 +32,7 @@ fn soup(rng: &mut Rng, n: usize, size: f32) -> Vec<[Vec3; 3]> {
         .collect()
 }
 
-fn random_ray(rng: &mut Rng) -> Ray {
+pub(super) fn random_ray(rng: &mut Rng) -> Ray {
     let origin = rng.v() * 12.0 - 1.0;
     let dir = (rng.v() - 0.5) * 2.0;
     let tmax = match rng.next() % 3 {
@@ -45,7 +45,7 @@ fn random_ray(rng: &mut Rng) -> Ray {
 
 /// f64 Möller–Trumbore: `(t, u, v)` and a flag when the ray passes within a hair of an edge or
 /// of the interval ends, where f32 tracers may legitimately disagree.
-fn ref_tri(r: &Ray, tri: &[Vec3; 3]) -> (Option<(f64, f64, f64)>, bool) {
+pub(super) fn ref_tri(r: &Ray, tri: &[Vec3; 3]) -> (Option<(f64, f64, f64)>, bool) {
     let g = |v: Vec3| [v.x as f64, v.y as f64, v.z as f64];
     let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
     let cross = |a: [f64; 3], b: [f64; 3]| {

@@ -5,12 +5,24 @@
 //! next and prefetches it. A single query steps one state to the end; a stream steps several
 //! rays in turn, so each ray's next cache miss is in flight while the others work. The rays
 //! are independent, so every ray gets exactly the result of a single query.
+//!
+//! A `Filter` may pass through hits (alpha cut-outs); the plain queries use `All`, whose
+//! checks fold away, so they compile to the same code as before filters existed.
 
 use std::mem::MaybeUninit;
 
 use super::layout::{leaf_range, Node8, Tri4, LEAF_BIT, STACK, WIDTH};
-use super::triangle::{node_scalar, tri4_any_scalar, tri4_closest_scalar, PreRay};
+use super::triangle::{node_scalar, tri4_any_scalar, tri4_closest_scalar, tri4_hits_scalar, PreRay};
 use super::{Hit, Ray};
+
+/// Every hit of a pack in `(0, tmax)`: bit `i` of `mask` set for lane `i`, with its `t` and
+/// barycentrics `u`, `v` (of vertices 1 and 2).
+pub(crate) struct Lanes {
+    pub mask: u32,
+    pub t: [f32; 4],
+    pub u: [f32; 4],
+    pub v: [f32; 4],
+}
 
 pub(crate) trait Kernel {
     /// Bit `i` set when child `i` is entered within `(0, tmax]`; `dist[i]` its entry distance.
@@ -19,6 +31,8 @@ pub(crate) trait Kernel {
     fn tri4_closest(p: &Tri4, r: &PreRay, tmax: f32) -> Option<(f32, usize, f32, f32)>;
     /// Any hit of a pack in `(0, tmax)`.
     fn tri4_any(p: &Tri4, r: &PreRay, tmax: f32) -> bool;
+    /// All hits of a pack in `(0, tmax)`, for filtered queries.
+    fn tri4_hits(p: &Tri4, r: &PreRay, tmax: f32) -> Lanes;
     /// Starts loading a child that will be visited later (a no-op where unsupported).
     #[inline(always)]
     fn prefetch(_nodes: &[Node8], _packs: &[Tri4], _child: u32) {}
@@ -38,6 +52,40 @@ impl Kernel for Scalar {
     #[inline(always)]
     fn tri4_any(p: &Tri4, r: &PreRay, tmax: f32) -> bool {
         tri4_any_scalar(p, r, tmax)
+    }
+    #[inline(always)]
+    fn tri4_hits(p: &Tri4, r: &PreRay, tmax: f32) -> Lanes {
+        tri4_hits_scalar(p, r, tmax)
+    }
+}
+
+/// Which triangle hits a query keeps. `ON` is a constant, so the unfiltered traversal
+/// (`All`) compiles to exactly the code it had before filters existed.
+pub(crate) trait Filter {
+    const ON: bool;
+    /// True to keep the hit; false passes through it and traversal goes on.
+    fn accept(&mut self, h: &Hit) -> bool;
+}
+
+/// Keeps every hit: the plain queries.
+pub(crate) struct All;
+
+impl Filter for All {
+    const ON: bool = false;
+    #[inline(always)]
+    fn accept(&mut self, _: &Hit) -> bool {
+        true
+    }
+}
+
+/// Keeps the hits a closure accepts.
+pub(crate) struct Accept<F>(pub F);
+
+impl<F: FnMut(&Hit) -> bool> Filter for Accept<F> {
+    const ON: bool = true;
+    #[inline(always)]
+    fn accept(&mut self, h: &Hit) -> bool {
+        (self.0)(h)
     }
 }
 
@@ -91,7 +139,12 @@ impl Closest {
 
     /// Visits `cur`; returns false once the traversal is over.
     #[inline(always)]
-    fn step<K: Kernel, const STREAM: bool>(&mut self, nodes: &[Node8], packs: &[Tri4]) -> bool {
+    fn step<K: Kernel, F: Filter, const STREAM: bool>(
+        &mut self,
+        nodes: &[Node8],
+        packs: &[Tri4],
+        filter: &mut F,
+    ) -> bool {
         let cur = self.cur;
         if cur & LEAF_BIT == 0 {
             let n = &nodes[cur as usize];
@@ -140,7 +193,9 @@ impl Closest {
         } else {
             let (first, count) = leaf_range(cur);
             for p in &packs[first..first + count] {
-                if let Some((t, lane, u, v)) = K::tri4_closest(p, &self.r, self.tmax) {
+                if F::ON {
+                    self.filtered_pack::<K, F>(p, filter);
+                } else if let Some((t, lane, u, v)) = K::tri4_closest(p, &self.r, self.tmax) {
                     self.tmax = t;
                     self.hit = Some(Hit { t, prim: p.prim[lane], u, v });
                 }
@@ -156,6 +211,32 @@ impl Closest {
             // Entries found before a closer hit may now lie beyond it.
             if d <= self.tmax {
                 return self.go::<K, STREAM>(nodes, packs, c);
+            }
+        }
+    }
+
+    /// Offers a pack's hits to the filter nearest first (lowest lane on ties, as the plain
+    /// test picks); the first one kept is the pack's closest.
+    #[inline(always)]
+    fn filtered_pack<K: Kernel, F: Filter>(&mut self, p: &Tri4, filter: &mut F) {
+        let l = K::tri4_hits(p, &self.r, self.tmax);
+        let mut mask = l.mask;
+        while mask != 0 {
+            let mut i = mask.trailing_zeros() as usize;
+            let mut m = mask & (mask - 1);
+            while m != 0 {
+                let j = m.trailing_zeros() as usize;
+                m &= m - 1;
+                if l.t[j] < l.t[i] {
+                    i = j;
+                }
+            }
+            mask &= !(1 << i);
+            let h = Hit { t: l.t[i], prim: p.prim[i], u: l.u[i], v: l.v[i] };
+            if filter.accept(&h) {
+                self.tmax = h.t;
+                self.hit = Some(h);
+                return;
             }
         }
     }
@@ -209,7 +290,12 @@ impl Any {
     }
 
     #[inline(always)]
-    fn step<K: Kernel, const STREAM: bool>(&mut self, nodes: &[Node8], packs: &[Tri4]) -> bool {
+    fn step<K: Kernel, F: Filter, const STREAM: bool>(
+        &mut self,
+        nodes: &[Node8],
+        packs: &[Tri4],
+        filter: &mut F,
+    ) -> bool {
         let cur = self.cur;
         if cur & LEAF_BIT == 0 {
             let n = &nodes[cur as usize];
@@ -236,7 +322,18 @@ impl Any {
             // A plain loop: iterator adapters may stay out of line, and then so would the
             // kernel's intrinsics (they inline only into `target_feature` code).
             for p in &packs[first..first + count] {
-                if K::tri4_any(p, &self.r, self.tmax) {
+                if F::ON {
+                    let l = K::tri4_hits(p, &self.r, self.tmax);
+                    let mut m = l.mask;
+                    while m != 0 {
+                        let i = m.trailing_zeros() as usize;
+                        m &= m - 1;
+                        if filter.accept(&Hit { t: l.t[i], prim: p.prim[i], u: l.u[i], v: l.v[i] }) {
+                            self.hit = true;
+                            return false;
+                        }
+                    }
+                } else if K::tri4_any(p, &self.r, self.tmax) {
                     self.hit = true;
                     return false;
                 }
@@ -256,7 +353,22 @@ impl Any {
 pub(crate) fn closest<K: Kernel>(nodes: &[Node8], packs: &[Tri4], ray: &Ray) -> Option<Hit> {
     let mut s = Closest::new();
     if s.start(nodes, ray) {
-        while s.step::<K, false>(nodes, packs) {}
+        while s.step::<K, All, false>(nodes, packs, &mut All) {}
+    }
+    s.hit
+}
+
+/// Closest hit that `filter` keeps.
+#[inline(always)]
+pub(crate) fn closest_filtered<K: Kernel, F: Filter>(
+    nodes: &[Node8],
+    packs: &[Tri4],
+    ray: &Ray,
+    filter: &mut F,
+) -> Option<Hit> {
+    let mut s = Closest::new();
+    if s.start(nodes, ray) {
+        while s.step::<K, F, false>(nodes, packs, filter) {}
     }
     s.hit
 }
@@ -265,7 +377,22 @@ pub(crate) fn closest<K: Kernel>(nodes: &[Node8], packs: &[Tri4], ray: &Ray) -> 
 pub(crate) fn any<K: Kernel>(nodes: &[Node8], packs: &[Tri4], ray: &Ray) -> bool {
     let mut s = Any::new();
     if s.start(nodes, ray) {
-        while s.step::<K, false>(nodes, packs) {}
+        while s.step::<K, All, false>(nodes, packs, &mut All) {}
+    }
+    s.hit
+}
+
+/// Whether any hit is one `filter` keeps; stops at the first such hit.
+#[inline(always)]
+pub(crate) fn any_filtered<K: Kernel, F: Filter>(
+    nodes: &[Node8],
+    packs: &[Tri4],
+    ray: &Ray,
+    filter: &mut F,
+) -> bool {
+    let mut s = Any::new();
+    if s.start(nodes, ray) {
+        while s.step::<K, F, false>(nodes, packs, filter) {}
     }
     s.hit
 }
@@ -295,7 +422,7 @@ macro_rules! stream {
                     }
                     continue;
                 }
-                if !slot.0.step::<K, true>(nodes, packs) {
+                if !slot.0.step::<K, All, true>(nodes, packs, &mut All) {
                     slot.2 = false;
                     live -= 1;
                     $done(slot.1, &slot.0);

@@ -1,6 +1,7 @@
 //! Per-ray precomputation and the portable (scalar) node and triangle tests.
 
 use super::layout::{Node8, Tri4, PACK, WIDTH};
+use super::traverse::Lanes;
 use super::Ray;
 
 /// `1 + 2 * gamma(3)` (PBRT): widening the far slab distance by this keeps the f32 slab test
@@ -128,4 +129,20 @@ pub(crate) fn tri4_closest_scalar(p: &Tri4, r: &PreRay, tmax: f32) -> Option<(f3
 #[inline(always)]
 pub(crate) fn tri4_any_scalar(p: &Tri4, r: &PreRay, tmax: f32) -> bool {
     (0..PACK).any(|i| lane_test(p, i, r, tmax).is_some())
+}
+
+/// Every lane hit in `(0, tmax)`, t divided out as in `tri4_closest_scalar`.
+#[inline(always)]
+pub(crate) fn tri4_hits_scalar(p: &Tri4, r: &PreRay, tmax: f32) -> Lanes {
+    let mut l = Lanes { mask: 0, t: [0.0; PACK], u: [0.0; PACK], v: [0.0; PACK] };
+    for i in 0..PACK {
+        if let Some((t, v, w, det)) = lane_test(p, i, r, tmax) {
+            let t = t / det.abs();
+            if t > 0.0 && t < tmax {
+                l.mask |= 1 << i;
+                (l.t[i], l.u[i], l.v[i]) = (t, v / det, w / det);
+            }
+        }
+    }
+    l
 }
