@@ -5,6 +5,7 @@
 pub mod bake;
 pub mod bench;
 pub mod bvh;
+pub mod denoise;
 pub mod direct;
 pub mod geometry;
 pub mod pipeline;
@@ -14,4 +15,5 @@ pub mod surface;
 pub mod tiles;
 
 pub use bake::{bake, baked_scene, BakeError, BakeReport, BakeSettings};
+pub use denoise::{denoise, DenoiseReport, DenoiseSettings, Guide};
 pub use pipeline::{bake_scene, PipelineError};
