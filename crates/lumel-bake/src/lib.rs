@@ -5,6 +5,7 @@
 pub mod bake;
 pub mod bench;
 pub mod bvh;
+pub mod denoise;
 pub mod direct;
 pub mod geometry;
 pub mod integrator;
@@ -16,4 +17,5 @@ pub mod texture;
 pub mod tiles;
 
 pub use bake::{bake, baked_scene, AoSettings, BakeError, BakeReport, BakeSettings, Samples};
+pub use denoise::{denoise, DenoiseReport, DenoiseSettings, Guide};
 pub use pipeline::{bake_scene, PipelineError};
