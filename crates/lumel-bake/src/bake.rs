@@ -6,6 +6,7 @@
 //! position and pass) and the previous pass, so the bytes are identical whatever the thread
 //! count or tile order.
 
+use crate::denoise::DenoiseSettings;
 use crate::geometry::SceneGeometry;
 use crate::integrator::lights::DirectLight;
 use crate::integrator::{fill_invalid, Integrator, TexelResult};
@@ -41,6 +42,9 @@ pub struct BakeSettings {
     pub leak_probes: u32,
     /// Emissive surfaces light the scene (sampled as area lights).
     pub emissive_lights: bool,
+    /// Filter the Monte Carlo noise of the final pages (world-space, guided by position,
+    /// normal, albedo and each texel's variance); `None` keeps them as estimated.
+    pub denoise: Option<DenoiseSettings>,
 }
 
 impl Default for BakeSettings {
@@ -56,6 +60,7 @@ impl Default for BakeSettings {
             ao: None,
             leak_probes: 4,
             emissive_lights: true,
+            denoise: Some(DenoiseSettings::default()),
         }
     }
 }
@@ -68,6 +73,7 @@ impl BakeSettings {
             bounces: 0,
             leak_probes: 0,
             emissive_lights: false,
+            denoise: None,
             ..Default::default()
         }
     }
@@ -100,6 +106,8 @@ pub struct BakeReport {
     /// pages; 0 when stitching is off.
     pub seam_edges: usize,
     pub bvh_seconds: f64,
+    /// Wall time of denoising (0 when off).
+    pub denoise_seconds: f64,
     /// Wall time of the whole bake (BVH build included).
     pub seconds: f64,
 }
@@ -233,12 +241,29 @@ fn bake_in_pool(
     let mut pages = direct.clone();
     fill(atlas, &mut pages, &valid);
     // Passes 1..: one bounce each over the previous pass's pages.
+    let mut last = None;
     for pass in 1..=settings.bounces {
         let previous = pages;
         let gathered = run_pass(&|pi, x, y| integrator.gather_texel(&previous, pass, pi, x, y));
         tally(&mut report, &gathered);
         pages = to_lightmaps(&gathered, Some(&direct));
         fill(atlas, &mut pages, &valid);
+        last = Some(gathered);
+    }
+    if let Some(ds) = &settings.denoise {
+        let t = Instant::now();
+        let mut guides = crate::denoise::atlas_guides(atlas, &geo.shading);
+        for (pi, page) in guides.iter_mut().enumerate() {
+            for (i, g) in page.iter_mut().enumerate() {
+                if let Some(g) = g {
+                    let bounce = last.as_ref().map_or(0.0, |l: &Vec<Vec<TexelResult>>| l[pi][i].variance);
+                    g.variance = first[pi][i].variance + bounce;
+                }
+            }
+        }
+        let sizes = crate::denoise::texel_sizes(&pages, &guides);
+        crate::denoise::denoise(&mut pages, &guides, &sizes, ds);
+        report.denoise_seconds = t.elapsed().as_secs_f64();
     }
     for (pi, lm) in pages.iter_mut().enumerate() {
         if settings.ao.is_some() {

@@ -59,6 +59,12 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 atlas_size: None,
                 cell_texels: 32,
                 threads,
+                // The paper's bake: one point per texel, direct light.
+                bounces: 0,
+                samples: 1,
+                indirect_samples: 8,
+                ao_distance: None,
+                no_denoise: true,
                 quiet: true,
             };
             println!(

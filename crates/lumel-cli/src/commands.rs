@@ -7,7 +7,7 @@ use crate::{
 use anyhow::{bail, Context, Result};
 use glam::Vec3;
 use lumel_atlas::{Atlas, AtlasSettings, ChartSettings, FromFileSettings, GridSettings, OnInvalid};
-use lumel_bake::{BakeReport, BakeSettings};
+use lumel_bake::{AoSettings, BakeReport, BakeSettings, Samples};
 use lumel_render::{RenderOptions, ViewerOptions};
 use lumel_scene::{atomic, gltf_export, hdr, Camera, Scene};
 use std::path::{Path, PathBuf};
@@ -61,8 +61,24 @@ impl BakeOptions {
         Ok(())
     }
 
-    pub fn bake_settings(&self) -> BakeSettings {
-        BakeSettings { threads: self.threads, ..Default::default() }
+    pub fn bake_settings(&self) -> Result<BakeSettings> {
+        let d = BakeSettings::default();
+        if self.samples == 0 || self.indirect_samples == 0 {
+            bail!("--samples and --indirect-samples must be at least 1");
+        }
+        if let Some(a) = self.ao_distance.filter(|a| !(a.is_finite() && *a > 0.0)) {
+            bail!("--ao-distance {a}: expected a positive number of metres");
+        }
+        let samples = |n: u32, s: Samples| Samples { min: n, max: if n == 1 { 1 } else { 4 * n }, ..s };
+        Ok(BakeSettings {
+            threads: self.threads,
+            bounces: self.bounces,
+            direct_samples: samples(self.samples, d.direct_samples),
+            indirect_samples: samples(self.indirect_samples, d.indirect_samples),
+            ao: self.ao_distance.map(|distance| AoSettings { distance, ..Default::default() }),
+            denoise: if self.no_denoise { None } else { d.denoise.clone() },
+            ..d
+        })
     }
 }
 
@@ -84,7 +100,8 @@ pub fn layout(scene: &Scene, opts: &BakeOptions) -> Result<Atlas> {
 pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeReport)> {
     let atlas = layout(scene, opts)?;
     let progress = BakeProgress::new(opts.quiet);
-    let result = lumel_bake::bake(&atlas, &opts.bake_settings(), &|done, total| progress.update(done, total));
+    let result =
+        lumel_bake::bake(&atlas, &opts.bake_settings()?, &|done, total| progress.update(done, total));
     progress.finish();
     let (pages, mut report) = result?;
     report.vertices_in = atlas.vertices_in;

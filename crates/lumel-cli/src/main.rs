@@ -78,6 +78,22 @@ pub struct BakeOptions {
     /// Bake threads (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Diffuse bounces after direct light (0: direct light only).
+    #[arg(long, default_value_t = 2)]
+    pub bounces: u32,
+    /// Points per texel where direct light is sampled (more where the estimate stays noisy,
+    /// up to 4×); 1 samples the texel's centre only, the paper's bake.
+    #[arg(long, default_value_t = 4)]
+    pub samples: u32,
+    /// Gather rays per texel for each bounce (more where noisy, up to 4×).
+    #[arg(long, default_value_t = 8)]
+    pub indirect_samples: u32,
+    /// Also bake ambient occlusion (the AO channel) with occluders up to this many metres.
+    #[arg(long)]
+    pub ao_distance: Option<f32>,
+    /// Keep the Monte Carlo noise: no denoising of the baked pages.
+    #[arg(long)]
+    pub no_denoise: bool,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,

@@ -21,7 +21,7 @@
 use super::procedural as tex;
 use super::procedural::tile_metres;
 use super::shapes::{arch_ring, spandrel, Faces, Frame, MeshBuilder};
-use crate::{Camera, Light, LightKind, Material, Mesh, Scene, TextureRef, UvTransform};
+use crate::{Camera, Light, LightKind, Material, Mesh, Scene, Sky, TextureRef, UvTransform};
 use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_PI_4, FRAC_PI_8};
 
@@ -68,6 +68,8 @@ const FOUNTAIN: Vec3 = Vec3::new(0.3, 0.0, 0.3);
 pub const SUN_ELEVATION: f32 = 10.0;
 pub const SUN_AZIMUTH: f32 = 30.0;
 pub const SUN_LUX: f32 = 4_000.0;
+/// A clear late-afternoon sky, cd/m²: π·L ≈ 1 000 lux on open ground, a quarter of the sun.
+pub const SKY_RADIANCE: Vec3 = Vec3::new(250.0, 310.0, 400.0);
 pub const LANTERN_CANDELA: f32 = 400.0;
 
 const SANDSTONE: usize = 0;
@@ -350,5 +352,14 @@ pub fn scene() -> Scene {
         c.zfar = 100.0;
     }
 
-    Scene { name: "cloister".into(), meshes, materials, textures, lights, cameras, ..Default::default() }
+    Scene {
+        name: "cloister".into(),
+        meshes,
+        materials,
+        textures,
+        lights,
+        cameras,
+        sky: Some(Sky::Uniform(SKY_RADIANCE)),
+        ..Default::default()
+    }
 }
