@@ -31,7 +31,7 @@ enum Command {
     Demo(DemoArgs),
     /// Print a scene's triangles, batches, pages and texels.
     Info(InfoArgs),
-    /// Benchmarks: ray queries and bakes.
+    /// Benchmarks: ray queries, bakes and chart layout.
     Bench {
         #[command(subcommand)]
         which: bench::BenchCommand,
