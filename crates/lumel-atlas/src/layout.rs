@@ -138,50 +138,54 @@ pub fn covered_texels(width: u32, height: u32, footprints: &[[Vec2; 3]]) -> u64 
     covered.iter().filter(|&&c| c).count() as u64
 }
 
-/// Calls `f(x, y)` for every texel whose open square overlaps triangle `t` (separating axes:
-/// the two texel axes, then the three edges; touching is not overlapping).
+/// Calls `f(x, y)` for every texel whose open square overlaps triangle `t` (touching is not
+/// overlapping).
 pub fn for_covered(t: &[Vec2; 3], f: impl FnMut(i32, i32)) {
     for_covered_inset(t, 0.0, f)
 }
 
 /// [`for_covered`] with each square shrunk by `inset` texels on every side, so that slivers
-/// thinner than `inset` (float noise at a texel border) do not cover a texel.
+/// thinner than `inset` (float noise at a texel border) do not cover a texel. Row by row: the
+/// triangle clipped to the row's strip is convex, so it overlaps a square of the row exactly
+/// when its x-extent overlaps the square's.
 pub fn for_covered_inset(t: &[Vec2; 3], inset: f32, mut f: impl FnMut(i32, i32)) {
     let lo = t[0].min(t[1]).min(t[2]);
     let hi = t[0].max(t[1]).max(t[2]);
-    if !(lo.is_finite() && hi.is_finite()) {
+    if !(lo.is_finite() && hi.is_finite()) || (t[1] - t[0]).perp_dot(t[2] - t[0]) == 0.0 {
         return;
     }
-    let (x0, y0) = (lo.x.floor() as i32, lo.y.floor() as i32);
-    let (x1, y1) = (hi.x.ceil() as i32 - 1, hi.y.ceil() as i32 - 1);
+    let (y0, y1) = (lo.y.floor() as i32, hi.y.ceil() as i32 - 1);
     for y in y0..=y1 {
-        for x in x0..=x1 {
-            if square_overlaps(t, x as f32 + inset, y as f32 + inset, 1.0 - 2.0 * inset) {
+        let (top, bottom) = (y as f32 + inset, y as f32 + 1.0 - inset);
+        if !(lo.y < bottom && hi.y > top) {
+            continue;
+        }
+        // x-extent of the triangle within top ≤ y ≤ bottom.
+        let (mut xmin, mut xmax) = (f32::INFINITY, f32::NEG_INFINITY);
+        for e in 0..3 {
+            let (p, q) = (t[e], t[(e + 1) % 3]);
+            if p.y >= top && p.y <= bottom {
+                xmin = xmin.min(p.x);
+                xmax = xmax.max(p.x);
+            }
+            for line in [top, bottom] {
+                if (p.y - line) * (q.y - line) < 0.0 {
+                    let x = p.x + (q.x - p.x) * (line - p.y) / (q.y - p.y);
+                    xmin = xmin.min(x);
+                    xmax = xmax.max(x);
+                }
+            }
+        }
+        if xmin > xmax {
+            continue;
+        }
+        let first = (xmin - 1.0 + inset).floor() as i32;
+        for x in first.max(lo.x.floor() as i32)..=(xmax - inset).ceil() as i32 {
+            if xmin < x as f32 + 1.0 - inset && xmax > x as f32 + inset {
                 f(x, y);
             }
         }
     }
-}
-
-fn square_overlaps(t: &[Vec2; 3], x: f32, y: f32, side: f32) -> bool {
-    let lo = t[0].min(t[1]).min(t[2]);
-    let hi = t[0].max(t[1]).max(t[2]);
-    if lo.x >= x + side || hi.x <= x || lo.y >= y + side || hi.y <= y {
-        return false;
-    }
-    let corners =
-        [Vec2::new(x, y), Vec2::new(x + side, y), Vec2::new(x, y + side), Vec2::new(x + side, y + side)];
-    for e in 0..3 {
-        let (p, q, r) = (t[e], t[(e + 1) % 3], t[(e + 2) % 3]);
-        let side = (q - p).perp_dot(r - p);
-        if side == 0.0 {
-            continue;
-        }
-        if corners.iter().all(|&c| (q - p).perp_dot(c - p) * side <= 0.0) {
-            return false;
-        }
-    }
-    true
 }
 
 /// Barycentric weights of `p` in triangle (a, b, c).

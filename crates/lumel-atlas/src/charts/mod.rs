@@ -382,9 +382,12 @@ fn place_on(rasters: &[[ChartRaster; 2]], max: u32, padding: u32) -> Result<Vec<
             if page.failures > 32 {
                 continue; // nearly full: stop scanning it
             }
-            let best = (0..2)
-                .filter_map(|r| page.fit(&rasters[c][r]).map(|(x, y)| (y + rasters[c][r].height, x, y, r)))
-                .min();
+            // 0° first; 90° only where it would sit higher.
+            let key = |r: usize, (x, y): (u32, u32)| (y + rasters[c][r].height, x, y, r);
+            let upright = page.fit(&rasters[c][0]).map(|p| key(0, p));
+            let bound = upright.map_or(u32::MAX, |k| k.0);
+            let turned = page.fit_above(&rasters[c][1], bound).map(|p| key(1, p));
+            let best = upright.into_iter().chain(turned).min();
             match best {
                 Some((_, x, y, r)) => {
                     page.place(&rasters[c][r], x, y, padding);
@@ -437,7 +440,9 @@ fn build_batch(
     for (ci, &(c, rotated, px, py)) in placements.iter().enumerate() {
         let (g, chart) = &charts[c];
         let m = &groups[*g];
-        let raster = &rasters[c][rotated as usize];
+        let mut raster = rasters[c][rotated as usize].clone();
+        pack::owners(&mut raster);
+        let raster = &raster;
         covered += raster.covered;
         let offset = Vec2::new(px as f32, py as f32);
         let first = footprints.len() as u32;

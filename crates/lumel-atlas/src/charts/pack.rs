@@ -8,6 +8,7 @@ use crate::layout::{closest_point, for_covered};
 use glam::Vec2;
 
 /// A chart in texel units, its origin snapped to a texel, with one texel of margin all round.
+#[derive(Clone)]
 pub struct ChartRaster {
     pub width: u32,
     pub height: u32,
@@ -33,7 +34,8 @@ pub fn rotate(v: Vec2, rotated: bool) -> Vec2 {
     }
 }
 
-/// Rasterises a chart whose vertices sit at `uv` (world units) at `texel_size`.
+/// Rasterises a chart whose vertices sit at `uv` (world units) at `texel_size`: footprints,
+/// covered runs and counts; [`owners`] adds the texel ownership once a rotation is chosen.
 pub fn rasterise(uv: &[Vec2], tris: &[[u32; 3]], texel_size: f32, rotated: bool) -> ChartRaster {
     let scaled: Vec<Vec2> = uv.iter().map(|&v| rotate(v / texel_size, rotated)).collect();
     let lo = scaled.iter().fold(Vec2::splat(f32::INFINITY), |a, &b| a.min(b));
@@ -42,31 +44,12 @@ pub fn rasterise(uv: &[Vec2], tris: &[[u32; 3]], texel_size: f32, rotated: bool)
     let width = (hi + shift).x.ceil() as u32 + 1;
     let height = (hi + shift).y.ceil() as u32 + 1;
     let footprints: Vec<[Vec2; 3]> = tris.iter().map(|t| t.map(|i| scaled[i as usize] + shift)).collect();
-    let n = (width * height) as usize;
-    let mut covered = vec![false; n];
-    let mut dist = vec![f32::INFINITY; n];
-    let mut owner = vec![u32::MAX; n];
-    for (i, t) in footprints.iter().enumerate() {
+    let mut covered = vec![false; (width * height) as usize];
+    for t in &footprints {
         for_covered(t, |x, y| covered[(y as u32 * width + x as u32) as usize] = true);
-        // Nearest triangle for every texel within a texel of this one's box.
-        let tlo = (t[0].min(t[1]).min(t[2]) - 1.5).max(Vec2::ZERO);
-        let thi = (t[0].max(t[1]).max(t[2]) + 1.5).min(Vec2::new(width as f32, height as f32) - 1.0);
-        for y in tlo.y as u32..=thi.y as u32 {
-            for x in tlo.x as u32..=thi.x as u32 {
-                let c = Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
-                let d = closest_point_or_inside(c, t);
-                let k = (y * width + x) as usize;
-                if d < dist[k] {
-                    dist[k] = d;
-                    owner[k] = i as u32;
-                }
-            }
-        }
     }
-    // Owned: covered texels dilated by one (every bilinear tap of a covered point).
     let mut runs: Vec<[u32; 3]> = Vec::new();
     let mut count = 0;
-    let mut owned = vec![false; n];
     for y in 0..height {
         for x in 0..width {
             if !covered[(y * width + x) as usize] {
@@ -77,19 +60,45 @@ pub fn rasterise(uv: &[Vec2], tris: &[[u32; 3]], texel_size: f32, rotated: bool)
                 Some(r) if r[0] == y && r[2] + 1 == x => r[2] = x,
                 _ => runs.push([y, x, x]),
             }
-            for yy in y.saturating_sub(1)..=(y + 1).min(height - 1) {
-                for xx in x.saturating_sub(1)..=(x + 1).min(width - 1) {
-                    owned[(yy * width + xx) as usize] = true;
+        }
+    }
+    ChartRaster { width, height, footprints, owner: Vec::new(), runs, covered: count, rotated, shift }
+}
+
+/// Fills `c.owner`: every covered texel and the ring of one texel around them (each bilinear
+/// tap of a covered point) gets its nearest chart triangle.
+pub fn owners(c: &mut ChartRaster) {
+    let (width, height) = (c.width, c.height);
+    let n = (width * height) as usize;
+    let mut owned = vec![false; n];
+    for &[y, a, b] in &c.runs {
+        for yy in y.saturating_sub(1)..=(y + 1).min(height - 1) {
+            for xx in a.saturating_sub(1)..=(b + 1).min(width - 1) {
+                owned[(yy * width + xx) as usize] = true;
+            }
+        }
+    }
+    let mut dist = vec![f32::INFINITY; n];
+    let mut owner = vec![u32::MAX; n];
+    for (i, t) in c.footprints.iter().enumerate() {
+        // Nearest triangle for every owned texel within a texel of this one's box.
+        let tlo = (t[0].min(t[1]).min(t[2]) - 1.5).max(Vec2::ZERO);
+        let thi = (t[0].max(t[1]).max(t[2]) + 1.5).min(Vec2::new(width as f32, height as f32) - 1.0);
+        for y in tlo.y as u32..=thi.y as u32 {
+            for x in tlo.x as u32..=thi.x as u32 {
+                let k = (y * width + x) as usize;
+                if !owned[k] || dist[k] == 0.0 {
+                    continue;
+                }
+                let d = closest_point_or_inside(Vec2::new(x as f32 + 0.5, y as f32 + 0.5), t);
+                if d < dist[k] {
+                    dist[k] = d;
+                    owner[k] = i as u32;
                 }
             }
         }
     }
-    for (o, keep) in owner.iter_mut().zip(&owned) {
-        if !keep {
-            *o = u32::MAX;
-        }
-    }
-    ChartRaster { width, height, footprints, owner, runs, covered: count, rotated, shift }
+    c.owner = owner;
 }
 
 /// Distance from `c` to triangle `t` (0 inside).
@@ -106,6 +115,9 @@ pub struct PageBits {
     pub size: u32,
     words: usize,
     blocked: Vec<u64>,
+    /// Per row, its longest run of free texels: rows that cannot hold a chart's row are
+    /// skipped without scanning.
+    free_run: Vec<u32>,
     pub used: (u32, u32),
     pub failures: u32,
 }
@@ -113,7 +125,14 @@ pub struct PageBits {
 impl PageBits {
     pub fn new(size: u32) -> Self {
         let words = size.div_ceil(64) as usize;
-        Self { size, words, blocked: vec![0; words * size as usize], used: (0, 0), failures: 0 }
+        Self {
+            size,
+            words,
+            blocked: vec![0; words * size as usize],
+            free_run: vec![size; size as usize],
+            used: (0, 0),
+            failures: 0,
+        }
     }
 
     /// Last blocked texel in row `y`, columns `a..=b`.
@@ -135,12 +154,50 @@ impl PageBits {
         None
     }
 
+    /// Longest run of free texels in row `y`.
+    fn longest_free(&self, y: u32) -> u32 {
+        let row = &self.blocked[y as usize * self.words..][..self.words];
+        let (mut best, mut run) = (0u32, 0u32);
+        for (w, &word) in row.iter().enumerate() {
+            let bits = (self.size - 64 * w as u32).min(64);
+            match word {
+                0 => run += bits,
+                _ => {
+                    for b in 0..bits {
+                        if word >> b & 1 == 0 {
+                            run += 1;
+                        } else {
+                            best = best.max(run);
+                            run = 0;
+                        }
+                    }
+                }
+            }
+            best = best.max(run);
+        }
+        best
+    }
+
     /// First position (row-major) where the chart fits, as (x, y).
     pub fn fit(&self, c: &ChartRaster) -> Option<(u32, u32)> {
+        self.fit_above(c, u32::MAX)
+    }
+
+    /// [`PageBits::fit`] among positions whose bottom `y + height` is below `bottom`.
+    pub fn fit_above(&self, c: &ChartRaster, bottom: u32) -> Option<(u32, u32)> {
         if c.width > self.size || c.height > self.size {
             return None;
         }
-        for y in 0..=self.size - c.height {
+        let last = (self.size - c.height).min(bottom.saturating_sub(c.height + 1));
+        if bottom <= c.height {
+            return None;
+        }
+        'row: for y in 0..=last {
+            for &[r, a, b] in &c.runs {
+                if self.free_run[(y + r) as usize] < b - a + 1 {
+                    continue 'row;
+                }
+            }
             let mut x = 0;
             'scan: while x + c.width <= self.size {
                 for &[r, a, b] in &c.runs {
@@ -164,10 +221,17 @@ impl PageBits {
             let x1 = (x + b + padding).min(self.size - 1);
             for yy in y0..=y1 {
                 let row = &mut self.blocked[yy as usize * self.words..][..self.words];
-                for xx in x0..=x1 {
-                    row[(xx / 64) as usize] |= 1 << (xx % 64);
+                for w in x0 / 64..=x1 / 64 {
+                    let lo = if w == x0 / 64 { x0 % 64 } else { 0 };
+                    let hi = if w == x1 / 64 { x1 % 64 } else { 63 };
+                    row[w as usize] |= (!0u64 >> (63 - hi)) & (!0u64 << lo);
                 }
             }
+        }
+        let rows = c.runs.iter().map(|r| r[0]);
+        let (lo, hi) = (rows.clone().min().unwrap_or(0), rows.max().unwrap_or(0));
+        for yy in (y + lo).saturating_sub(padding)..=(y + hi + padding).min(self.size - 1) {
+            self.free_run[yy as usize] = self.longest_free(yy);
         }
         self.used = (self.used.0.max(x + c.width), self.used.1.max(y + c.height));
     }
