@@ -2,14 +2,15 @@
 
 use crate::progress::BakeProgress;
 use crate::{
-    BakeArgs, BakeOptions, CameraArgs, DemoArgs, InfoArgs, RenderArgs, Uv2Invalid, Uv2Source, ViewArgs,
+    BakeArgs, BakeOptions, CameraArgs, CompareArgs, DemoArgs, InfoArgs, RenderArgs, Uv2Invalid, Uv2Source,
+    ViewArgs,
 };
 use anyhow::{bail, Context, Result};
 use glam::Vec3;
 use lumel_atlas::{Atlas, AtlasSettings, ChartSettings, FromFileSettings, GridSettings, OnInvalid};
 use lumel_bake::{BakeReport, BakeSettings};
-use lumel_render::{RenderOptions, ViewerOptions};
-use lumel_scene::{atomic, gltf_export, hdr, Camera, Scene};
+use lumel_render::{compare::HdrComparison, HdrImage, RenderOptions, Renderer, ViewerOptions};
+use lumel_scene::{atomic, gltf_export, hdr, Camera, Lightmap, LightmapFilter, Scene};
 use std::path::{Path, PathBuf};
 
 impl BakeOptions {
@@ -313,6 +314,145 @@ pub fn info(a: InfoArgs) -> Result<()> {
     } else if let Some(map) = info.as_object() {
         for (k, v) in map {
             println!("{k:>22}: {v}");
+        }
+    }
+    Ok(())
+}
+
+fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
+    let mut png = Vec::new();
+    image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).context("PNG encoding")?;
+    atomic::write(out, &png).with_context(|| format!("{}: cannot write", out.display()))
+}
+
+/// Reads an RGB OpenEXR as an opaque linear image.
+pub fn read_hdr_image(path: &Path) -> Result<HdrImage> {
+    let lm = hdr::read_exr(path)?;
+    Ok(HdrImage::from_rgb(lm.width, lm.height, &lm.texels))
+}
+
+/// Writes the RGB of a linear image as a 32-bit float OpenEXR.
+pub fn write_hdr_image(path: &Path, image: &HdrImage) -> Result<()> {
+    let mut lm = Lightmap::new(image.width, image.height, LightmapFilter::Nearest);
+    lm.texels = image.rgb();
+    Ok(hdr::write_exr(path, &lm)?)
+}
+
+/// Lumel's view of `scene` in linear HDR at `size`, box-filtered from `supersample`² samples a
+/// pixel (fewer when the device's largest texture is smaller): the image and the factor used.
+pub fn render_linear(
+    scene: &Scene,
+    camera: &Camera,
+    size: (u32, u32),
+    supersample: u32,
+) -> Result<(HdrImage, u32)> {
+    let mut renderer = Renderer::new(scene)?;
+    let max = renderer.gpu().device.limits().max_texture_dimension_2d;
+    let n = supersample.min(max / size.0.max(size.1)).max(1);
+    let opts = RenderOptions { exposure: 1.0, clear_color: [0.0, 0.0, 0.0, 1.0], ..Default::default() };
+    let (hdr, _, _) = renderer.render_hdr(camera, size.0 * n, size.1 * n, &opts)?;
+    Ok((hdr.downsample(n), n))
+}
+
+/// Luminance above which a reference pixel shows an emitter: a tenth of the brightest
+/// emissive material's (none: every pixel is a surface).
+pub fn emitter_threshold(scene: &Scene) -> f32 {
+    let brightest = scene
+        .materials
+        .iter()
+        .map(|m| lumel_render::color::luminance(m.emissive.to_array()))
+        .fold(0.0f32, f32::max);
+    if brightest > 0.0 {
+        0.1 * brightest
+    } else {
+        f32::INFINITY
+    }
+}
+
+pub fn compare(a: CompareArgs) -> Result<()> {
+    for out in [&a.output, &a.reference_png, &a.diff, &a.hdr_output].into_iter().flatten() {
+        check_output(out)?;
+    }
+    if !(1..=16).contains(&a.supersample) {
+        bail!("--supersample {}: expected 1..16", a.supersample);
+    }
+    let reference = read_hdr_image(&a.reference)?;
+    let size = (reference.width, reference.height);
+    let scene = baked(&a.scene, &a.bake)?;
+    let camera = pick_camera(&scene, &a.camera)?;
+    let start = std::time::Instant::now();
+    let (render, supersample) = render_linear(&scene, &camera, size, a.supersample)?;
+    if supersample < a.supersample {
+        eprintln!("warning: --supersample {} lowered to {supersample} (largest texture)", a.supersample);
+    }
+    let render_seconds = start.elapsed().as_secs_f64();
+    let exposure = a.exposure.unwrap_or_else(|| lumel_render::exposure::image_exposure(&reference));
+    if !(exposure.is_finite() && exposure > 0.0) {
+        bail!("--exposure {exposure}: expected a positive number");
+    }
+    let threshold = emitter_threshold(&scene);
+    let c: HdrComparison = lumel_render::compare::compare_hdr(&render, &reference, exposure, threshold);
+    let (mine, theirs) = (render.tonemap(exposure), reference.tonemap(exposure));
+    if let Some(p) = &a.output {
+        write_png(&mine, p)?;
+    }
+    if let Some(p) = &a.reference_png {
+        write_png(&theirs, p)?;
+    }
+    if let Some(p) = &a.diff {
+        write_png(&lumel_render::compare::diff_image(&mine, &theirs, 4.0), p)?;
+    }
+    if let Some(p) = &a.hdr_output {
+        write_hdr_image(p, &render)?;
+    }
+    if a.json {
+        let json = serde_json::json!({
+            "scene": a.scene,
+            "reference": a.reference,
+            "width": size.0,
+            "height": size.1,
+            "supersample": supersample,
+            "exposure": c.exposure,
+            "psnr_db": c.psnr,
+            "max_abs_diff": c.max_abs_diff,
+            "rmse": c.rmse,
+            "rmse_surfaces": c.rmse_surfaces,
+            "surface_pixels": c.surface_pixels,
+            "reference_mean_surfaces": c.reference_mean_surfaces,
+            "mean_ratio_surfaces": c.mean_ratio_surfaces,
+            "emitter_threshold": if threshold.is_finite() { Some(threshold) } else { None },
+            "render_seconds": render_seconds,
+        });
+        println!("{}", serde_json::to_string_pretty(&json)?);
+    } else {
+        println!(
+            "{} vs {}: {}x{} (lumel {}x{} samples a pixel, box filter), exposure {:.6}",
+            a.scene,
+            a.reference.display(),
+            size.0,
+            size.1,
+            supersample,
+            supersample,
+            c.exposure
+        );
+        println!(
+            "  PSNR {:.2} dB (8-bit sRGB after lumel's tone map; max difference {})",
+            c.psnr, c.max_abs_diff
+        );
+        println!("  RMSE of linear radiance: {:.4} cd/m² over all pixels", c.rmse);
+        println!(
+            "  RMSE of linear radiance: {:.4} cd/m² over the {} pixels without emitters \
+             ({:.2}% of the reference's mean luminance {:.4} cd/m² there; lumel/reference mean {:.4})",
+            c.rmse_surfaces,
+            c.surface_pixels,
+            100.0 * c.rmse_surfaces / c.reference_mean_surfaces,
+            c.reference_mean_surfaces,
+            c.mean_ratio_surfaces
+        );
+    }
+    if let Some(min) = a.min_psnr {
+        if c.psnr < min {
+            bail!("PSNR {:.2} dB is below --min-psnr {min}", c.psnr);
         }
     }
     Ok(())

@@ -31,6 +31,9 @@ enum Command {
     Demo(DemoArgs),
     /// Print a scene's triangles, batches, pages and texels.
     Info(InfoArgs),
+    /// Render a scene's view in linear HDR and compare it with a reference render (EXR of
+    /// linear radiance, e.g. Mitsuba's): PSNR of the tone-mapped images, RMSE of radiance.
+    Compare(CompareArgs),
     /// Benchmarks: ray queries and bakes.
     Bench {
         #[command(subcommand)]
@@ -191,6 +194,47 @@ pub struct InfoArgs {
     pub bake: BakeOptions,
 }
 
+#[derive(Args)]
+pub struct CompareArgs {
+    /// The scene lumel renders (baked first when it has no lightmap), e.g. builtin:cornell.
+    pub scene: String,
+    /// The reference: linear radiance (cd/m², linear Rec.709) of the same view as an RGB
+    /// OpenEXR, row 0 at the top; its size is the comparison's size.
+    #[arg(long)]
+    pub reference: PathBuf,
+    #[command(flatten)]
+    pub camera: CameraArgs,
+    /// Linear exposure applied to both images before lumel's tone map (default: the
+    /// reference's key, middle grey over its median luminance).
+    #[arg(long)]
+    pub exposure: Option<f32>,
+    /// Render N×N samples per pixel (N times the size each way) and box-filter them down, as
+    /// a path tracer's box pixel filter averages radiance over the pixel; 1 renders at size.
+    /// Lowered when the device's largest texture is smaller.
+    #[arg(long, default_value_t = 16)]
+    pub supersample: u32,
+    /// Write lumel's render, tone-mapped, as PNG.
+    #[arg(short, long)]
+    pub output: Option<PathBuf>,
+    /// Write the reference, tone-mapped the same way, as PNG.
+    #[arg(long)]
+    pub reference_png: Option<PathBuf>,
+    /// Write |render − reference| of the tone-mapped images, ×4, as PNG.
+    #[arg(long)]
+    pub diff: Option<PathBuf>,
+    /// Write lumel's linear render (after the box filter) as EXR.
+    #[arg(long)]
+    pub hdr_output: Option<PathBuf>,
+    /// Print the figures as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Exit with an error when the PSNR is below this many dB.
+    #[arg(long)]
+    pub min_psnr: Option<f64>,
+    #[command(flatten)]
+    pub bake: BakeOptions,
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -199,6 +243,7 @@ fn main() -> ExitCode {
         Command::View(a) => commands::view(a),
         Command::Demo(a) => commands::demo(a),
         Command::Info(a) => commands::info(a),
+        Command::Compare(a) => commands::compare(a),
         Command::Bench { which } => bench::run(which),
     };
     match result {

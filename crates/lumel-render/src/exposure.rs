@@ -40,9 +40,36 @@ pub fn auto_exposure(scene: &Scene) -> f32 {
     MIDDLE_GREY * PI / *median
 }
 
+/// Key-value exposure of a rendered image: `k / Ỹ`, with `k` = [`MIDDLE_GREY`] and `Ỹ` the
+/// median luminance (Rec.709) of its pixels with radiance (luminance > 0). For comparisons
+/// against a reference image: both sides exposed by the reference's own key, independent of
+/// how either was lit or baked. No lit pixel → 1.0.
+pub fn image_exposure(image: &crate::HdrImage) -> f32 {
+    let mut lit: Vec<f32> = image
+        .pixels
+        .iter()
+        .map(|p| luminance([p[0], p[1], p[2]]))
+        .filter(|y| y.is_finite() && *y > 0.0)
+        .collect();
+    if lit.is_empty() {
+        return 1.0;
+    }
+    let mid = lit.len() / 2;
+    let (_, median, _) = lit.select_nth_unstable_by(mid, f32::total_cmp);
+    MIDDLE_GREY / *median
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn image_exposure_maps_the_median_pixel_to_middle_grey() {
+        let rgb = [[0.0; 3], [2.0; 3], [4.0; 3], [1000.0; 3]];
+        let k = image_exposure(&crate::HdrImage::from_rgb(2, 2, &rgb));
+        assert!((k * 4.0 - MIDDLE_GREY).abs() < 1e-6, "{k}");
+        assert_eq!(image_exposure(&crate::HdrImage::from_rgb(1, 1, &[[0.0; 3]])), 1.0);
+    }
     use lumel_scene::{Lightmap, LightmapFilter, LightmapRef, Material};
 
     #[test]

@@ -29,7 +29,7 @@ pub use context::Gpu;
 pub use error::{RenderError, Result};
 pub use exposure::auto_exposure;
 pub use frame::{Frame, FrameTargets, OutputTarget, Pass, PassContext, Slot};
-pub use offscreen::render_offscreen;
+pub use offscreen::{render_offscreen, HdrImage};
 pub use renderer::{RenderOptions, Renderer};
 pub use stats::FrameStats;
 pub use viewer::{run_viewer, ViewerOptions};

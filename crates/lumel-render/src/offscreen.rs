@@ -1,7 +1,8 @@
-//! Offscreen rendering to an `image::RgbaImage`.
+//! Offscreen rendering to an `image::RgbaImage`, and read-back of the linear HDR target
+//! (scene radiance before exposure and tone map) as an [`HdrImage`].
 
 use crate::error::{RenderError, Result};
-use crate::frame::OutputTarget;
+use crate::frame::{OutputTarget, HDR_FORMAT};
 use crate::stats::FrameStats;
 use crate::{RenderOptions, Renderer};
 use lumel_scene::{Camera, Scene};
@@ -101,6 +102,145 @@ impl Renderer {
         self.offscreen = Some(target);
         image
     }
+}
+
+/// Scene-referred linear radiance (cd/m², linear Rec.709 RGB) and coverage (alpha: 0 where
+/// nothing was drawn), rows top to bottom: what the HDR target holds before exposure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HdrImage {
+    pub width: u32,
+    pub height: u32,
+    pub pixels: Vec<[f32; 4]>,
+}
+
+impl HdrImage {
+    /// An opaque image from RGB radiance (e.g. a reference render read from EXR).
+    pub fn from_rgb(width: u32, height: u32, rgb: &[[f32; 3]]) -> Self {
+        assert_eq!(rgb.len(), width as usize * height as usize, "HdrImage::from_rgb: wrong pixel count");
+        Self { width, height, pixels: rgb.iter().map(|c| [c[0], c[1], c[2], 1.0]).collect() }
+    }
+
+    pub fn get(&self, x: u32, y: u32) -> [f32; 4] {
+        self.pixels[(y * self.width + x) as usize]
+    }
+
+    /// RGB radiance of every pixel, rows top to bottom.
+    pub fn rgb(&self) -> Vec<[f32; 3]> {
+        self.pixels.iter().map(|p| [p[0], p[1], p[2]]).collect()
+    }
+
+    /// The mean of each `factor`×`factor` block (radiance and coverage): a box filter over each
+    /// output pixel, as a path tracer's box reconstruction filter gives. The size must divide.
+    pub fn downsample(&self, factor: u32) -> Self {
+        assert!(
+            factor > 0 && self.width.is_multiple_of(factor) && self.height.is_multiple_of(factor),
+            "downsample: size"
+        );
+        if factor == 1 {
+            return self.clone();
+        }
+        let (w, h) = (self.width / factor, self.height / factor);
+        let n = (factor * factor) as f64;
+        let mut pixels = Vec::with_capacity((w * h) as usize);
+        for y in 0..h {
+            for x in 0..w {
+                let mut s = [0.0f64; 4];
+                for dy in 0..factor {
+                    for dx in 0..factor {
+                        let p = self.get(x * factor + dx, y * factor + dy);
+                        (0..4).for_each(|c| s[c] += p[c] as f64);
+                    }
+                }
+                pixels.push(s.map(|v| (v / n) as f32));
+            }
+        }
+        Self { width: w, height: h, pixels }
+    }
+
+    /// Exposure, Khronos PBR Neutral and sRGB encoding on the CPU ([`crate::color`], which the
+    /// tone map shader mirrors), opaque; pixels with no coverage are radiance 0 (black).
+    pub fn tonemap(&self, exposure: f32) -> image::RgbaImage {
+        image::RgbaImage::from_fn(self.width, self.height, |x, y| {
+            let p = self.get(x, y);
+            let [r, g, b] = crate::color::expected_srgb8([p[0], p[1], p[2]], exposure);
+            image::Rgba([r, g, b, 255])
+        })
+    }
+}
+
+impl Renderer {
+    /// Renders `camera`'s view like [`render_image`](Self::render_image) and also reads back
+    /// the HDR target: the linear radiance the tone map pass read (half floats on the GPU).
+    pub fn render_hdr(
+        &mut self,
+        camera: &Camera,
+        width: u32,
+        height: u32,
+        opts: &RenderOptions,
+    ) -> Result<(HdrImage, image::RgbaImage, FrameStats)> {
+        let (image, stats) = self.render_image(camera, width, height, opts)?;
+        let targets =
+            self.targets.as_ref().ok_or_else(|| RenderError::Readback("no frame targets".into()))?;
+        debug_assert_eq!(targets.hdr.format(), HDR_FORMAT);
+        let device = &self.gpu().device;
+        let padded_row =
+            (width * 8).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("hdr readback"),
+            size: padded_row as u64 * height as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let gpu = self.gpu();
+        gpu.checked("hdr readback", || {
+            let mut encoder = device
+                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("hdr readback") });
+            encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &targets.hdr,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &buffer,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(padded_row),
+                        rows_per_image: Some(height),
+                    },
+                },
+                targets.hdr.size(),
+            );
+            gpu.queue.submit([encoder.finish()]);
+        })?;
+        let bytes = map_read(self, &buffer)?;
+        let mut pixels = Vec::with_capacity(width as usize * height as usize);
+        for y in 0..height as usize {
+            let row = &bytes[y * padded_row as usize..][..width as usize * 8];
+            pixels.extend(row.chunks_exact(8).map(|p| {
+                let c = |i: usize| half::f16::from_le_bytes([p[2 * i], p[2 * i + 1]]).to_f32();
+                [c(0), c(1), c(2), c(3)]
+            }));
+        }
+        Ok((HdrImage { width, height, pixels }, image, stats))
+    }
+}
+
+/// Waits for the GPU, maps `buffer` and copies it out.
+fn map_read(renderer: &Renderer, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
+    let slice = buffer.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    renderer.gpu().wait_idle()?;
+    rx.recv()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    let bytes = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?.to_vec();
+    buffer.unmap();
+    Ok(bytes)
 }
 
 fn read_back(renderer: &Renderer, t: &OffscreenTarget) -> Result<image::RgbaImage> {

@@ -39,7 +39,7 @@ pub struct Renderer {
     scene: GpuScene,
     view: GpuView,
     frame: Frame,
-    targets: Option<FrameTargets>,
+    pub(crate) targets: Option<FrameTargets>,
     timer: Option<GpuTimer>,
     pub(crate) offscreen: Option<crate::offscreen::OffscreenTarget>,
 }

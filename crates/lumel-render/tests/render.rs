@@ -263,3 +263,31 @@ fn empty_scene_renders_the_clear_colour() {
     assert_eq!(rgb(&img, 4, 4), [255, 0, 0]);
     assert_eq!(s.draw_calls, 0);
 }
+
+#[test]
+fn hdr_readback_is_the_radiance_the_tone_map_reads() {
+    // Left half E = 0, right half E = 2π (nearest): radiance 0 and 2·base; emissive adds 0.25.
+    let mut scene = constant_scene(0.0);
+    scene.lightmaps = vec![lightmap(2, 1, vec![[0.0; 3], [2.0 * PI; 3]], LightmapFilter::Nearest)];
+    scene.materials[0].base_color = base_factor(0.5, 0.25, 1.0, 1.0);
+    scene.materials[0].emissive = glam::Vec3::splat(0.25);
+    let opts = RenderOptions { exposure: 0.7, ..Default::default() };
+    let mut r = renderer(&scene);
+    let (hdr, img, _) = r.render_hdr(&framing_camera(), SIZE, SIZE, &opts).unwrap();
+    assert_eq!((hdr.width, hdr.height, hdr.pixels.len()), (SIZE, SIZE, (SIZE * SIZE) as usize));
+    let near =
+        |got: [f32; 4], want: [f32; 4]| got.iter().zip(want).all(|(g, w)| (g - w).abs() <= 2e-3 * w.max(1.0));
+    let (left, right) = (hdr.get(2, SIZE / 2), hdr.get(SIZE - 3, SIZE / 2));
+    assert!(near(left, [0.25, 0.25, 0.25, 1.0]), "left {left:?}");
+    assert!(near(right, [1.25, 0.75, 2.25, 1.0]), "right {right:?}");
+    // The CPU tone map of the read-back radiance is the GPU's output (±1 for rounding).
+    let cpu = hdr.tonemap(opts.exposure);
+    let diff = lumel_render::compare::max_abs_diff(&img, &cpu);
+    assert!(diff <= 1, "GPU and CPU tone maps differ by {diff}");
+    // Box filter: 2×2 blocks averaged.
+    let half = hdr.downsample(2);
+    assert_eq!((half.width, half.height), (SIZE / 2, SIZE / 2));
+    let block: Vec<[f32; 4]> = (0..4).map(|i| hdr.get(2 + i % 2, 2 + i / 2)).collect();
+    let mean = |c: usize| block.iter().map(|p| p[c]).sum::<f32>() / 4.0;
+    assert!((half.get(1, 1)[0] - mean(0)).abs() < 1e-6);
+}
