@@ -104,6 +104,7 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 indirect_samples: 8,
                 ao_distance: None,
                 no_denoise: true,
+                paper_bake: false,
                 quiet: true,
             };
             println!(

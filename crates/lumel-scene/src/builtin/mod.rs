@@ -8,11 +8,13 @@ pub mod shapes;
 
 use crate::{Result, Scene, SceneError};
 
-pub const NAMES: &[&str] = &["cornell", "cloister"];
+pub const NAMES: &[&str] = &["cornell", "cornell-points", "cloister"];
 
 pub fn load(name: &str) -> Result<Scene> {
     match name {
         "cornell" => Ok(cornell::scene(cornell::DEFAULT_GRID)),
+        // The paper's way of lighting it: 4×4 point lights under the opening.
+        "cornell-points" => Ok(cornell::scene(4)),
         "cloister" => Ok(cloister::scene()),
         _ => Err(SceneError::UnknownBuiltin(name.to_string(), NAMES.join(", "))),
     }
