@@ -24,20 +24,24 @@ pub fn auto_exposure(scene: &Scene) -> f32 {
     if intensity.iter().all(Option::is_none) {
         intensity.iter_mut().for_each(|k| *k = Some(1.0));
     }
-    let mut lit: Vec<f32> = scene
+    let lit: Vec<f32> = scene
         .lightmaps
         .iter()
         .zip(&intensity)
         .filter_map(|(lm, k)| k.map(|k| (lm, k)))
         .flat_map(|(lm, k)| lm.texels.iter().map(move |t| luminance(*t) * k))
-        .filter(|y| y.is_finite() && *y > 0.0)
         .collect();
-    if lit.is_empty() {
-        return 1.0;
+    median_positive(lit).map_or(1.0, |m| MIDDLE_GREY * PI / m)
+}
+
+/// The median of the finite positive values, if any.
+fn median_positive(mut v: Vec<f32>) -> Option<f32> {
+    v.retain(|y| y.is_finite() && *y > 0.0);
+    if v.is_empty() {
+        return None;
     }
-    let mid = lit.len() / 2;
-    let (_, median, _) = lit.select_nth_unstable_by(mid, f32::total_cmp);
-    MIDDLE_GREY * PI / *median
+    let mid = v.len() / 2;
+    Some(*v.select_nth_unstable_by(mid, f32::total_cmp).1)
 }
 
 /// Key-value exposure of a rendered image: `k / Ỹ`, with `k` = [`MIDDLE_GREY`] and `Ỹ` the
@@ -45,18 +49,8 @@ pub fn auto_exposure(scene: &Scene) -> f32 {
 /// against a reference image: both sides exposed by the reference's own key, independent of
 /// how either was lit or baked. No lit pixel → 1.0.
 pub fn image_exposure(image: &crate::HdrImage) -> f32 {
-    let mut lit: Vec<f32> = image
-        .pixels
-        .iter()
-        .map(|p| luminance([p[0], p[1], p[2]]))
-        .filter(|y| y.is_finite() && *y > 0.0)
-        .collect();
-    if lit.is_empty() {
-        return 1.0;
-    }
-    let mid = lit.len() / 2;
-    let (_, median, _) = lit.select_nth_unstable_by(mid, f32::total_cmp);
-    MIDDLE_GREY / *median
+    let lit: Vec<f32> = image.pixels.iter().map(|p| luminance([p[0], p[1], p[2]])).collect();
+    median_positive(lit).map_or(1.0, |m| MIDDLE_GREY / m)
 }
 
 #[cfg(test)]

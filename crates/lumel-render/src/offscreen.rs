@@ -244,25 +244,13 @@ fn map_read(renderer: &Renderer, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
 }
 
 fn read_back(renderer: &Renderer, t: &OffscreenTarget) -> Result<image::RgbaImage> {
-    let slice = t.buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    renderer.gpu().wait_idle()?;
-    rx.recv()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    let data = map_read(renderer, &t.buffer)?;
     let row = t.width as usize * 4;
     let mut pixels = Vec::with_capacity(row * t.height as usize);
-    {
-        let data = slice.get_mapped_range().map_err(|e| RenderError::Readback(e.to_string()))?;
-        for y in 0..t.height as usize {
-            let start = y * t.padded_row as usize;
-            pixels.extend_from_slice(&data[start..start + row]);
-        }
+    for y in 0..t.height as usize {
+        let start = y * t.padded_row as usize;
+        pixels.extend_from_slice(&data[start..start + row]);
     }
-    t.buffer.unmap();
     image::RgbaImage::from_raw(t.width, t.height, pixels)
         .ok_or_else(|| RenderError::Readback("short image buffer".into()))
 }

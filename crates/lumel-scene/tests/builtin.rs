@@ -63,7 +63,7 @@ fn unknown_builtin_is_an_error() {
         }
         other => panic!("expected UnknownBuiltin, got {other:?}"),
     }
-    assert_eq!(lumel_scene::builtin::NAMES, &["cornell", "cloister"]);
+    assert_eq!(lumel_scene::builtin::NAMES, &["cornell", "cornell-points", "cloister"]);
 }
 
 #[test]

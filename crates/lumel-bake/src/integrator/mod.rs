@@ -263,8 +263,11 @@ impl<'a> Integrator<'a> {
                 let ray = Ray { origin: sp.ray_origin(dir, self.geo.eps), dir, tmax: self.geo.far };
                 let e = match self.geo.intersect(&ray) {
                     Some(hit) if !hit.back || self.double_sided(hit.mesh) => {
-                        // Estimator of ∫ ρE/π cos dω with pdf cos/π: ρ·E.
-                        self.geo.shading.albedo(hit.mesh, hit.triangle, hit.bary)
+                        // Estimator of ∫ ρE/π cos dω with pdf cos/π: ρ·E; ρ averaged over the
+                        // ray's share of the hemisphere (a cone of 2π/n sr) where it lands.
+                        let cos = hit.point.geometric_normal.dot(-dir).abs().max(0.05);
+                        let width = hit.t * (std::f32::consts::TAU / n as f32).sqrt() / cos;
+                        self.geo.shading.albedo_footprint(hit.mesh, hit.triangle, hit.bary, width)
                             * self.irradiance_at(previous, hit.mesh, hit.triangle, hit.bary)
                     }
                     _ => Vec3::ZERO,
