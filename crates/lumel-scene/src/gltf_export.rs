@@ -48,6 +48,7 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         b.push_texture(&png, &t.name, base_sampler);
     }
     let mut page_textures = Vec::new();
+    let mut page_ao = Vec::new();
     let mut page_intensity = Vec::new();
     let mut exr_files = Vec::new();
     for (i, lm) in scene.lightmaps.iter().enumerate() {
@@ -55,6 +56,18 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         let f = if lm.filter == LightmapFilter::Nearest { NEAREST } else { LINEAR };
         let sampler = b.push_sampler(f, f, CLAMP_TO_EDGE);
         page_textures.push(b.push_texture(&png, &format!("lightmap{i}"), sampler));
+        // The AO channel as glTF's occlusion texture (red, linear), on the lightmap's UVs.
+        let ao = match &lm.ao {
+            Some(ao) => {
+                let grey: Vec<u8> = ao.iter().map(|a| (a.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
+                let png = encode_png(&grey, lm.width, lm.height, ExtendedColorType::L8).map_err(|e| {
+                    SceneError::invalid(path, format!("lightmap {i} AO: cannot encode PNG: {e}"))
+                })?;
+                Some(b.push_texture(&png, &format!("ao{i}"), sampler))
+            }
+            None => None,
+        };
+        page_ao.push(ao);
         page_intensity.push(intensity);
         let name = format!("{stem}.lightmap{i}.exr");
         hdr::write_exr(&dir.join(&name), lm)?;
@@ -108,6 +121,9 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
                 }),
             );
             add_used(&mut used, "MOZ_lightmap");
+            if let Some(ao) = page_ao[lr.page] {
+                mat["occlusionTexture"] = json!({ "index": ao, "texCoord": 1 });
+            }
             let filter = if lm.filter == LightmapFilter::Nearest { "nearest" } else { "bilinear" };
             mat["extras"] = json!({
                 "lumel_lightmap_hdr": uri_encode(&exr_files[lr.page]),

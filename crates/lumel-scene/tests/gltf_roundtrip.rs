@@ -13,6 +13,7 @@ fn lightmap() -> Lightmap {
         *t = [x * 50.0 / 63.0, (x * 0.37).sin().abs() * 3.0, if i % 5 == 0 { 0.0 } else { 0.01 * x }];
     }
     lm.texels[63] = [50.0, 12.5, 0.001];
+    lm.ao = Some((0..64).map(|i| i as f32 / 63.0).collect());
     lm
 }
 
@@ -186,6 +187,9 @@ fn glb_round_trip_keeps_everything() {
     assert_eq!(back.lightmaps[0].texels, original.lightmaps[0].texels);
     assert_eq!((back.lightmaps[0].width, back.lightmaps[0].height), (8, 8));
     assert_eq!(back.lightmaps[0].filter, LightmapFilter::Nearest);
+    // The AO channel travels as the occlusion texture on TEXCOORD_1, 8 bits.
+    let (ao, ao_back) = (original.lightmaps[0].ao.as_ref().unwrap(), back.lightmaps[0].ao.as_ref().unwrap());
+    assert!(ao.iter().zip(ao_back).all(|(a, b)| (a - b).abs() <= 0.5 / 255.0 + 1e-6));
     assert_eq!(m0.lightmap, Some(LightmapRef { page: 0, intensity: 1.0 }));
     let r1 = m1.lightmap.unwrap();
     assert_eq!(r1.page, 0);

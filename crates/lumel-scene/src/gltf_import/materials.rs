@@ -87,6 +87,15 @@ impl<'a> MaterialImporter<'a> {
         };
         let emissive = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
         let lightmap = self.lightmap(scene, index)?;
+        // lumel's AO channel: an occlusion texture on the lightmap's UVs, the page's size.
+        if let (Some(lr), Some(occ)) = (lightmap, m.occlusion_texture()) {
+            let page = &scene.lightmaps[lr.page];
+            let img = self.image(&occ.texture().source())?;
+            if occ.tex_coord() == 1 && img.dimensions() == (page.width, page.height) {
+                let ao = img.pixels().map(|p| p[0] as f32 / 255.0).collect();
+                scene.lightmaps[lr.page].ao = Some(ao);
+            }
+        }
         Ok(Material {
             name: m.name().map_or_else(|| format!("material{index}"), str::to_string),
             base_color: Vec4::from(pbr.base_color_factor()),
