@@ -159,11 +159,7 @@ fn bilinear_taps_never_read_another_chart() {
         for tri in 0..mesh.indices.len() / 3 {
             let corners = [0, 1, 2].map(|c| uv1[mesh.indices[3 * tri + c] as usize] * size);
             for _ in 0..1000 {
-                let (mut a, mut b) = (rng.next(), rng.next());
-                if a + b > 1.0 {
-                    (a, b) = (1.0 - a, 1.0 - b);
-                }
-                let p = corners[0] * (1.0 - a - b) + corners[1] * a + corners[2] * b;
+                let p = rng.in_triangle(corners);
                 let (bx, by) = ((p.x - 0.5).floor() as i64, (p.y - 0.5).floor() as i64);
                 for (x, y) in [(bx, by), (bx + 1, by), (bx, by + 1), (bx + 1, by + 1)] {
                     assert!(x >= 0 && y >= 0 && x < page.width as i64 && y < page.height as i64);

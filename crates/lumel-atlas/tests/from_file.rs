@@ -96,11 +96,7 @@ fn taps_stay_in_their_island(atlas: &Atlas, seed: u64) -> u64 {
         for tri in 0..mesh.indices.len() / 3 {
             let q = [0, 1, 2].map(|c| uv1[mesh.indices[3 * tri + c] as usize] * size);
             for _ in 0..500 {
-                let (mut a, mut b) = (rng.next(), rng.next());
-                if a + b > 1.0 {
-                    (a, b) = (1.0 - a, 1.0 - b);
-                }
-                let p = q[0] * (1.0 - a - b) + q[1] * a + q[2] * b;
+                let p = rng.in_triangle(q);
                 let (bx, by) = ((p.x - 0.5).floor() as u32, (p.y - 0.5).floor() as u32);
                 let nearest = (p.x.floor() as u32, p.y.floor() as u32);
                 for (x, y) in [nearest, (bx, by), (bx + 1, by), (bx, by + 1), (bx + 1, by + 1)] {

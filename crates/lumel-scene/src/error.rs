@@ -4,8 +4,9 @@ use std::path::{Path, PathBuf};
 
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: std::io::Error },
+    // Not `source`: the message already says it, and a source would be printed twice.
+    #[error("{path}: {error}")]
+    Io { path: PathBuf, error: std::io::Error },
     #[error("{path}: {message}")]
     Invalid { path: PathBuf, message: String },
     #[error("unknown built-in scene '{0}' (available: {1})")]
@@ -18,7 +19,7 @@ impl SceneError {
     }
 
     pub fn io(path: &Path, source: std::io::Error) -> Self {
-        SceneError::Io { path: path.to_path_buf(), source }
+        SceneError::Io { path: path.to_path_buf(), error: source }
     }
 }
 

@@ -16,6 +16,15 @@ impl Rng {
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         ((z ^ (z >> 31)) >> 40) as f32 / (1u64 << 24) as f32
     }
+
+    /// A uniform point of triangle `q`.
+    pub fn in_triangle(&mut self, q: [Vec2; 3]) -> Vec2 {
+        let (mut a, mut b) = (self.next(), self.next());
+        if a + b > 1.0 {
+            (a, b) = (1.0 - a, 1.0 - b);
+        }
+        q[0] * (1.0 - a - b) + q[1] * a + q[2] * b
+    }
 }
 
 /// An indexed (vertex-sharing) grid of `n × n` quads over `f(s, t)`, s, t ∈ [0, 1].

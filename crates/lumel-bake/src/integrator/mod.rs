@@ -151,7 +151,9 @@ impl<'a> Integrator<'a> {
         let page = &self.atlas.pages[pi];
         let centre = self.surface(page, x, y, Vec2::splat(0.5))?;
         let s = TexelSampler::new(pi as u32, x, y, 0);
-        let mut out = TexelResult { valid: self.outside(&centre, &s, &mut 0), ..Default::default() };
+        let mut probes = 0;
+        let valid = self.outside(&centre, &s, &mut probes);
+        let mut out = TexelResult { valid, rays: probes, ..Default::default() };
         let mut acc = Accumulator::default();
         let n = self.direct_samples.min.max(1);
         let mut i = 0;
