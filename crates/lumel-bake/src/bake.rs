@@ -250,29 +250,65 @@ fn bake_in_pool(
         fill(atlas, &mut pages, &valid);
         last = Some(gathered);
     }
+    // The AO channel goes through the same filling, denoising and stitching, as grey pages.
+    let mut ao_pages: Option<Vec<Lightmap>> = settings.ao.map(|_| {
+        let mut ao = to_grey(atlas, &first, |r| r.ao);
+        fill(atlas, &mut ao, &valid);
+        ao
+    });
     if let Some(ds) = &settings.denoise {
         let t = Instant::now();
         let mut guides = crate::denoise::atlas_guides(atlas, &geo.shading);
-        for (pi, page) in guides.iter_mut().enumerate() {
-            for (i, g) in page.iter_mut().enumerate() {
-                if let Some(g) = g {
-                    let bounce = last.as_ref().map_or(0.0, |l: &Vec<Vec<TexelResult>>| l[pi][i].variance);
-                    g.variance = first[pi][i].variance + bounce;
+        let variance = |g: &mut [Vec<Option<crate::denoise::Guide>>], v: &dyn Fn(usize, usize) -> f32| {
+            for (pi, page) in g.iter_mut().enumerate() {
+                for (i, g) in page.iter_mut().enumerate() {
+                    if let Some(g) = g {
+                        g.variance = v(pi, i);
+                    }
                 }
             }
-        }
+        };
+        variance(&mut guides, &|pi, i| {
+            let bounce = last.as_ref().map_or(0.0, |l: &Vec<Vec<TexelResult>>| l[pi][i].variance);
+            first[pi][i].variance + bounce
+        });
         let sizes = crate::denoise::texel_sizes(&pages, &guides);
         crate::denoise::denoise(&mut pages, &guides, &sizes, ds);
+        if let Some(ao) = &mut ao_pages {
+            variance(&mut guides, &|pi, i| first[pi][i].ao_variance);
+            crate::denoise::denoise(ao, &guides, &sizes, ds);
+        }
         report.denoise_seconds = t.elapsed().as_secs_f64();
     }
-    for (pi, lm) in pages.iter_mut().enumerate() {
-        if settings.ao.is_some() {
-            lm.ao = Some(first[pi].iter().map(|r| r.ao).collect());
+    report.seam_edges = crate::seams::stitch(atlas, &mut pages, settings.seam_sweeps);
+    if let Some(mut ao) = ao_pages {
+        crate::seams::stitch(atlas, &mut ao, settings.seam_sweeps);
+        for (lm, a) in pages.iter_mut().zip(ao) {
+            lm.ao = Some(a.texels.iter().map(|t| t[0].clamp(0.0, 1.0)).collect());
         }
     }
-    report.seam_edges = crate::seams::stitch(atlas, &mut pages, settings.seam_sweeps);
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
+}
+
+/// One scalar of each texel's result as grey pages.
+fn to_grey(
+    atlas: &Atlas,
+    results: &[Vec<TexelResult>],
+    value: impl Fn(&TexelResult) -> f32,
+) -> Vec<Lightmap> {
+    atlas
+        .pages
+        .iter()
+        .zip(results)
+        .map(|(p, r)| {
+            let mut lm = Lightmap::new(p.width, p.height, p.filter);
+            for (t, r) in lm.texels.iter_mut().zip(r) {
+                *t = [value(r); 3];
+            }
+            lm
+        })
+        .collect()
 }
 
 /// Texels inside geometry take their chart neighbours' values.

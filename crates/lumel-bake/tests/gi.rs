@@ -3,6 +3,7 @@
 
 use glam::{Vec3, Vec4};
 use lumel_atlas::{layout, Atlas, AtlasSettings, ChartSettings};
+use lumel_bake::denoise::DenoiseSettings;
 use lumel_bake::surface::SurfacePoint;
 use lumel_bake::{bake, AoSettings, BakeSettings, Samples};
 use lumel_scene::{Light, LightKind, Lightmap, Material, Mesh, Scene};
@@ -151,6 +152,44 @@ fn ao_beside_a_wall_matches_the_occluded_disk_fraction() {
         let expected = 1.0 - (c.acos() - c * (1.0 - c * c).sqrt()) / PI;
         assert!((measured - expected).abs() < 0.01, "x = {x}: AO {measured} vs {expected}");
     }
+}
+
+#[test]
+fn the_ao_channel_is_denoised_without_losing_its_shape() {
+    // The scene above with 8 AO rays a texel: the filter (guided by the AO's binomial
+    // variance) must cut the per-texel error against the analytic value, not add bias.
+    let floor = plane(1.0, 4, 0.0, 0);
+    let floor =
+        Mesh { positions: floor.positions.iter().map(|p| *p + Vec3::new(1.0, 0.0, 0.0)).collect(), ..floor };
+    let wall = cuboid(Vec3::new(-0.1, 0.0, -1.5), Vec3::new(0.0, 2.0, 1.5), 0);
+    let scene = Scene { meshes: vec![floor, wall], materials: vec![grey(0.5, 0.0)], ..Default::default() };
+    let atlas = charts(&scene, 0.05);
+    let ao = AoSettings { distance: 1.0, strength: 1.0, samples: 8 };
+    let rms = |denoise: Option<DenoiseSettings>| {
+        let settings = BakeSettings {
+            bounces: 0,
+            direct_samples: fixed(1),
+            ao: Some(ao),
+            denoise,
+            ..Default::default()
+        };
+        let (pages, _) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+        let (mut sum, mut n) = (0.0, 0);
+        for (p, _, a, inside) in texels(&atlas, &pages) {
+            if p.y.abs() > 1e-4 || !inside || p.z.abs() > 0.5 || p.x < 0.05 || p.x > 1.2 {
+                continue;
+            }
+            let c = p.x.min(1.0);
+            let expected = 1.0 - (c.acos() - c * (1.0 - c * c).sqrt()) / PI;
+            sum += (a - expected).powi(2);
+            n += 1;
+        }
+        (sum / n as f32).sqrt()
+    };
+    let (raw, filtered) = (rms(None), rms(Some(DenoiseSettings::default())));
+    assert!(raw > 0.03, "raw AO error {raw}: too few rays to test the filter");
+    // Recorded: raw 0.049, denoised 0.025.
+    assert!(filtered < 0.6 * raw, "denoised AO error {filtered} vs raw {raw}");
 }
 
 /// Two rooms side by side, joined by a doorway at the far end of the thin wall between them;

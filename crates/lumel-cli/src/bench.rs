@@ -103,6 +103,8 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 samples: 1,
                 indirect_samples: 8,
                 ao_distance: None,
+                sky: None,
+                sky_intensity: 1.0,
                 no_denoise: true,
                 paper_bake: false,
                 quiet: true,

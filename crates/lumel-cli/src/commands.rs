@@ -102,6 +102,15 @@ pub fn layout(scene: &Scene, opts: &BakeOptions) -> Result<Atlas> {
 
 /// Lays out and bakes a scene with a progress bar.
 pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeReport)> {
+    let with_sky;
+    let scene = match &opts.sky {
+        Some(spec) => {
+            let sky = lumel_scene::parse_sky(spec, opts.sky_intensity).context("--sky")?;
+            with_sky = Scene { sky, ..scene.clone() };
+            &with_sky
+        }
+        None => scene,
+    };
     let atlas = layout(scene, opts)?;
     let progress = BakeProgress::new(opts.quiet);
     let result =

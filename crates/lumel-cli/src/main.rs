@@ -94,6 +94,14 @@ pub struct BakeOptions {
     /// Also bake ambient occlusion (the AO channel) with occluders up to this many metres.
     #[arg(long)]
     pub ao_distance: Option<f32>,
+    /// Sky light, replacing the scene's: `none`, a constant radiance `R,G,B` in cd/m² (π·L lux
+    /// on open ground), or an equirectangular `.hdr`/`.exr` map (top row up, +Y; centre column
+    /// towards +X), importance-sampled.
+    #[arg(long)]
+    pub sky: Option<String>,
+    /// Multiplier of --sky.
+    #[arg(long, default_value_t = 1.0)]
+    pub sky_intensity: f32,
     /// Keep the Monte Carlo noise: no denoising of the baked pages.
     #[arg(long)]
     pub no_denoise: bool,

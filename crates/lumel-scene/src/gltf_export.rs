@@ -5,7 +5,8 @@
 //! extras so [`crate::gltf_import`] reads the HDR values back unchanged.
 
 use crate::{
-    atomic, hdr, AlphaMode, LightKind, LightmapFilter, Result, Scene, SceneError, TextureRef, UvTransform,
+    atomic, hdr, AlphaMode, LightKind, Lightmap, LightmapFilter, Result, Scene, SceneError, Sky, TextureRef,
+    UvTransform,
 };
 use glam::{Mat3, Quat, Vec2, Vec3};
 use image::{ExtendedColorType, ImageEncoder};
@@ -26,12 +27,12 @@ const GENERATOR: &str = concat!("lumel-scene ", env!("CARGO_PKG_VERSION"));
 pub struct ExportReport {
     /// Bytes written over all files.
     pub bytes: u64,
-    /// The .glb first, then the EXR lightmap pages.
+    /// The .glb first, then the EXR files (lightmap pages, then the sky map if any).
     pub files: Vec<PathBuf>,
 }
 
-/// Writes `scene` as one .glb plus one `<stem>.lightmap<i>.exr` per lightmap page beside it.
-/// The EXR pages are written before the .glb, so a .glb on disk never names missing pages.
+/// Writes `scene` as one .glb plus one `<stem>.lightmap<i>.exr` per lightmap page beside it (and
+/// `<stem>.sky.exr` for an environment-map sky). The EXR files are written before the .glb, so a .glb on disk never names missing pages.
 pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
     validate(scene, path)?;
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
@@ -217,10 +218,28 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         }));
     }
 
+    let mut gltf_scene = json!({ "name": scene.name, "nodes": (0..nodes.len()).collect::<Vec<_>>() });
+    match &scene.sky {
+        None => {}
+        Some(Sky::Uniform(l)) => gltf_scene["extras"] = json!({ "lumel_sky": { "color": l.to_array() } }),
+        Some(Sky::Map(map)) => {
+            let name = format!("{stem}.sky.exr");
+            let page = Lightmap {
+                width: map.width,
+                height: map.height,
+                texels: map.texels.clone(),
+                ..Lightmap::new(1, 1, LightmapFilter::Bilinear)
+            };
+            hdr::write_exr(&dir.join(&name), &page)?;
+            gltf_scene["extras"] =
+                json!({ "lumel_sky": { "uri": uri_encode(&name), "intensity": map.intensity } });
+            exr_files.push(name);
+        }
+    }
     let mut root = json!({
         "asset": { "version": "2.0", "generator": GENERATOR },
         "scene": 0,
-        "scenes": [{ "name": scene.name, "nodes": (0..nodes.len()).collect::<Vec<_>>() }],
+        "scenes": [gltf_scene],
         "nodes": nodes,
     });
     let sets: [(&str, Vec<Value>); 8] = [

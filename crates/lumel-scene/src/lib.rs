@@ -10,9 +10,11 @@ pub mod gltf_import;
 pub mod hdr;
 pub mod model;
 pub mod obj_import;
+pub mod sky;
 
 pub use error::{Result, SceneError};
 pub use model::*;
+pub use sky::parse_sky;
 
 use std::path::Path;
 

@@ -221,18 +221,19 @@ pub struct EnvironmentMap {
 }
 
 impl EnvironmentMap {
-    /// The unit direction at the centre of texel-space point (u, v) ∈ [0,1]²: u = 0 at −X
-    /// turning through −Z, +X, +Z (φ = 2πu − π about +Y), v = 0 straight up.
+    /// The unit direction at texel-space point (u, v) ∈ [0,1]²: v = 0 straight up (+Y); u = 0
+    /// towards −X, turning through −Z (u = ¼), +X (the centre, u = ½) and +Z (u = ¾), as
+    /// three.js reads equirectangular maps (φ = 2πu − π from +X towards +Z).
     pub fn direction(u: f32, v: f32) -> Vec3 {
         let phi = std::f32::consts::TAU * u - std::f32::consts::PI;
         let theta = std::f32::consts::PI * v;
-        Vec3::new(-theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+        Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
     }
 
     /// The (u, v) of a unit direction, inverse of [`EnvironmentMap::direction`].
     pub fn uv(d: Vec3) -> (f32, f32) {
         let theta = d.y.clamp(-1.0, 1.0).acos();
-        let phi = d.z.atan2(-d.x);
+        let phi = d.z.atan2(d.x);
         ((phi + std::f32::consts::PI) / std::f32::consts::TAU, theta / std::f32::consts::PI)
     }
 

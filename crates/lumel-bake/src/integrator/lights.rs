@@ -1,9 +1,11 @@
 //! Direct light, one sample of every light per call: punctual lights (sharp, or spheres and a
 //! sun disc with a radius), rect and disk area lights, emissive triangles (one chosen by
 //! power, combined by multiple importance sampling with a cosine-distributed ray that also
-//! brings the sky). Each estimate is irradiance in lux with the shadow ray's transmittance.
+//! brings the sky), an environment-map sky by its own importance sampling combined with that
+//! same ray. Each estimate is irradiance in lux with the shadow ray's transmittance.
 
 use super::sampling::{concentric_disk, cosine_hemisphere, uniform_cone, uniform_triangle, TexelSampler};
+use super::sky::SkyDistribution;
 use crate::bvh::Ray;
 use crate::direct::incidence;
 use crate::geometry::SceneGeometry;
@@ -31,6 +33,8 @@ pub struct DirectLight<'a> {
     lights: &'a [Light],
     emitters: Emitters,
     sky: Option<&'a Sky>,
+    /// Importance sampling of an environment-map sky.
+    sky_distribution: Option<SkyDistribution>,
 }
 
 impl<'a> DirectLight<'a> {
@@ -65,7 +69,11 @@ impl<'a> DirectLight<'a> {
         let pmf = power.iter().map(|p| p / total).collect();
         let index = tris.iter().enumerate().map(|(i, &(m, t, _))| ((m, t), i)).collect();
         let emitters = Emitters { tris, cdf, pmf, index };
-        Self { geo, lights: &scene.lights, emitters, sky: scene.sky.as_ref() }
+        let sky_distribution = match &scene.sky {
+            Some(Sky::Map(map)) => SkyDistribution::new(map),
+            _ => None,
+        };
+        Self { geo, lights: &scene.lights, emitters, sky: scene.sky.as_ref(), sky_distribution }
     }
 
     /// Irradiance at `sp` from one sample (`i` of `n`) of every light, and the rays cast.
@@ -92,6 +100,19 @@ impl<'a> DirectLight<'a> {
                 rays += 1;
             }
         }
+        if let Some((dist, Sky::Map(map))) = self.sky_distribution.as_ref().zip(self.sky) {
+            // The environment map by its own sampling, weighted against the cosine ray by the
+            // power heuristic: a sun the cosine ray finds once in hundreds must not spike.
+            let (dir, pdf_sky) = dist.sample(s.get2(dim + 3, i, n));
+            let cos = sp.normal.dot(dir);
+            if cos > 0.0 && sp.geometric_normal.dot(dir) > 0.0 && pdf_sky > 0.0 {
+                let pdf_cos = cos / std::f32::consts::PI;
+                let w = power_heuristic(pdf_sky, pdf_cos);
+                let l = map.radiance(dir);
+                e += l * (cos * w / pdf_sky) * self.visible(sp, dir, f32::INFINITY);
+                rays += 1;
+            }
+        }
         if emissive || self.sky.is_some() {
             // One cosine-distributed ray: emission it hits (weighted) and sky it escapes to.
             let dir = cosine_hemisphere(sp.normal, s.get2(dim + 2, i, n));
@@ -111,13 +132,18 @@ impl<'a> DirectLight<'a> {
                         }
                     }
                     None => {
-                        if let Some(sky) = self.sky {
-                            let radiance = match sky {
-                                Sky::Uniform(l) => *l,
-                                Sky::Map(map) => map.radiance(dir),
-                            };
-                            e += std::f32::consts::PI * radiance;
-                        }
+                        let radiance = match self.sky {
+                            Some(Sky::Uniform(l)) => *l,
+                            Some(Sky::Map(map)) => match &self.sky_distribution {
+                                Some(d) => {
+                                    let pdf_cos = sp.normal.dot(dir) / std::f32::consts::PI;
+                                    map.radiance(dir) * power_heuristic(pdf_cos, d.pdf(dir))
+                                }
+                                None => map.radiance(dir),
+                            },
+                            None => Vec3::ZERO,
+                        };
+                        e += std::f32::consts::PI * radiance;
                     }
                     _ => {}
                 }
@@ -221,5 +247,16 @@ impl<'a> DirectLight<'a> {
         let (l, d, e) = self.area_point(sp, q, n, area / em.pmf[k], radiance, facing)?;
         let pdf = em.pmf[k] / area * d * d / n.dot(-l);
         Some((l, d, e, pdf))
+    }
+}
+
+/// Veach's power heuristic (β = 2): the weight of a sample drawn with density `a` against a
+/// strategy of density `b`.
+fn power_heuristic(a: f32, b: f32) -> f32 {
+    let (a2, b2) = (a * a, b * b);
+    if a2 + b2 > 0.0 {
+        a2 / (a2 + b2)
+    } else {
+        0.0
     }
 }

@@ -13,6 +13,7 @@
 
 pub mod lights;
 pub mod sampling;
+pub mod sky;
 
 use crate::bvh::Ray;
 use crate::geometry::SceneGeometry;
@@ -57,6 +58,8 @@ pub struct TexelResult {
     /// Variance of the irradiance estimate (luminance).
     pub variance: f32,
     pub ao: f32,
+    /// Variance of the AO estimate.
+    pub ao_variance: f32,
     /// False when the texel's point lies inside geometry: filled from its neighbours.
     pub valid: bool,
     pub rays: u32,
@@ -177,7 +180,7 @@ impl<'a> Integrator<'a> {
             }
         }
         if let Some(ao) = &self.ao {
-            out.ao = self.occlusion(page, x, y, &s, ao, &mut out.rays);
+            (out.ao, out.ao_variance) = self.occlusion(page, x, y, &s, ao, &mut out.rays);
         }
         out.irradiance = acc.mean();
         out.variance = acc.variance();
@@ -206,7 +209,8 @@ impl<'a> Integrator<'a> {
         self.atlas.scene.materials[m.material].double_sided
     }
 
-    /// Cosine-weighted fraction of directions open to `ao.distance`, blended by its strength.
+    /// Cosine-weighted fraction of directions open to `ao.distance`, blended by its strength,
+    /// and its variance.
     fn occlusion(
         &self,
         page: &Page,
@@ -215,7 +219,7 @@ impl<'a> Integrator<'a> {
         s: &TexelSampler,
         ao: &AoSettings,
         rays: &mut u32,
-    ) -> f32 {
+    ) -> (f32, f32) {
         let n = ao.samples.max(1);
         let mut open = 0;
         let mut cast = 0;
@@ -231,7 +235,9 @@ impl<'a> Integrator<'a> {
         }
         *rays += cast;
         let visible = open as f32 / cast.max(1) as f32;
-        1.0 - ao.strength * (1.0 - visible)
+        // Binomial variance of the mean, scaled as the value is.
+        let variance = visible * (1.0 - visible) / (cast.max(2) - 1) as f32 * ao.strength * ao.strength;
+        (1.0 - ao.strength * (1.0 - visible), variance)
     }
 
     /// Pass `pass` ≥ 1 for texel (x, y): the irradiance reflected onto it by one bounce off the

@@ -7,6 +7,7 @@ mod buffers;
 pub(crate) mod geometry;
 mod lights;
 mod materials;
+mod sky;
 
 use crate::{Camera, Light, LightKind, Material, Mesh, Result, Scene, SceneError};
 use buffers::Accessors;
@@ -53,6 +54,9 @@ pub fn load(path: &Path) -> Result<Scene> {
         skipped_primitives: 0,
     };
     walk.nodes(&doc, &mut scene)?;
+    if let Some(index) = doc.default_scene().or_else(|| doc.scenes().next()).map(|s| s.index()) {
+        scene.sky = sky::scene_sky(&json, index, dir).map_err(|m| SceneError::invalid(path, m))?;
+    }
     scene.skipped_primitives = walk.skipped_primitives;
     scene.degenerate_triangles = drop_degenerate(&mut scene);
     Ok(scene)
