@@ -235,14 +235,31 @@ fn pick_camera(scene: &Scene, c: &CameraArgs) -> Result<Camera> {
     }
 }
 
-fn render_options(scene: &Scene, exposure: Option<f32>, unlit: bool) -> RenderOptions {
-    RenderOptions {
+fn check_ao_strength(s: f32) -> Result<()> {
+    if !(0.0..=1.0).contains(&s) {
+        bail!("--ao-strength {s}: expected a number from 0 to 1");
+    }
+    Ok(())
+}
+
+fn render_options(
+    scene: &Scene,
+    exposure: Option<f32>,
+    unlit: bool,
+    ao_strength: f32,
+) -> Result<RenderOptions> {
+    check_ao_strength(ao_strength)?;
+    if ao_strength > 0.0 && !scene.lightmaps.iter().any(|l| l.ao.is_some()) {
+        eprintln!("warning: --ao-strength: the scene has no baked AO channel (bake with --ao-distance)");
+    }
+    Ok(RenderOptions {
         exposure: exposure.unwrap_or_else(|| lumel_render::auto_exposure(scene)),
         lightmap: !unlit,
+        ao_strength,
         // A muted evening sky where nothing is drawn (linear display colour).
         clear_color: [0.18, 0.26, 0.42, 1.0],
         ..Default::default()
-    }
+    })
 }
 
 /// Renders one view and writes it atomically as PNG.
@@ -267,16 +284,24 @@ fn render_to_png(
 pub fn render(a: RenderArgs) -> Result<()> {
     check_output(&a.output)?;
     let size = parse_size(&a.size)?;
+    check_ao_strength(a.ao_strength)?;
     let scene = if a.unlit { load(&a.scene)? } else { baked(&a.scene, &a.bake)? };
     let camera = pick_camera(&scene, &a.camera)?;
-    render_to_png(&scene, &camera, size, &render_options(&scene, a.exposure, a.unlit), &a.output)
+    render_to_png(
+        &scene,
+        &camera,
+        size,
+        &render_options(&scene, a.exposure, a.unlit, a.ao_strength)?,
+        &a.output,
+    )
 }
 
 pub fn view(a: ViewArgs) -> Result<()> {
+    check_ao_strength(a.ao_strength)?;
     let scene = baked(&a.scene, &a.bake)?;
     let (width, height) = parse_size(&a.size)?;
     let opts = ViewerOptions {
-        render: render_options(&scene, a.exposure, false),
+        render: render_options(&scene, a.exposure, false, a.ao_strength)?,
         width,
         height,
         exit_after_frames: a.frames,
@@ -295,7 +320,13 @@ pub fn demo(a: DemoArgs) -> Result<()> {
     dump_atlas(&baked, &a.out)?;
     let camera =
         pick_camera(&baked, &CameraArgs { camera: None, look_from: None, look_at: None, fov: 50.0 })?;
-    render_to_png(&baked, &camera, size, &render_options(&baked, None, false), &a.out.join("demo.png"))?;
+    render_to_png(
+        &baked,
+        &camera,
+        size,
+        &render_options(&baked, None, false, 0.0)?,
+        &a.out.join("demo.png"),
+    )?;
     let text = summary(&report);
     let json = serde_json::json!({ "scene": "builtin:cloister", "report": report, "summary": text });
     atomic::write(&a.out.join("summary.json"), serde_json::to_string_pretty(&json)?.as_bytes())?;

@@ -178,6 +178,10 @@ pub struct RenderArgs {
     /// Show base colours only (no lightmap).
     #[arg(long)]
     pub unlit: bool,
+    /// Darken the lightmap by the baked AO channel: E·(1 − s·(1 − AO)), s in [0, 1]; the
+    /// scene needs one (`--ao-distance` when baking).
+    #[arg(long, default_value_t = 0.0)]
+    pub ao_strength: f32,
     #[command(flatten)]
     pub bake: BakeOptions,
 }
@@ -187,6 +191,9 @@ pub struct ViewArgs {
     pub scene: String,
     #[arg(long)]
     pub exposure: Option<f32>,
+    /// As `lumel render --ao-strength`.
+    #[arg(long, default_value_t = 0.0)]
+    pub ao_strength: f32,
     /// Window size WxH.
     #[arg(long, default_value = "1280x720")]
     pub size: String,

@@ -156,6 +156,24 @@ fn unknown_builtin_and_bad_flags() {
 }
 
 #[test]
+fn a_bad_sky_map_names_its_file_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let sky = write(dir.path(), "dusk.hdr", b"#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 4 +X");
+    let scene = write(dir.path(), "room.obj", b"v 0 0 0\nv 1 0 0\nv 0 0 1\nf 1 3 2\n");
+    let out = dir.path().join("out.glb");
+    let args =
+        ["bake", scene.to_str().unwrap(), "--sky", sky.to_str().unwrap(), "-q", "-o", out.to_str().unwrap()];
+    let (ok, err) = lumel(&args);
+    assert!(!ok && err.contains("--sky") && err.contains("dusk.hdr") && !err.contains("panicked"), "{err}");
+    assert!(!out.exists());
+    let out = dir.path().join("x.png");
+    let args = ["render", "builtin:cornell", "--ao-strength", "1.5", "-o", out.to_str().unwrap()];
+    let (ok, err) = lumel(&args);
+    assert!(!ok && err.contains("--ao-strength"), "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
 fn a_texel_size_too_small_for_the_scene_is_refused() {
     let (ok, err) = lumel(&["info", "builtin:cornell", "--texel-size", "0.00001"]);
     assert!(!ok && err.contains("--texel-size") && err.contains("texels"), "{err}");

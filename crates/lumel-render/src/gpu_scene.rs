@@ -157,7 +157,7 @@ impl GpuScene {
             .collect::<Result<_>>()?;
         let white = texture::solid_texture(gpu, "white", [255; 4]).create_view(&Default::default());
         // E = π so that ρ·E/π = ρ: unlit materials show their base colour.
-        let unlit = texture::lightmap_texture(gpu, "unlit lightmap", 1, 1, &[[PI; 3]])
+        let unlit = texture::lightmap_texture(gpu, "unlit lightmap", 1, 1, &[[PI; 3]], None)
             .create_view(&Default::default());
 
         let mut materials = Vec::with_capacity(scene.materials.len());

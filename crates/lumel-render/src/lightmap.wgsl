@@ -1,4 +1,5 @@
-// Lightmap pass: radiance = base(uv0·T) × base_factor × E(uv1) × intensity / π + emissive.
+// Lightmap pass: radiance = base(uv0·T) × base_factor × E(uv1) × intensity / π + emissive,
+// E optionally darkened by the baked AO channel (the lightmap's alpha).
 // Writes scene-referred radiance into the HDR target; exposure and tone map come later.
 
 const PI: f32 = 3.14159265358979;
@@ -6,7 +7,7 @@ const PI: f32 = 3.14159265358979;
 struct View {
     view_proj: mat4x4<f32>,
     camera_pos: vec4<f32>,
-    // x: 1 = lightmaps on, 0 = E = π everywhere.
+    // x: 1 = lightmaps on, 0 = E = π everywhere; y: AO multiplier strength.
     flags: vec4<f32>,
 };
 
@@ -60,11 +61,12 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     let uv = material.uv_x.xy * uv_in.x + material.uv_y.xy * uv_in.y + material.uv_t.xy;
     let base = textureSample(base_tex, base_sampler, uv) * material.base_factor;
     // Sampled before the discard so both samples stay in uniform control flow.
-    let lm = textureSample(lightmap_tex, lightmap_sampler, in.uv1).rgb;
+    let lm = textureSample(lightmap_tex, lightmap_sampler, in.uv1);
     if material.alpha_cutoff >= 0.0 && base.a < material.alpha_cutoff {
         discard;
     }
-    let e = select(vec3<f32>(PI), lm * material.lightmap_intensity, view.flags.x > 0.5);
+    let ao = 1.0 - view.flags.y * (1.0 - lm.a);
+    let e = select(vec3<f32>(PI), lm.rgb * material.lightmap_intensity * ao, view.flags.x > 0.5);
     let radiance = base.rgb * e / PI + material.emissive.rgb;
     let alpha = select(1.0, base.a, material.blend == 1u);
     return vec4<f32>(radiance, alpha);

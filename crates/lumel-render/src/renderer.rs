@@ -23,11 +23,27 @@ pub struct RenderOptions {
     pub force_filter: Option<LightmapFilter>,
     /// Linear display colour (RGBA, after the tone map) where nothing is drawn.
     pub clear_color: [f32; 4],
+    /// The baked AO channel as a multiplier of the lightmap, E·(1 − s·(1 − AO)): 0 off (the
+    /// baked irradiance already holds the occlusion), 1 full, for a dirtier look.
+    pub ao_strength: f32,
+}
+
+impl RenderOptions {
+    /// The view uniform's switches.
+    pub fn view_flags(&self) -> [f32; 4] {
+        [if self.lightmap { 1.0 } else { 0.0 }, self.ao_strength.clamp(0.0, 1.0), 0.0, 0.0]
+    }
 }
 
 impl Default for RenderOptions {
     fn default() -> Self {
-        Self { exposure: 1.0, lightmap: true, force_filter: None, clear_color: [0.0, 0.0, 0.0, 1.0] }
+        Self {
+            exposure: 1.0,
+            lightmap: true,
+            force_filter: None,
+            clear_color: [0.0, 0.0, 0.0, 1.0],
+            ao_strength: 0.0,
+        }
     }
 }
 
@@ -138,8 +154,10 @@ impl Renderer {
             self.targets = Some(FrameTargets::new(&self.gpu.device, width, height));
         }
         let targets = self.targets.as_ref().expect("just created");
-        self.view
-            .update(&self.gpu.queue, &ViewUniform::new(camera, width as f32 / height as f32, opts.lightmap));
+        self.view.update(
+            &self.gpu.queue,
+            &ViewUniform::new(camera, width as f32 / height as f32, opts.view_flags()),
+        );
 
         let gpu = &self.gpu;
         let (frame, scene, view, timer) = (&mut self.frame, &self.scene, &self.view, self.timer.as_ref());

@@ -116,15 +116,30 @@ pub fn upload_lightmap(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<wgpu::Te
         )));
     }
     check_size(gpu, label, lm.width, lm.height)?;
-    Ok(lightmap_texture(gpu, label, lm.width, lm.height, &lm.texels))
+    let ao = lm.ao.as_deref().filter(|a| a.len() == lm.texels.len());
+    Ok(lightmap_texture(gpu, label, lm.width, lm.height, &lm.texels, ao))
 }
 
-/// Rgba16Float texture from linear RGB texels, rows top to bottom.
-pub fn lightmap_texture(gpu: &Gpu, label: &str, w: u32, h: u32, texels: &[[f32; 3]]) -> wgpu::Texture {
+/// Rgba16Float texture from linear RGB texels, rows top to bottom; alpha holds the AO channel
+/// (1 without one), so it is filtered with the irradiance and costs no extra bind.
+pub fn lightmap_texture(
+    gpu: &Gpu,
+    label: &str,
+    w: u32,
+    h: u32,
+    texels: &[[f32; 3]],
+    ao: Option<&[f32]>,
+) -> wgpu::Texture {
     // Half floats top out at 65504; NaN would poison filtering, so it becomes 0.
     let to_half = |v: f32| half::f16::from_f32(if v.is_nan() { 0.0 } else { v.clamp(-65504.0, 65504.0) });
-    let data: Vec<half::f16> =
-        texels.iter().flat_map(|t| [to_half(t[0]), to_half(t[1]), to_half(t[2]), half::f16::ONE]).collect();
+    let data: Vec<half::f16> = texels
+        .iter()
+        .enumerate()
+        .flat_map(|(i, t)| {
+            let a = ao.map_or(1.0, |a| a[i].clamp(0.0, 1.0));
+            [to_half(t[0]), to_half(t[1]), to_half(t[2]), to_half(a)]
+        })
+        .collect();
     gpu.device.create_texture_with_data(
         &gpu.queue,
         &wgpu::TextureDescriptor {

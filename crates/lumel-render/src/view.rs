@@ -11,18 +11,15 @@ pub struct ViewUniform {
     pub view_proj: [[f32; 4]; 4],
     /// xyz: camera position (world).
     pub camera_pos: [f32; 4],
-    /// x: 1 = use lightmaps, 0 = E = π everywhere (unlit preview).
+    /// x: 1 = use lightmaps, 0 = E = π everywhere (unlit preview); y: strength of the baked
+    /// AO channel as a multiplier of the lightmap (0 off).
     pub flags: [f32; 4],
 }
 
 impl ViewUniform {
-    pub fn new(camera: &Camera, aspect: f32, lightmap: bool) -> Self {
+    pub fn new(camera: &Camera, aspect: f32, flags: [f32; 4]) -> Self {
         let vp: Mat4 = camera.projection(aspect) * camera.view();
-        Self {
-            view_proj: vp.to_cols_array_2d(),
-            camera_pos: camera.position.extend(1.0).to_array(),
-            flags: [if lightmap { 1.0 } else { 0.0 }, 0.0, 0.0, 0.0],
-        }
+        Self { view_proj: vp.to_cols_array_2d(), camera_pos: camera.position.extend(1.0).to_array(), flags }
     }
 }
 
@@ -55,7 +52,7 @@ impl GpuView {
             contents: bytemuck::bytes_of(&ViewUniform::new(
                 &Camera::look_at("", glam::Vec3::Z, glam::Vec3::ZERO, 1.0),
                 1.0,
-                true,
+                [1.0, 0.0, 0.0, 0.0],
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });

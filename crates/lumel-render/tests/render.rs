@@ -291,3 +291,22 @@ fn hdr_readback_is_the_radiance_the_tone_map_reads() {
     let mean = |c: usize| block.iter().map(|p| p[c]).sum::<f32>() / 4.0;
     assert!((half.get(1, 1)[0] - mean(0)).abs() < 1e-6);
 }
+
+#[test]
+fn the_ao_channel_multiplies_the_lightmap_by_its_strength() {
+    // Left texel AO 0.2, right texel AO 1; E = π: radiance 1 unshaded.
+    let mut scene = constant_scene(0.0);
+    let mut lm = lightmap(2, 1, vec![[PI; 3], [PI; 3]], LightmapFilter::Nearest);
+    lm.ao = Some(vec![0.2, 1.0]);
+    scene.lightmaps = vec![lm];
+    let mut r = renderer(&scene);
+    let cam = framing_camera();
+    let (left, right) = (SIZE / 4, 3 * SIZE / 4);
+    for s in [0.0f32, 0.5, 1.0] {
+        let opts = RenderOptions { exposure: 0.5, ao_strength: s, ..Default::default() };
+        let (img, _) = r.render_image(&cam, SIZE, SIZE, &opts).unwrap();
+        let k = 1.0 - s * (1.0 - 0.2);
+        assert_near(rgb(&img, left, c_row()), expected_srgb8([k; 3], 0.5), &format!("AO 0.2, strength {s}"));
+        assert_near(rgb(&img, right, c_row()), expected_srgb8([1.0; 3], 0.5), &format!("AO 1, strength {s}"));
+    }
+}
