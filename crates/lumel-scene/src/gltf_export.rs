@@ -5,7 +5,8 @@
 //! extras so [`crate::gltf_import`] reads the HDR values back unchanged.
 
 use crate::{
-    atomic, hdr, AlphaMode, LightKind, LightmapFilter, Result, Scene, SceneError, TextureRef, UvTransform,
+    atomic, gltf_layers, hdr, AlphaMode, LightKind, LightmapFilter, Result, Scene, SceneError, TextureRef,
+    UvTransform,
 };
 use glam::{Mat3, Quat, Vec2, Vec3};
 use image::{ExtendedColorType, ImageEncoder};
@@ -110,6 +111,11 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
                 .insert("KHR_materials_emissive_strength".into(), json!({ "emissiveStrength": strength }));
             add_used(&mut used, "KHR_materials_emissive_strength");
         }
+        if !m.layers.is_empty() {
+            let ext = gltf_layers::to_json(&m.layers, &mut |t| texture_info(t, &mut used));
+            extensions.insert(gltf_layers::EXTENSION.into(), ext);
+            add_used(&mut used, gltf_layers::EXTENSION);
+        }
         if let Some(lr) = &m.lightmap {
             let lm = &scene.lightmaps[lr.page];
             extensions.insert(
@@ -155,6 +161,11 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         if let Some(uv1) = &m.uv1 {
             let a = b.push_accessor(bytes_of2(uv1), uv1.len(), "VEC2", 5126, ARRAY_BUFFER);
             attributes.insert("TEXCOORD_1".into(), json!(a));
+        }
+        if let Some(colors) = &m.colors {
+            let bytes = colors.iter().flat_map(|c| c.to_array()).flat_map(f32::to_le_bytes).collect();
+            let a = b.push_accessor(bytes, colors.len(), "VEC4", 5126, ARRAY_BUFFER);
+            attributes.insert("COLOR_0".into(), json!(a));
         }
         let ix: Vec<u8> = m.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
         let indices = b.push_accessor(ix, m.indices.len(), "SCALAR", 5125, ELEMENT_ARRAY_BUFFER);
@@ -396,9 +407,12 @@ fn validate(scene: &Scene, path: &Path) -> Result<()> {
         if n == 0 || m.indices.is_empty() {
             return bad(format!("{what} is empty"));
         }
-        for (attr, len) in
-            [("normals", m.normals.len()), ("uv0", m.uv0.len()), ("uv1", m.uv1.as_ref().map_or(n, Vec::len))]
-        {
+        for (attr, len) in [
+            ("normals", m.normals.len()),
+            ("uv0", m.uv0.len()),
+            ("uv1", m.uv1.as_ref().map_or(n, Vec::len)),
+            ("colors", m.colors.as_ref().map_or(n, Vec::len)),
+        ] {
             if len != n {
                 return bad(format!("{what}: {attr} has {len} entries but positions has {n}"));
             }
@@ -423,12 +437,18 @@ fn validate(scene: &Scene, path: &Path) -> Result<()> {
         if !m.positions.iter().all(|p| p.is_finite()) {
             return bad(format!("{what} has a non-finite position"));
         }
+        if m.colors.as_ref().is_some_and(|c| !c.iter().all(|v| v.is_finite())) {
+            return bad(format!("{what} has a non-finite vertex colour"));
+        }
     }
     for (i, m) in scene.materials.iter().enumerate() {
         for t in [&m.base_color_texture, &m.normal_texture, &m.emissive_texture].into_iter().flatten() {
             if t.texture >= scene.textures.len() {
                 return bad(format!("material {i} \"{}\": texture {} is out of range", m.name, t.texture));
             }
+        }
+        if let Err(e) = m.validate_layers(scene.textures.len()) {
+            return bad(format!("material {i} \"{}\" layers: {e}", m.name));
         }
         if let Some(lr) = m.lightmap.filter(|lr| lr.page >= scene.lightmaps.len()) {
             return bad(format!("material {i} \"{}\": lightmap page {} is out of range", m.name, lr.page));

@@ -7,11 +7,14 @@ pub mod builtin;
 pub mod error;
 pub mod gltf_export;
 pub mod gltf_import;
+pub mod gltf_layers;
 pub mod hdr;
+pub mod layers;
 pub mod model;
 pub mod obj_import;
 
 pub use error::{Result, SceneError};
+pub use layers::*;
 pub use model::*;
 
 use std::path::Path;

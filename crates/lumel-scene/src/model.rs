@@ -8,6 +8,7 @@
 //! applied), the quantity three.js and MOZ_lightmap treat a light map as. A Lambertian
 //! surface of albedo ρ shown under it has outgoing radiance L = ρ·E/π.
 
+use crate::layers::MaterialLayer;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::path::PathBuf;
 
@@ -45,6 +46,8 @@ pub struct Mesh {
     pub uv0: Vec<Vec2>,
     /// Lightmap coordinates (TEXCOORD_1), in [0,1] over the lightmap page.
     pub uv1: Option<Vec<Vec2>>,
+    /// Vertex colours (glTF COLOR_0), linear RGBA; read by [`crate::MaskSource::VertexColor`] masks.
+    pub colors: Option<Vec<Vec4>>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
     /// Lightmap texel size (world units per texel) for this mesh, overriding the scene's;
@@ -124,6 +127,8 @@ pub struct Material {
     pub emissive: Vec3,
     pub emissive_texture: Option<TextureRef>,
     pub lightmap: Option<LightmapRef>,
+    /// Texture stages applied to the albedo or the lit colour, in order (see [`crate::layers`]).
+    pub layers: Vec<MaterialLayer>,
 }
 
 impl Default for Material {
@@ -138,6 +143,7 @@ impl Default for Material {
             emissive: Vec3::ZERO,
             emissive_texture: None,
             lightmap: None,
+            layers: Vec::new(),
         }
     }
 }

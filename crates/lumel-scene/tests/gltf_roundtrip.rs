@@ -35,6 +35,7 @@ fn scene() -> Scene {
             Vec2::new(0.4375, 0.4375),
             Vec2::new(0.0625, 0.4375),
         ]),
+        colors: None,
         indices: vec![0, 2, 1, 0, 3, 2],
         texel_size: None,
     };
@@ -49,6 +50,7 @@ fn scene() -> Scene {
         normals: vec![Vec3::Z; 3],
         uv0: vec![Vec2::ZERO; 3],
         uv1: Some(vec![Vec2::new(0.5625, 0.5625), Vec2::new(0.9375, 0.5625), Vec2::new(0.7, 0.9375)]),
+        colors: None,
         indices: vec![0, 1, 2],
         texel_size: None,
     };

@@ -203,6 +203,7 @@ impl MeshBuilder {
             normals: self.normals,
             uv0: self.uv0,
             uv1: None,
+            colors: None,
             indices: self.indices,
             texel_size: None,
         }

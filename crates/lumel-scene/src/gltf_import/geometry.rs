@@ -1,7 +1,7 @@
 //! Geometry checks and clean-up shared by the glTF and OBJ importers.
 
 use crate::{Mesh, Result, Scene, SceneError};
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use std::path::Path;
 
 /// Triangles smaller than this fraction of the scene extent squared count as zero-area.
@@ -39,6 +39,15 @@ pub(crate) fn check_indices(path: &Path, what: &str, indices: &[u32], vertex_cou
         ));
     }
     Ok(())
+}
+
+/// COLOR_0 values (`n` = 3 or 4 floats per vertex, integers already normalised) as linear
+/// RGBA, alpha 1 for RGB colours.
+pub(crate) fn rgba_colors(values: &[f32], n: usize) -> Vec<Vec4> {
+    match n {
+        4 => values.chunks_exact(4).map(Vec4::from_slice).collect(),
+        _ => values.chunks_exact(3).map(|c| Vec4::new(c[0], c[1], c[2], 1.0)).collect(),
+    }
 }
 
 /// Area-weighted vertex normals (unnormalised cross products summed per corner).

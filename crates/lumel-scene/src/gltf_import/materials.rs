@@ -1,8 +1,8 @@
 //! glTF materials, textures and the MOZ_lightmap read-back.
 
 use super::buffers::{percent_decode, read_uri, view_bytes};
+use crate::{gltf_layers, MaterialLayer, Texture, TextureRef, UvTransform};
 use crate::{hdr, AlphaMode, LightmapFilter, LightmapRef, Material, Result, Scene, SceneError};
-use crate::{Texture, TextureRef, UvTransform};
 use glam::{Vec2, Vec3, Vec4};
 use serde_json::Value;
 use std::collections::HashMap;
@@ -96,8 +96,10 @@ impl<'a> MaterialImporter<'a> {
                 scene.lightmaps[lr.page].ao = Some(ao);
             }
         }
+        let name = m.name().map_or_else(|| format!("material{index}"), str::to_string);
+        let layers = self.layers(scene, index, &name)?;
         Ok(Material {
-            name: m.name().map_or_else(|| format!("material{index}"), str::to_string),
+            name,
             base_color: Vec4::from(pbr.base_color_factor()),
             base_color_texture,
             alpha_mode,
@@ -106,7 +108,33 @@ impl<'a> MaterialImporter<'a> {
             emissive,
             emissive_texture,
             lightmap,
+            layers,
         })
+    }
+
+    /// The material's `LUMEL_material_layers` stack, empty without the extension.
+    fn layers(&mut self, scene: &mut Scene, index: usize, name: &str) -> Result<Vec<MaterialLayer>> {
+        let json = self.json;
+        let ext = &json["materials"][index]["extensions"][gltf_layers::EXTENSION];
+        if ext.is_null() {
+            return Ok(Vec::new());
+        }
+        let doc = self.doc;
+        let n = doc.textures().len();
+        let mut texture = |i: usize, srgb: bool| -> std::result::Result<usize, String> {
+            let t =
+                doc.textures().nth(i).ok_or_else(|| format!("index {i} is out of range of {n} textures"))?;
+            self.texture(scene, &t, srgb).map_err(|e| match e {
+                SceneError::Invalid { message, .. } => message,
+                e => e.to_string(),
+            })
+        };
+        let what = format!("material {index} \"{name}\" {}", gltf_layers::EXTENSION);
+        let layers =
+            gltf_layers::from_json(ext, &mut texture).map_err(|e| self.bad(format!("{what}: {e}")))?;
+        crate::validate_layers(&layers, scene.textures.len())
+            .map_err(|e| self.bad(format!("{what}: {e}")))?;
+        Ok(layers)
     }
 
     fn texture_ref(

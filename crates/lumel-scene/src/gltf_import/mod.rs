@@ -10,7 +10,7 @@ mod materials;
 
 use crate::{Camera, Light, LightKind, Material, Mesh, Result, Scene, SceneError};
 use buffers::Accessors;
-use geometry::{check_finite, check_indices, drop_degenerate, finish_normals, flip_winding};
+use geometry::{check_finite, check_indices, drop_degenerate, finish_normals, flip_winding, rgba_colors};
 use glam::{Mat3, Mat4, Vec2, Vec3};
 use gltf::accessor::Dimensions;
 use gltf::mesh::Mode;
@@ -265,6 +265,16 @@ impl Walk<'_> {
         let normals = attr(Semantic::Normals, Dimensions::Vec3, "NORMAL")?.map(|v| vec3s(&v));
         let uv0 = attr(Semantic::TexCoords(0), Dimensions::Vec2, "TEXCOORD_0")?.map(|v| vec2s(&v));
         let mut uv1 = attr(Semantic::TexCoords(1), Dimensions::Vec2, "TEXCOORD_1")?.map(|v| vec2s(&v));
+        let colors = match prim.get(&Semantic::Colors(0)).map(|a| a.dimensions()) {
+            None => None,
+            Some(dims @ (Dimensions::Vec3 | Dimensions::Vec4)) => {
+                attr(Semantic::Colors(0), dims, "COLOR_0")?.map(|v| rgba_colors(&v, dims.multiplicity()))
+            }
+            Some(dims) => {
+                let m = format!("{} has type {dims:?}, expected VEC3 or VEC4", label("COLOR_0"));
+                return Err(SceneError::invalid(self.path, m));
+            }
+        };
         let mut indices = match prim.indices() {
             Some(ia) => {
                 let what = format!("accessor {} ({})", ia.index(), label("indices"));
@@ -307,8 +317,17 @@ impl Walk<'_> {
         if self.lightmap_on_uv0.get(material).copied().unwrap_or(false) {
             uv1 = Some(uv0.clone());
         }
-        let mut out =
-            Mesh { name, material, positions: world_positions, normals, uv0, uv1, indices, texel_size: None };
+        let mut out = Mesh {
+            name,
+            material,
+            positions: world_positions,
+            normals,
+            uv0,
+            uv1,
+            colors,
+            indices,
+            texel_size: None,
+        };
         finish_normals(&mut out);
         Ok(Some(out))
     }
