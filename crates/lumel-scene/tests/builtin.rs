@@ -2,6 +2,7 @@
 
 use glam::Vec3;
 use lumel_scene::builtin::{cloister, cornell};
+use lumel_scene::{evaluate_layers, LayerInputs, LayerMask, LayerOp, LayerStage, MaskSource, MaterialLayer};
 use lumel_scene::{LightKind, Mesh, Scene, SceneError};
 
 fn load(name: &str) -> Scene {
@@ -269,16 +270,61 @@ fn luminance_std(t: &lumel_scene::Texture) -> f32 {
 #[test]
 fn cloister_textures_vary() {
     let s = load("cloister");
-    assert_eq!(s.textures.len(), 5);
-    for t in &s.textures {
+    // Five base textures, then the layers' ice, stains and rust.
+    assert_eq!(s.textures.len(), 8);
+    for (i, t) in s.textures.iter().enumerate() {
         assert!(t.srgb, "{}", t.name);
         assert!(t.width == 256 || t.width == 512);
         assert_eq!(t.width, t.height);
         assert_eq!(t.rgba8.len(), (t.width * t.height * 4) as usize);
-        assert!(t.rgba8.chunks(4).all(|p| p[3] == 255));
+        if i < 5 || t.name == "rust" {
+            assert!(t.rgba8.chunks(4).all(|p| p[3] == 255), "{}", t.name);
+        }
+        // The stains' colour is a flat tint: their pattern is in alpha.
         let sd = luminance_std(t);
-        assert!(sd > 0.02, "{}: luminance sd {sd}", t.name);
+        assert!(sd > 0.02 || t.name == "stains", "{}: luminance sd {sd}", t.name);
     }
+    // Ice and stains carry their patches in alpha: some texels clear, some mostly covered.
+    for name in ["ice", "stains"] {
+        let t = s.textures.iter().find(|t| t.name == name).expect(name);
+        let alpha: Vec<u8> = t.rgba8.chunks(4).map(|p| p[3]).collect();
+        let none = alpha.iter().filter(|&&a| a == 0).count();
+        let most = alpha.iter().filter(|&&a| a >= 128).count();
+        let n = alpha.len();
+        assert!(none > n / 10 && most > n / 10, "{name}: {none} clear and {most} over half of {n}");
+    }
+}
+
+#[test]
+fn cloister_layers_use_the_weathering_textures() {
+    let s = load("cloister");
+    let m = |name: &str| s.materials.iter().find(|m| m.name == name).unwrap();
+    for m in &s.materials {
+        assert_eq!(m.validate_layers(s.textures.len()), Ok(()), "{}", m.name);
+    }
+    let ops: Vec<LayerOp> = m("limestone").layers.iter().map(|l| l.op).collect();
+    assert_eq!(ops, [LayerOp::Modulate, LayerOp::LerpByMask, LayerOp::ReplaceByAlpha]);
+    let tex = |l: &MaterialLayer| s.textures[l.texture.unwrap().texture].name.as_str();
+    assert_eq!(tex(&m("limestone").layers[0]), "stains");
+    assert_eq!(tex(&m("limestone").layers[1]), "rust");
+    assert_eq!(tex(&m("limestone").layers[2]), "ice");
+    assert_eq!(tex(&m("sandstone").layers[0]), "stains");
+    assert_eq!(m("flagstones").layers[0].mask, LayerMask { source: MaskSource::Ao, invert: true });
+    assert!(m("timber").layers.is_empty() && m("roof_tiles").layers.is_empty());
+    // Ice at the fountain's foot: ice where its alpha is 1, stone where it is 0; none higher up.
+    let (stone, ice) = (Vec3::new(0.5, 0.4, 0.2), Vec3::new(0.7, 0.8, 0.9));
+    let layers = &m("limestone").layers[2..];
+    for (alpha, h, want) in [(1.0, 0.2, ice), (0.0, 0.2, stone), (1.0, 2.0, stone)] {
+        let sample = move |_: usize| ice.extend(alpha);
+        let inputs = LayerInputs { sample: &sample, ..LayerInputs::at(Vec3::new(0.0, h, 0.0)) };
+        let got = evaluate_layers(stone, layers, LayerStage::Surface, &inputs);
+        assert!(close(got, want, 1e-6), "alpha {alpha} at {h} m: {got}");
+    }
+    // Rust only near the capitals' top.
+    let rust = &m("limestone").layers[1..2];
+    let at =
+        |h: f32| evaluate_layers(stone, rust, LayerStage::Surface, &LayerInputs::at(Vec3::new(0.0, h, 0.0)));
+    assert!(close(at(1.0), stone, 1e-6) && !close(at(2.7), stone, 1e-3));
 }
 
 #[test]

@@ -17,11 +17,18 @@
 //!
 //! Materials (one draw batch each): sandstone ashlar (walls, spandrels, piers, stylobate,
 //! parapet), limestone (columns, arches, fountain), flagstones, timber, roof tiles.
+//!
+//! Layers (the paper's multi-texture stages, [`super::weathering`]): ageing stains on the
+//! sandstone and the limestone, rust bleeding from the capitals' iron ties (a height band),
+//! ice patches on the limestone up to the fountain's rim, dirt in the flagstones' occluded
+//! corners (inverted AO).
 
 use super::procedural as tex;
 use super::procedural::tile_metres;
 use super::shapes::{arch_ring, spandrel, Faces, Frame, MeshBuilder};
-use crate::{Camera, Light, LightKind, Material, Mesh, Scene, Sky, TextureRef, UvTransform};
+use super::weathering as wx;
+use crate::{Camera, LayerMask, Light, LightKind, MaskSource, Material, Mesh, Scene, Sky, Texture};
+use crate::{TextureRef, UvTransform};
 use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_PI_4, FRAC_PI_8};
 
@@ -261,6 +268,27 @@ fn material(name: &str, texture: usize, metres: f32) -> Material {
     }
 }
 
+/// Adds the weathering layers and their textures (after the base textures, which keep their
+/// indices).
+fn layers(materials: &mut [Material], textures: &mut Vec<Texture>) {
+    let first = textures.len();
+    textures.extend([wx::ice(256), wx::stains(256), wx::rust(256)]);
+    let (ice, stains, rust) = (first, first + 1, first + 2);
+    // Rust runs down from the ties at the capitals' top (2.83 m) to the necking.
+    let capitals = (2.5, 2.83, 0.25);
+    let fountain_rim = LayerMask {
+        source: MaskSource::HeightBand { axis: Vec3::Y, min: -1.0, max: 0.55, falloff: 0.15 },
+        invert: false,
+    };
+    materials[SANDSTONE].layers = vec![wx::stains_layer(stains)];
+    materials[LIMESTONE].layers = vec![
+        wx::stains_layer(stains),
+        wx::rust_layer(rust, capitals, 0.6),
+        wx::stone_with_ice(ice, fountain_rim),
+    ];
+    materials[FLAGSTONES].layers = vec![wx::dirt_in_crevices(0.8)];
+}
+
 pub fn scene() -> Scene {
     let mut parts = Parts {
         walls: MeshBuilder::default(),
@@ -297,20 +325,22 @@ pub fn scene() -> Scene {
         roof.finish("roof", ROOF_TILES),
     ];
 
-    let textures = vec![
+    let mut textures = vec![
         tex::sandstone_ashlar(512),
         tex::limestone(256),
         tex::flagstones(512),
         tex::timber(256),
         tex::roof_tiles(256),
     ];
-    let materials = vec![
+    let mut materials = vec![
         material("sandstone", SANDSTONE, tile_metres::SANDSTONE),
         material("limestone", LIMESTONE, tile_metres::LIMESTONE),
         material("flagstones", FLAGSTONES, tile_metres::FLAGSTONES),
         material("timber", TIMBER, tile_metres::TIMBER),
         material("roof_tiles", ROOF_TILES, tile_metres::ROOF_TILES),
     ];
+
+    layers(&mut materials, &mut textures);
 
     let (el, az) = (SUN_ELEVATION.to_radians(), SUN_AZIMUTH.to_radians());
     let sun = Light {

@@ -5,6 +5,7 @@ pub mod cloister;
 pub mod cornell;
 pub mod procedural;
 pub mod shapes;
+pub mod weathering;
 
 use crate::{Result, Scene, SceneError};
 
