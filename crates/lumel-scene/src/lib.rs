@@ -10,6 +10,7 @@ pub mod gltf_import;
 pub mod gltf_layers;
 pub mod hdr;
 pub mod layers;
+pub mod manifest;
 pub mod model;
 pub mod obj_import;
 
@@ -19,7 +20,8 @@ pub use model::*;
 
 use std::path::Path;
 
-/// Loads a scene from a `.gltf`, `.glb` or `.obj` file, or a built-in name (`builtin:cornell`).
+/// Loads a scene from a `.gltf`, `.glb` or `.obj` file, a built-in name (`builtin:cornell`),
+/// or a `lumel.toml` manifest (its scene, with the manifest's layers and lights applied).
 pub fn load(spec: &str) -> Result<Scene> {
     if let Some(name) = spec.strip_prefix("builtin:") {
         return builtin::load(name);
@@ -29,6 +31,12 @@ pub fn load(spec: &str) -> Result<Scene> {
     match ext.as_deref() {
         Some("gltf") | Some("glb") => gltf_import::load(path),
         Some("obj") => obj_import::load(path),
-        _ => Err(SceneError::invalid(path, "unsupported scene format (expected .gltf, .glb or .obj)")),
+        Some("toml") => {
+            let m = manifest::read_manifest(path)?;
+            let mut scene = load(&m.scene)?;
+            m.apply(&mut scene)?;
+            Ok(scene)
+        }
+        _ => Err(SceneError::invalid(path, "unsupported scene format (expected .gltf, .glb, .obj or .toml)")),
     }
 }

@@ -1,0 +1,504 @@
+//! `lumel.toml`: a glTF (or OBJ, or built-in) scene plus material layers, lights and bake
+//! settings, without editing the glTF (docs/manifest.md has the keys and an example).
+//!
+//! Every error names the manifest and the line and column of the offending value.
+
+use crate::builtin::weathering;
+use crate::gltf_layers::MASK_SOURCES;
+use crate::{
+    validate_layers, LayerMask, LayerOp, LayerStage, Light, LightKind, MaskSource, MaterialLayer, Result,
+    Scene, SceneError, Texture, TextureRef, UvTransform, MAX_LAYERS,
+};
+use glam::{Vec2, Vec3, Vec4};
+use raw::{MaskTable, RawBake, RawLayer, RawLight, RawManifest, RawMask};
+use std::collections::HashMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+mod raw;
+
+/// Texels per side of `builtin:NAME` textures.
+pub const BUILTIN_TEXTURE_SIZE: u32 = 256;
+
+/// A read manifest. Layer texture indices are into [`Manifest::textures`] until
+/// [`Manifest::apply`] appends those to the scene's.
+#[derive(Clone, Debug)]
+pub struct Manifest {
+    pub path: PathBuf,
+    /// The scene to load: a path resolved against the manifest's folder, or `builtin:NAME`.
+    pub scene: String,
+    pub bake: BakeOverrides,
+    pub lights: Vec<Light>,
+    pub materials: Vec<MaterialLayers>,
+    pub textures: Vec<Texture>,
+}
+
+/// `[bake]`: each set key overrides the bake flag of the same name the command line left out.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BakeOverrides {
+    pub texel_size: Option<f32>,
+    pub bounces: Option<u32>,
+    pub samples: Option<u32>,
+    pub indirect_samples: Option<u32>,
+    pub ao_distance: Option<f32>,
+    pub denoise: Option<bool>,
+    pub atlas: Option<AtlasLayout>,
+    pub max_page_size: Option<u32>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AtlasLayout {
+    Charts,
+    Grid,
+}
+
+impl AtlasLayout {
+    /// The `--atlas` value.
+    pub fn name(self) -> &'static str {
+        match self {
+            AtlasLayout::Charts => "charts",
+            AtlasLayout::Grid => "grid",
+        }
+    }
+}
+
+/// One `[[materials]]` entry: layers appended to every scene material of that name.
+#[derive(Clone, Debug)]
+pub struct MaterialLayers {
+    pub name: String,
+    pub layers: Vec<MaterialLayer>,
+    /// Where the entry's `name` stands in the manifest (1-based).
+    pub line: usize,
+    pub column: usize,
+}
+
+/// Reads and checks a manifest, loading the textures it names.
+pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, e))?;
+    let r = Reader { path, text: &text, dir: path.parent().unwrap_or(Path::new("")) };
+    let raw: RawManifest = toml::from_str(&text).map_err(|e| r.error(e.span(), e.message()))?;
+    let mut textures = Loaded::default();
+    let scene = r.scene(&raw.scene)?;
+    let bake = match &raw.bake {
+        Some(b) => r.bake(b)?,
+        None => BakeOverrides::default(),
+    };
+    let lights = raw.lights.iter().enumerate().map(|(i, l)| r.light(i, l)).collect::<Result<Vec<_>>>()?;
+    let mut materials = Vec::new();
+    for m in &raw.materials {
+        if let Some(extra) = m.layers.get(MAX_LAYERS) {
+            let msg = format!(
+                "material \"{}\" has {} layers, more than the {MAX_LAYERS} allowed",
+                m.name.get_ref(),
+                m.layers.len()
+            );
+            return Err(r.error(Some(extra.span()), &msg));
+        }
+        let layers = m.layers.iter().map(|l| r.layer(l, &mut textures)).collect::<Result<Vec<_>>>()?;
+        let (line, column) = line_column(&text, m.name.span().start);
+        materials.push(MaterialLayers { name: m.name.get_ref().clone(), layers, line, column });
+    }
+    Ok(Manifest { path: path.to_path_buf(), scene, bake, lights, materials, textures: textures.textures })
+}
+
+impl Manifest {
+    /// Appends the manifest's textures, layers and lights to `scene`. Fails on a material
+    /// name the scene does not have, or on a stack that grows past [`MAX_LAYERS`].
+    pub fn apply(&self, scene: &mut Scene) -> Result<()> {
+        let at = |m: &MaterialLayers, msg: String| {
+            SceneError::invalid(&self.path, format!("line {}, column {}: {msg}", m.line, m.column))
+        };
+        for m in &self.materials {
+            if !scene.materials.iter().any(|s| s.name == m.name) {
+                let names: Vec<String> = scene.materials.iter().map(|s| format!("\"{}\"", s.name)).collect();
+                return Err(at(
+                    m,
+                    format!("no material named \"{}\" in the scene (it has {})", m.name, names.join(", ")),
+                ));
+            }
+        }
+        let offset = scene.textures.len();
+        scene.textures.extend(self.textures.iter().cloned());
+        for m in &self.materials {
+            let shifted = m.layers.iter().map(|l| shift_textures(l, offset));
+            for mat in scene.materials.iter_mut().filter(|s| s.name == m.name) {
+                mat.layers.extend(shifted.clone());
+                validate_layers(&mat.layers, scene.textures.len())
+                    .map_err(|e| at(m, format!("material \"{}\": {e}", m.name)))?;
+            }
+        }
+        scene.lights.extend(self.lights.iter().cloned());
+        Ok(())
+    }
+}
+
+fn shift_textures(l: &MaterialLayer, offset: usize) -> MaterialLayer {
+    let mut l = *l;
+    if let Some(t) = &mut l.texture {
+        t.texture += offset;
+    }
+    if let MaskSource::Texture { texture, .. } = &mut l.mask.source {
+        texture.texture += offset;
+    }
+    l
+}
+
+/// 1-based line and column (in characters) of byte `offset` of `text`.
+pub fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let mut offset = offset.min(text.len());
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, column)
+}
+
+struct Reader<'a> {
+    path: &'a Path,
+    text: &'a str,
+    dir: &'a Path,
+}
+
+/// The manifest's textures so far.
+#[derive(Default)]
+struct Loaded {
+    textures: Vec<Texture>,
+    /// (source, sRGB) → index in `textures`.
+    cache: HashMap<(String, bool), usize>,
+}
+
+impl Reader<'_> {
+    fn error(&self, span: Option<Range<usize>>, msg: &str) -> SceneError {
+        let msg = msg.trim_end();
+        match span {
+            Some(s) => {
+                let (line, column) = line_column(self.text, s.start);
+                SceneError::invalid(self.path, format!("line {line}, column {column}: {msg}"))
+            }
+            None => SceneError::invalid(self.path, msg),
+        }
+    }
+
+    fn at<T>(&self, v: &Spanned<T>, msg: &str) -> SceneError {
+        self.error(Some(v.span()), msg)
+    }
+
+    fn scene(&self, s: &Spanned<String>) -> Result<String> {
+        let spec = s.get_ref();
+        if spec.starts_with("builtin:") {
+            return Ok(spec.clone());
+        }
+        let file = self.dir.join(spec);
+        if file.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) {
+            return Err(self.at(s, "the scene cannot be another manifest"));
+        }
+        if !file.is_file() {
+            return Err(self.at(s, &format!("scene \"{spec}\": no such file {}", file.display())));
+        }
+        Ok(file.to_string_lossy().into_owned())
+    }
+
+    fn bake(&self, b: &RawBake) -> Result<BakeOverrides> {
+        let positive = |v: &Option<Spanned<f32>>, key: &str| -> Result<Option<f32>> {
+            match v {
+                Some(x) if !(x.get_ref().is_finite() && *x.get_ref() > 0.0) => {
+                    Err(self.at(x, &format!("{key} {} is not a positive number", x.get_ref())))
+                }
+                _ => Ok(v.as_ref().map(|x| *x.get_ref())),
+            }
+        };
+        let at_least = |v: &Option<Spanned<u32>>, key: &str, min: u32| -> Result<Option<u32>> {
+            match v {
+                Some(x) if *x.get_ref() < min => {
+                    Err(self.at(x, &format!("{key} {} is below {min}", x.get_ref())))
+                }
+                _ => Ok(v.as_ref().map(|x| *x.get_ref())),
+            }
+        };
+        let atlas = match &b.atlas {
+            None => None,
+            Some(a) => Some(match a.get_ref().as_str() {
+                "charts" => AtlasLayout::Charts,
+                "grid" => AtlasLayout::Grid,
+                other => {
+                    return Err(self.at(a, &format!("unknown atlas \"{other}\" (expected charts or grid)")))
+                }
+            }),
+        };
+        Ok(BakeOverrides {
+            texel_size: positive(&b.texel_size, "texel_size")?,
+            bounces: b.bounces,
+            samples: at_least(&b.samples, "samples", 1)?,
+            indirect_samples: at_least(&b.indirect_samples, "indirect_samples", 1)?,
+            ao_distance: positive(&b.ao_distance, "ao_distance")?,
+            denoise: b.denoise,
+            atlas,
+            max_page_size: at_least(&b.max_page_size, "max_page_size", 4)?,
+        })
+    }
+
+    fn light(&self, i: usize, s: &Spanned<RawLight>) -> Result<Light> {
+        let l = s.get_ref();
+        let finite3 = |v: [f32; 3]| Vec3::from_array(v).is_finite();
+        let all = [
+            l.position,
+            l.color,
+            l.direction.as_ref().map(|d| *d.get_ref()),
+            l.right.as_ref().map(|d| *d.get_ref()),
+        ];
+        let scalars = [
+            l.range,
+            l.radius,
+            l.width,
+            l.height,
+            l.inner_cone_deg,
+            l.outer_cone_deg,
+            Some(*l.intensity.get_ref()),
+        ];
+        if !all.into_iter().flatten().all(finite3) || !scalars.into_iter().flatten().all(f32::is_finite) {
+            return Err(self.at(s, "light has a non-finite number"));
+        }
+        if *l.intensity.get_ref() < 0.0 {
+            return Err(self.at(&l.intensity, "intensity is negative"));
+        }
+        let direction = match &l.direction {
+            None => Vec3::NEG_Y,
+            Some(d) => Vec3::from_array(*d.get_ref())
+                .try_normalize()
+                .ok_or_else(|| self.at(d, "direction is zero"))?,
+        };
+        let need = |v: Option<f32>, key: &str| {
+            v.filter(|x| *x > 0.0)
+                .ok_or_else(|| self.at(s, &format!("{} light needs a positive {key}", l.kind.get_ref())))
+        };
+        let kind = match l.kind.get_ref().as_str() {
+            "point" => LightKind::Point,
+            "directional" => LightKind::Directional,
+            "spot" => LightKind::Spot {
+                inner_cone: l.inner_cone_deg.unwrap_or(0.0).to_radians(),
+                outer_cone: l.outer_cone_deg.unwrap_or(45.0).to_radians(),
+            },
+            "rect" => {
+                let right = match &l.right {
+                    Some(r) => {
+                        let r = Vec3::from_array(*r.get_ref());
+                        r.reject_from(direction)
+                            .try_normalize()
+                            .ok_or_else(|| self.at(s, "right is parallel to direction"))?
+                    }
+                    None => direction.any_orthonormal_vector(),
+                };
+                LightKind::Rect { width: need(l.width, "width")?, height: need(l.height, "height")?, right }
+            }
+            "disk" => LightKind::Disk { radius: need(l.radius, "radius")? },
+            other => {
+                let msg = format!(
+                    "unknown light type \"{other}\" (expected point, spot, directional, rect or disk)"
+                );
+                return Err(self.at(&l.kind, &msg));
+            }
+        };
+        Ok(Light {
+            name: l.name.clone().unwrap_or_else(|| format!("manifest light {i}")),
+            kind,
+            color: l.color.map_or(Vec3::ONE, Vec3::from_array),
+            intensity: *l.intensity.get_ref(),
+            range: l.range,
+            position: l.position.map_or(Vec3::ZERO, Vec3::from_array),
+            direction,
+            radius: if matches!(kind, LightKind::Disk { .. }) { 0.0 } else { l.radius.unwrap_or(0.0) },
+        })
+    }
+
+    fn layer(&self, s: &Spanned<RawLayer>, textures: &mut Loaded) -> Result<MaterialLayer> {
+        let l = s.get_ref();
+        let op = LayerOp::from_name(l.op.get_ref()).ok_or_else(|| {
+            let names: Vec<&str> = LayerOp::ALL.iter().map(|o| o.name()).collect();
+            self.at(
+                &l.op,
+                &format!("unknown operation \"{}\" (expected {})", l.op.get_ref(), names.join(", ")),
+            )
+        })?;
+        let stage = match &l.stage {
+            None => LayerStage::Surface,
+            Some(st) => LayerStage::from_name(st.get_ref()).ok_or_else(|| {
+                self.at(st, &format!("unknown stage \"{}\" (expected surface or lit)", st.get_ref()))
+            })?,
+        };
+        let factor = match &l.factor {
+            None => Vec4::ONE,
+            Some(f) => match f.get_ref().as_slice() {
+                &[r, g, b] if Vec3::new(r, g, b).is_finite() => Vec4::new(r, g, b, 1.0),
+                &[r, g, b, a] if Vec4::new(r, g, b, a).is_finite() => Vec4::new(r, g, b, a),
+                _ => return Err(self.at(f, "factor is not 3 or 4 finite numbers")),
+            },
+        };
+        let strength = match &l.strength {
+            Some(x) if !x.get_ref().is_finite() => return Err(self.at(x, "strength is not finite")),
+            Some(x) => *x.get_ref(),
+            None => 1.0,
+        };
+        let binding = Binding {
+            tex_coord: &l.tex_coord,
+            scale: l.uv_scale,
+            offset: l.uv_offset,
+            rotation: l.uv_rotation,
+        };
+        let texture = match &l.texture {
+            Some(t) => Some(self.texture_ref(t, &binding, true, textures)?),
+            None => None,
+        };
+        let mask = match &l.mask {
+            None => LayerMask::default(),
+            Some(m) => self.mask(m, textures)?,
+        };
+        Ok(MaterialLayer { op, texture, factor, mask, strength, stage })
+    }
+
+    fn mask(&self, s: &Spanned<RawMask>, textures: &mut Loaded) -> Result<LayerMask> {
+        let (source, t) = match s.get_ref() {
+            RawMask::Name(n) => (n.as_str(), None),
+            RawMask::Table(t) => (t.source.get_ref().as_str(), Some(t.as_ref())),
+        };
+        let channel = |t: Option<&MaskTable>| -> Result<u8> {
+            let c = t
+                .and_then(|t| t.channel.as_ref())
+                .ok_or_else(|| self.at(s, &format!("{source} mask needs a channel")))?;
+            match *c.get_ref() {
+                c @ 0..=3 => Ok(c),
+                other => Err(self.at(c, &format!("channel {other} is not 0, 1, 2 or 3"))),
+            }
+        };
+        let source = match source {
+            "one" => MaskSource::One,
+            "layer-alpha" => MaskSource::LayerAlpha,
+            "ao" => MaskSource::Ao,
+            "vertex-color" => MaskSource::VertexColor { channel: channel(t)? },
+            "texture" => {
+                let Some((m, tt)) = t.and_then(|m| Some((m, m.texture.as_ref()?))) else {
+                    return Err(self.at(s, "texture mask needs a texture"));
+                };
+                let binding = Binding {
+                    tex_coord: &m.tex_coord,
+                    scale: m.uv_scale,
+                    offset: m.uv_offset,
+                    rotation: m.uv_rotation,
+                };
+                let texture = self.texture_ref(tt, &binding, false, textures)?;
+                MaskSource::Texture { texture, channel: channel(t)? }
+            }
+            "height-band" => {
+                let m = t.ok_or_else(|| self.at(s, "height-band mask needs min and max"))?;
+                let axis = match &m.axis {
+                    None => Vec3::Y,
+                    Some(a) => {
+                        let v = Vec3::from_array(*a.get_ref());
+                        v.is_finite()
+                            .then(|| v.try_normalize())
+                            .flatten()
+                            .ok_or_else(|| self.at(a, "axis is zero or not finite"))?
+                    }
+                };
+                let (Some(min), Some(max)) = (m.min, m.max) else {
+                    return Err(self.at(s, "height-band mask needs min and max"));
+                };
+                let falloff = m.falloff.unwrap_or(0.0);
+                if !(min.is_finite() && max.is_finite() && falloff.is_finite()) || min > max || falloff < 0.0
+                {
+                    let (a, b, c) = (min, max, falloff);
+                    let msg = format!(
+                        "height-band needs finite min ≤ max and falloff ≥ 0 (min {a}, max {b}, falloff {c})"
+                    );
+                    return Err(self.at(s, &msg));
+                }
+                MaskSource::HeightBand { axis, min, max, falloff }
+            }
+            other => {
+                let msg = format!("unknown mask source \"{other}\" (expected {})", MASK_SOURCES.join(", "));
+                return Err(match t {
+                    Some(t) => self.at(&t.source, &msg),
+                    None => self.at(s, &msg),
+                });
+            }
+        };
+        Ok(LayerMask { source, invert: t.is_some_and(|t| t.invert) })
+    }
+
+    fn texture_ref(
+        &self,
+        name: &Spanned<String>,
+        b: &Binding,
+        srgb: bool,
+        textures: &mut Loaded,
+    ) -> Result<TextureRef> {
+        let texture = self.texture(name, srgb, textures)?;
+        let tex_coord = match b.tex_coord {
+            None => 0,
+            Some(c) if *c.get_ref() <= 1 => *c.get_ref(),
+            Some(c) => return Err(self.at(c, &format!("tex_coord {} is not 0 or 1", c.get_ref()))),
+        };
+        let transform = UvTransform {
+            offset: b.offset.map_or(Vec2::ZERO, Vec2::from_array),
+            rotation: b.rotation.unwrap_or(0.0),
+            scale: b.scale.map_or(Vec2::ONE, Vec2::from_array),
+        };
+        if !(transform.offset.is_finite() && transform.scale.is_finite() && transform.rotation.is_finite()) {
+            return Err(self.at(name, "the texture's uv_scale, uv_offset or uv_rotation is not finite"));
+        }
+        Ok(TextureRef { texture, tex_coord, transform })
+    }
+
+    /// Index of a texture in `textures`, loaded once per file (or built-in) and colour space.
+    fn texture(&self, name: &Spanned<String>, srgb: bool, loaded: &mut Loaded) -> Result<usize> {
+        let spec = name.get_ref();
+        let key = match spec.strip_prefix("builtin:") {
+            Some(_) => spec.clone(),
+            None => self.dir.join(spec).to_string_lossy().into_owned(),
+        };
+        if let Some(&i) = loaded.cache.get(&(key.clone(), srgb)) {
+            return Ok(i);
+        }
+        let mut texture = match spec.strip_prefix("builtin:") {
+            Some(b) => weathering::texture(b, BUILTIN_TEXTURE_SIZE).ok_or_else(|| {
+                self.at(
+                    name,
+                    &format!(
+                        "unknown built-in texture \"{b}\" (available: {})",
+                        weathering::TEXTURES.join(", ")
+                    ),
+                )
+            })?,
+            None => {
+                let img = image::open(&key)
+                    .map_err(|e| self.at(name, &format!("texture \"{spec}\": cannot read {key}: {e}")))?;
+                let rgba = img.to_rgba8();
+                let stem = Path::new(spec)
+                    .file_stem()
+                    .map_or_else(|| spec.clone(), |s| s.to_string_lossy().into_owned());
+                Texture {
+                    name: stem,
+                    width: rgba.width(),
+                    height: rgba.height(),
+                    srgb,
+                    rgba8: rgba.into_raw(),
+                }
+            }
+        };
+        // A built-in's bytes are sRGB-encoded colour; as a mask they are read as they are.
+        texture.srgb = srgb;
+        loaded.textures.push(texture);
+        loaded.cache.insert((key, srgb), loaded.textures.len() - 1);
+        Ok(loaded.textures.len() - 1)
+    }
+}
+
+struct Binding<'a> {
+    tex_coord: &'a Option<Spanned<u32>>,
+    scale: Option<[f32; 2]>,
+    offset: Option<[f32; 2]>,
+    rotation: Option<f32>,
+}

@@ -1,0 +1,116 @@
+//! The manifest as TOML gives it, before checks: spans kept for the error messages.
+
+use serde::de::{self, Deserializer, MapAccess, Visitor};
+use serde::Deserialize;
+use toml::Spanned;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawManifest {
+    pub(super) scene: Spanned<String>,
+    pub(super) bake: Option<RawBake>,
+    #[serde(default)]
+    pub(super) lights: Vec<Spanned<RawLight>>,
+    #[serde(default)]
+    pub(super) materials: Vec<RawMaterial>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawBake {
+    pub(super) texel_size: Option<Spanned<f32>>,
+    pub(super) bounces: Option<u32>,
+    pub(super) samples: Option<Spanned<u32>>,
+    pub(super) indirect_samples: Option<Spanned<u32>>,
+    pub(super) ao_distance: Option<Spanned<f32>>,
+    pub(super) denoise: Option<bool>,
+    pub(super) atlas: Option<Spanned<String>>,
+    pub(super) max_page_size: Option<Spanned<u32>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawLight {
+    #[serde(rename = "type")]
+    pub(super) kind: Spanned<String>,
+    pub(super) name: Option<String>,
+    pub(super) position: Option<[f32; 3]>,
+    pub(super) direction: Option<Spanned<[f32; 3]>>,
+    pub(super) color: Option<[f32; 3]>,
+    pub(super) intensity: Spanned<f32>,
+    pub(super) range: Option<f32>,
+    pub(super) radius: Option<f32>,
+    pub(super) width: Option<f32>,
+    pub(super) height: Option<f32>,
+    pub(super) right: Option<Spanned<[f32; 3]>>,
+    pub(super) inner_cone_deg: Option<f32>,
+    pub(super) outer_cone_deg: Option<f32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawMaterial {
+    pub(super) name: Spanned<String>,
+    #[serde(default)]
+    pub(super) layers: Vec<Spanned<RawLayer>>,
+}
+
+/// One `[[materials.layers]]` table.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawLayer {
+    pub(super) op: Spanned<String>,
+    pub(super) texture: Option<Spanned<String>>,
+    pub(super) tex_coord: Option<Spanned<u32>>,
+    pub(super) uv_scale: Option<[f32; 2]>,
+    pub(super) uv_offset: Option<[f32; 2]>,
+    pub(super) uv_rotation: Option<f32>,
+    pub(super) factor: Option<Spanned<Vec<f32>>>,
+    pub(super) mask: Option<Spanned<RawMask>>,
+    pub(super) strength: Option<Spanned<f32>>,
+    pub(super) stage: Option<Spanned<String>>,
+}
+
+/// `mask = "ao"` or `mask = { source = "ao", invert = true }`.
+pub(super) enum RawMask {
+    Name(String),
+    Table(Box<MaskTable>),
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct MaskTable {
+    pub(super) source: Spanned<String>,
+    #[serde(default)]
+    pub(super) invert: bool,
+    pub(super) texture: Option<Spanned<String>>,
+    pub(super) channel: Option<Spanned<u8>>,
+    pub(super) tex_coord: Option<Spanned<u32>>,
+    pub(super) uv_scale: Option<[f32; 2]>,
+    pub(super) uv_offset: Option<[f32; 2]>,
+    pub(super) uv_rotation: Option<f32>,
+    pub(super) axis: Option<Spanned<[f32; 3]>>,
+    pub(super) min: Option<f32>,
+    pub(super) max: Option<f32>,
+    pub(super) falloff: Option<f32>,
+}
+
+impl<'de> Deserialize<'de> for RawMask {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = RawMask;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a mask source name or a table with a `source`")
+            }
+            fn visit_str<E: de::Error>(self, s: &str) -> std::result::Result<RawMask, E> {
+                Ok(RawMask::Name(s.to_string()))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, map: A) -> std::result::Result<RawMask, A::Error> {
+                MaskTable::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(|t| RawMask::Table(Box::new(t)))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
