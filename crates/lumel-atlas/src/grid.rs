@@ -115,6 +115,7 @@ fn clone_into_cells(
         name: members.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join("+"),
         material,
         uv1: Some(Vec::new()),
+        colors: members.iter().any(|m| m.colors.is_some()).then(Vec::new),
         ..Default::default()
     };
     let mut footprints = Vec::new();
@@ -131,6 +132,9 @@ fn clone_into_cells(
                 mesh.positions.push(m.positions[v]);
                 mesh.normals.push(m.normals[v]);
                 mesh.uv0.push(m.uv0[v]);
+                if let Some(c) = &mut mesh.colors {
+                    c.push(m.color(v));
+                }
                 uv1.push(fp[c] / size as f32);
             }
             footprints.push(fp);

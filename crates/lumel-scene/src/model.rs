@@ -317,6 +317,13 @@ impl Lightmap {
     }
 }
 
+impl Mesh {
+    /// Vertex `v`'s colour, white when the mesh has none.
+    pub fn color(&self, v: usize) -> Vec4 {
+        self.colors.as_ref().and_then(|c| c.get(v)).copied().unwrap_or(Vec4::ONE)
+    }
+}
+
 impl Scene {
     pub fn triangle_count(&self) -> usize {
         self.meshes.iter().map(|m| m.indices.len() / 3).sum()

@@ -428,6 +428,7 @@ fn build_batch(
         name: groups.iter().flat_map(|g| &g.members).map(|m| m.name.as_str()).collect::<Vec<_>>().join("+"),
         material,
         uv1: Some(Vec::new()),
+        colors: groups.iter().flat_map(|g| &g.members).any(|m| m.colors.is_some()).then(Vec::new),
         ..Default::default()
     };
     let mut uv1 = Vec::new();
@@ -457,6 +458,9 @@ fn build_batch(
                     mesh.positions.push(src.positions[v as usize]);
                     mesh.normals.push(src.normals[v as usize]);
                     mesh.uv0.push(src.uv0[v as usize]);
+                    if let Some(c) = &mut mesh.colors {
+                        c.push(src.color(v as usize));
+                    }
                     uv1.push(fp[corner] / size);
                     mesh.positions.len() as u32 - 1
                 });

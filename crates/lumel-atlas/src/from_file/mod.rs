@@ -303,6 +303,9 @@ fn build(scene: &Scene, plans: Vec<PagePlan>, report: Uv2Report) -> Atlas {
 fn merge(scene: &Scene, members: &[usize], material: usize) -> Mesh {
     let names: Vec<&str> = members.iter().map(|&i| scene.meshes[i].name.as_str()).collect();
     let mut out = Mesh { name: names.join("+"), material, ..Default::default() };
+    if members.iter().any(|&i| scene.meshes[i].colors.is_some()) {
+        out.colors = Some(Vec::new());
+    }
     let mut uv = Vec::new();
     for &i in members {
         let m = &scene.meshes[i];
@@ -310,6 +313,9 @@ fn merge(scene: &Scene, members: &[usize], material: usize) -> Mesh {
         out.positions.extend(&m.positions);
         out.normals.extend(m.normals.iter().copied().chain(repeat(Vec3::Z)).take(n));
         out.uv0.extend(m.uv0.iter().copied().chain(repeat(Vec2::ZERO)).take(n));
+        if let Some(c) = &mut out.colors {
+            c.extend((0..n).map(|v| m.color(v)));
+        }
         uv.extend_from_slice(uv1(m));
         out.indices.extend(m.indices.iter().map(|&v| v + base));
     }
