@@ -14,6 +14,39 @@ use lumel_scene::{atomic, gltf_export, hdr, Camera, Lightmap, LightmapFilter, Sc
 use std::path::{Path, PathBuf};
 
 impl BakeOptions {
+    /// When `scene` is a lumel.toml, takes its `[bake]` keys for the options whose flag
+    /// `given(id)` says the command line did not set.
+    pub fn apply_manifest(&mut self, scene: &str, given: &dyn Fn(&str) -> bool) -> Result<()> {
+        if !scene.to_ascii_lowercase().ends_with(".toml") {
+            return Ok(());
+        }
+        let b = lumel_scene::manifest::read_manifest(scene)?.bake;
+        let unset = |id: &str| !given(id);
+        if let Some(v) = b.texel_size.filter(|_| unset("texel_size")) {
+            self.texel_size = Some(v);
+        }
+        if let Some(v) = b.ao_distance.filter(|_| unset("ao_distance")) {
+            self.ao_distance = Some(v);
+        }
+        for (value, field, id) in [
+            (b.bounces, &mut self.bounces, "bounces"),
+            (b.samples, &mut self.samples, "samples"),
+            (b.indirect_samples, &mut self.indirect_samples, "indirect_samples"),
+            (b.max_page_size, &mut self.max_page_size, "max_page_size"),
+        ] {
+            if let Some(v) = value.filter(|_| unset(id)) {
+                *field = v;
+            }
+        }
+        if let Some(d) = b.denoise.filter(|_| unset("no_denoise")) {
+            self.no_denoise = !d;
+        }
+        if let Some(a) = b.atlas.filter(|_| unset("atlas")) {
+            self.atlas = a.name().to_string();
+        }
+        Ok(())
+    }
+
     pub fn atlas_settings(&self) -> Result<AtlasSettings> {
         let generated = self.generated_settings()?;
         if self.uv2 == Uv2Source::Generate {

@@ -4,7 +4,8 @@ mod bench;
 mod commands;
 mod progress;
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::parser::ValueSource;
+use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -122,7 +123,8 @@ pub enum Uv2Invalid {
 
 #[derive(Args)]
 pub struct BakeArgs {
-    /// A .gltf/.glb/.obj file or a built-in name (builtin:cornell, builtin:cloister).
+    /// A .gltf/.glb/.obj file, a built-in name (builtin:cornell, builtin:cloister) or a
+    /// lumel.toml manifest (its [bake] keys stand in for flags not given).
     pub scene: String,
     /// Output .glb.
     #[arg(short, long)]
@@ -256,14 +258,22 @@ pub struct CompareArgs {
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    // A lumel.toml scene's [bake] settings stand in for the flags the command line left out.
+    let given = |id: &str| {
+        let sub = matches.subcommand().map(|(_, m)| m);
+        sub.and_then(|m| m.value_source(id)).is_some_and(|s| s == ValueSource::CommandLine)
+    };
     let result = match cli.command {
-        Command::Bake(a) => commands::bake(a),
-        Command::Render(a) => commands::render(a),
-        Command::View(a) => commands::view(a),
+        Command::Bake(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::bake(a)),
+        Command::Render(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::render(a)),
+        Command::View(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::view(a)),
         Command::Demo(a) => commands::demo(a),
-        Command::Info(a) => commands::info(a),
-        Command::Compare(a) => commands::compare(a),
+        Command::Info(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::info(a)),
+        Command::Compare(mut a) => {
+            a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::compare(a))
+        }
         Command::Bench { which } => bench::run(which),
     };
     match result {
