@@ -331,9 +331,9 @@ impl Reader<'_> {
         };
         let factor = match &l.factor {
             None => Vec4::ONE,
-            Some(f) => match f.get_ref().as_slice() {
-                &[r, g, b] if Vec3::new(r, g, b).is_finite() => Vec4::new(r, g, b, 1.0),
-                &[r, g, b, a] if Vec4::new(r, g, b, a).is_finite() => Vec4::new(r, g, b, a),
+            Some(f) => match *f.get_ref().as_slice() {
+                [r, g, b] if Vec3::new(r, g, b).is_finite() => Vec4::new(r, g, b, 1.0),
+                [r, g, b, a] if Vec4::new(r, g, b, a).is_finite() => Vec4::new(r, g, b, a),
                 _ => return Err(self.at(f, "factor is not 3 or 4 finite numbers")),
             },
         };
