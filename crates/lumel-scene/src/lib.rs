@@ -7,18 +7,23 @@ pub mod builtin;
 pub mod error;
 pub mod gltf_export;
 pub mod gltf_import;
+pub mod gltf_layers;
 pub mod hdr;
+pub mod layers;
+pub mod manifest;
 pub mod model;
 pub mod obj_import;
 pub mod sky;
 
 pub use error::{Result, SceneError};
+pub use layers::*;
 pub use model::*;
 pub use sky::parse_sky;
 
 use std::path::Path;
 
-/// Loads a scene from a `.gltf`, `.glb` or `.obj` file, or a built-in name (`builtin:cornell`).
+/// Loads a scene from a `.gltf`, `.glb` or `.obj` file, a built-in name (`builtin:cornell`),
+/// or a `lumel.toml` manifest (its scene, with the manifest's layers and lights applied).
 pub fn load(spec: &str) -> Result<Scene> {
     if let Some(name) = spec.strip_prefix("builtin:") {
         return builtin::load(name);
@@ -28,6 +33,12 @@ pub fn load(spec: &str) -> Result<Scene> {
     match ext.as_deref() {
         Some("gltf") | Some("glb") => gltf_import::load(path),
         Some("obj") => obj_import::load(path),
-        _ => Err(SceneError::invalid(path, "unsupported scene format (expected .gltf, .glb or .obj)")),
+        Some("toml") => {
+            let m = manifest::read_manifest(path)?;
+            let mut scene = load(&m.scene)?;
+            m.apply(&mut scene)?;
+            Ok(scene)
+        }
+        _ => Err(SceneError::invalid(path, "unsupported scene format (expected .gltf, .glb, .obj or .toml)")),
     }
 }
