@@ -1,10 +1,14 @@
 //! The scene on the GPU: one vertex + index buffer per batch (mesh), one uniform and bind
-//! group per material holding its base texture and its G.L lightmap page.
+//! group per material holding its base texture, its G.L lightmap page and its layer
+//! textures, and the pipelines its materials' shaders need.
 
 use crate::error::{RenderError, Result};
+pub use crate::material_pipelines::MaterialKey;
+use crate::material_pipelines::MaterialPipelines;
+use crate::material_shader::{self, LayerUniform, FIRST_LAYER_BINDING};
 use crate::texture::{self, Samplers};
 use crate::Gpu;
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use lumel_scene::{AlphaMode, LightmapFilter, Scene};
 use std::f32::consts::PI;
 use wgpu::util::DeviceExt;
@@ -17,11 +21,16 @@ pub struct Vertex {
     pub uv0: [f32; 2],
     /// Lightmap UV; zero when the mesh has none.
     pub uv1: [f32; 2],
+    /// Linear RGBA vertex colour (white when the mesh has none).
+    pub color: [f32; 4],
+    /// xyz tangent, w bitangent sign (zero when the mesh has none).
+    pub tangent: [f32; 4],
 }
 
 impl Vertex {
-    pub const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
-        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x2];
+    pub const ATTRIBUTES: [wgpu::VertexAttribute; 6] = wgpu::vertex_attr_array![
+        0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x2, 4 => Float32x4, 5 => Float32x4
+    ];
 
     pub fn layout() -> wgpu::VertexBufferLayout<'static> {
         wgpu::VertexBufferLayout {
@@ -49,18 +58,14 @@ pub struct MaterialUniform {
     pub base_uv_set: u32,
     /// 1 for BLEND materials: output carries alpha.
     pub blend: u32,
-}
-
-/// How a material is drawn, i.e. which pipeline variant it needs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct MaterialKey {
-    pub double_sided: bool,
-    pub blend: bool,
+    pub layers: [LayerUniform; lumel_scene::MAX_LAYERS],
 }
 
 pub struct GpuMaterial {
     pub name: String,
     pub key: MaterialKey,
+    /// Index into [`GpuScene::pipelines`].
+    pub pipeline: usize,
     /// The filter the lightmap page asks for.
     pub filter: LightmapFilter,
     pub uniform: wgpu::Buffer,
@@ -92,55 +97,18 @@ pub struct GpuBatch {
 pub struct GpuScene {
     pub batches: Vec<GpuBatch>,
     pub materials: Vec<GpuMaterial>,
-}
-
-/// Layout of bind group 1: material uniform, base texture + sampler, lightmap + sampler.
-pub fn material_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
-    let tex = |binding| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: true },
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    };
-    let sampler = |binding| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-        count: None,
-    };
-    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-        label: Some("material"),
-        entries: &[
-            wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<MaterialUniform>() as u64),
-                },
-                count: None,
-            },
-            tex(1),
-            sampler(2),
-            tex(3),
-            sampler(4),
-        ],
-    })
+    pub pipelines: MaterialPipelines,
 }
 
 impl GpuScene {
     pub fn upload(
         gpu: &Gpu,
         scene: &Scene,
-        layout: &wgpu::BindGroupLayout,
+        view_layout: &wgpu::BindGroupLayout,
         samplers: &Samplers,
     ) -> Result<Self> {
         let dev = &gpu.device;
+        let mut pipelines = MaterialPipelines::default();
         let base_views: Vec<wgpu::TextureView> = scene
             .textures
             .iter()
@@ -181,6 +149,12 @@ impl GpuScene {
                 }
                 None => (&unlit, 1.0, LightmapFilter::Nearest),
             };
+            let program = material_shader::compile(m).map_err(|e| bad(format!("layers: {e}")))?;
+            let layer_views: Vec<&wgpu::TextureView> = program
+                .textures
+                .iter()
+                .map(|&t| base_views.get(t).ok_or_else(|| bad(format!("layer texture {t} does not exist"))))
+                .collect::<Result<_>>()?;
             let uv = base.map(|(_, r)| r.transform.matrix()).unwrap_or([
                 [1.0, 0.0, 0.0],
                 [0.0, 1.0, 0.0],
@@ -197,6 +171,7 @@ impl GpuScene {
                 lightmap_intensity: intensity,
                 base_uv_set: base.map(|(_, r)| r.tex_coord.min(1)).unwrap_or(0),
                 blend: (m.alpha_mode == AlphaMode::Blend) as u32,
+                layers: program.uniforms,
             };
             let uniform = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some(&m.name),
@@ -204,34 +179,40 @@ impl GpuScene {
                 usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
             });
             let base_view = base.map(|(v, _)| v).unwrap_or(&white);
+            let key = MaterialKey { double_sided: m.double_sided, blend: m.alpha_mode == AlphaMode::Blend };
+            let pipeline = pipelines.pipeline(dev, view_layout, &program.source, layer_views.len(), key);
+            let layout = pipelines.layout(dev, layer_views.len());
             let bind = |sampler: &wgpu::Sampler| {
+                let mut entries = vec![
+                    wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(base_view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Sampler(&samplers.base),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 3,
+                        resource: wgpu::BindingResource::TextureView(lightmap),
+                    },
+                    wgpu::BindGroupEntry { binding: 4, resource: wgpu::BindingResource::Sampler(sampler) },
+                ];
+                entries.extend(layer_views.iter().enumerate().map(|(k, v)| wgpu::BindGroupEntry {
+                    binding: FIRST_LAYER_BINDING + k as u32,
+                    resource: wgpu::BindingResource::TextureView(v),
+                }));
                 dev.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(&m.name),
                     layout,
-                    entries: &[
-                        wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: wgpu::BindingResource::TextureView(base_view),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 2,
-                            resource: wgpu::BindingResource::Sampler(&samplers.base),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 3,
-                            resource: wgpu::BindingResource::TextureView(lightmap),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 4,
-                            resource: wgpu::BindingResource::Sampler(sampler),
-                        },
-                    ],
+                    entries: &entries,
                 })
             };
             materials.push(GpuMaterial {
                 name: m.name.clone(),
-                key: MaterialKey { double_sided: m.double_sided, blend: m.alpha_mode == AlphaMode::Blend },
+                key,
+                pipeline,
                 filter,
                 bind_nearest: bind(&samplers.lightmap_nearest),
                 bind_bilinear: bind(&samplers.lightmap_bilinear),
@@ -267,6 +248,14 @@ impl GpuScene {
                     normal: mesh.normals.get(i).copied().unwrap_or(Vec3::Z).to_array(),
                     uv0: mesh.uv0.get(i).copied().unwrap_or_default().to_array(),
                     uv1: mesh.uv1.as_ref().and_then(|u| u.get(i)).copied().unwrap_or_default().to_array(),
+                    color: mesh
+                        .colors
+                        .as_ref()
+                        .and_then(|c| c.get(i))
+                        .copied()
+                        .unwrap_or(Vec4::ONE)
+                        .to_array(),
+                    tangent: [0.0; 4],
                 })
                 .collect();
             let tri_count = mesh.indices.len() / 3;
@@ -289,7 +278,7 @@ impl GpuScene {
                 centroid,
             });
         }
-        Ok(Self { batches, materials })
+        Ok(Self { batches, materials, pipelines })
     }
 
     pub fn triangle_count(&self) -> u64 {

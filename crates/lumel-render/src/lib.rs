@@ -17,6 +17,8 @@ pub mod fly_camera;
 pub mod frame;
 pub mod gpu_scene;
 pub mod lightmap_pass;
+pub mod material_pipelines;
+pub mod material_shader;
 pub mod offscreen;
 pub mod renderer;
 pub mod stats;

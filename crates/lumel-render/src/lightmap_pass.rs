@@ -1,79 +1,20 @@
-//! The lightmap pass: every batch drawn once with base texture × G.L lightmap into the HDR
-//! target. Opaque and masked batches first in scene order, then blended ones back to front.
+//! The lightmap pass: every batch drawn once with base texture × G.L lightmap (and its
+//! material's layer stages) into the HDR target. Opaque and masked batches first in scene
+//! order, then blended ones back to front; pipelines come from the uploaded scene.
 
 use crate::error::Result;
-use crate::frame::{Pass, PassContext, Slot, DEPTH_FORMAT, HDR_FORMAT};
-use crate::gpu_scene::{MaterialKey, Vertex};
-use crate::Gpu;
+use crate::frame::{Pass, PassContext, Slot};
 
+#[derive(Default)]
 pub struct LightmapPass {
-    /// Indexed by [`variant`]: culled/double-sided × opaque/blended.
-    pipelines: [wgpu::RenderPipeline; 4],
     order: Vec<usize>,
-}
-
-fn variant(key: MaterialKey) -> usize {
-    key.double_sided as usize | (key.blend as usize) << 1
 }
 
 impl LightmapPass {
     pub const NAME: &'static str = "lightmap";
 
-    pub fn new(
-        gpu: &Gpu,
-        view_layout: &wgpu::BindGroupLayout,
-        material_layout: &wgpu::BindGroupLayout,
-    ) -> Self {
-        let dev = &gpu.device;
-        let shader = dev.create_shader_module(wgpu::include_wgsl!("lightmap.wgsl"));
-        let layout = dev.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("lightmap"),
-            bind_group_layouts: &[Some(view_layout), Some(material_layout)],
-            immediate_size: 0,
-        });
-        let pipeline = |key: MaterialKey| {
-            dev.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("lightmap"),
-                layout: Some(&layout),
-                vertex: wgpu::VertexState {
-                    module: &shader,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[Some(Vertex::layout())],
-                },
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: (!key.double_sided).then_some(wgpu::Face::Back),
-                    ..Default::default()
-                },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    // Blended surfaces test against opaque depth but do not occlude each other.
-                    depth_write_enabled: Some(!key.blend),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &shader,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format: HDR_FORMAT,
-                        blend: key.blend.then_some(wgpu::BlendState::ALPHA_BLENDING),
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let keys = [(false, false), (true, false), (false, true), (true, true)]
-            .map(|(double_sided, blend)| MaterialKey { double_sided, blend });
-        debug_assert!(keys.iter().enumerate().all(|(i, k)| variant(*k) == i));
-        Self { pipelines: keys.map(pipeline), order: Vec::new() }
+    pub fn new() -> Self {
+        Self::default()
     }
 }
 
@@ -133,10 +74,9 @@ impl Pass for LightmapPass {
         for &b in &self.order {
             let batch = &scene.batches[b];
             let material = &scene.materials[batch.material];
-            let v = variant(material.key);
-            if v != bound_pipeline {
-                rp.set_pipeline(&self.pipelines[v]);
-                bound_pipeline = v;
+            if material.pipeline != bound_pipeline {
+                rp.set_pipeline(&scene.pipelines.pipelines[material.pipeline]);
+                bound_pipeline = material.pipeline;
             }
             // One texture bind per batch, as the paper counts them.
             rp.set_bind_group(1, material.bind_group(ctx.opts.force_filter), &[]);

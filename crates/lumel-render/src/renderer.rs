@@ -3,7 +3,7 @@
 
 use crate::error::{RenderError, Result};
 use crate::frame::{Frame, FrameTargets, OutputTarget};
-use crate::gpu_scene::{material_layout, GpuScene};
+use crate::gpu_scene::GpuScene;
 use crate::lightmap_pass::LightmapPass;
 use crate::stats::{FrameStats, GpuTimer};
 use crate::texture::Samplers;
@@ -50,7 +50,6 @@ impl Default for RenderOptions {
 pub struct Renderer {
     gpu: Gpu,
     view_layout: wgpu::BindGroupLayout,
-    material_layout: wgpu::BindGroupLayout,
     samplers: Samplers,
     scene: GpuScene,
     view: GpuView,
@@ -69,30 +68,15 @@ impl Renderer {
     /// A renderer on an existing device (e.g. one that can present to a window).
     pub fn with_gpu(gpu: Gpu, scene: &Scene) -> Result<Self> {
         let view_layout = view_layout(&gpu.device);
-        let material_layout = material_layout(&gpu.device);
         let samplers = Samplers::new(&gpu.device);
         let (scene, view, frame) = gpu.checked("renderer setup", || -> Result<_> {
-            let scene = GpuScene::upload(&gpu, scene, &material_layout, &samplers)?;
+            let scene = GpuScene::upload(&gpu, scene, &view_layout, &samplers)?;
             let view = GpuView::new(&gpu.device, &view_layout);
-            let frame = Frame::new(vec![
-                Box::new(LightmapPass::new(&gpu, &view_layout, &material_layout)),
-                Box::new(TonemapPass::new(&gpu)),
-            ])?;
+            let frame = Frame::new(vec![Box::new(LightmapPass::new()), Box::new(TonemapPass::new(&gpu))])?;
             Ok((scene, view, frame))
         })??;
         let timer = GpuTimer::new(&gpu);
-        Ok(Self {
-            gpu,
-            view_layout,
-            material_layout,
-            samplers,
-            scene,
-            view,
-            frame,
-            targets: None,
-            timer,
-            offscreen: None,
-        })
+        Ok(Self { gpu, view_layout, samplers, scene, view, frame, targets: None, timer, offscreen: None })
     }
 
     pub fn gpu(&self) -> &Gpu {
@@ -103,9 +87,10 @@ impl Renderer {
         &self.scene
     }
 
-    /// Layouts of bind groups 0 (view) and 1 (material), for passes that draw the scene.
-    pub fn layouts(&self) -> (&wgpu::BindGroupLayout, &wgpu::BindGroupLayout) {
-        (&self.view_layout, &self.material_layout)
+    /// Layout of bind group 0 (view), for passes that draw the scene with its pipelines
+    /// ([`GpuScene::pipelines`]; bind group 1 is each material's own).
+    pub fn view_layout(&self) -> &wgpu::BindGroupLayout {
+        &self.view_layout
     }
 
     /// The frame's passes, to insert new ones.
@@ -116,9 +101,8 @@ impl Renderer {
     /// Replaces the uploaded scene (e.g. after a re-bake).
     pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
         let gpu = &self.gpu;
-        self.scene = gpu.checked("scene upload", || {
-            GpuScene::upload(gpu, scene, &self.material_layout, &self.samplers)
-        })??;
+        self.scene =
+            gpu.checked("scene upload", || GpuScene::upload(gpu, scene, &self.view_layout, &self.samplers))??;
         Ok(())
     }
 

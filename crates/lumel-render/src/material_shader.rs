@@ -1,0 +1,210 @@
+//! The lightmap pass's fragment code per material: the paper's texture stages (figure 10)
+//! compiled from the material's layer stack into straight-line WGSL, so a stage that is not
+//! there costs nothing and a stage that is costs only its own samples and arithmetic. The
+//! generated source is the key of the pipeline cache: materials with stacks of the same shape
+//! (ops, mask sources, UV sets, stages) share one shader; their numbers (factors, UV
+//! transforms, strengths, height bands) live in the material's uniform.
+//!
+//! The formulas are those of [`lumel_scene::evaluate_layers`], the CPU reference.
+
+use lumel_scene::{LayerOp, LayerStage, MaskSource, Material, MaterialLayer, TextureRef, MAX_LAYERS};
+use std::fmt::Write;
+
+const TEMPLATE: &str = include_str!("lightmap.wgsl");
+
+/// First binding of the layer textures in bind group 1 (after uniform, base, sampler,
+/// lightmap, lightmap sampler).
+pub const FIRST_LAYER_BINDING: u32 = 5;
+
+/// Most distinct layer textures one material may bind (16 per stage in wgpu's defaults, two
+/// of them base and lightmap).
+pub const MAX_LAYER_TEXTURES: usize = 12;
+
+/// Mirrors `struct Layer` in `lightmap.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct LayerUniform {
+    pub factor: [f32; 4],
+    /// Columns of the layer texture's UV transform.
+    pub uv: [[f32; 4]; 3],
+    /// Columns of the mask texture's UV transform.
+    pub mask_uv: [[f32; 4]; 3],
+    /// xyz: height-band axis.
+    pub band_axis: [f32; 4],
+    /// min, max, falloff of the height band; strength.
+    pub band: [f32; 4],
+}
+
+/// A material's layers as the shader needs them.
+#[derive(Clone, Debug, Default)]
+pub struct LayerProgram {
+    /// The fragment shader's source: the template with the stages written in.
+    pub source: String,
+    /// Scene texture index of each layer binding, in binding order.
+    pub textures: Vec<usize>,
+    pub uniforms: [LayerUniform; MAX_LAYERS],
+}
+
+fn columns(t: &TextureRef) -> [[f32; 4]; 3] {
+    t.transform.matrix().map(|c| [c[0], c[1], c[2], 0.0])
+}
+
+/// Compiles `material`'s layer stack; fails on more stages or textures than the shader holds.
+pub fn compile(material: &Material) -> Result<LayerProgram, String> {
+    let layers = &material.layers;
+    if layers.len() > MAX_LAYERS {
+        return Err(format!("{} layers, at most {MAX_LAYERS}", layers.len()));
+    }
+    let mut program = LayerProgram::default();
+    let (mut surface, mut lit) = (String::new(), String::new());
+    for (i, layer) in layers.iter().enumerate() {
+        let u = &mut program.uniforms[i];
+        u.factor = layer.factor.to_array();
+        u.band[3] = layer.strength;
+        let tex = match &layer.texture {
+            Some(t) => {
+                u.uv = columns(t);
+                Some((slot(t.texture, &mut program.textures)?, t.tex_coord))
+            }
+            None => None,
+        };
+        let mask = match &layer.mask.source {
+            MaskSource::Texture { texture, channel } => {
+                u.mask_uv = columns(texture);
+                Some((slot(texture.texture, &mut program.textures)?, texture.tex_coord, *channel))
+            }
+            MaskSource::HeightBand { axis, min, max, falloff } => {
+                u.band_axis = axis.extend(0.0).to_array();
+                (u.band[0], u.band[1], u.band[2]) = (*min, *max, *falloff);
+                None
+            }
+            _ => None,
+        };
+        let out = if layer.stage == LayerStage::Surface { &mut surface } else { &mut lit };
+        stage_code(out, i, layer, tex, mask);
+    }
+    let mut bindings = String::new();
+    for k in 0..program.textures.len() {
+        let b = FIRST_LAYER_BINDING as usize + k;
+        writeln!(bindings, "@group(1) @binding({b}) var layer_tex_{k}: texture_2d<f32>;").unwrap();
+    }
+    program.source = TEMPLATE
+        .replace("//@LAYER_BINDINGS\n", &bindings)
+        .replace("    //@SURFACE_LAYERS\n", &surface)
+        .replace("    //@LIT_LAYERS\n", &lit);
+    Ok(program)
+}
+
+/// The binding slot of scene texture `texture`, shared by the layers that read it.
+fn slot(texture: usize, textures: &mut Vec<usize>) -> Result<usize, String> {
+    if let Some(i) = textures.iter().position(|&t| t == texture) {
+        return Ok(i);
+    }
+    if textures.len() == MAX_LAYER_TEXTURES {
+        return Err(format!("more than {MAX_LAYER_TEXTURES} distinct layer textures"));
+    }
+    textures.push(texture);
+    Ok(textures.len() - 1)
+}
+
+fn uv_of(set: u32) -> &'static str {
+    if set == 1 {
+        "in.uv1"
+    } else {
+        "in.uv0"
+    }
+}
+
+/// One stage: `c = mix(c, max(op(c, t), 0), m')` on the variable `c`.
+fn stage_code(
+    out: &mut String,
+    i: usize,
+    layer: &MaterialLayer,
+    tex: Option<(usize, u32)>,
+    mask: Option<(usize, u32, u8)>,
+) {
+    let l = format!("material.layers[{i}]");
+    out.push_str("    {\n");
+    match tex {
+        Some((k, set)) => writeln!(
+            out,
+            "        let t = {l}.factor * textureSample(layer_tex_{k}, base_sampler, transform_uv({l}.uv_x, {l}.uv_y, {l}.uv_t, {}));",
+            uv_of(set)
+        ),
+        None => writeln!(out, "        let t = {l}.factor;"),
+    }
+    .unwrap();
+    let raw = match (&layer.mask.source, mask) {
+        (MaskSource::Texture { .. }, Some((k, set, ch))) => format!(
+            "textureSample(layer_tex_{k}, base_sampler, transform_uv({l}.mask_uv_x, {l}.mask_uv_y, {l}.mask_uv_t, {}))[{}]",
+            uv_of(set),
+            ch.min(3)
+        ),
+        (MaskSource::One, _) | (MaskSource::Texture { .. }, None) => "1.0".into(),
+        (MaskSource::LayerAlpha, _) => "t.a".into(),
+        (MaskSource::VertexColor { channel }, _) => format!("in.color[{}]", channel.min(&3)),
+        (MaskSource::Ao, _) => "lm.a".into(),
+        (MaskSource::HeightBand { .. }, _) => {
+            format!("height_band(dot({l}.band_axis.xyz, in.world), {l}.band.x, {l}.band.y, {l}.band.z)")
+        }
+    };
+    let raw = if layer.mask.invert { format!("1.0 - {raw}") } else { raw };
+    writeln!(out, "        let m = clamp({l}.band.w * ({raw}), 0.0, 1.0);").unwrap();
+    let (op, weight) = match layer.op {
+        LayerOp::Modulate => ("c * t.rgb", "m"),
+        LayerOp::Modulate2x => ("2.0 * c * t.rgb", "m"),
+        LayerOp::Add => ("c + t.rgb", "m"),
+        LayerOp::AddSigned => ("c + t.rgb - vec3<f32>(0.5)", "m"),
+        LayerOp::Subtract => ("c - t.rgb", "m"),
+        LayerOp::ReplaceByAlpha => ("t.rgb", "m * t.a"),
+        LayerOp::LerpByMask => ("t.rgb", "m"),
+    };
+    writeln!(out, "        c = mix(c, max({op}, vec3<f32>(0.0)), {weight});").unwrap();
+    out.push_str("    }\n");
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::{Vec3, Vec4};
+    use lumel_scene::{LayerMask, UvTransform};
+
+    fn tex(i: usize) -> Option<TextureRef> {
+        Some(TextureRef { texture: i, tex_coord: 0, transform: UvTransform::default() })
+    }
+
+    #[test]
+    fn stacks_of_one_shape_share_a_source_and_textures_are_bound_once() {
+        let layer = |factor: f32, t: usize| MaterialLayer {
+            op: LayerOp::ReplaceByAlpha,
+            texture: tex(t),
+            factor: Vec4::splat(factor),
+            mask: LayerMask { source: MaskSource::Ao, invert: true },
+            ..Default::default()
+        };
+        let a = Material { layers: vec![layer(0.5, 3), layer(1.0, 3)], ..Default::default() };
+        let b = Material { layers: vec![layer(0.9, 7), layer(0.2, 7)], ..Default::default() };
+        let (pa, pb) = (compile(&a).unwrap(), compile(&b).unwrap());
+        assert_eq!(pa.source, pb.source);
+        assert_eq!((pa.textures, pb.textures), (vec![3], vec![7]));
+        assert_eq!(pa.uniforms[1].factor, [1.0; 4]);
+        assert!(pa.source.contains("1.0 - lm.a") && pa.source.contains("m * t.a"));
+        let plain = compile(&Material::default()).unwrap();
+        assert!(!plain.source.contains("layer_tex") && !plain.source.contains("//@"));
+    }
+
+    #[test]
+    fn limits_are_errors() {
+        let many = Material { layers: vec![MaterialLayer::default(); MAX_LAYERS + 1], ..Default::default() };
+        assert!(compile(&many).unwrap_err().contains("at most"));
+        let band = MaterialLayer {
+            mask: LayerMask {
+                source: MaskSource::HeightBand { axis: Vec3::Y, min: 1.0, max: 2.0, falloff: 0.5 },
+                invert: false,
+            },
+            ..Default::default()
+        };
+        let p = compile(&Material { layers: vec![band], ..Default::default() }).unwrap();
+        assert_eq!(p.uniforms[0].band, [1.0, 2.0, 0.5, 1.0]);
+    }
+}
