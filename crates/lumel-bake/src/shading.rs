@@ -1,5 +1,8 @@
 //! What light transport needs to know of a surface: its diffuse albedo, its coverage (alpha)
-//! and its emission, from the material's factors and textures (linear RGB).
+//! and its emission, from the material's factors and textures (linear RGB). The albedo goes
+//! through the material's surface layer stages (`lumel_scene::evaluate_layers`, the renderer's
+//! reference), so ice, stains and rust colour the bounce light too; an AO mask reads 1 there
+//! (the AO channel is being baked).
 //!
 //! Textures are read bilinearly with wrap from a mip pyramid (`texture.rs`). Bounce rays can
 //! average the base colour over their footprint: the level comes from the ray cone's width
@@ -7,7 +10,7 @@
 //! λ = log₂(width · √(texel area / world area))).
 
 use glam::{Vec2, Vec3, Vec4};
-use lumel_scene::{Material, Mesh, Scene, TextureRef};
+use lumel_scene::{evaluate_layers, LayerInputs, LayerStage, MaskSource, Material, Mesh, Scene, TextureRef};
 
 use crate::texture::MipTexture;
 
@@ -42,7 +45,39 @@ impl<'a> Shading<'a> {
         if let Some(t) = &mat.base_color_texture {
             rho *= self.lookup(t, m, triangle, bary, width).truncate();
         }
+        if !mat.layers.is_empty() {
+            rho = self.surface_layers(mat, m, triangle, bary, width, rho);
+        }
         rho.clamp(Vec3::ZERO, Vec3::ONE)
+    }
+
+    fn surface_layers(
+        &self,
+        mat: &Material,
+        m: &Mesh,
+        triangle: usize,
+        bary: [f32; 3],
+        width: f32,
+        rho: Vec3,
+    ) -> Vec3 {
+        let at = |v: &dyn Fn(usize) -> Vec4| -> Vec4 {
+            (0..3).map(|c| v(m.indices[3 * triangle + c] as usize) * bary[c]).sum()
+        };
+        let sample = |i: usize| {
+            mat.layers[i].texture.as_ref().map_or(Vec4::ONE, |t| self.lookup(t, m, triangle, bary, width))
+        };
+        let mask_sample = |i: usize| match &mat.layers[i].mask.source {
+            MaskSource::Texture { texture, .. } => self.lookup(texture, m, triangle, bary, width),
+            _ => Vec4::ONE,
+        };
+        let inputs = LayerInputs {
+            sample: &sample,
+            mask_sample: &mask_sample,
+            vertex_color: at(&|v| m.color(v)),
+            ao: 1.0,
+            position: at(&|v| m.positions[v].extend(1.0)).truncate(),
+        };
+        evaluate_layers(rho, &mat.layers, LayerStage::Surface, &inputs)
     }
 
     /// Base colour with alpha (factor × texture, finest level), unclamped.
