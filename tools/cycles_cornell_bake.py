@@ -20,20 +20,29 @@ sampling, no clamping, max bounces = diffuse bounces = `--bounces`, glossy/trans
 volume/transparent bounces 0, margin 0.
 
 Texels compared: those Cycles writes (texel centre on a triangle: the image is pre-filled
-with alpha −1 and margin is 0) on the pages of non-emissive materials. Figure of merit: the
+with alpha −1 and margin is 0) on the pages of non-emissive materials, less the texels hidden
+inside geometry (E = 0 in Cycles' converged bake: the floor under the blocks, which have no
+bottoms; lumel's leak probes find them and fill them from their chart neighbours for
+bilinear taps, so they would count as a large, meaningless difference). Figure of merit: the
 relative RMSE of luminance (Rec.709 Y of linear E) over those texels,
-sqrt(mean((Y − Y_ref)²)) / mean(Y_ref).
+sqrt(mean((Y − Y_ref)²)) / mean(Y_ref); every texel has the same area (one texel size).
 
-Protocol (everything sequential, one process at a time, `--threads` threads each):
+Protocol (everything sequential, one process at a time, `--threads` threads each; all runs
+first, the figures afterwards):
 
-1. lumel's converged result: `lumel bake` at `--lumel-ref` (direct points : gather rays)
-   without denoising. Cycles' converged result: two bakes of `--cycles-ref-spp` / 2 samples
-   with different seeds, averaged (their difference estimates the reference's own noise).
-2. lumel runs at each `--lumel-runs` setting (with and without denoising), Cycles bakes at
-   each of `--cycles-spp`; each run's RMSE against its own tool's converged result (its
-   noise, plus for lumel the denoiser's blur) and against Cycles' converged result.
-3. For each `--target` RMSE, the wall time each tool needs (log-log interpolation between
-   the runs that bracket it) and their ratio.
+1. Cycles: two bakes (two seeds) at each of `--cycles-spp`. Cycles is an unbiased estimator
+   at a fixed bounce count, so its RMSE against its own converged result is its noise,
+   rms(a − b)/√2 for two independent bakes a, b. The mean of the last pair is Cycles'
+   converged result (noise: that figure / √2).
+2. lumel: its converged result is `lumel bake` at `--lumel-ref` (direct points : gather
+   rays) without denoising; its own noise σ is estimated from a run at half the samples
+   (E|half − ref|² = 3σ²). Each run of `--lumel-runs` (with and without denoising) is
+   compared with it, σ taken out in quadrature (the denoiser's blur stays in: it is error).
+3. The bias between the two: lumel's converged result against Cycles', both references'
+   noise taken out in quadrature; and each lumel run against Cycles' converged result.
+4. For each `--target` RMSE, the time each tool needs (log-log interpolation between the
+   runs that bracket it, or extrapolation along the last two, marked) and their ratio, in
+   wall and in CPU seconds (the CPU figure is steadier on a shared machine).
 
 lumel's time is the wall time of the whole `lumel bake` process (scene, atlas, bake,
 denoise, seams, writing the .glb and EXRs). Cycles' time is the wall time of the bake call
