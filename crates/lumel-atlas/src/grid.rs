@@ -116,6 +116,7 @@ fn clone_into_cells(
         material,
         uv1: Some(Vec::new()),
         colors: members.iter().any(|m| m.colors.is_some()).then(Vec::new),
+        tangents: members.iter().any(|m| m.tangents.is_some()).then(Vec::new),
         ..Default::default()
     };
     let mut footprints = Vec::new();
@@ -134,6 +135,9 @@ fn clone_into_cells(
                 mesh.uv0.push(m.uv0[v]);
                 if let Some(c) = &mut mesh.colors {
                     c.push(m.color(v));
+                }
+                if let Some(t) = &mut mesh.tangents {
+                    t.push(m.tangent(v));
                 }
                 uv1.push(fp[c] / size as f32);
             }

@@ -1,4 +1,5 @@
-//! glTF 2.0 binary export with TEXCOORD_1 and MOZ_lightmap.
+//! glTF 2.0 binary export with TEXCOORD_1 (and TANGENT, COLOR_0 where meshes have them) and
+//! MOZ_lightmap.
 //!
 //! Each lightmap page travels twice: as an 8-bit PNG + intensity inside the .glb (what any
 //! MOZ_lightmap viewer shows) and as an exact float EXR beside it, named in the material's
@@ -161,6 +162,11 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         if let Some(uv1) = &m.uv1 {
             let a = b.push_accessor(bytes_of2(uv1), uv1.len(), "VEC2", 5126, ARRAY_BUFFER);
             attributes.insert("TEXCOORD_1".into(), json!(a));
+        }
+        if let Some(tangents) = &m.tangents {
+            let bytes = tangents.iter().flat_map(|t| t.to_array()).flat_map(f32::to_le_bytes).collect();
+            let a = b.push_accessor(bytes, tangents.len(), "VEC4", 5126, ARRAY_BUFFER);
+            attributes.insert("TANGENT".into(), json!(a));
         }
         if let Some(colors) = &m.colors {
             let bytes = colors.iter().flat_map(|c| c.to_array()).flat_map(f32::to_le_bytes).collect();
@@ -430,6 +436,7 @@ fn validate(scene: &Scene, path: &Path) -> Result<()> {
             ("uv0", m.uv0.len()),
             ("uv1", m.uv1.as_ref().map_or(n, Vec::len)),
             ("colors", m.colors.as_ref().map_or(n, Vec::len)),
+            ("tangents", m.tangents.as_ref().map_or(n, Vec::len)),
         ] {
             if len != n {
                 return bad(format!("{what}: {attr} has {len} entries but positions has {n}"));
@@ -454,6 +461,10 @@ fn validate(scene: &Scene, path: &Path) -> Result<()> {
         }
         if !m.positions.iter().all(|p| p.is_finite()) {
             return bad(format!("{what} has a non-finite position"));
+        }
+        let unit = |t: &glam::Vec4| t.is_finite() && t.truncate().is_normalized() && t.w.abs() == 1.0;
+        if m.tangents.as_ref().is_some_and(|t| !t.iter().all(unit)) {
+            return bad(format!("{what} has a tangent that is not unit length with w = ±1"));
         }
         if m.colors.as_ref().is_some_and(|c| !c.iter().all(|v| v.is_finite())) {
             return bad(format!("{what} has a non-finite vertex colour"));

@@ -85,6 +85,7 @@ pub(crate) fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> 
                     texels: vec![[0.0; 3]; n.unwrap_or(0)],
                     filter: LightmapFilter::Nearest,
                     ao: None,
+                    direction: None,
                 }
             },
             |lm: &mut Lightmap, pos, (r, g, b): (f32, f32, f32)| {

@@ -4,6 +4,7 @@
 
 pub mod atomic;
 pub mod builtin;
+pub mod directional;
 pub mod error;
 pub mod gltf_export;
 pub mod gltf_import;
@@ -14,7 +15,9 @@ pub mod manifest;
 pub mod model;
 pub mod obj_import;
 pub mod sky;
+pub mod tangents;
 
+pub use directional::directional_irradiance;
 pub use error::{Result, SceneError};
 pub use layers::*;
 pub use model::*;

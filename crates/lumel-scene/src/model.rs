@@ -48,6 +48,9 @@ pub struct Mesh {
     pub uv1: Option<Vec<Vec2>>,
     /// Vertex colours (glTF COLOR_0), linear RGBA; read by [`crate::MaskSource::VertexColor`] masks.
     pub colors: Option<Vec<Vec4>>,
+    /// Tangents for normal mapping (glTF TANGENT): xyz unit, w = ±1 with
+    /// bitangent = cross(normal, xyz) · w. Read from the file or generated (MikkTSpace).
+    pub tangents: Option<Vec<Vec4>>,
     /// Three indices per triangle.
     pub indices: Vec<u32>,
     /// Lightmap texel size (world units per texel) for this mesh, overriding the scene's;
@@ -306,11 +309,15 @@ pub struct Lightmap {
     pub filter: LightmapFilter,
     /// Ambient occlusion per texel (1 open, 0 fully occluded), when baked: same layout.
     pub ao: Option<Vec<f32>>,
+    /// Directional lightmap, when baked: per texel xyz = unit world-space dominant direction
+    /// towards the light, w = directionality k ∈ [0, 1] (see [`crate::directional_irradiance`]).
+    pub direction: Option<Vec<[f32; 4]>>,
 }
 
 impl Lightmap {
     pub fn new(width: u32, height: u32, filter: LightmapFilter) -> Self {
-        Self { width, height, texels: vec![[0.0; 3]; (width * height) as usize], filter, ao: None }
+        let texels = vec![[0.0; 3]; (width * height) as usize];
+        Self { width, height, texels, filter, ao: None, direction: None }
     }
 
     pub fn get(&self, x: u32, y: u32) -> [f32; 3] {
@@ -322,6 +329,11 @@ impl Mesh {
     /// Vertex `v`'s colour, white when the mesh has none.
     pub fn color(&self, v: usize) -> Vec4 {
         self.colors.as_ref().and_then(|c| c.get(v)).copied().unwrap_or(Vec4::ONE)
+    }
+
+    /// Vertex `v`'s tangent, +X with w = 1 where the mesh has none.
+    pub fn tangent(&self, v: usize) -> Vec4 {
+        self.tangents.as_ref().and_then(|t| t.get(v)).copied().unwrap_or(Vec4::new(1.0, 0.0, 0.0, 1.0))
     }
 }
 

@@ -36,6 +36,7 @@ fn scene() -> Scene {
             Vec2::new(0.0625, 0.4375),
         ]),
         colors: None,
+        tangents: None,
         indices: vec![0, 2, 1, 0, 3, 2],
         texel_size: None,
     };
@@ -51,6 +52,7 @@ fn scene() -> Scene {
         uv0: vec![Vec2::ZERO; 3],
         uv1: Some(vec![Vec2::new(0.5625, 0.5625), Vec2::new(0.9375, 0.5625), Vec2::new(0.7, 0.9375)]),
         colors: None,
+        tangents: None,
         indices: vec![0, 1, 2],
         texel_size: None,
     };

@@ -429,6 +429,7 @@ fn build_batch(
         material,
         uv1: Some(Vec::new()),
         colors: groups.iter().flat_map(|g| &g.members).any(|m| m.colors.is_some()).then(Vec::new),
+        tangents: groups.iter().flat_map(|g| &g.members).any(|m| m.tangents.is_some()).then(Vec::new),
         ..Default::default()
     };
     let mut uv1 = Vec::new();
@@ -460,6 +461,9 @@ fn build_batch(
                     mesh.uv0.push(src.uv0[v as usize]);
                     if let Some(c) = &mut mesh.colors {
                         c.push(src.color(v as usize));
+                    }
+                    if let Some(t) = &mut mesh.tangents {
+                        t.push(src.tangent(v as usize));
                     }
                     uv1.push(fp[corner] / size);
                     mesh.positions.len() as u32 - 1

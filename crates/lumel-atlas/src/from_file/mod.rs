@@ -306,6 +306,9 @@ fn merge(scene: &Scene, members: &[usize], material: usize) -> Mesh {
     if members.iter().any(|&i| scene.meshes[i].colors.is_some()) {
         out.colors = Some(Vec::new());
     }
+    if members.iter().any(|&i| scene.meshes[i].tangents.is_some()) {
+        out.tangents = Some(Vec::new());
+    }
     let mut uv = Vec::new();
     for &i in members {
         let m = &scene.meshes[i];
@@ -315,6 +318,9 @@ fn merge(scene: &Scene, members: &[usize], material: usize) -> Mesh {
         out.uv0.extend(m.uv0.iter().copied().chain(repeat(Vec2::ZERO)).take(n));
         if let Some(c) = &mut out.colors {
             c.extend((0..n).map(|v| m.color(v)));
+        }
+        if let Some(t) = &mut out.tangents {
+            t.extend((0..n).map(|v| m.tangent(v)));
         }
         uv.extend_from_slice(uv1(m));
         out.indices.extend(m.indices.iter().map(|&v| v + base));

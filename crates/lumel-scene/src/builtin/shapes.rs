@@ -204,6 +204,7 @@ impl MeshBuilder {
             uv0: self.uv0,
             uv1: None,
             colors: None,
+            tangents: None,
             indices: self.indices,
             texel_size: None,
         }

@@ -12,7 +12,7 @@ mod sky;
 use crate::{Camera, Light, LightKind, Material, Mesh, Result, Scene, SceneError};
 use buffers::Accessors;
 use geometry::{check_finite, check_indices, drop_degenerate, finish_normals, flip_winding, rgba_colors};
-use glam::{Mat3, Mat4, Vec2, Vec3};
+use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
 use gltf::accessor::Dimensions;
 use gltf::mesh::Mode;
 use gltf::Semantic;
@@ -59,6 +59,7 @@ pub fn load(path: &Path) -> Result<Scene> {
     }
     scene.skipped_primitives = walk.skipped_primitives;
     scene.degenerate_triangles = drop_degenerate(&mut scene);
+    crate::tangents::generate_missing(&mut scene);
     Ok(scene)
 }
 
@@ -269,6 +270,7 @@ impl Walk<'_> {
         let normals = attr(Semantic::Normals, Dimensions::Vec3, "NORMAL")?.map(|v| vec3s(&v));
         let uv0 = attr(Semantic::TexCoords(0), Dimensions::Vec2, "TEXCOORD_0")?.map(|v| vec2s(&v));
         let mut uv1 = attr(Semantic::TexCoords(1), Dimensions::Vec2, "TEXCOORD_1")?.map(|v| vec2s(&v));
+        let tangents = attr(Semantic::Tangents, Dimensions::Vec4, "TANGENT")?;
         let colors = match prim.get(&Semantic::Colors(0)).map(|a| a.dimensions()) {
             None => None,
             Some(dims @ (Dimensions::Vec3 | Dimensions::Vec4)) => {
@@ -310,6 +312,13 @@ impl Walk<'_> {
             Some(ns) if normal_matrix.is_finite() => ns.iter().map(|&v| normal_matrix * v).collect(),
             _ => Vec::new(),
         };
+        let tangents = match tangents {
+            Some(t) => Some(
+                world_tangents(&t, linear)
+                    .map_err(|m| SceneError::invalid(self.path, format!("{}: {m}", label("TANGENT"))))?,
+            ),
+            None => None,
+        };
         let material = match prim.material().index() {
             Some(i) => i,
             None => *self.default_material.get_or_insert_with(|| {
@@ -329,12 +338,33 @@ impl Walk<'_> {
             uv0,
             uv1,
             colors,
+            tangents,
             indices,
             texel_size: None,
         };
         finish_normals(&mut out);
         Ok(Some(out))
     }
+}
+
+/// TANGENT values (xyz unit, w = ±1) taken to world space by `linear`: xyz as a direction, w
+/// flipped by a mirroring transform so the bitangent cross(n, t)·w keeps its direction.
+fn world_tangents(v: &[f32], linear: Mat3) -> std::result::Result<Vec<Vec4>, String> {
+    let mirror = if linear.determinant() < 0.0 { -1.0 } else { 1.0 };
+    v.chunks_exact(4)
+        .enumerate()
+        .map(|(i, t)| {
+            let xyz = Vec3::from_slice(&t[..3]);
+            if (xyz.length() - 1.0).abs() > 0.01 || (t[3].abs() - 1.0).abs() > 0.01 {
+                return Err(format!(
+                    "element {i} ({}, {}, {}, {}) is not a unit vector with w = ±1",
+                    t[0], t[1], t[2], t[3]
+                ));
+            }
+            let w = (linear * xyz).try_normalize().ok_or(format!("element {i} vanishes in world space"))?;
+            Ok(w.extend(t[3].signum() * mirror))
+        })
+        .collect()
 }
 
 fn vec3s(v: &[f32]) -> Vec<Vec3> {
