@@ -5,11 +5,11 @@
 use crate::error::{RenderError, Result};
 pub use crate::material_pipelines::MaterialKey;
 use crate::material_pipelines::MaterialPipelines;
-use crate::material_shader::{self, LayerUniform, FIRST_LAYER_BINDING};
+use crate::material_shader::{self, LayerUniform, TextureSlot, FIRST_LAYER_BINDING};
 use crate::texture::{self, Samplers};
 use crate::Gpu;
 use glam::{Vec3, Vec4};
-use lumel_scene::{AlphaMode, LightmapFilter, Scene};
+use lumel_scene::{AlphaMode, LightmapFilter, Scene, UvTransform};
 use std::f32::consts::PI;
 use wgpu::util::DeviceExt;
 
@@ -58,6 +58,8 @@ pub struct MaterialUniform {
     pub base_uv_set: u32,
     /// 1 for BLEND materials: output carries alpha.
     pub blend: u32,
+    /// Columns of the normal texture's UV transform.
+    pub normal_uv: [[f32; 4]; 3],
     pub layers: [LayerUniform; lumel_scene::MAX_LAYERS],
 }
 
@@ -123,6 +125,15 @@ impl GpuScene {
                     .create_view(&Default::default()))
             })
             .collect::<Result<_>>()?;
+        let direction_views: Vec<Option<wgpu::TextureView>> = scene
+            .lightmaps
+            .iter()
+            .enumerate()
+            .map(|(i, lm)| {
+                Ok(texture::upload_direction(gpu, &format!("lightmap page {i} direction"), lm)?
+                    .map(|t| t.create_view(&Default::default())))
+            })
+            .collect::<Result<_>>()?;
         let white = texture::solid_texture(gpu, "white", [255; 4]).create_view(&Default::default());
         // E = π so that ρ·E/π = ρ: unlit materials show their base colour.
         let unlit = texture::lightmap_texture(gpu, "unlit lightmap", 1, 1, &[[PI; 3]], None)
@@ -149,11 +160,18 @@ impl GpuScene {
                 }
                 None => (&unlit, 1.0, LightmapFilter::Nearest),
             };
-            let program = material_shader::compile(m).map_err(|e| bad(format!("layers: {e}")))?;
+            let direction = m.lightmap.and_then(|r| direction_views.get(r.page)).and_then(Option::as_ref);
+            let program =
+                material_shader::compile(m, direction.is_some()).map_err(|e| bad(format!("layers: {e}")))?;
             let layer_views: Vec<&wgpu::TextureView> = program
                 .textures
                 .iter()
-                .map(|&t| base_views.get(t).ok_or_else(|| bad(format!("layer texture {t} does not exist"))))
+                .map(|slot| match *slot {
+                    TextureSlot::Scene(t) => {
+                        base_views.get(t).ok_or_else(|| bad(format!("texture {t} does not exist")))
+                    }
+                    TextureSlot::LightmapDirection => Ok(direction.expect("compiled only with one")),
+                })
                 .collect::<Result<_>>()?;
             let uv = base.map(|(_, r)| r.transform.matrix()).unwrap_or([
                 [1.0, 0.0, 0.0],
@@ -171,6 +189,10 @@ impl GpuScene {
                 lightmap_intensity: intensity,
                 base_uv_set: base.map(|(_, r)| r.tex_coord.min(1)).unwrap_or(0),
                 blend: (m.alpha_mode == AlphaMode::Blend) as u32,
+                normal_uv: m
+                    .normal_texture
+                    .map_or(UvTransform::default().matrix(), |t| t.transform.matrix())
+                    .map(|c| [c[0], c[1], c[2], 0.0]),
                 layers: program.uniforms,
             };
             let uniform = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -255,7 +277,13 @@ impl GpuScene {
                         .copied()
                         .unwrap_or(Vec4::ONE)
                         .to_array(),
-                    tangent: [0.0; 4],
+                    tangent: mesh
+                        .tangents
+                        .as_ref()
+                        .and_then(|t| t.get(i))
+                        .copied()
+                        .unwrap_or(Vec4::ZERO)
+                        .to_array(),
                 })
                 .collect();
             let tri_count = mesh.indices.len() / 3;

@@ -1,17 +1,32 @@
 // Lightmap pass: the paper's texture stages.
 //   albedo   = surface layers(base(uv·T) × base_factor)
-//   radiance = lit layers(albedo × E(uv1) × intensity / π) + emissive,
-// E optionally darkened by the baked AO channel (the lightmap's alpha). The layer stages are
-// written in per material (material_shader.rs); without layers this is base × lightmap.
+//   radiance = lit layers(albedo × (E(uv1) × intensity + E_dynamic) / π) + emissive,
+// E optionally darkened by the baked AO channel (the lightmap's alpha) and, with a directional
+// lightmap, turned towards the normal-mapped normal; E_dynamic: unshadowed dynamic lights with
+// Dot3 bump mapping (the light vector in tangent space · the normal map). The stages are
+// written in per material (material_shader.rs); without them this is base × lightmap.
 // Writes scene-referred radiance into the HDR target; exposure and tone map come later.
 
 const PI: f32 = 3.14159265358979;
 
+// Mirrors DynamicLight in view.rs.
+struct DynamicLight {
+    // xyz: position; w: 0 directional, 1 point, 2 spot.
+    position: vec4<f32>,
+    // xyz: unit direction the light travels; w: cos of the spot's outer cone.
+    direction: vec4<f32>,
+    // rgb: colour × intensity (cd, or lux for directional); w: cos of the inner cone.
+    color: vec4<f32>,
+    // x: range (0 infinite).
+    params: vec4<f32>,
+};
+
 struct View {
     view_proj: mat4x4<f32>,
     camera_pos: vec4<f32>,
-    // x: 1 = lightmaps on, 0 = E = π everywhere; y: AO multiplier strength.
+    // x: 1 = lightmaps on, 0 = E = π everywhere; y: AO multiplier strength; z: dynamic lights.
     flags: vec4<f32>,
+    lights: array<DynamicLight, 4>,
 };
 
 // Mirrors LayerUniform in material_shader.rs.
@@ -39,6 +54,9 @@ struct Material {
     lightmap_intensity: f32,
     base_uv_set: u32,
     blend: u32,
+    normal_uv_x: vec4<f32>,
+    normal_uv_y: vec4<f32>,
+    normal_uv_t: vec4<f32>,
     layers: array<Layer, 8>,
 };
 
@@ -94,16 +112,57 @@ fn height_band(h: f32, lo: f32, hi: f32, falloff: f32) -> f32 {
     return select(0.0, 1.0, lo <= h && h <= hi);
 }
 
+// max(0, n·l) the paper's way: l in the fragment's tangent frame (t, b, n_g) dotted with the
+// tangent-space normal `nt` of the normal map; (0, 0, 1) without one gives n_g·l.
+fn dot3(l: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, nt: vec3<f32>) -> f32 {
+    return max(dot(nt, vec3<f32>(dot(l, t), dot(l, b), dot(l, ng))), 0.0);
+}
+
+// Irradiance from the view's dynamic lights (glTF punctual falloff, no shadows).
+fn dynamic_irradiance(p: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, nt: vec3<f32>) -> vec3<f32> {
+    var e = vec3<f32>(0.0);
+    for (var i = 0u; i < u32(view.flags.z); i++) {
+        let light = view.lights[i];
+        var l = -light.direction.xyz;
+        var scale = 1.0;
+        if light.position.w > 0.5 {
+            let to = light.position.xyz - p;
+            let d2 = max(dot(to, to), 1e-12);
+            l = to / sqrt(d2);
+            scale = 1.0 / d2;
+            if light.params.x > 0.0 {
+                scale *= clamp(1.0 - pow(sqrt(d2) / light.params.x, 4.0), 0.0, 1.0);
+            }
+            if light.position.w > 1.5 {
+                let cd = dot(light.direction.xyz, -l);
+                let k = clamp((cd - light.direction.w) / max(light.color.w - light.direction.w, 1e-3), 0.0, 1.0);
+                scale *= k * k;
+            }
+        }
+        e += light.color.rgb * scale * dot3(l, t, b, ng, nt);
+    }
+    return e;
+}
+
 @fragment
 fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     let uv_in = select(in.uv0, in.uv1, material.base_uv_set == 1u);
     let base = textureSample(base_tex, base_sampler, transform_uv(material.uv_x, material.uv_y, material.uv_t, uv_in))
         * material.base_factor;
     let lm = textureSample(lightmap_tex, lightmap_sampler, in.uv1);
+    // The shading frame: geometric normal, tangent, bitangent, tangent-space normal.
+    let ng = normalize(in.normal);
+    var t = vec3<f32>(0.0);
+    var b = vec3<f32>(0.0);
+    var nt = vec3<f32>(0.0, 0.0, 1.0);
+    //@NORMAL_MAP
+    let n = normalize(t * nt.x + b * nt.y + ng * nt.z);
     var c = base.rgb;
     //@SURFACE_LAYERS
     let ao = 1.0 - view.flags.y * (1.0 - lm.a);
-    let e = select(vec3<f32>(PI), lm.rgb * material.lightmap_intensity * ao, view.flags.x > 0.5);
+    var e = lm.rgb * material.lightmap_intensity * ao;
+    //@DIRECTIONAL
+    e = select(vec3<f32>(PI), e, view.flags.x > 0.5) + dynamic_irradiance(in.world, t, b, ng, nt);
     c = c * e / PI;
     //@LIT_LAYERS
     // Every sample is taken above, in uniform control flow.

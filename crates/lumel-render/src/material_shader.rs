@@ -1,5 +1,5 @@
-//! The lightmap pass's fragment code per material: the paper's texture stages (figure 10)
-//! compiled from the material's layer stack into straight-line WGSL, so a stage that is not
+//! The lightmap pass's fragment code per material: the paper's texture stages (figure 10),
+//! Dot3 normal mapping (figure 13) and directional lightmaps compiled into straight-line WGSL, so a stage that is not
 //! there costs nothing and a stage that is costs only its own samples and arithmetic. The
 //! generated source is the key of the pipeline cache: materials with stacks of the same shape
 //! (ops, mask sources, UV sets, stages) share one shader; their numbers (factors, UV
@@ -35,13 +35,22 @@ pub struct LayerUniform {
     pub band: [f32; 4],
 }
 
-/// A material's layers as the shader needs them.
+/// What a texture binding after the lightmap holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TextureSlot {
+    /// A scene texture (layer, mask or normal map).
+    Scene(usize),
+    /// The lightmap page's dominant-direction page.
+    LightmapDirection,
+}
+
+/// A material's stages as the shader needs them.
 #[derive(Clone, Debug, Default)]
 pub struct LayerProgram {
     /// The fragment shader's source: the template with the stages written in.
     pub source: String,
-    /// Scene texture index of each layer binding, in binding order.
-    pub textures: Vec<usize>,
+    /// What each binding from [`FIRST_LAYER_BINDING`] on holds, in binding order.
+    pub textures: Vec<TextureSlot>,
     pub uniforms: [LayerUniform; MAX_LAYERS],
 }
 
@@ -49,13 +58,52 @@ fn columns(t: &TextureRef) -> [[f32; 4]; 3] {
     t.transform.matrix().map(|c| [c[0], c[1], c[2], 0.0])
 }
 
-/// Compiles `material`'s layer stack; fails on more stages or textures than the shader holds.
-pub fn compile(material: &Material) -> Result<LayerProgram, String> {
+/// Compiles `material`'s stages: its normal map (Dot3, tangent frame from the vertices), its
+/// page's directional data when `directional`, its layer stack. Fails on more stages or
+/// textures than the shader holds.
+pub fn compile(material: &Material, directional: bool) -> Result<LayerProgram, String> {
     let layers = &material.layers;
     if layers.len() > MAX_LAYERS {
         return Err(format!("{} layers, at most {MAX_LAYERS}", layers.len()));
     }
     let mut program = LayerProgram::default();
+    let mut normal = String::new();
+    if let Some(t) = &material.normal_texture {
+        let k = slot(TextureSlot::Scene(t.texture), &mut program.textures)?;
+        let uv = uv_of(t.tex_coord);
+        writeln!(
+            normal,
+            "    let nm = textureSample(layer_tex_{k}, base_sampler, transform_uv(material.normal_uv_x, material.normal_uv_y, material.normal_uv_t, {uv})).xyz * 2.0 - 1.0;"
+        )
+        .unwrap();
+        // Gram-Schmidt against the interpolated normal; no tangent, no normal mapping.
+        normal.push_str(concat!(
+            "    let has_tangent = dot(in.tangent.xyz, in.tangent.xyz) > 1e-12;
+",
+            "    let tt = in.tangent.xyz - ng * dot(ng, in.tangent.xyz);
+",
+            "    t = select(vec3<f32>(0.0), normalize(tt), has_tangent && dot(tt, tt) > 1e-12);
+",
+            "    b = cross(ng, t) * select(1.0, -1.0, in.tangent.w < 0.0);
+",
+            "    nt = select(vec3<f32>(0.0, 0.0, 1.0), normalize(nm), dot(t, t) > 0.0 && dot(nm, nm) > 1e-12);
+",
+        ));
+    }
+    let mut direction = String::new();
+    if directional {
+        let k = slot(TextureSlot::LightmapDirection, &mut program.textures)?;
+        // lumel_scene::directional_irradiance, read with the lightmap's own sampler.
+        writeln!(direction, "    let dir = textureSample(layer_tex_{k}, lightmap_sampler, in.uv1);").unwrap();
+        direction.push_str(concat!(
+            "    let d = dir.xyz / max(length(dir.xyz), 1e-6);
+",
+            "    let ratio = max(dot(n, d), 0.0) / max(dot(ng, d), 0.05);
+",
+            "    e = e * (1.0 + (ratio - 1.0) * clamp(dir.w, 0.0, 1.0));
+",
+        ));
+    }
     let (mut surface, mut lit) = (String::new(), String::new());
     for (i, layer) in layers.iter().enumerate() {
         let u = &mut program.uniforms[i];
@@ -64,14 +112,18 @@ pub fn compile(material: &Material) -> Result<LayerProgram, String> {
         let tex = match &layer.texture {
             Some(t) => {
                 u.uv = columns(t);
-                Some((slot(t.texture, &mut program.textures)?, t.tex_coord))
+                Some((slot(TextureSlot::Scene(t.texture), &mut program.textures)?, t.tex_coord))
             }
             None => None,
         };
         let mask = match &layer.mask.source {
             MaskSource::Texture { texture, channel } => {
                 u.mask_uv = columns(texture);
-                Some((slot(texture.texture, &mut program.textures)?, texture.tex_coord, *channel))
+                Some((
+                    slot(TextureSlot::Scene(texture.texture), &mut program.textures)?,
+                    texture.tex_coord,
+                    *channel,
+                ))
             }
             MaskSource::HeightBand { axis, min, max, falloff } => {
                 u.band_axis = axis.extend(0.0).to_array();
@@ -90,18 +142,20 @@ pub fn compile(material: &Material) -> Result<LayerProgram, String> {
     }
     program.source = TEMPLATE
         .replace("//@LAYER_BINDINGS\n", &bindings)
+        .replace("    //@NORMAL_MAP\n", &normal)
+        .replace("    //@DIRECTIONAL\n", &direction)
         .replace("    //@SURFACE_LAYERS\n", &surface)
         .replace("    //@LIT_LAYERS\n", &lit);
     Ok(program)
 }
 
-/// The binding slot of scene texture `texture`, shared by the layers that read it.
-fn slot(texture: usize, textures: &mut Vec<usize>) -> Result<usize, String> {
+/// The binding of `texture`, shared by the stages that read it.
+fn slot(texture: TextureSlot, textures: &mut Vec<TextureSlot>) -> Result<usize, String> {
     if let Some(i) = textures.iter().position(|&t| t == texture) {
         return Ok(i);
     }
     if textures.len() == MAX_LAYER_TEXTURES {
-        return Err(format!("more than {MAX_LAYER_TEXTURES} distinct layer textures"));
+        return Err(format!("more than {MAX_LAYER_TEXTURES} distinct layer, mask and normal textures"));
     }
     textures.push(texture);
     Ok(textures.len() - 1)
@@ -184,19 +238,19 @@ mod tests {
         };
         let a = Material { layers: vec![layer(0.5, 3), layer(1.0, 3)], ..Default::default() };
         let b = Material { layers: vec![layer(0.9, 7), layer(0.2, 7)], ..Default::default() };
-        let (pa, pb) = (compile(&a).unwrap(), compile(&b).unwrap());
+        let (pa, pb) = (compile(&a, false).unwrap(), compile(&b, false).unwrap());
         assert_eq!(pa.source, pb.source);
-        assert_eq!((pa.textures, pb.textures), (vec![3], vec![7]));
+        assert_eq!((pa.textures, pb.textures), (vec![TextureSlot::Scene(3)], vec![TextureSlot::Scene(7)]));
         assert_eq!(pa.uniforms[1].factor, [1.0; 4]);
         assert!(pa.source.contains("1.0 - lm.a") && pa.source.contains("m * t.a"));
-        let plain = compile(&Material::default()).unwrap();
+        let plain = compile(&Material::default(), false).unwrap();
         assert!(!plain.source.contains("layer_tex") && !plain.source.contains("//@"));
     }
 
     #[test]
     fn limits_are_errors() {
         let many = Material { layers: vec![MaterialLayer::default(); MAX_LAYERS + 1], ..Default::default() };
-        assert!(compile(&many).unwrap_err().contains("at most"));
+        assert!(compile(&many, false).unwrap_err().contains("at most"));
         let band = MaterialLayer {
             mask: LayerMask {
                 source: MaskSource::HeightBand { axis: Vec3::Y, min: 1.0, max: 2.0, falloff: 0.5 },
@@ -204,7 +258,7 @@ mod tests {
             },
             ..Default::default()
         };
-        let p = compile(&Material { layers: vec![band], ..Default::default() }).unwrap();
+        let p = compile(&Material { layers: vec![band], ..Default::default() }, false).unwrap();
         assert_eq!(p.uniforms[0].band, [1.0, 2.0, 0.5, 1.0]);
     }
 }

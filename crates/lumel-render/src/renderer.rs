@@ -26,6 +26,9 @@ pub struct RenderOptions {
     /// The baked AO channel as a multiplier of the lightmap, E·(1 − s·(1 − AO)): 0 off (the
     /// baked irradiance already holds the occlusion), 1 full, for a dirtier look.
     pub ao_strength: f32,
+    /// Lights shaded per fragment on top of the lightmap (unshadowed; normal-mapped by Dot3):
+    /// the first four point, spot or directional ones.
+    pub dynamic_lights: Vec<lumel_scene::Light>,
 }
 
 impl RenderOptions {
@@ -43,6 +46,7 @@ impl Default for RenderOptions {
             force_filter: None,
             clear_color: [0.0, 0.0, 0.0, 1.0],
             ao_strength: 0.0,
+            dynamic_lights: Vec::new(),
         }
     }
 }
@@ -138,10 +142,9 @@ impl Renderer {
             self.targets = Some(FrameTargets::new(&self.gpu.device, width, height));
         }
         let targets = self.targets.as_ref().expect("just created");
-        self.view.update(
-            &self.gpu.queue,
-            &ViewUniform::new(camera, width as f32 / height as f32, opts.view_flags()),
-        );
+        let aspect = width as f32 / height as f32;
+        let view = ViewUniform::new(camera, aspect, opts.view_flags(), &opts.dynamic_lights);
+        self.view.update(&self.gpu.queue, &view);
 
         let gpu = &self.gpu;
         let (frame, scene, view, timer) = (&mut self.frame, &self.scene, &self.view, self.timer.as_ref());

@@ -157,6 +157,36 @@ pub fn lightmap_texture(
     )
 }
 
+/// Uploads a page's directional data (xyz dominant direction, w directionality) as
+/// Rgba8Snorm, 4 bytes a texel (half the Rgba16Float irradiance); `None` when it has none.
+pub fn upload_direction(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<Option<wgpu::Texture>> {
+    let Some(dir) = &lm.direction else { return Ok(None) };
+    if dir.len() != lm.texels.len() {
+        return Err(RenderError::InvalidScene(format!(
+            "lightmap {label} holds {} direction texels for {} texels",
+            dir.len(),
+            lm.texels.len()
+        )));
+    }
+    let snorm = |v: f32| (if v.is_finite() { v.clamp(-1.0, 1.0) } else { 0.0 } * 127.0).round() as i8 as u8;
+    let data: Vec<u8> = dir.iter().flat_map(|d| d.map(snorm)).collect();
+    Ok(Some(gpu.device.create_texture_with_data(
+        &gpu.queue,
+        &wgpu::TextureDescriptor {
+            label: Some(label),
+            size: extent(lm.width, lm.height),
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Snorm,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        },
+        wgpu::util::TextureDataOrder::LayerMajor,
+        &data,
+    )))
+}
+
 /// Samplers shared by all materials.
 pub struct Samplers {
     /// Trilinear, repeat: base textures are tiled and minified.

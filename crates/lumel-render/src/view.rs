@@ -2,8 +2,44 @@
 //! renders the scene from another viewpoint (e.g. a probe face) owns its own [`GpuView`].
 
 use glam::Mat4;
-use lumel_scene::Camera;
+use lumel_scene::{Camera, Light, LightKind};
 use wgpu::util::DeviceExt;
+
+/// Most dynamic lights a view shades.
+pub const MAX_DYNAMIC_LIGHTS: usize = 4;
+
+/// Mirrors `struct DynamicLight` in `lightmap.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct DynamicLight {
+    /// xyz position; w: 0 directional, 1 point, 2 spot.
+    pub position: [f32; 4],
+    /// xyz unit direction the light travels; w: cos of the outer cone.
+    pub direction: [f32; 4],
+    /// rgb colour × intensity; w: cos of the inner cone.
+    pub color: [f32; 4],
+    /// x: range (0 infinite).
+    pub params: [f32; 4],
+}
+
+impl DynamicLight {
+    /// A punctual light as the shader takes it; area lights have no dynamic form (`None`).
+    pub fn new(l: &Light) -> Option<Self> {
+        let (kind, cos_outer, cos_inner) = match l.kind {
+            LightKind::Directional => (0.0, 0.0, 0.0),
+            LightKind::Point => (1.0, 0.0, 0.0),
+            LightKind::Spot { inner_cone, outer_cone } => (2.0, outer_cone.cos(), inner_cone.cos()),
+            LightKind::Rect { .. } | LightKind::Disk { .. } => return None,
+        };
+        let c = l.color * l.intensity;
+        Some(Self {
+            position: l.position.extend(kind).to_array(),
+            direction: l.direction.normalize_or(glam::Vec3::NEG_Z).extend(cos_outer).to_array(),
+            color: c.extend(cos_inner).to_array(),
+            params: [l.range.unwrap_or(0.0), 0.0, 0.0, 0.0],
+        })
+    }
+}
 
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
@@ -12,14 +48,29 @@ pub struct ViewUniform {
     /// xyz: camera position (world).
     pub camera_pos: [f32; 4],
     /// x: 1 = use lightmaps, 0 = E = π everywhere (unlit preview); y: strength of the baked
-    /// AO channel as a multiplier of the lightmap (0 off).
+    /// AO channel as a multiplier of the lightmap (0 off); z: number of dynamic lights.
     pub flags: [f32; 4],
+    pub lights: [DynamicLight; MAX_DYNAMIC_LIGHTS],
 }
 
 impl ViewUniform {
-    pub fn new(camera: &Camera, aspect: f32, flags: [f32; 4]) -> Self {
+    /// `flags` x and y as above; the light count is set from `lights` (the first
+    /// [`MAX_DYNAMIC_LIGHTS`] punctual ones).
+    pub fn new(camera: &Camera, aspect: f32, flags: [f32; 4], lights: &[Light]) -> Self {
         let vp: Mat4 = camera.projection(aspect) * camera.view();
-        Self { view_proj: vp.to_cols_array_2d(), camera_pos: camera.position.extend(1.0).to_array(), flags }
+        let mut u = Self {
+            view_proj: vp.to_cols_array_2d(),
+            camera_pos: camera.position.extend(1.0).to_array(),
+            flags,
+            lights: Default::default(),
+        };
+        let mut n = 0;
+        for l in lights.iter().filter_map(DynamicLight::new).take(MAX_DYNAMIC_LIGHTS) {
+            u.lights[n] = l;
+            n += 1;
+        }
+        u.flags[2] = n as f32;
+        u
     }
 }
 
@@ -53,6 +104,7 @@ impl GpuView {
                 &Camera::look_at("", glam::Vec3::Z, glam::Vec3::ZERO, 1.0),
                 1.0,
                 [1.0, 0.0, 0.0, 0.0],
+                &[],
             )),
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });

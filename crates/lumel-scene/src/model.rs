@@ -177,7 +177,7 @@ pub enum LightKind {
     Disk { radius: f32 },
 }
 
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Light {
     pub name: String,
     pub kind: LightKind,

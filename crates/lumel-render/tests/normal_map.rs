@@ -1,0 +1,102 @@
+//! Dot3 bump mapping (the paper's figure 13) and directional lightmaps: a normal-mapped plane
+//! shaded per pixel against analytic max(0, n·l), each with its flat control.
+
+mod common;
+
+use common::*;
+use glam::{Vec3, Vec4};
+use lumel_render::color::expected_srgb8;
+use lumel_render::{RenderOptions, Renderer};
+use lumel_scene::{Light, LightKind, Scene, Texture, TextureRef, UvTransform};
+use std::f32::consts::PI;
+
+const ALBEDO: f32 = 0.8;
+
+/// The tangent-space normal the 1×1 normal map holds, as the GPU decodes it.
+fn normal_map() -> (Texture, Vec3) {
+    let nt = Vec3::new(0.45, -0.3, 0.84).normalize();
+    let bytes = (nt * 0.5 + 0.5) * 255.0;
+    let b = bytes.to_array().map(|v| v.round() as u8);
+    let decoded = Vec3::from(b.map(|v| v as f32 / 255.0 * 2.0 - 1.0)).normalize();
+    (
+        Texture {
+            name: "normal".into(),
+            width: 1,
+            height: 1,
+            srgb: false,
+            rgba8: vec![b[0], b[1], b[2], 255],
+        },
+        decoded,
+    )
+}
+
+fn light_dir() -> Vec3 {
+    Vec3::new(0.3, 0.5, 0.8).normalize()
+}
+
+/// The full-frame quad facing +Z, tangent +X (bitangent +Y), under a constant lightmap `e`;
+/// normal-mapped when `mapped`.
+fn plane(e: f32, mapped: bool) -> Scene {
+    let mut s = constant_scene(e);
+    s.materials[0].base_color = Vec4::new(ALBEDO, ALBEDO, ALBEDO, 1.0);
+    s.meshes[0].tangents = Some(vec![Vec4::new(1.0, 0.0, 0.0, 1.0); 4]);
+    if mapped {
+        s.textures = vec![normal_map().0];
+        s.materials[0].normal_texture =
+            Some(TextureRef { texture: 0, tex_coord: 0, transform: UvTransform::default() });
+    }
+    s
+}
+
+fn centre(scene: &Scene, opts: &RenderOptions) -> [u8; 3] {
+    let mut r = Renderer::new(scene).expect("a GPU adapter (lavapipe)");
+    let (img, _) = r.render_image(&framing_camera(), SIZE, SIZE, opts).unwrap();
+    rgb(&img, SIZE / 2, SIZE / 2)
+}
+
+fn diff(a: [u8; 3], b: [u8; 3]) -> u8 {
+    (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap()
+}
+
+#[test]
+fn a_dynamic_light_on_a_normal_map_follows_the_mapped_normal() {
+    let sun = Light {
+        name: "sun".into(),
+        kind: LightKind::Directional,
+        intensity: PI,
+        direction: -light_dir(),
+        ..Default::default()
+    };
+    let opts = RenderOptions { dynamic_lights: vec![sun], ..Default::default() };
+    let n = normal_map().1;
+    let want = expected_srgb8([ALBEDO * n.dot(light_dir()).max(0.0); 3], 1.0);
+    let got = centre(&plane(0.0, true), &opts);
+    assert!(diff(got, want) <= 2, "Dot3: got {got:?}, analytic {want:?}");
+    // The failing control: the same light on the flat plane.
+    let flat = centre(&plane(0.0, false), &opts);
+    assert!(diff(flat, want) > 8, "flat {flat:?} should differ from {want:?}");
+    let flat_want = expected_srgb8([ALBEDO * Vec3::Z.dot(light_dir()); 3], 1.0);
+    assert!(diff(flat, flat_want) <= 2, "flat: got {flat:?}, analytic {flat_want:?}");
+}
+
+#[test]
+fn a_directional_lightmap_turns_baked_light_towards_the_mapped_normal() {
+    // One distant light of E⊥ = π: the page holds E = E⊥ (n_g·l), direction l, k = 1.
+    let l = light_dir();
+    let e_geom = PI * l.z;
+    let mut scene = plane(e_geom, true);
+    scene.lightmaps[0].direction = Some(vec![l.extend(1.0).to_array(); 16]);
+    let n = normal_map().1;
+    let want = expected_srgb8([ALBEDO * n.dot(l).max(0.0); 3], 1.0);
+    let opts = RenderOptions::default();
+    let got = centre(&scene, &opts);
+    assert!(diff(got, want) <= 2, "directional: got {got:?}, analytic {want:?}");
+    // The failing control: no directional data, the normal map cannot change baked light.
+    scene.lightmaps[0].direction = None;
+    let flat = centre(&scene, &opts);
+    assert!(diff(flat, want) > 8, "without direction {flat:?} should differ from {want:?}");
+    // Directionality 0 (light from everywhere) keeps the baked value whatever the normal.
+    scene.lightmaps[0].direction = Some(vec![l.extend(0.0).to_array(); 16]);
+    let ambient = centre(&scene, &opts);
+    assert!(diff(ambient, flat) <= 1, "k = 0: {ambient:?} vs {flat:?}");
+}
