@@ -263,3 +263,29 @@ fn line_column_counts_characters() {
     assert_eq!(manifest::line_column(text, 12), (2, 6));
     assert_eq!(manifest::line_column(text, 999), (3, 1));
 }
+
+#[test]
+fn a_manifest_sets_the_sky() {
+    let dir = tempfile::tempdir().unwrap();
+    fixture(dir.path());
+    let write = |body: &str| {
+        let p = dir.path().join("lumel.toml");
+        std::fs::write(&p, format!("scene = \"room.glb\"\n{body}")).unwrap();
+        p
+    };
+    let p = write("sky = [100, 200, 300]\nsky_intensity = 2\n");
+    let scene = load(p.to_str().unwrap()).unwrap();
+    assert_eq!(scene.sky, Some(Sky::Uniform(Vec3::new(200.0, 400.0, 600.0))));
+    let mut map = Lightmap::new(4, 2, LightmapFilter::Nearest);
+    map.texels[3] = [5.0, 6.0, 7.0];
+    hdr::write_exr(&dir.path().join("dusk.exr"), &map).unwrap();
+    let scene = load(write("sky = \"dusk.exr\"\n").to_str().unwrap()).unwrap();
+    match scene.sky {
+        Some(Sky::Map(m)) => assert_eq!((m.width, m.height, m.texels[3]), (4, 2, [5.0, 6.0, 7.0])),
+        other => panic!("{other:?}"),
+    }
+    let e = load(write("\nsky = \"nowhere.hdr\"\n").to_str().unwrap()).unwrap_err().to_string();
+    assert!(e.contains("lumel.toml") && e.contains("line 3") && e.contains("nowhere.hdr"), "{e}");
+    let e = load(write("sky = [1, -2, 3]\n").to_str().unwrap()).unwrap_err().to_string();
+    assert!(e.contains("line 2") && e.contains("non-negative"), "{e}");
+}

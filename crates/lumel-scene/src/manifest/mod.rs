@@ -6,8 +6,8 @@
 use crate::builtin::weathering;
 use crate::gltf_layers::MASK_SOURCES;
 use crate::{
-    validate_layers, LayerMask, LayerOp, LayerStage, Light, LightKind, MaskSource, MaterialLayer, Result,
-    Scene, SceneError, Texture, TextureRef, UvTransform, MAX_LAYERS,
+    validate_layers, EnvironmentMap, LayerMask, LayerOp, LayerStage, Light, LightKind, MaskSource,
+    MaterialLayer, Result, Scene, SceneError, Sky, Texture, TextureRef, UvTransform, MAX_LAYERS,
 };
 use glam::{Vec2, Vec3, Vec4};
 use raw::{MaskTable, RawBake, RawLayer, RawLight, RawManifest, RawMask};
@@ -32,6 +32,8 @@ pub struct Manifest {
     pub lights: Vec<Light>,
     pub materials: Vec<MaterialLayers>,
     pub textures: Vec<Texture>,
+    /// `sky`: replaces the scene's sky (`Some(None)`: `sky = "none"`).
+    pub sky: Option<Option<Sky>>,
 }
 
 /// `[bake]`: each set key overrides the bake flag of the same name the command line left out.
@@ -100,7 +102,16 @@ pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
         let (line, column) = line_column(&text, m.name.span().start);
         materials.push(MaterialLayers { name: m.name.get_ref().clone(), layers, line, column });
     }
-    Ok(Manifest { path: path.to_path_buf(), scene, bake, lights, materials, textures: textures.textures })
+    let sky = r.sky(&raw)?;
+    Ok(Manifest {
+        path: path.to_path_buf(),
+        scene,
+        bake,
+        lights,
+        materials,
+        textures: textures.textures,
+        sky,
+    })
 }
 
 impl Manifest {
@@ -130,6 +141,9 @@ impl Manifest {
             }
         }
         scene.lights.extend(self.lights.iter().cloned());
+        if let Some(sky) = &self.sky {
+            scene.sky = sky.clone();
+        }
         Ok(())
     }
 }
@@ -200,6 +214,40 @@ impl Reader<'_> {
             return Err(self.at(s, &format!("scene \"{spec}\": no such file {}", file.display())));
         }
         Ok(file.to_string_lossy().into_owned())
+    }
+
+    fn sky(&self, raw: &RawManifest) -> Result<Option<Option<Sky>>> {
+        let k = match &raw.sky_intensity {
+            Some(k) if !(k.get_ref().is_finite() && *k.get_ref() >= 0.0) => {
+                return Err(self.at(k, &format!("sky_intensity {} is not a non-negative number", k.get_ref())))
+            }
+            Some(k) => *k.get_ref(),
+            None => 1.0,
+        };
+        let Some(v) = &raw.sky else { return Ok(None) };
+        let sky = match v.get_ref() {
+            toml::Value::String(s) if s == "none" => None,
+            toml::Value::String(s) => {
+                let map = EnvironmentMap::read(&self.dir.join(s), k)
+                    .map_err(|e| self.at(v, &format!("sky \"{s}\": {e}")))?;
+                Some(Sky::Map(map))
+            }
+            toml::Value::Array(a) => {
+                let c: Option<Vec<f32>> = a
+                    .iter()
+                    .map(|x| x.as_float().or(x.as_integer().map(|i| i as f64)))
+                    .map(|x| x.map(|x| x as f32))
+                    .collect();
+                match c {
+                    Some(c) if c.len() == 3 && c.iter().all(|x| x.is_finite() && *x >= 0.0) => {
+                        Some(Sky::Uniform(Vec3::from_slice(&c) * k))
+                    }
+                    _ => return Err(self.at(v, "sky colour must be three non-negative numbers (cd/m²)")),
+                }
+            }
+            _ => return Err(self.at(v, "sky must be \"none\", [r, g, b] or the path of an .hdr/.exr map")),
+        };
+        Ok(Some(sky))
     }
 
     fn bake(&self, b: &RawBake) -> Result<BakeOverrides> {

@@ -8,6 +8,9 @@ use toml::Spanned;
 #[serde(deny_unknown_fields)]
 pub(super) struct RawManifest {
     pub(super) scene: Spanned<String>,
+    /// `"none"`, `[r, g, b]` (cd/m²) or an equirectangular `.hdr`/`.exr` beside the manifest.
+    pub(super) sky: Option<Spanned<toml::Value>>,
+    pub(super) sky_intensity: Option<Spanned<f32>>,
     pub(super) bake: Option<RawBake>,
     #[serde(default)]
     pub(super) lights: Vec<Spanned<RawLight>>,
