@@ -12,7 +12,7 @@ use crate::integrator::lights::DirectLight;
 use crate::integrator::{fill_invalid, Integrator, TexelResult};
 pub use crate::integrator::{AoSettings, Samples};
 use crate::tiles::tiles;
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 use lumel_atlas::Atlas;
 use lumel_scene::{Lightmap, Scene};
 use rayon::prelude::*;
@@ -45,6 +45,9 @@ pub struct BakeSettings {
     /// Filter the Monte Carlo noise of the final pages (world-space, guided by position,
     /// normal, albedo and each texel's variance); `None` keeps them as estimated.
     pub denoise: Option<DenoiseSettings>,
+    /// Bake a directional lightmap too ([`Lightmap::direction`]): per texel the dominant
+    /// direction of the incident light and its directionality, for normal-mapped surfaces.
+    pub directional: bool,
 }
 
 impl Default for BakeSettings {
@@ -61,6 +64,7 @@ impl Default for BakeSettings {
             leak_probes: 4,
             emissive_lights: true,
             denoise: Some(DenoiseSettings::default()),
+            directional: false,
         }
     }
 }
@@ -251,6 +255,19 @@ fn bake_in_pool(
         last = Some(gathered);
     }
     // The AO channel goes through the same filling, denoising and stitching, as grey pages.
+    // Directional pages: Σ luminance · direction of pass 0 and of the last bounce pass (whose
+    // gather holds every bounce), filled like the irradiance, normalised after.
+    let direction_pages = settings.directional.then(|| {
+        let sum = |pi: usize, i: usize| {
+            let bounce = last.as_ref().map_or(Vec4::ZERO, |l: &Vec<Vec<TexelResult>>| l[pi][i].direction);
+            first[pi][i].direction + bounce
+        };
+        let mut vectors = to_pages(atlas, |pi, i| sum(pi, i).truncate().to_array());
+        let mut weights = to_pages(atlas, |pi, i| [sum(pi, i).w; 3]);
+        fill(atlas, &mut vectors, &valid);
+        fill(atlas, &mut weights, &valid);
+        (vectors, weights)
+    });
     let mut ao_pages: Option<Vec<Lightmap>> = settings.ao.map(|_| {
         let mut ao = to_grey(atlas, &first, |r| r.ao);
         fill(atlas, &mut ao, &valid);
@@ -287,8 +304,38 @@ fn bake_in_pool(
             lm.ao = Some(a.texels.iter().map(|t| t[0].clamp(0.0, 1.0)).collect());
         }
     }
+    if let Some((vectors, weights)) = direction_pages {
+        for (pi, lm) in pages.iter_mut().enumerate() {
+            let texels = vectors[pi].texels.iter().zip(&weights[pi].texels);
+            let dirs =
+                texels.enumerate().map(|(i, (v, w))| dominant(Vec3::from(*v), w[0], first[pi][i].normal));
+            lm.direction = Some(dirs.collect());
+        }
+    }
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
+}
+
+/// Pages of `value(page, texel index)`.
+fn to_pages(atlas: &Atlas, value: impl Fn(usize, usize) -> [f32; 3]) -> Vec<Lightmap> {
+    let pages = atlas.pages.iter().enumerate();
+    pages
+        .map(|(pi, p)| {
+            let mut lm = Lightmap::new(p.width, p.height, p.filter);
+            lm.texels.iter_mut().enumerate().for_each(|(i, t)| *t = value(pi, i));
+            lm
+        })
+        .collect()
+}
+
+/// (unit dominant direction, directionality k = |Σ wᵢ lᵢ| / Σ wᵢ) from the weighted sums; a
+/// texel no light reaches gets its normal and k = 0.
+fn dominant(sum: Vec3, weight: f32, normal: Vec3) -> [f32; 4] {
+    let len = sum.length();
+    match sum.try_normalize() {
+        Some(d) if weight > 0.0 => d.extend((len / weight).min(1.0)).to_array(),
+        _ => normal.try_normalize().unwrap_or(Vec3::Z).extend(0.0).to_array(),
+    }
 }
 
 /// One scalar of each texel's result as grey pages.

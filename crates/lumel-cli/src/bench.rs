@@ -106,6 +106,7 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 sky: None,
                 sky_intensity: 1.0,
                 no_denoise: true,
+                directional: false,
                 paper_bake: false,
                 quiet: true,
             };

@@ -97,7 +97,8 @@ impl BakeOptions {
 
     pub fn bake_settings(&self) -> Result<BakeSettings> {
         if self.paper_bake {
-            return Ok(BakeSettings { threads: self.threads, ..BakeSettings::direct_only() });
+            let (threads, directional) = (self.threads, self.directional);
+            return Ok(BakeSettings { threads, directional, ..BakeSettings::direct_only() });
         }
         let d = BakeSettings::default();
         if self.samples == 0 || self.indirect_samples == 0 {
@@ -114,6 +115,7 @@ impl BakeOptions {
             indirect_samples: samples(self.indirect_samples, d.indirect_samples),
             ao: self.ao_distance.map(|distance| AoSettings { distance, ..Default::default() }),
             denoise: if self.no_denoise { None } else { d.denoise.clone() },
+            directional: self.directional,
             ..d
         })
     }

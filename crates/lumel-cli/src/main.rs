@@ -106,6 +106,10 @@ pub struct BakeOptions {
     /// Keep the Monte Carlo noise: no denoising of the baked pages.
     #[arg(long)]
     pub no_denoise: bool,
+    /// Also bake a directional lightmap (dominant light direction and directionality per
+    /// texel, for normal-mapped surfaces).
+    #[arg(long)]
+    pub directional: bool,
     /// The paper's bake: one point per texel, direct light from the scene's lights only (no
     /// emissive surfaces, bounces or denoising); overrides the sampling flags.
     #[arg(long)]

@@ -10,7 +10,7 @@ use crate::bvh::Ray;
 use crate::direct::incidence;
 use crate::geometry::SceneGeometry;
 use crate::surface::SurfacePoint;
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use lumel_scene::{Light, LightKind, Sky};
 
 /// Sample dimensions: 0 is the point within the texel, 1 the bounce direction, then these.
@@ -76,14 +76,21 @@ impl<'a> DirectLight<'a> {
         Self { geo, lights: &scene.lights, emitters, sky: scene.sky.as_ref(), sky_distribution }
     }
 
-    /// Irradiance at `sp` from one sample (`i` of `n`) of every light, and the rays cast.
-    pub fn sample(&self, sp: &SurfacePoint, s: &TexelSampler, i: u32, n: u32) -> (Vec3, u32) {
+    /// Irradiance at `sp` from one sample (`i` of `n`) of every light, its directions (xyz:
+    /// Σ luminance · unit direction towards the light over the contributions, w: Σ luminance)
+    /// and the rays cast.
+    pub fn sample(&self, sp: &SurfacePoint, s: &TexelSampler, i: u32, n: u32) -> (Vec3, Vec4, u32) {
         let mut e = Vec3::ZERO;
+        let mut directions = Vec4::ZERO;
+        let mut add = |e: &mut Vec3, c: Vec3, dir: Vec3| {
+            *e += c;
+            directions += weighted_direction(c, dir);
+        };
         let mut rays = 0;
         for (k, light) in self.lights.iter().enumerate() {
             let u = s.get2(DIM_LIGHTS + k as u32, i, n);
             if let Some((dir, dist, irradiance)) = self.light(light, sp, u) {
-                e += irradiance * self.visible(sp, dir, dist);
+                add(&mut e, irradiance * self.visible(sp, dir, dist), dir);
                 rays += 1;
             }
         }
@@ -96,7 +103,7 @@ impl<'a> DirectLight<'a> {
             if let Some((dir, dist, irradiance, pdf_light)) = self.emitter(sp, pick, u) {
                 let pdf_cos = sp.normal.dot(dir) / std::f32::consts::PI;
                 let w = pdf_light / (pdf_light + pdf_cos);
-                e += irradiance * w * self.visible(sp, dir, dist);
+                add(&mut e, irradiance * w * self.visible(sp, dir, dist), dir);
                 rays += 1;
             }
         }
@@ -109,7 +116,7 @@ impl<'a> DirectLight<'a> {
                 let pdf_cos = cos / std::f32::consts::PI;
                 let w = power_heuristic(pdf_sky, pdf_cos);
                 let l = map.radiance(dir);
-                e += l * (cos * w / pdf_sky) * self.visible(sp, dir, f32::INFINITY);
+                add(&mut e, l * (cos * w / pdf_sky) * self.visible(sp, dir, f32::INFINITY), dir);
                 rays += 1;
             }
         }
@@ -128,7 +135,7 @@ impl<'a> DirectLight<'a> {
                             let pdf_cos = sp.normal.dot(dir) / std::f32::consts::PI;
                             let w = pdf_cos / (pdf_light + pdf_cos);
                             let le = self.geo.shading.emission(hit.mesh, hit.triangle, hit.bary);
-                            e += std::f32::consts::PI * le * w;
+                            add(&mut e, std::f32::consts::PI * le * w, dir);
                         }
                     }
                     None => {
@@ -143,13 +150,13 @@ impl<'a> DirectLight<'a> {
                             },
                             None => Vec3::ZERO,
                         };
-                        e += std::f32::consts::PI * radiance;
+                        add(&mut e, std::f32::consts::PI * radiance, dir);
                     }
                     _ => {}
                 }
             }
         }
-        (e, rays)
+        (e, directions, rays)
     }
 
     /// Transmittance from `sp` along unit `dir` for `dist` (short of the light by ε).
@@ -248,6 +255,12 @@ impl<'a> DirectLight<'a> {
         let pdf = em.pmf[k] / area * d * d / n.dot(-l);
         Some((l, d, e, pdf))
     }
+}
+
+/// One contribution `c` arriving from unit `dir` for a directional lightmap: (lum · dir, lum).
+pub fn weighted_direction(c: Vec3, dir: Vec3) -> Vec4 {
+    let lum = super::luminance(c).max(0.0);
+    (dir * lum).extend(lum)
 }
 
 /// Veach's power heuristic (β = 2): the weight of a sample drawn with density `a` against a

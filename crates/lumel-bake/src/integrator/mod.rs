@@ -18,7 +18,7 @@ pub mod sky;
 use crate::bvh::Ray;
 use crate::geometry::SceneGeometry;
 use crate::surface::SurfacePoint;
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use lights::DirectLight;
 use lumel_atlas::layout::Ownership;
 use lumel_atlas::{Atlas, Page};
@@ -62,6 +62,11 @@ pub struct TexelResult {
     pub ao_variance: f32,
     /// False when the texel's point lies inside geometry: filled from its neighbours.
     pub valid: bool,
+    /// Directions of the contributions, mean per sample: xyz Σ luminance · unit direction
+    /// towards the light, w Σ luminance (directional lightmaps).
+    pub direction: Vec4,
+    /// The texel centre's shading normal (a direction for texels no light reaches).
+    pub normal: Vec3,
     pub rays: u32,
     pub samples: u32,
 }
@@ -86,6 +91,7 @@ fn luminance(c: Vec3) -> f32 {
 #[derive(Default)]
 struct Accumulator {
     sum: Vec3,
+    directions: Vec4,
     sum_lum2: f64,
     n: u32,
 }
@@ -95,6 +101,14 @@ impl Accumulator {
         self.sum += v;
         self.sum_lum2 += (luminance(v) as f64).powi(2);
         self.n += 1;
+    }
+
+    fn mean_directions(&self) -> Vec4 {
+        if self.n == 0 {
+            Vec4::ZERO
+        } else {
+            self.directions / self.n as f32
+        }
     }
 
     fn mean(&self) -> Vec3 {
@@ -168,12 +182,15 @@ impl<'a> Integrator<'a> {
                 i += 1;
                 out.rays += 1;
                 let Some(sp) = sp else { continue };
-                let (e, rays) = self.direct.sample(&sp, &s, i - 1, n);
+                let (e, directions, rays) = self.direct.sample(&sp, &s, i - 1, n);
                 acc.add(e);
+                acc.directions += directions;
                 out.rays += rays;
             }
             if acc.n == 0 && i >= self.direct_samples.max.max(n) {
-                acc.add(self.direct.sample(&centre, &s, 0, 1).0);
+                let (e, directions, _) = self.direct.sample(&centre, &s, 0, 1);
+                acc.add(e);
+                acc.directions += directions;
             }
             if acc.converged(&self.direct_samples) || i >= self.direct_samples.max.max(n) {
                 break;
@@ -184,6 +201,8 @@ impl<'a> Integrator<'a> {
         }
         out.irradiance = acc.mean();
         out.variance = acc.variance();
+        out.direction = acc.mean_directions();
+        out.normal = centre.normal;
         out.samples = acc.n;
         Some(out)
     }
@@ -281,6 +300,7 @@ impl<'a> Integrator<'a> {
                     _ => Vec3::ZERO,
                 };
                 acc.add(e);
+                acc.directions += lights::weighted_direction(e, dir);
             }
             if acc.converged(&self.indirect_samples) || i >= self.indirect_samples.max.max(n) {
                 break;
@@ -288,6 +308,8 @@ impl<'a> Integrator<'a> {
         }
         out.irradiance = acc.mean();
         out.variance = acc.variance();
+        out.direction = acc.mean_directions();
+        out.normal = centre.normal;
         out.samples = acc.n;
         Some(out)
     }
