@@ -3,7 +3,10 @@
 //!
 //! Each lightmap page travels twice: as an 8-bit PNG + intensity inside the .glb (what any
 //! MOZ_lightmap viewer shows) and as an exact float EXR beside it, named in the material's
-//! extras so [`crate::gltf_import`] reads the HDR values back unchanged.
+//! extras so [`crate::gltf_import`] reads the HDR values back unchanged. A directional page
+//! ([`crate::Lightmap::direction`]) travels the same way: an RGBA f32 EXR (RGB the unit
+//! direction, A the directionality k) and an RGBA8 PNG (RGB = d·½ + ½, A = k), both named in
+//! the material's `extras.lumel_lightmap_direction` = `{uri, index, texCoord: 1}`.
 
 use crate::{
     atomic, gltf_layers, hdr, AlphaMode, LightKind, Lightmap, LightmapFilter, Result, Scene, SceneError, Sky,
@@ -32,8 +35,9 @@ pub struct ExportReport {
     pub files: Vec<PathBuf>,
 }
 
-/// Writes `scene` as one .glb plus one `<stem>.lightmap<i>.exr` per lightmap page beside it (and
-/// `<stem>.sky.exr` for an environment-map sky). The EXR files are written before the .glb, so a .glb on disk never names missing pages.
+/// Writes `scene` as one .glb plus one `<stem>.lightmap<i>.exr` per lightmap page beside it (a
+/// `<stem>.lightmap<i>.dir.exr` for a page with a directional lightmap, and `<stem>.sky.exr` for
+/// an environment-map sky). The EXR files are written before the .glb, so a .glb on disk never names missing pages.
 pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
     validate(scene, path)?;
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
@@ -52,6 +56,7 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
     let mut page_textures = Vec::new();
     let mut page_ao = Vec::new();
     let mut page_intensity = Vec::new();
+    let mut page_direction = Vec::new();
     let mut exr_files = Vec::new();
     for (i, lm) in scene.lightmaps.iter().enumerate() {
         let (png, intensity) = hdr::encode_lightmap_png(lm);
@@ -74,6 +79,21 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         let name = format!("{stem}.lightmap{i}.exr");
         hdr::write_exr(&dir.join(&name), lm)?;
         exr_files.push(name);
+        // The directional lightmap: exact RGBA EXR beside the .glb, RGBA8 PNG inside it.
+        let direction = match hdr::direction_rgba8(lm) {
+            Some(rgba) => {
+                let png = encode_png(&rgba, lm.width, lm.height, ExtendedColorType::Rgba8).map_err(|e| {
+                    SceneError::invalid(path, format!("lightmap {i} direction: cannot encode PNG: {e}"))
+                })?;
+                let texture = b.push_texture(&png, &format!("lightmap{i}.dir"), sampler);
+                let name = format!("{stem}.lightmap{i}.dir.exr");
+                hdr::write_direction_exr(&dir.join(&name), lm)?;
+                exr_files.push(name.clone());
+                Some(json!({ "uri": uri_encode(&name), "index": texture, "texCoord": 1 }))
+            }
+            None => None,
+        };
+        page_direction.push(direction);
     }
 
     let mut materials = Vec::new();
@@ -136,6 +156,9 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
                 "lumel_lightmap_hdr": uri_encode(&exr_files[lr.page]),
                 "lumel_lightmap_filter": filter,
             });
+            if let Some(d) = &page_direction[lr.page] {
+                mat["extras"]["lumel_lightmap_direction"] = d.clone();
+            }
         }
         if !extensions.is_empty() {
             mat["extensions"] = Value::Object(extensions);
@@ -502,6 +525,19 @@ fn validate(scene: &Scene, path: &Path) -> Result<()> {
                 lm.height,
                 lm.texels.len()
             ));
+        }
+        match &lm.direction {
+            Some(d) if d.len() != lm.texels.len() => {
+                return bad(format!(
+                    "lightmap {i}: direction page holds {} texels, not {}",
+                    d.len(),
+                    lm.texels.len()
+                ))
+            }
+            Some(d) if !d.iter().flatten().all(|c| c.is_finite()) => {
+                return bad(format!("lightmap {i}: direction page has a non-finite texel"))
+            }
+            _ => {}
         }
     }
     Ok(())

@@ -192,3 +192,93 @@ fn rgb8_png(lm: &Lightmap, scale: impl Fn(f32) -> f32) -> Vec<u8> {
         Err(_) => Vec::new(),
     }
 }
+
+/// Writes a page's directional lightmap ([`Lightmap::direction`]) as an RGBA 32-bit float
+/// OpenEXR file: RGB the unit dominant direction (world space), A the directionality k.
+pub fn write_direction_exr(path: &Path, lm: &Lightmap) -> Result<()> {
+    use exr::prelude::{Encoding, Image, SpecificChannels, Vec2, WritableImage};
+    let dir = checked_direction(path, lm)?;
+    let w = lm.width as usize;
+    let channels = SpecificChannels::rgba(|Vec2(x, y): Vec2<usize>| {
+        let d = dir[y * w + x];
+        (d[0], d[1], d[2], d[3])
+    });
+    let image = Image::from_encoded_channels((w, lm.height as usize), Encoding::SMALL_LOSSLESS, channels);
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    image
+        .write()
+        .to_buffered(&mut bytes)
+        .map_err(|e| SceneError::invalid(path, format!("cannot encode direction EXR: {e}")))?;
+    atomic::write(path, bytes.get_ref()).map_err(|e| SceneError::io(path, e))
+}
+
+/// The page's direction texels, if it has them and they fit the page.
+fn checked_direction<'a>(path: &Path, lm: &'a Lightmap) -> Result<&'a [[f32; 4]]> {
+    check_page(path, lm)?;
+    match &lm.direction {
+        Some(d) if d.len() == lm.texels.len() => Ok(d),
+        Some(d) => Err(SceneError::invalid(
+            path,
+            format!("lightmap is {}x{} but its direction page holds {} texels", lm.width, lm.height, d.len()),
+        )),
+        None => Err(SceneError::invalid(path, "lightmap has no direction page")),
+    }
+}
+
+/// Decodes a direction EXR (RGBA; A = 1 when absent): (width, height, texels). The error is a
+/// message without the file name.
+pub(crate) fn decode_direction_exr(bytes: &[u8]) -> std::result::Result<(u32, u32, Vec<[f32; 4]>), String> {
+    use exr::prelude::{read, ReadChannels, ReadLayers};
+    type Page = (usize, usize, Vec<[f32; 4]>);
+    let image = read()
+        .no_deep_data()
+        .largest_resolution_level()
+        .rgba_channels(
+            |size, _| {
+                let n = size.width().checked_mul(size.height()).filter(|&n| n <= MAX_TEXELS);
+                (size.width(), size.height(), vec![[0.0; 4]; n.unwrap_or(0)])
+            },
+            |page: &mut Page, pos, (r, g, b, a): (f32, f32, f32, f32)| {
+                if let Some(t) = page.2.get_mut(pos.y() * page.0 + pos.x()) {
+                    *t = [r, g, b, a];
+                }
+            },
+        )
+        .first_valid_layer()
+        .all_attributes()
+        .from_buffered(std::io::Cursor::new(bytes))
+        .map_err(|e| format!("cannot decode EXR: {e}"))?;
+    let (w, h, texels) = image.layer_data.channel_data.pixels;
+    if texels.is_empty() || texels.len() != w * h {
+        return Err(format!("EXR page {w}x{h} is empty or too large"));
+    }
+    if let Some(t) = texels.iter().find(|t| !t.iter().all(|c| c.is_finite())) {
+        return Err(format!("EXR holds a non-finite texel {t:?}"));
+    }
+    Ok((w as u32, h as u32, texels))
+}
+
+/// The direction page as linear RGBA8 (what viewers sample): RGB = direction · ½ + ½,
+/// A = k; `None` when the page has none.
+pub fn direction_rgba8(lm: &Lightmap) -> Option<Vec<u8>> {
+    let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
+    let dir = lm.direction.as_ref()?;
+    Some(
+        dir.iter()
+            .flat_map(|d| {
+                [byte(d[0] * 0.5 + 0.5), byte(d[1] * 0.5 + 0.5), byte(d[2] * 0.5 + 0.5), byte(d[3])]
+            })
+            .collect(),
+    )
+}
+
+/// Inverse of [`direction_rgba8`]: directions renormalised (a zero one is +Z), k = A / 255.
+pub fn decode_direction_rgba8(rgba8: &[u8]) -> Vec<[f32; 4]> {
+    rgba8
+        .chunks_exact(4)
+        .map(|p| {
+            let d = glam::Vec3::from([p[0], p[1], p[2]].map(|b| b as f32 / 255.0 * 2.0 - 1.0));
+            d.try_normalize().unwrap_or(glam::Vec3::Z).extend(p[3] as f32 / 255.0).to_array()
+        })
+        .collect()
+}

@@ -257,18 +257,54 @@ impl<'a> MaterialImporter<'a> {
                     scene.lightmaps.len() - 1
                 }
             };
+            self.direction(scene, index, page)?;
             // The exporter folded the page's PNG scale into `intensity`; undo it.
             let scale = hdr::page_intensity(&scene.lightmaps[page]);
             return Ok(Some(LightmapRef { page, intensity: intensity / scale }));
         }
         let key = PageKey::Png(texture, intensity.to_bits(), bilinear);
-        if let Some(&page) = self.pages.get(&key) {
-            return Ok(Some(LightmapRef { page, intensity: 1.0 }));
+        let page = match self.pages.get(&key) {
+            Some(&page) => page,
+            None => {
+                let rgba = self.image(&gltf_texture.source())?;
+                let (w, h) = (rgba.width(), rgba.height());
+                let lm = hdr::decode_lightmap_rgba8(w, h, rgba.as_raw(), intensity, filter);
+                scene.lightmaps.push(lm);
+                self.pages.insert(key, scene.lightmaps.len() - 1);
+                scene.lightmaps.len() - 1
+            }
+        };
+        self.direction(scene, index, page)?;
+        Ok(Some(LightmapRef { page, intensity: 1.0 }))
+    }
+
+    /// The directional lightmap of material `index`'s page, from `extras.lumel_lightmap_direction`:
+    /// its EXR (exact) when it names one, else its 8-bit texture.
+    fn direction(&mut self, scene: &mut Scene, index: usize, page: usize) -> Result<()> {
+        let d = &self.json["materials"][index]["extras"]["lumel_lightmap_direction"];
+        if d.is_null() || scene.lightmaps[page].direction.is_some() {
+            return Ok(());
         }
-        let rgba = self.image(&gltf_texture.source())?;
-        let lm = hdr::decode_lightmap_rgba8(rgba.width(), rgba.height(), rgba.as_raw(), intensity, filter);
-        scene.lightmaps.push(lm);
-        self.pages.insert(key, scene.lightmaps.len() - 1);
-        Ok(Some(LightmapRef { page: scene.lightmaps.len() - 1, intensity: 1.0 }))
+        let what = format!("material {index} extras.lumel_lightmap_direction");
+        let (w, h, texels) = if let Some(uri) = d["uri"].as_str() {
+            let file = self.dir.join(percent_decode(uri));
+            let bytes =
+                std::fs::read(&file).map_err(|e| self.bad(format!("{what}: cannot read \"{uri}\": {e}")))?;
+            hdr::decode_direction_exr(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?
+        } else if let Some(texture) = d["index"].as_u64() {
+            let Some(t) = self.doc.textures().nth(texture as usize) else {
+                return Err(self.bad(format!("{what}: texture {texture} is out of range")));
+            };
+            let rgba = self.image(&t.source())?;
+            (rgba.width(), rgba.height(), hdr::decode_direction_rgba8(rgba.as_raw()))
+        } else {
+            return Err(self.bad(format!("{what} has neither \"uri\" nor \"index\"")));
+        };
+        let lm = &mut scene.lightmaps[page];
+        if (w, h) != (lm.width, lm.height) {
+            return Err(self.bad(format!("{what} is {w}x{h} but the lightmap is {}x{}", lm.width, lm.height)));
+        }
+        lm.direction = Some(texels);
+        Ok(())
     }
 }

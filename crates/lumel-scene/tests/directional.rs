@@ -1,0 +1,108 @@
+//! Directional lightmap pages through glTF export and import.
+
+mod common;
+
+use glam::{Vec2, Vec3, Vec4};
+use lumel_scene::gltf_export::write_glb;
+use lumel_scene::*;
+
+fn scene() -> Scene {
+    let mut lm = Lightmap::new(4, 2, LightmapFilter::Bilinear);
+    lm.texels.iter_mut().enumerate().for_each(|(i, t)| *t = [i as f32, 2.0, 0.5]);
+    lm.direction = Some(
+        (0..8)
+            .map(|i| {
+                let d = Vec3::new(i as f32 - 3.0, 1.0 + 0.37 * i as f32, 0.1).normalize();
+                d.extend(i as f32 / 7.0).to_array()
+            })
+            .collect(),
+    );
+    Scene {
+        meshes: vec![Mesh {
+            name: "floor".into(),
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, -1.0)],
+            normals: vec![Vec3::Y; 3],
+            uv0: vec![Vec2::ZERO; 3],
+            uv1: Some(vec![Vec2::new(0.1, 0.1), Vec2::new(0.9, 0.1), Vec2::new(0.9, 0.9)]),
+            indices: vec![0, 1, 2],
+            ..Default::default()
+        }],
+        materials: vec![Material {
+            lightmap: Some(LightmapRef { page: 0, intensity: 1.0 }),
+            ..Default::default()
+        }],
+        lightmaps: vec![lm],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn direction_pages_round_trip_exactly() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("d.glb");
+    let s = scene();
+    let report = write_glb(&s, &path).unwrap();
+    let exr = dir.path().join("d.lightmap0.dir.exr");
+    assert!(report.files.contains(&exr), "{:?}", report.files);
+    let back = gltf_import::load(&path).unwrap();
+    assert_eq!(back.lightmaps.len(), 1);
+    assert_eq!(back.lightmaps[0].direction, s.lightmaps[0].direction);
+
+    // The extras name both the EXR and the PNG inside the .glb.
+    let glb = std::fs::read(&path).unwrap();
+    let len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    let json: serde_json::Value = serde_json::from_slice(&glb[20..20 + len]).unwrap();
+    let extras = &json["materials"][0]["extras"]["lumel_lightmap_direction"];
+    assert_eq!(extras["uri"], "d.lightmap0.dir.exr");
+    assert_eq!(extras["texCoord"], 1);
+    let texture = extras["index"].as_u64().unwrap() as usize;
+    assert_eq!(json["textures"][texture]["name"], "lightmap0.dir");
+
+    // Without the EXR's uri the 8-bit texture in the .glb is read.
+    let mut stripped = json.clone();
+    stripped["materials"][0]["extras"]["lumel_lightmap_direction"].as_object_mut().unwrap().remove("uri");
+    let png_path = dir.path().join("png.glb");
+    std::fs::write(&png_path, common::glb_bytes(&stripped, &glb[20 + len + 8..])).unwrap();
+    let png = gltf_import::load(&png_path).unwrap();
+    let pairs =
+        png.lightmaps[0].direction.as_ref().unwrap().iter().zip(s.lightmaps[0].direction.as_ref().unwrap());
+    for (a, b) in pairs {
+        assert!((Vec4::from(*a) - Vec4::from(*b)).abs().max_element() < 0.01, "{a:?} vs {b:?}");
+    }
+
+    // A missing direction file is an error naming the .glb.
+    std::fs::remove_file(&exr).unwrap();
+    let text = gltf_import::load(&path).unwrap_err().to_string();
+    assert!(text.contains("d.glb") && text.contains("lumel_lightmap_direction"), "{text}");
+
+    // Without direction, no file and no extras.
+    let mut plain = scene();
+    plain.lightmaps[0].direction = None;
+    let report = write_glb(&plain, &path).unwrap();
+    assert_eq!(report.files.len(), 2);
+    assert!(gltf_import::load(&path).unwrap().lightmaps[0].direction.is_none());
+}
+
+#[test]
+fn direction_png_encoding_is_close() {
+    let lm = &scene().lightmaps[0];
+    let bytes = hdr::direction_rgba8(lm).unwrap();
+    assert_eq!(bytes.len(), 4 * 8);
+    for (a, b) in lm.direction.as_ref().unwrap().iter().zip(hdr::decode_direction_rgba8(&bytes)) {
+        let (a, b) = (Vec4::from(*a), Vec4::from(b));
+        assert!((a - b).abs().max_element() < 0.01, "{a} vs {b}");
+    }
+}
+
+#[test]
+fn malformed_direction_pages_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("bad.glb");
+    let mut s = scene();
+    s.lightmaps[0].direction.as_mut().unwrap().pop();
+    let text = write_glb(&s, &path).unwrap_err().to_string();
+    assert!(text.contains("bad.glb") && text.contains("direction"), "{text}");
+    let mut s = scene();
+    s.lightmaps[0].direction.as_mut().unwrap()[3][1] = f32::NAN;
+    assert!(write_glb(&s, &path).is_err());
+}
