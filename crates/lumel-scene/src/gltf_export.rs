@@ -31,7 +31,8 @@ const GENERATOR: &str = concat!("lumel-scene ", env!("CARGO_PKG_VERSION"));
 pub struct ExportReport {
     /// Bytes written over all files.
     pub bytes: u64,
-    /// The .glb first, then the EXR files (lightmap pages, then the sky map if any).
+    /// The .glb first, then the EXR files (lightmap pages, their direction pages, then the sky
+    /// map if any).
     pub files: Vec<PathBuf>,
 }
 
@@ -57,6 +58,7 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
     let mut page_ao = Vec::new();
     let mut page_intensity = Vec::new();
     let mut page_direction = Vec::new();
+    let mut direction_files = Vec::new();
     let mut exr_files = Vec::new();
     for (i, lm) in scene.lightmaps.iter().enumerate() {
         let (png, intensity) = hdr::encode_lightmap_png(lm);
@@ -88,13 +90,15 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
                 let texture = b.push_texture(&png, &format!("lightmap{i}.dir"), sampler);
                 let name = format!("{stem}.lightmap{i}.dir.exr");
                 hdr::write_direction_exr(&dir.join(&name), lm)?;
-                exr_files.push(name.clone());
+                direction_files.push(name.clone());
                 Some(json!({ "uri": uri_encode(&name), "index": texture, "texCoord": 1 }))
             }
             None => None,
         };
         page_direction.push(direction);
     }
+    // After the pages, so `exr_files[page]` is the page's EXR.
+    exr_files.extend(direction_files);
 
     let mut materials = Vec::new();
     for m in &scene.materials {

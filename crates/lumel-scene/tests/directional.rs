@@ -6,34 +6,41 @@ use glam::{Vec2, Vec3, Vec4};
 use lumel_scene::gltf_export::write_glb;
 use lumel_scene::*;
 
+/// Two pages of different sizes, each with a direction page, for two materials.
 fn scene() -> Scene {
-    let mut lm = Lightmap::new(4, 2, LightmapFilter::Bilinear);
+    let mut small = page(2, 3, 0.5);
+    small.filter = LightmapFilter::Nearest;
+    let floor = Mesh {
+        name: "floor".into(),
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, -1.0)],
+        normals: vec![Vec3::Y; 3],
+        uv0: vec![Vec2::ZERO; 3],
+        uv1: Some(vec![Vec2::new(0.1, 0.1), Vec2::new(0.9, 0.1), Vec2::new(0.9, 0.9)]),
+        indices: vec![0, 1, 2],
+        ..Default::default()
+    };
+    let lit = |page| Material { lightmap: Some(LightmapRef { page, intensity: 1.0 }), ..Default::default() };
+    Scene {
+        meshes: vec![floor.clone(), Mesh { material: 1, ..floor }],
+        materials: vec![lit(0), lit(1)],
+        lightmaps: vec![page(4, 2, 0.1), small],
+        ..Default::default()
+    }
+}
+
+fn page(w: u32, h: u32, z: f32) -> Lightmap {
+    let n = (w * h) as usize;
+    let mut lm = Lightmap::new(w, h, LightmapFilter::Bilinear);
     lm.texels.iter_mut().enumerate().for_each(|(i, t)| *t = [i as f32, 2.0, 0.5]);
     lm.direction = Some(
-        (0..8)
+        (0..n)
             .map(|i| {
-                let d = Vec3::new(i as f32 - 3.0, 1.0 + 0.37 * i as f32, 0.1).normalize();
-                d.extend(i as f32 / 7.0).to_array()
+                let d = Vec3::new(i as f32 - 3.0, 1.0 + 0.37 * i as f32, z).normalize();
+                d.extend(i as f32 / (n - 1) as f32).to_array()
             })
             .collect(),
     );
-    Scene {
-        meshes: vec![Mesh {
-            name: "floor".into(),
-            positions: vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 0.0, -1.0)],
-            normals: vec![Vec3::Y; 3],
-            uv0: vec![Vec2::ZERO; 3],
-            uv1: Some(vec![Vec2::new(0.1, 0.1), Vec2::new(0.9, 0.1), Vec2::new(0.9, 0.9)]),
-            indices: vec![0, 1, 2],
-            ..Default::default()
-        }],
-        materials: vec![Material {
-            lightmap: Some(LightmapRef { page: 0, intensity: 1.0 }),
-            ..Default::default()
-        }],
-        lightmaps: vec![lm],
-        ..Default::default()
-    }
+    lm
 }
 
 #[test]
@@ -43,10 +50,17 @@ fn direction_pages_round_trip_exactly() {
     let s = scene();
     let report = write_glb(&s, &path).unwrap();
     let exr = dir.path().join("d.lightmap0.dir.exr");
-    assert!(report.files.contains(&exr), "{:?}", report.files);
+    let names: Vec<_> = report.files.iter().map(|f| f.file_name().unwrap().to_str().unwrap()).collect();
+    let want = ["d.glb", "d.lightmap0.exr", "d.lightmap1.exr", "d.lightmap0.dir.exr", "d.lightmap1.dir.exr"];
+    assert_eq!(names, want);
     let back = gltf_import::load(&path).unwrap();
-    assert_eq!(back.lightmaps.len(), 1);
-    assert_eq!(back.lightmaps[0].direction, s.lightmaps[0].direction);
+    assert_eq!(back.lightmaps.len(), 2);
+    for (m, original) in back.materials.iter().zip(&s.materials) {
+        let (a, b) =
+            (&back.lightmaps[m.lightmap.unwrap().page], &s.lightmaps[original.lightmap.unwrap().page]);
+        assert_eq!((a.width, a.height, &a.texels), (b.width, b.height, &b.texels));
+        assert_eq!(a.direction, b.direction);
+    }
 
     // The extras name both the EXR and the PNG inside the .glb.
     let glb = std::fs::read(&path).unwrap();
@@ -60,7 +74,9 @@ fn direction_pages_round_trip_exactly() {
 
     // Without the EXR's uri the 8-bit texture in the .glb is read.
     let mut stripped = json.clone();
-    stripped["materials"][0]["extras"]["lumel_lightmap_direction"].as_object_mut().unwrap().remove("uri");
+    for m in stripped["materials"].as_array_mut().unwrap() {
+        m["extras"]["lumel_lightmap_direction"].as_object_mut().unwrap().remove("uri");
+    }
     let png_path = dir.path().join("png.glb");
     std::fs::write(&png_path, common::glb_bytes(&stripped, &glb[20 + len + 8..])).unwrap();
     let png = gltf_import::load(&png_path).unwrap();
@@ -77,9 +93,9 @@ fn direction_pages_round_trip_exactly() {
 
     // Without direction, no file and no extras.
     let mut plain = scene();
-    plain.lightmaps[0].direction = None;
+    plain.lightmaps.iter_mut().for_each(|l| l.direction = None);
     let report = write_glb(&plain, &path).unwrap();
-    assert_eq!(report.files.len(), 2);
+    assert_eq!(report.files.len(), 3);
     assert!(gltf_import::load(&path).unwrap().lightmaps[0].direction.is_none());
 }
 
@@ -87,7 +103,7 @@ fn direction_pages_round_trip_exactly() {
 fn direction_png_encoding_is_close() {
     let lm = &scene().lightmaps[0];
     let bytes = hdr::direction_rgba8(lm).unwrap();
-    assert_eq!(bytes.len(), 4 * 8);
+    assert_eq!(bytes.len(), 4 * lm.texels.len());
     for (a, b) in lm.direction.as_ref().unwrap().iter().zip(hdr::decode_direction_rgba8(&bytes)) {
         let (a, b) = (Vec4::from(*a), Vec4::from(b));
         assert!((a - b).abs().max_element() < 0.01, "{a} vs {b}");
