@@ -257,7 +257,13 @@ fn bake_in_pool(
     // The AO channel goes through the same filling, denoising and stitching, as grey pages.
     // Directional pages: Σ luminance · direction of pass 0 and of the last bounce pass (whose
     // gather holds every bounce), filled like the irradiance, normalised after.
-    let direction_pages = settings.directional.then(|| {
+    // Pages whose material asks for a directional lightmap (every page with `directional`).
+    let directional: Vec<bool> = atlas
+        .pages
+        .iter()
+        .map(|p| settings.directional || scene.materials[scene.meshes[p.batch].material].directional_lightmap)
+        .collect();
+    let direction_pages = directional.iter().any(|d| *d).then(|| {
         let sum = |pi: usize, i: usize| {
             let bounce = last.as_ref().map_or(Vec4::ZERO, |l: &Vec<Vec<TexelResult>>| l[pi][i].direction);
             first[pi][i].direction + bounce
@@ -305,7 +311,7 @@ fn bake_in_pool(
         }
     }
     if let Some((vectors, weights)) = direction_pages {
-        for (pi, lm) in pages.iter_mut().enumerate() {
+        for (pi, lm) in pages.iter_mut().enumerate().filter(|(pi, _)| directional[*pi]) {
             let texels = vectors[pi].texels.iter().zip(&weights[pi].texels);
             let dirs =
                 texels.enumerate().map(|(i, (v, w))| dominant(Vec3::from(*v), w[0], first[pi][i].normal));

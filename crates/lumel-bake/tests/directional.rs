@@ -178,3 +178,34 @@ fn directional_bakes_are_identical_with_one_and_two_threads() {
     let plain = bake(&atlas, &BakeSettings::default(), &|_, _| {}).unwrap().0;
     assert!(plain.iter().all(|l| l.direction.is_none()));
 }
+
+#[test]
+fn a_material_can_ask_for_its_own_directional_page() {
+    // Two planes, two materials: only the one whose material asks gets a direction page.
+    let mut other = plane(1.0, 2, 0.0, 1);
+    other.positions.iter_mut().for_each(|p| p.x += 3.0);
+    let scene = Scene {
+        meshes: vec![plane(1.0, 2, 0.0, 0), other],
+        materials: vec![
+            Material { name: "bumpy".into(), directional_lightmap: true, ..Default::default() },
+            Material { name: "flat".into(), ..Default::default() },
+        ],
+        lights: vec![sun(at(40.0), 1000.0)],
+        ..Default::default()
+    };
+    let atlas =
+        layout(&scene, &AtlasSettings::Charts(ChartSettings { texel_size: Some(0.1), ..Default::default() }))
+            .unwrap();
+    let (pages, _) = bake(&atlas, &BakeSettings { bounces: 0, ..Default::default() }, &|_, _| {}).unwrap();
+    let by_material: Vec<(String, bool)> = atlas
+        .pages
+        .iter()
+        .zip(&pages)
+        .map(|(p, lm)| {
+            let m = &atlas.scene.materials[atlas.scene.meshes[p.batch].material];
+            (m.name.clone(), lm.direction.is_some())
+        })
+        .collect();
+    assert!(by_material.iter().all(|(name, has)| *has == (name == "bumpy")), "{by_material:?}");
+    assert!(by_material.iter().any(|(_, has)| *has), "{by_material:?}");
+}

@@ -164,6 +164,12 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
                 mat["extras"]["lumel_lightmap_direction"] = d.clone();
             }
         }
+        if m.directional_lightmap {
+            if mat["extras"].is_null() {
+                mat["extras"] = json!({});
+            }
+            mat["extras"]["lumel_directional_lightmap"] = json!(true);
+        }
         if !extensions.is_empty() {
             mat["extensions"] = Value::Object(extensions);
         }

@@ -130,6 +130,10 @@ pub struct Material {
     pub emissive: Vec3,
     pub emissive_texture: Option<TextureRef>,
     pub lightmap: Option<LightmapRef>,
+    /// Bake a directional lightmap for this material's page (glTF `extras.lumel_directional_lightmap`,
+    /// manifest `directional_lightmap`), so its normal map responds to baked light; `lumel bake
+    /// --directional` does it for every page.
+    pub directional_lightmap: bool,
     /// Texture stages applied to the albedo or the lit colour, in order (see [`crate::layers`]).
     pub layers: Vec<MaterialLayer>,
 }
@@ -146,6 +150,7 @@ impl Default for Material {
             emissive: Vec3::ZERO,
             emissive_texture: None,
             lightmap: None,
+            directional_lightmap: false,
             layers: Vec::new(),
         }
     }

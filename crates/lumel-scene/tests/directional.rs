@@ -122,3 +122,21 @@ fn malformed_direction_pages_are_refused() {
     s.lightmaps[0].direction.as_mut().unwrap()[3][1] = f32::NAN;
     assert!(write_glb(&s, &path).is_err());
 }
+
+#[test]
+fn the_per_material_choice_round_trips_and_a_bad_one_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = scene();
+    s.materials[1].directional_lightmap = true;
+    s.materials.push(Material { name: "unlit".into(), directional_lightmap: true, ..Default::default() });
+    let path = dir.path().join("d.glb");
+    write_glb(&s, &path).unwrap();
+    let back = gltf_import::load(&path).unwrap();
+    let flags: Vec<bool> = back.materials.iter().map(|m| m.directional_lightmap).collect();
+    assert_eq!(flags, [false, true, true]);
+    let json = r#"{"asset":{"version":"2.0"},"materials":[{"extras":{"lumel_directional_lightmap":"yes"}}]}"#;
+    let bad = dir.path().join("bad.gltf");
+    std::fs::write(&bad, json).unwrap();
+    let e = gltf_import::load(&bad).unwrap_err().to_string();
+    assert!(e.contains("bad.gltf") && e.contains("lumel_directional_lightmap"), "{e}");
+}

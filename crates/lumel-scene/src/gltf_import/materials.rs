@@ -98,6 +98,16 @@ impl<'a> MaterialImporter<'a> {
         }
         let name = m.name().map_or_else(|| format!("material{index}"), str::to_string);
         let layers = self.layers(scene, index, &name)?;
+        let directional_lightmap =
+            match &self.json["materials"][index]["extras"]["lumel_directional_lightmap"] {
+                serde_json::Value::Null => false,
+                serde_json::Value::Bool(b) => *b,
+                other => {
+                    return Err(self.bad(format!(
+                        "material {index} extras.lumel_directional_lightmap {other} is not true or false"
+                    )))
+                }
+            };
         Ok(Material {
             name,
             base_color: Vec4::from(pbr.base_color_factor()),
@@ -108,6 +118,7 @@ impl<'a> MaterialImporter<'a> {
             emissive,
             emissive_texture,
             lightmap,
+            directional_lightmap,
             layers,
         })
     }

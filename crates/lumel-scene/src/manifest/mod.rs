@@ -70,6 +70,8 @@ impl AtlasLayout {
 pub struct MaterialLayers {
     pub name: String,
     pub layers: Vec<MaterialLayer>,
+    /// `directional_lightmap`: when set, replaces the material's own choice.
+    pub directional_lightmap: Option<bool>,
     /// Where the entry's `name` stands in the manifest (1-based).
     pub line: usize,
     pub column: usize,
@@ -100,7 +102,14 @@ pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
         }
         let layers = m.layers.iter().map(|l| r.layer(l, &mut textures)).collect::<Result<Vec<_>>>()?;
         let (line, column) = line_column(&text, m.name.span().start);
-        materials.push(MaterialLayers { name: m.name.get_ref().clone(), layers, line, column });
+        let directional_lightmap = m.directional_lightmap;
+        materials.push(MaterialLayers {
+            name: m.name.get_ref().clone(),
+            layers,
+            directional_lightmap,
+            line,
+            column,
+        });
     }
     let sky = r.sky(&raw)?;
     Ok(Manifest {
@@ -136,6 +145,9 @@ impl Manifest {
             let shifted = m.layers.iter().map(|l| shift_textures(l, offset));
             for mat in scene.materials.iter_mut().filter(|s| s.name == m.name) {
                 mat.layers.extend(shifted.clone());
+                if let Some(d) = m.directional_lightmap {
+                    mat.directional_lightmap = d;
+                }
                 validate_layers(&mat.layers, scene.textures.len())
                     .map_err(|e| at(m, format!("material \"{}\": {e}", m.name)))?;
             }

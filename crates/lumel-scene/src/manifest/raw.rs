@@ -54,6 +54,7 @@ pub(super) struct RawLight {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawMaterial {
     pub(super) name: Spanned<String>,
+    pub(super) directional_lightmap: Option<bool>,
     #[serde(default)]
     pub(super) layers: Vec<Spanned<RawLayer>>,
 }
