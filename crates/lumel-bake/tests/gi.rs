@@ -122,17 +122,21 @@ fn rectangle_light_over_a_plane_matches_its_form_factor() {
     assert!(worst < 0.01, "worst relative error {worst}");
 }
 
+/// Floor y = 0, x ∈ [0, 2]; a wall at x = 0 rising 2 m.
+fn floor_beside_a_wall() -> Scene {
+    let floor = plane(1.0, 4, 0.0, 0);
+    let floor =
+        Mesh { positions: floor.positions.iter().map(|p| *p + Vec3::new(1.0, 0.0, 0.0)).collect(), ..floor };
+    let wall = cuboid(Vec3::new(-0.1, 0.0, -1.5), Vec3::new(0.0, 2.0, 1.5), 0);
+    Scene { meshes: vec![floor, wall], materials: vec![grey(0.5, 0.0)], ..Default::default() }
+}
+
 #[test]
 fn ao_beside_a_wall_matches_the_occluded_disk_fraction() {
     // Floor y = 0, x ∈ [0, 2]; a wall at x = 0 rising 2 m. For AO distance D, a floor point at
     // distance x from the wall sees it within D for directions with ω_x < −x/D: projected on
     // the disk (cosine weighting), the segment beyond c = x/D, of area (acos c − c√(1−c²)).
-    let floor = plane(1.0, 4, 0.0, 0);
-    let floor =
-        Mesh { positions: floor.positions.iter().map(|p| *p + Vec3::new(1.0, 0.0, 0.0)).collect(), ..floor };
-    let wall = cuboid(Vec3::new(-0.1, 0.0, -1.5), Vec3::new(0.0, 2.0, 1.5), 0);
-    let scene = Scene { meshes: vec![floor, wall], materials: vec![grey(0.5, 0.0)], ..Default::default() };
-    let atlas = charts(&scene, 0.05);
+    let atlas = charts(&floor_beside_a_wall(), 0.05);
     let ao = AoSettings { distance: 1.0, strength: 1.0, samples: 1024 };
     let settings = BakeSettings { bounces: 0, direct_samples: fixed(1), ao: Some(ao), ..Default::default() };
     let (pages, _) = bake(&atlas, &settings, &|_, _| {}).unwrap();
@@ -158,12 +162,7 @@ fn ao_beside_a_wall_matches_the_occluded_disk_fraction() {
 fn the_ao_channel_is_denoised_without_losing_its_shape() {
     // The scene above with 8 AO rays a texel: the filter (guided by the AO's binomial
     // variance) must cut the per-texel error against the analytic value, not add bias.
-    let floor = plane(1.0, 4, 0.0, 0);
-    let floor =
-        Mesh { positions: floor.positions.iter().map(|p| *p + Vec3::new(1.0, 0.0, 0.0)).collect(), ..floor };
-    let wall = cuboid(Vec3::new(-0.1, 0.0, -1.5), Vec3::new(0.0, 2.0, 1.5), 0);
-    let scene = Scene { meshes: vec![floor, wall], materials: vec![grey(0.5, 0.0)], ..Default::default() };
-    let atlas = charts(&scene, 0.05);
+    let atlas = charts(&floor_beside_a_wall(), 0.05);
     let ao = AoSettings { distance: 1.0, strength: 1.0, samples: 8 };
     let rms = |denoise: Option<DenoiseSettings>| {
         let settings = BakeSettings {
