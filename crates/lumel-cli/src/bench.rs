@@ -147,6 +147,12 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 scenes
             };
             inputs.extend(mesh.iter().map(|m| m.display().to_string()));
+            // Every input is checked before the first (possibly long) layout runs.
+            for m in &mesh {
+                if !m.is_file() {
+                    bail!("{}: no such mesh file", m.display());
+                }
+            }
             if padding < 2 {
                 bail!(
                     "--padding {padding}: chart layout needs at least 2 (a ring per side for bilinear taps)"

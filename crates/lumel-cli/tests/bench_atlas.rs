@@ -34,3 +34,14 @@ fn reports_the_layout_and_its_exported_triangles_lay_out_the_same() {
         assert_eq!(a[k], b[k], "{k}");
     }
 }
+
+#[test]
+fn a_missing_mesh_fails_before_any_layout_runs() {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_lumel"))
+        .args(["bench", "atlas", "builtin:cloister", "--mesh", "no/such.obj", "--json"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("no/such.obj"), "{err}");
+    assert!(out.stdout.is_empty(), "no result printed: {}", String::from_utf8_lossy(&out.stdout));
+}
