@@ -1,11 +1,15 @@
 //! The scene on the GPU: one vertex + index buffer per batch (mesh), one uniform and bind
 //! group per material holding its base texture, its G.L lightmap page and its layer
-//! textures, and the pipelines its materials' shaders need.
+//! textures, and the pipelines its materials' shaders need; the scene's reflection probes,
+//! captured once here (see [`crate::probe`]).
 
 use crate::error::{RenderError, Result};
 pub use crate::material_pipelines::MaterialKey;
 use crate::material_pipelines::MaterialPipelines;
-use crate::material_shader::{self, LayerUniform, TextureSlot, FIRST_LAYER_BINDING};
+use crate::material_shader::{
+    self, LayerUniform, ProbeUniform, TextureSlot, FIRST_LAYER_BINDING, PROBE_BINDING,
+};
+use crate::probe::{GpuProbe, ProbeKit, ReflectionProbe};
 use crate::texture::{self, Samplers};
 use crate::Gpu;
 use glam::{Vec3, Vec4};
@@ -74,6 +78,10 @@ pub struct GpuMaterial {
     /// One bind group per lightmap filter, so forcing a filter needs no rebuild.
     pub bind_nearest: wgpu::BindGroup,
     pub bind_bilinear: wgpu::BindGroup,
+    /// Index into [`GpuScene::probes`] of the probe a reflective material reads.
+    pub probe: Option<usize>,
+    /// Reflective materials drawn into a probe: a black cube instead of the probe's.
+    pub capture_bind: Option<wgpu::BindGroup>,
 }
 
 impl GpuMaterial {
@@ -100,6 +108,8 @@ pub struct GpuScene {
     pub batches: Vec<GpuBatch>,
     pub materials: Vec<GpuMaterial>,
     pub pipelines: MaterialPipelines,
+    pub probes: Vec<GpuProbe>,
+    pub probe_kit: Option<ProbeKit>,
 }
 
 impl GpuScene {
@@ -139,6 +149,23 @@ impl GpuScene {
         let unlit = texture::lightmap_texture(gpu, "unlit lightmap", 1, 1, &[[PI; 3]], None)
             .create_view(&Default::default());
 
+        // Probes: cubes first (materials bind them), captured once the batches exist.
+        let probe_kit = (!scene.probes.is_empty()).then(|| ProbeKit::new(dev));
+        pipelines.with_mirrored = probe_kit.is_some();
+        let names: Vec<&str> =
+            scene.meshes.iter().filter(|m| m.indices.len() >= 3).map(|m| m.name.as_str()).collect();
+        let max_size = dev.limits().max_texture_dimension_2d.min(2048);
+        let probes: Vec<GpuProbe> = match &probe_kit {
+            Some(kit) => scene
+                .probes
+                .iter()
+                .map(|p| {
+                    GpuProbe::new(dev, kit, view_layout, ReflectionProbe::from_scene(p, &names, max_size))
+                })
+                .collect(),
+            None => Vec::new(),
+        };
+
         let mut materials = Vec::with_capacity(scene.materials.len());
         for (mi, m) in scene.materials.iter().enumerate() {
             let bad = |what: String| RenderError::InvalidScene(format!("material {mi} '{}': {what}", m.name));
@@ -161,8 +188,9 @@ impl GpuScene {
                 None => (&unlit, 1.0, LightmapFilter::Nearest),
             };
             let direction = m.lightmap.and_then(|r| direction_views.get(r.page)).and_then(Option::as_ref);
-            let program =
-                material_shader::compile(m, direction.is_some()).map_err(|e| bad(format!("layers: {e}")))?;
+            let probe = (m.reflectivity > 0.0).then(|| nearest_probe(scene, mi, &probes)).flatten();
+            let program = material_shader::compile(m, direction.is_some(), probe.is_some())
+                .map_err(|e| bad(format!("layers: {e}")))?;
             let layer_views: Vec<&wgpu::TextureView> = program
                 .textures
                 .iter()
@@ -202,9 +230,27 @@ impl GpuScene {
             });
             let base_view = base.map(|(v, _)| v).unwrap_or(&white);
             let key = MaterialKey { double_sided: m.double_sided, blend: m.alpha_mode == AlphaMode::Blend };
-            let pipeline = pipelines.pipeline(dev, view_layout, &program.source, layer_views.len(), key);
-            let layout = pipelines.layout(dev, layer_views.len());
-            let bind = |sampler: &wgpu::Sampler| {
+            let reflective = program.reflective;
+            let pipeline =
+                pipelines.pipeline(dev, view_layout, &program.source, layer_views.len(), reflective, key);
+            let layout = pipelines.layout(dev, layer_views.len(), reflective);
+            let probe_uniform = probe.filter(|_| reflective).map(|pi| {
+                let p = &probes[pi].probe;
+                let (lo, hi) = p.box_extent.unwrap_or((Vec3::ZERO, Vec3::ZERO));
+                let u = ProbeUniform {
+                    position: p.position.extend((p.mip_count() - 1) as f32).to_array(),
+                    box_min: lo.extend(p.box_extent.is_some() as u32 as f32).to_array(),
+                    box_max: hi.extend(0.0).to_array(),
+                    params: [m.reflectivity.clamp(0.0, 1.0), m.roughness.clamp(0.0, 1.0), 0.0, 0.0],
+                };
+                let buffer = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("probe"),
+                    contents: bytemuck::bytes_of(&u),
+                    usage: wgpu::BufferUsages::UNIFORM,
+                });
+                (buffer, &probes[pi].cube_view)
+            });
+            let bind = |sampler: &wgpu::Sampler, black: bool| {
                 let mut entries = vec![
                     wgpu::BindGroupEntry { binding: 0, resource: uniform.as_entire_binding() },
                     wgpu::BindGroupEntry {
@@ -225,6 +271,20 @@ impl GpuScene {
                     binding: FIRST_LAYER_BINDING + k as u32,
                     resource: wgpu::BindingResource::TextureView(v),
                 }));
+                if let (Some((buffer, cube)), Some(kit)) = (&probe_uniform, &probe_kit) {
+                    let cube = if black { &kit.black_view } else { cube };
+                    entries.extend([
+                        wgpu::BindGroupEntry { binding: PROBE_BINDING, resource: buffer.as_entire_binding() },
+                        wgpu::BindGroupEntry {
+                            binding: PROBE_BINDING + 1,
+                            resource: wgpu::BindingResource::TextureView(cube),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: PROBE_BINDING + 2,
+                            resource: wgpu::BindingResource::Sampler(&kit.sampler),
+                        },
+                    ]);
+                }
                 dev.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some(&m.name),
                     layout,
@@ -236,8 +296,10 @@ impl GpuScene {
                 key,
                 pipeline,
                 filter,
-                bind_nearest: bind(&samplers.lightmap_nearest),
-                bind_bilinear: bind(&samplers.lightmap_bilinear),
+                bind_nearest: bind(&samplers.lightmap_nearest, false),
+                bind_bilinear: bind(&samplers.lightmap_bilinear, false),
+                capture_bind: reflective.then(|| bind(samplers.lightmap(filter), true)),
+                probe: probe.filter(|_| reflective),
                 uniform,
             });
         }
@@ -306,10 +368,52 @@ impl GpuScene {
                 centroid,
             });
         }
-        Ok(Self { batches, materials, pipelines })
+        let this = Self { batches, materials, pipelines, probes, probe_kit };
+        if !this.probes.is_empty() {
+            let mut encoder =
+                dev.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("probes") });
+            let flags = crate::RenderOptions::default().view_flags();
+            for i in 0..this.probes.len() {
+                this.capture_probe(gpu, i, &[0, 1, 2, 3, 4, 5], flags, &[], &mut encoder, None);
+            }
+            gpu.queue.submit([encoder.finish()]);
+        }
+        Ok(this)
+    }
+
+    /// Re-captures every face of probe `i` now (e.g. after the app moved something in front
+    /// of a static probe).
+    pub fn recapture_probe(&self, gpu: &Gpu, i: usize, opts: &crate::RenderOptions) {
+        let mut encoder =
+            gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("probe") });
+        self.capture_probe(
+            gpu,
+            i,
+            &[0, 1, 2, 3, 4, 5],
+            opts.view_flags(),
+            &opts.dynamic_lights,
+            &mut encoder,
+            None,
+        );
+        gpu.queue.submit([encoder.finish()]);
     }
 
     pub fn triangle_count(&self) -> u64 {
         self.batches.iter().map(|b| b.index_count as u64 / 3).sum()
     }
+}
+
+/// The probe nearest the centre of the meshes that use material `mi`.
+fn nearest_probe(scene: &Scene, mi: usize, probes: &[GpuProbe]) -> Option<usize> {
+    let (sum, n) = scene
+        .meshes
+        .iter()
+        .filter(|m| m.material == mi && !m.positions.is_empty())
+        .map(|m| m.positions.iter().copied().sum::<Vec3>() / m.positions.len() as f32)
+        .fold((Vec3::ZERO, 0), |(s, n), c| (s + c, n + 1));
+    let centre = if n > 0 { sum / n as f32 } else { Vec3::ZERO };
+    (0..probes.len()).min_by(|&a, &b| {
+        let d = |i: usize| probes[i].probe.position.distance_squared(centre);
+        d(a).total_cmp(&d(b))
+    })
 }

@@ -20,6 +20,7 @@ pub mod lightmap_pass;
 pub mod material_pipelines;
 pub mod material_shader;
 pub mod offscreen;
+pub mod probe;
 pub mod renderer;
 pub mod stats;
 pub mod texture;

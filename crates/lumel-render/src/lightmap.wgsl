@@ -165,6 +165,7 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     e = select(vec3<f32>(PI), e, view.flags.x > 0.5) + dynamic_irradiance(in.world, t, b, ng, nt);
     c = c * e / PI;
     //@LIT_LAYERS
+    //@REFLECTION
     // Every sample is taken above, in uniform control flow.
     if material.alpha_cutoff >= 0.0 && base.a < material.alpha_cutoff {
         discard;

@@ -17,8 +17,41 @@ const TEMPLATE: &str = include_str!("lightmap.wgsl");
 pub const FIRST_LAYER_BINDING: u32 = 5;
 
 /// Most distinct layer textures one material may bind (16 per stage in wgpu's defaults, two
-/// of them base and lightmap).
+/// of them base and lightmap, one a probe cube).
 pub const MAX_LAYER_TEXTURES: usize = 12;
+
+/// Bindings of a reflective material's probe: uniform, cube texture, sampler.
+pub const PROBE_BINDING: u32 = FIRST_LAYER_BINDING + MAX_LAYER_TEXTURES as u32;
+
+/// Mirrors `struct Probe` of the reflection stage.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct ProbeUniform {
+    /// xyz: probe position; w: the cube's last mip level.
+    pub position: [f32; 4],
+    /// xyz: box min; w: 1 = box projection on.
+    pub box_min: [f32; 4],
+    pub box_max: [f32; 4],
+    /// x: reflectivity (Schlick F0); y: roughness.
+    pub params: [f32; 4],
+}
+
+/// The reflection stage: r = reflect(−v, n), box-projected when the probe has a box, the cube
+/// read at mip roughness × last mip, mixed in by Schlick's Fresnel with F0 = reflectivity.
+const REFLECTION: &str = "    {
+        let v = normalize(view.camera_pos.xyz - in.world);
+        var r = reflect(-v, n);
+        if probe.box_min.w > 0.5 {
+            let rs = select(r, vec3<f32>(1e-6), abs(r) < vec3<f32>(1e-6));
+            let far = max((probe.box_max.xyz - in.world) / rs, (probe.box_min.xyz - in.world) / rs);
+            r = in.world + r * min(min(far.x, far.y), far.z) - probe.position.xyz;
+        }
+        let env = textureSampleLevel(probe_cube, probe_sampler, r, probe.params.y * probe.position.w).rgb;
+        let f0 = clamp(probe.params.x, 0.0, 1.0);
+        let f = f0 + (1.0 - f0) * pow(1.0 - clamp(dot(n, v), 0.0, 1.0), 5.0);
+        c = mix(c, env, f);
+    }
+";
 
 /// Mirrors `struct Layer` in `lightmap.wgsl`.
 #[repr(C)]
@@ -52,6 +85,8 @@ pub struct LayerProgram {
     /// What each binding from [`FIRST_LAYER_BINDING`] on holds, in binding order.
     pub textures: Vec<TextureSlot>,
     pub uniforms: [LayerUniform; MAX_LAYERS],
+    /// The reflection stage is in (binds a probe at [`PROBE_BINDING`]).
+    pub reflective: bool,
 }
 
 fn columns(t: &TextureRef) -> [[f32; 4]; 3] {
@@ -59,9 +94,9 @@ fn columns(t: &TextureRef) -> [[f32; 4]; 3] {
 }
 
 /// Compiles `material`'s stages: its normal map (Dot3, tangent frame from the vertices), its
-/// page's directional data when `directional`, its layer stack. Fails on more stages or
-/// textures than the shader holds.
-pub fn compile(material: &Material, directional: bool) -> Result<LayerProgram, String> {
+/// page's directional data when `directional`, its layer stack, its reflection when it has
+/// reflectivity and `probe` (one is bound). Fails on more stages or textures than it holds.
+pub fn compile(material: &Material, directional: bool, probe: bool) -> Result<LayerProgram, String> {
     let layers = &material.layers;
     if layers.len() > MAX_LAYERS {
         return Err(format!("{} layers, at most {MAX_LAYERS}", layers.len()));
@@ -140,12 +175,24 @@ pub fn compile(material: &Material, directional: bool) -> Result<LayerProgram, S
         let b = FIRST_LAYER_BINDING as usize + k;
         writeln!(bindings, "@group(1) @binding({b}) var layer_tex_{k}: texture_2d<f32>;").unwrap();
     }
+    program.reflective = probe && material.reflectivity > 0.0;
+    let reflection = if program.reflective {
+        let b = PROBE_BINDING;
+        bindings.push_str("struct Probe { position: vec4<f32>, box_min: vec4<f32>, box_max: vec4<f32>, params: vec4<f32> };\n");
+        writeln!(bindings, "@group(1) @binding({b}) var<uniform> probe: Probe;").unwrap();
+        writeln!(bindings, "@group(1) @binding({}) var probe_cube: texture_cube<f32>;", b + 1).unwrap();
+        writeln!(bindings, "@group(1) @binding({}) var probe_sampler: sampler;", b + 2).unwrap();
+        REFLECTION
+    } else {
+        ""
+    };
     program.source = TEMPLATE
         .replace("//@LAYER_BINDINGS\n", &bindings)
         .replace("    //@NORMAL_MAP\n", &normal)
         .replace("    //@DIRECTIONAL\n", &direction)
         .replace("    //@SURFACE_LAYERS\n", &surface)
-        .replace("    //@LIT_LAYERS\n", &lit);
+        .replace("    //@LIT_LAYERS\n", &lit)
+        .replace("    //@REFLECTION\n", reflection);
     Ok(program)
 }
 
@@ -238,19 +285,30 @@ mod tests {
         };
         let a = Material { layers: vec![layer(0.5, 3), layer(1.0, 3)], ..Default::default() };
         let b = Material { layers: vec![layer(0.9, 7), layer(0.2, 7)], ..Default::default() };
-        let (pa, pb) = (compile(&a, false).unwrap(), compile(&b, false).unwrap());
+        let (pa, pb) = (compile(&a, false, false).unwrap(), compile(&b, false, false).unwrap());
         assert_eq!(pa.source, pb.source);
         assert_eq!((pa.textures, pb.textures), (vec![TextureSlot::Scene(3)], vec![TextureSlot::Scene(7)]));
         assert_eq!(pa.uniforms[1].factor, [1.0; 4]);
         assert!(pa.source.contains("1.0 - lm.a") && pa.source.contains("m * t.a"));
-        let plain = compile(&Material::default(), false).unwrap();
+        let plain = compile(&Material::default(), false, false).unwrap();
         assert!(!plain.source.contains("layer_tex") && !plain.source.contains("//@"));
+    }
+
+    #[test]
+    fn only_reflective_materials_with_a_probe_get_the_reflection_stage() {
+        let plain = compile(&Material::default(), false, false).unwrap();
+        assert_eq!(compile(&Material::default(), false, true).unwrap().source, plain.source);
+        let shiny = Material { reflectivity: 0.5, ..Default::default() };
+        assert_eq!(compile(&shiny, false, false).unwrap().source, plain.source);
+        let p = compile(&shiny, false, true).unwrap();
+        assert!(p.reflective && p.source.contains("texture_cube") && !p.source.contains("//@"));
+        assert!(!plain.source.contains("probe"));
     }
 
     #[test]
     fn limits_are_errors() {
         let many = Material { layers: vec![MaterialLayer::default(); MAX_LAYERS + 1], ..Default::default() };
-        assert!(compile(&many, false).unwrap_err().contains("at most"));
+        assert!(compile(&many, false, false).unwrap_err().contains("at most"));
         let band = MaterialLayer {
             mask: LayerMask {
                 source: MaskSource::HeightBand { axis: Vec3::Y, min: 1.0, max: 2.0, falloff: 0.5 },
@@ -258,7 +316,7 @@ mod tests {
             },
             ..Default::default()
         };
-        let p = compile(&Material { layers: vec![band], ..Default::default() }, false).unwrap();
+        let p = compile(&Material { layers: vec![band], ..Default::default() }, false, false).unwrap();
         assert_eq!(p.uniforms[0].band, [1.0, 2.0, 0.5, 1.0]);
     }
 }

@@ -228,7 +228,7 @@ impl Renderer {
 }
 
 /// Waits for the GPU, maps `buffer` and copies it out.
-fn map_read(renderer: &Renderer, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
+pub(crate) fn map_read(renderer: &Renderer, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
     let slice = buffer.slice(..);
     let (tx, rx) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |r| {

@@ -5,6 +5,7 @@ use crate::error::{RenderError, Result};
 use crate::frame::{Frame, FrameTargets, OutputTarget};
 use crate::gpu_scene::GpuScene;
 use crate::lightmap_pass::LightmapPass;
+use crate::probe::ProbePass;
 use crate::stats::{FrameStats, GpuTimer};
 use crate::texture::Samplers;
 use crate::tonemap_pass::TonemapPass;
@@ -76,7 +77,11 @@ impl Renderer {
         let (scene, view, frame) = gpu.checked("renderer setup", || -> Result<_> {
             let scene = GpuScene::upload(&gpu, scene, &view_layout, &samplers)?;
             let view = GpuView::new(&gpu.device, &view_layout);
-            let frame = Frame::new(vec![Box::new(LightmapPass::new()), Box::new(TonemapPass::new(&gpu))])?;
+            let frame = Frame::new(vec![
+                Box::new(ProbePass),
+                Box::new(LightmapPass::new()),
+                Box::new(TonemapPass::new(&gpu)),
+            ])?;
             Ok((scene, view, frame))
         })??;
         let timer = GpuTimer::new(&gpu);

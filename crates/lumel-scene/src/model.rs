@@ -31,6 +31,40 @@ pub struct Scene {
     pub degenerate_triangles: usize,
     /// Primitives skipped on import because they are points or lines.
     pub skipped_primitives: usize,
+    /// Reflection probes (the paper's environment maps); empty: no reflections.
+    pub probes: Vec<Probe>,
+}
+
+/// A reflection probe: a cube map rendered around `position`, at load time (static) or
+/// while the scene runs (dynamic).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Probe {
+    pub name: String,
+    pub position: Vec3,
+    /// Side of each cube face in texels.
+    pub size: u32,
+    /// World AABB (min, max) for parallax-corrected (box-projected) lookups.
+    pub box_extent: Option<(Vec3, Vec3)>,
+    /// Re-rendered while running; else rendered once at upload.
+    pub dynamic: bool,
+    /// Faces a dynamic probe re-renders per frame (1..=6; 0 means 6).
+    pub faces_per_frame: u32,
+    /// Name of the mesh whose object is not drawn into this probe (the reflector itself).
+    pub exclude: Option<String>,
+}
+
+impl Default for Probe {
+    fn default() -> Self {
+        Self {
+            name: String::new(),
+            position: Vec3::ZERO,
+            size: 128,
+            box_extent: None,
+            dynamic: false,
+            faces_per_frame: 6,
+            exclude: None,
+        }
+    }
 }
 
 /// Indexed triangles in world space. All attribute arrays have `positions.len()` entries.
@@ -132,6 +166,10 @@ pub struct Material {
     pub lightmap: Option<LightmapRef>,
     /// Texture stages applied to the albedo or the lit colour, in order (see [`crate::layers`]).
     pub layers: Vec<MaterialLayer>,
+    /// Mirror reflection of the nearest probe at normal incidence (Schlick F0); 0: none.
+    pub reflectivity: f32,
+    /// 0 sharp .. 1 the blurriest probe mip (glTF roughnessFactor).
+    pub roughness: f32,
 }
 
 impl Default for Material {
@@ -147,6 +185,8 @@ impl Default for Material {
             emissive_texture: None,
             lightmap: None,
             layers: Vec::new(),
+            reflectivity: 0.0,
+            roughness: 1.0,
         }
     }
 }

@@ -109,6 +109,9 @@ impl<'a> MaterialImporter<'a> {
             emissive_texture,
             lightmap,
             layers,
+            // metallicFactor defaults to 1 in glTF: mapping it would turn every file into mirrors.
+            reflectivity: 0.0,
+            roughness: pbr.roughness_factor().clamp(0.0, 1.0),
         })
     }
 

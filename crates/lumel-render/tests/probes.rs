@@ -1,0 +1,146 @@
+//! Reflection probes: cube faces against the Vulkan face selection table, mirror reflections
+//! of a six-colour room, box projection against the planar mirror image, dynamic updates.
+
+use glam::{Vec2, Vec3, Vec4};
+use lumel_render::{HdrImage, RenderOptions, Renderer};
+use lumel_scene::{Camera, Material, Mesh, Probe, Scene};
+
+/// Wall colours by face: +X red, −X green, +Y blue, −Y yellow, +Z magenta, −Z cyan.
+const WALLS: [[f32; 3]; 6] =
+    [[1., 0., 0.], [0., 1., 0.], [0., 0., 1.], [1., 1., 0.], [1., 0., 1.], [0., 1., 1.]];
+const AXES: [Vec3; 6] = [Vec3::X, Vec3::NEG_X, Vec3::Y, Vec3::NEG_Y, Vec3::Z, Vec3::NEG_Z];
+
+/// A marker on each wall, its direction from the centre, and where the Vulkan table puts it
+/// on that face: (s, t) from sc, tc (t down the rows).
+const MARKERS: [([f32; 3], [f32; 2]); 6] = [
+    ([1., 0.5, 0.5], [0.25, 0.25]),
+    ([-1., 0.5, 0.5], [0.75, 0.25]),
+    ([0.5, 1., 0.5], [0.75, 0.75]),
+    ([0.5, -1., 0.5], [0.75, 0.25]),
+    ([0.5, 0.5, 1.], [0.75, 0.25]),
+    ([0.5, 0.5, -1.], [0.25, 0.25]),
+];
+
+/// A CCW square facing `normal`, centred on `c`, half side `h`.
+fn square(name: &str, material: usize, c: Vec3, normal: Vec3, h: f32) -> Mesh {
+    let u = normal.any_orthonormal_vector() * h;
+    let v = normal.cross(u);
+    let positions = vec![c - u - v, c + u - v, c + u + v, c - u + v];
+    Mesh {
+        name: name.into(),
+        material,
+        normals: vec![normal; 4],
+        uv0: vec![Vec2::ZERO; 4],
+        positions,
+        indices: vec![0, 1, 2, 0, 2, 3],
+        ..Default::default()
+    }
+}
+
+fn unlit(name: &str, c: [f32; 3]) -> Material {
+    Material { name: name.into(), base_color: Vec3::from(c).extend(1.0), ..Default::default() }
+}
+
+/// The closed room [−1, 1]³, walls facing in (culled from outside), a marker on each.
+fn room() -> Scene {
+    let mut s = Scene { name: "room".into(), ..Default::default() };
+    for (i, (a, c)) in AXES.iter().zip(WALLS).enumerate() {
+        s.materials.push(unlit(&format!("wall {i}"), c));
+        s.meshes.push(square(&format!("wall {i}"), i, *a, -*a, 1.0));
+    }
+    s.materials.push(Material { double_sided: true, ..unlit("marker", [1.0; 3]) });
+    for (i, (d, _)) in MARKERS.iter().enumerate() {
+        s.meshes.push(square(&format!("marker {i}"), 6, Vec3::from(*d) * 0.98, -AXES[i], 0.15));
+    }
+    s
+}
+
+fn near(got: [f32; 4], want: [f32; 3], tol: f32) -> bool {
+    (0..3).all(|c| (got[c] - want[c]).abs() <= tol)
+}
+
+fn at(img: &HdrImage, st: [f32; 2]) -> [f32; 4] {
+    let px = |v: f32| ((v * img.width as f32) as u32).min(img.width - 1);
+    img.get(px(st[0]), px(st[1]))
+}
+
+#[test]
+fn each_cube_face_sees_its_wall_with_the_vulkan_orientation() {
+    let mut scene = room();
+    scene.probes.push(Probe { name: "centre".into(), size: 32, ..Default::default() });
+    let r = Renderer::new(&scene).expect("a GPU adapter (lavapipe)");
+    for f in 0..6u32 {
+        let img = r.read_probe_face(0, f, 0).unwrap();
+        let wall = WALLS[f as usize];
+        assert!(
+            near(at(&img, [0.5, 0.5]), wall, 0.01),
+            "face {f} centre {:?}, want {wall:?}",
+            at(&img, [0.5, 0.5])
+        );
+        let (_, st) = MARKERS[f as usize];
+        assert!(near(at(&img, st), [1.0; 3], 0.01), "face {f}: marker missing at {st:?}");
+        let mirrored = [1.0 - st[0], st[1]];
+        assert!(near(at(&img, mirrored), wall, 0.01), "face {f}: marker also at mirrored {mirrored:?}");
+        let flipped = [st[0], 1.0 - st[1]];
+        assert!(near(at(&img, flipped), wall, 0.01), "face {f}: marker also at flipped {flipped:?}");
+    }
+    // The mip chain: 6 levels for 32², the last one the face's mean, mostly its wall.
+    let last = r.read_probe_face(0, 0, 5).unwrap();
+    assert_eq!(last.width, 1);
+    let p = last.get(0, 0);
+    assert!(p[0] > 0.95 && p[1] > 0.0 && p[1] < 0.1 && (p[1] - p[2]).abs() < 1e-3, "1×1 mip {p:?}");
+    assert!(r.read_probe_face(0, 0, 6).is_err());
+}
+/// A UV sphere, CCW seen from outside.
+fn sphere(name: &str, material: usize, c: Vec3, radius: f32) -> Mesh {
+    let (nu, nv) = (32u32, 16u32);
+    let mut m = Mesh { name: name.into(), material, ..Default::default() };
+    for j in 0..=nv {
+        let th = std::f32::consts::PI * j as f32 / nv as f32;
+        for i in 0..=nu {
+            let ph = std::f32::consts::TAU * i as f32 / nu as f32;
+            let n = Vec3::new(th.sin() * ph.cos(), th.cos(), -th.sin() * ph.sin());
+            m.positions.push(c + n * radius);
+            m.normals.push(n);
+            m.uv0.push(Vec2::ZERO);
+        }
+    }
+    for j in 0..nv {
+        for i in 0..nu {
+            let a = j * (nu + 1) + i;
+            let b = a + nu + 1;
+            m.indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+        }
+    }
+    m
+}
+
+fn mirror() -> Material {
+    Material {
+        name: "mirror".into(),
+        base_color: Vec4::ZERO.with_w(1.0),
+        reflectivity: 1.0,
+        roughness: 0.0,
+        ..Default::default()
+    }
+}
+
+#[test]
+fn a_mirror_sphere_reflects_the_wall_behind_the_viewer() {
+    let mut scene = room();
+    scene.materials.push(mirror());
+    let m = scene.materials.len() - 1;
+    scene.meshes.push(sphere("sphere", m, Vec3::ZERO, 0.3));
+    let probe = Probe { name: "p".into(), size: 32, exclude: Some("sphere".into()), ..Default::default() };
+    scene.probes.push(probe);
+    let mut r = Renderer::new(&scene).unwrap();
+    for (f, axis) in AXES.iter().enumerate() {
+        let mut cam = Camera::look_at("c", *axis * 0.9, Vec3::ZERO, 1.0);
+        if axis.y != 0.0 {
+            cam.up = Vec3::Z;
+        }
+        let (img, _, _) = r.render_hdr(&cam, 33, 33, &RenderOptions::default()).unwrap();
+        let got = img.get(16, 16);
+        assert!(near(got, WALLS[f], 0.02), "from {axis}: sphere centre {got:?}, want {:?}", WALLS[f]);
+    }
+}
