@@ -144,3 +144,52 @@ fn a_mirror_sphere_reflects_the_wall_behind_the_viewer() {
         assert!(near(got, WALLS[f], 0.02), "from {axis}: sphere centre {got:?}, want {:?}", WALLS[f]);
     }
 }
+
+/// The `min(r, g, b)`-weighted centroid of the pixels within `w` of `c`: where a white marker
+/// lies on a background of saturated walls. `None` without any.
+fn white_centroid(img: &HdrImage, c: Vec2, w: i32) -> Option<Vec2> {
+    let (mut sum, mut at) = (0.0, Vec2::ZERO);
+    for y in (c.y as i32 - w).max(0)..(c.y as i32 + w).min(img.height as i32) {
+        for x in (c.x as i32 - w).max(0)..(c.x as i32 + w).min(img.width as i32) {
+            let p = img.get(x as u32, y as u32);
+            let k = p[0].min(p[1]).min(p[2]).max(0.0);
+            sum += k;
+            at += k * Vec2::new(x as f32 + 0.5, y as f32 + 0.5);
+        }
+    }
+    (sum > 1.0).then(|| at / sum)
+}
+
+#[test]
+fn box_projection_puts_a_floor_mirror_image_where_the_plane_mirror_does() {
+    let mut scene = room();
+    scene.materials.push(mirror());
+    let m = scene.materials.len() - 1;
+    scene.meshes.push(square("floor", m, Vec3::new(0.0, -0.5, 0.0), Vec3::Y, 1.0));
+    let room_box = Some((Vec3::splat(-1.0), Vec3::splat(1.0)));
+    let probe = Probe {
+        name: "p".into(),
+        size: 128,
+        exclude: Some("floor".into()),
+        box_extent: room_box,
+        ..Default::default()
+    };
+    scene.probes.push(probe);
+    // The +Z wall's marker and its image in the plane y = −0.5.
+    let marker = Vec3::from(MARKERS[4].0) * 0.98;
+    let image = Vec3::new(marker.x, -1.0 - marker.y, marker.z);
+    let cam = Camera::look_at("c", Vec3::new(0.0, 0.2, -0.6), image + Vec3::new(-0.1, 0.1, 0.0), 1.0);
+    let n = 129;
+    let clip = cam.projection(1.0) * cam.view() * image.extend(1.0);
+    let want = Vec2::new((clip.x / clip.w + 1.0) * 0.5, (1.0 - clip.y / clip.w) * 0.5) * n as f32;
+    let mut r = Renderer::new(&scene).unwrap();
+    let (img, _, _) = r.render_hdr(&cam, n, n, &RenderOptions::default()).unwrap();
+    let got = white_centroid(&img, want, 10).expect("the marker's reflection near its mirror image");
+    assert!(got.distance(want) <= 1.0, "reflected marker at {got}, plane mirror puts it at {want}");
+    // The failing control: the same probe without its box looks up from the probe's centre.
+    scene.probes[0].box_extent = None;
+    let mut r = Renderer::new(&scene).unwrap();
+    let (img, _, _) = r.render_hdr(&cam, n, n, &RenderOptions::default()).unwrap();
+    let off = white_centroid(&img, want, 10);
+    assert!(off.is_none_or(|p| p.distance(want) > 3.0), "without the box: {off:?} vs {want}");
+}
