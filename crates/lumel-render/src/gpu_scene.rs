@@ -306,67 +306,9 @@ impl GpuScene {
 
         let mut batches = Vec::with_capacity(scene.meshes.len());
         for (bi, mesh) in scene.meshes.iter().enumerate() {
-            let bad = |what: String| RenderError::InvalidScene(format!("mesh {bi} '{}': {what}", mesh.name));
-            if mesh.material >= materials.len() {
-                return Err(bad(format!("material {} does not exist", mesh.material)));
+            if let Some(b) = gpu_batch(dev, bi, mesh, materials.len())? {
+                batches.push(b);
             }
-            let n = mesh.positions.len();
-            if let Some(&i) = mesh.indices.iter().find(|&&i| i as usize >= n) {
-                return Err(bad(format!("index {i} is past its {n} vertices")));
-            }
-            if mesh.indices.len() < 3 {
-                continue;
-            }
-            if mesh.normals.len() != n
-                || mesh.uv0.len() != n
-                || mesh.uv1.as_ref().is_some_and(|u| u.len() != n)
-            {
-                log::warn!(
-                    "mesh '{}': attribute arrays differ in length from positions; missing entries are zero",
-                    mesh.name
-                );
-            }
-            let vertices: Vec<Vertex> = (0..n)
-                .map(|i| Vertex {
-                    position: mesh.positions[i].to_array(),
-                    normal: mesh.normals.get(i).copied().unwrap_or(Vec3::Z).to_array(),
-                    uv0: mesh.uv0.get(i).copied().unwrap_or_default().to_array(),
-                    uv1: mesh.uv1.as_ref().and_then(|u| u.get(i)).copied().unwrap_or_default().to_array(),
-                    color: mesh
-                        .colors
-                        .as_ref()
-                        .and_then(|c| c.get(i))
-                        .copied()
-                        .unwrap_or(Vec4::ONE)
-                        .to_array(),
-                    tangent: mesh
-                        .tangents
-                        .as_ref()
-                        .and_then(|t| t.get(i))
-                        .copied()
-                        .unwrap_or(Vec4::ZERO)
-                        .to_array(),
-                })
-                .collect();
-            let tri_count = mesh.indices.len() / 3;
-            let indices = &mesh.indices[..tri_count * 3];
-            let centroid = mesh.positions.iter().copied().sum::<Vec3>() / n.max(1) as f32;
-            batches.push(GpuBatch {
-                name: mesh.name.clone(),
-                vertices: dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some(&mesh.name),
-                    contents: bytemuck::cast_slice(&vertices),
-                    usage: wgpu::BufferUsages::VERTEX,
-                }),
-                indices: dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                    label: Some(&mesh.name),
-                    contents: bytemuck::cast_slice(indices),
-                    usage: wgpu::BufferUsages::INDEX,
-                }),
-                index_count: indices.len() as u32,
-                material: mesh.material,
-                centroid,
-            });
         }
         let this = Self { batches, materials, pipelines, probes, probe_kit };
         if !this.probes.is_empty() {
@@ -398,9 +340,78 @@ impl GpuScene {
         gpu.queue.submit([encoder.finish()]);
     }
 
+    /// Replaces batch `b`'s geometry with `mesh` (e.g. an object that moved), keeping its
+    /// material; dynamic probes see it next frame, static ones after [`Self::recapture_probe`].
+    pub fn update_batch(&mut self, gpu: &Gpu, b: usize, mesh: &lumel_scene::Mesh) -> Result<()> {
+        let Some(old) = self.batches.get(b) else {
+            return Err(RenderError::InvalidScene(format!("no batch {b}")));
+        };
+        let mesh = lumel_scene::Mesh { material: old.material, ..mesh.clone() };
+        match gpu_batch(&gpu.device, b, &mesh, self.materials.len())? {
+            Some(batch) => self.batches[b] = batch,
+            None => return Err(RenderError::InvalidScene(format!("mesh '{}' has no triangle", mesh.name))),
+        }
+        Ok(())
+    }
+
     pub fn triangle_count(&self) -> u64 {
         self.batches.iter().map(|b| b.index_count as u64 / 3).sum()
     }
+}
+
+/// The draw call of mesh `bi`; `None` for meshes with no triangle.
+fn gpu_batch(
+    dev: &wgpu::Device,
+    bi: usize,
+    mesh: &lumel_scene::Mesh,
+    material_count: usize,
+) -> Result<Option<GpuBatch>> {
+    let bad = |what: String| RenderError::InvalidScene(format!("mesh {bi} '{}': {what}", mesh.name));
+    if mesh.material >= material_count {
+        return Err(bad(format!("material {} does not exist", mesh.material)));
+    }
+    let n = mesh.positions.len();
+    if let Some(&i) = mesh.indices.iter().find(|&&i| i as usize >= n) {
+        return Err(bad(format!("index {i} is past its {n} vertices")));
+    }
+    if mesh.indices.len() < 3 {
+        return Ok(None);
+    }
+    if mesh.normals.len() != n || mesh.uv0.len() != n || mesh.uv1.as_ref().is_some_and(|u| u.len() != n) {
+        log::warn!(
+            "mesh '{}': attribute arrays differ in length from positions; missing entries are zero",
+            mesh.name
+        );
+    }
+    let vertices: Vec<Vertex> = (0..n)
+        .map(|i| Vertex {
+            position: mesh.positions[i].to_array(),
+            normal: mesh.normals.get(i).copied().unwrap_or(Vec3::Z).to_array(),
+            uv0: mesh.uv0.get(i).copied().unwrap_or_default().to_array(),
+            uv1: mesh.uv1.as_ref().and_then(|u| u.get(i)).copied().unwrap_or_default().to_array(),
+            color: mesh.colors.as_ref().and_then(|c| c.get(i)).copied().unwrap_or(Vec4::ONE).to_array(),
+            tangent: mesh.tangents.as_ref().and_then(|t| t.get(i)).copied().unwrap_or(Vec4::ZERO).to_array(),
+        })
+        .collect();
+    let tri_count = mesh.indices.len() / 3;
+    let indices = &mesh.indices[..tri_count * 3];
+    let centroid = mesh.positions.iter().copied().sum::<Vec3>() / n.max(1) as f32;
+    Ok(Some(GpuBatch {
+        name: mesh.name.clone(),
+        vertices: dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&mesh.name),
+            contents: bytemuck::cast_slice(&vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        }),
+        indices: dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(&mesh.name),
+            contents: bytemuck::cast_slice(indices),
+            usage: wgpu::BufferUsages::INDEX,
+        }),
+        index_count: indices.len() as u32,
+        material: mesh.material,
+        centroid,
+    }))
 }
 
 /// The probe nearest the centre of the meshes that use material `mi`.

@@ -115,6 +115,11 @@ impl Renderer {
         Ok(())
     }
 
+    /// Replaces batch `batch`'s geometry (see [`GpuScene::update_batch`]).
+    pub fn update_mesh(&mut self, batch: usize, mesh: &lumel_scene::Mesh) -> Result<()> {
+        self.scene.update_batch(&self.gpu, batch, mesh)
+    }
+
     /// Renders `camera`'s view into `output` and submits.
     pub fn render_to(
         &mut self,

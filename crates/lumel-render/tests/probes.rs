@@ -193,3 +193,36 @@ fn box_projection_puts_a_floor_mirror_image_where_the_plane_mirror_does() {
     let off = white_centroid(&img, want, 10);
     assert!(off.is_none_or(|p| p.distance(want) > 3.0), "without the box: {off:?} vs {want}");
 }
+
+#[test]
+fn dynamic_probes_follow_a_moving_object_and_static_ones_do_not() {
+    let mut scene = room();
+    scene.materials.push(Material { double_sided: true, ..unlit("blocker", [0.5; 3]) });
+    let m = scene.materials.len() - 1;
+    // Outside the room, hidden by the +Z wall.
+    scene.meshes.push(square("blocker", m, Vec3::new(0.0, 0.0, 5.0), Vec3::NEG_Z, 0.3));
+    let blocker = scene.meshes.len() - 1;
+    let probe = |dynamic, faces_per_frame| Probe { size: 16, dynamic, faces_per_frame, ..Default::default() };
+    scene.probes = vec![probe(false, 6), probe(true, 6), probe(true, 2)];
+    let mut r = Renderer::new(&scene).unwrap();
+    let cam = Camera::look_at("c", Vec3::new(0.0, 0.0, -0.9), Vec3::ZERO, 1.0);
+    let opts = RenderOptions::default();
+    let centre = |r: &Renderer, p: usize| r.read_probe_face(p, 4, 0).unwrap().get(8, 8);
+    for p in 0..3 {
+        assert!(near(centre(&r, p), WALLS[4], 0.01), "probe {p} before the move");
+    }
+    let moved = square("blocker", m, Vec3::new(0.0, 0.0, 0.5), Vec3::NEG_Z, 0.3);
+    r.update_mesh(blocker, &moved).unwrap();
+    r.render_hdr(&cam, 8, 8, &opts).unwrap();
+    assert!(near(centre(&r, 0), WALLS[4], 0.01), "static probe changed");
+    assert!(near(centre(&r, 1), [0.5; 3], 0.01), "dynamic probe missed the move: {:?}", centre(&r, 1));
+    // Two faces a frame: +Z (face 4) is drawn on the third frame.
+    assert!(near(centre(&r, 2), WALLS[4], 0.01), "time-sliced probe drew face 4 on frame 1");
+    r.render_hdr(&cam, 8, 8, &opts).unwrap();
+    assert!(near(centre(&r, 2), WALLS[4], 0.01), "time-sliced probe drew face 4 on frame 2");
+    r.render_hdr(&cam, 8, 8, &opts).unwrap();
+    assert!(near(centre(&r, 2), [0.5; 3], 0.01), "time-sliced probe: face 4 after 3 frames");
+    // A static probe follows on request.
+    r.scene().recapture_probe(r.gpu(), 0, &opts);
+    assert!(near(centre(&r, 0), [0.5; 3], 0.01), "static probe after recapture");
+}
