@@ -81,7 +81,7 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         let mut pbr = json!({
             "baseColorFactor": m.base_color.to_array().map(|c| c.clamp(0.0, 1.0)),
             "metallicFactor": 0.0,
-            "roughnessFactor": 1.0,
+            "roughnessFactor": m.roughness.clamp(0.0, 1.0),
         });
         if let Some(t) = &m.base_color_texture {
             pbr["baseColorTexture"] = texture_info(t, &mut used);
@@ -218,6 +218,8 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
     if !lights.is_empty() {
         add_used(&mut used, "KHR_lights_punctual");
     }
+
+    nodes.extend(scene.probes.iter().map(crate::gltf_probes::probe_node));
 
     let mut cameras = Vec::new();
     for c in &scene.cameras {

@@ -9,6 +9,7 @@ pub mod error;
 pub mod gltf_export;
 pub mod gltf_import;
 pub mod gltf_layers;
+pub mod gltf_probes;
 pub mod hdr;
 pub mod layers;
 pub mod manifest;

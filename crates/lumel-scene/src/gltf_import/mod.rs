@@ -169,6 +169,8 @@ impl Walk<'_> {
         if let Some(light) = area.map_err(|m| SceneError::invalid(self.path, m))? {
             scene.lights.push(light);
         }
+        let probe = crate::gltf_probes::probe_from_node(self.json, node.index(), &node_name, world);
+        scene.probes.extend(probe.map_err(|m| SceneError::invalid(self.path, m))?);
         if let Some(camera) = node.camera() {
             if let gltf::camera::Projection::Perspective(p) = camera.projection() {
                 scene.cameras.push(Camera {
