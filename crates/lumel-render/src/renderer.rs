@@ -5,6 +5,7 @@ use crate::error::{RenderError, Result};
 use crate::frame::{Frame, FrameTargets, OutputTarget};
 use crate::gpu_scene::GpuScene;
 use crate::lightmap_pass::LightmapPass;
+use crate::probe::ProbePass;
 use crate::stats::{FrameStats, GpuTimer};
 use crate::texture::Samplers;
 use crate::tonemap_pass::TonemapPass;
@@ -76,7 +77,11 @@ impl Renderer {
         let (scene, view, frame) = gpu.checked("renderer setup", || -> Result<_> {
             let scene = GpuScene::upload(&gpu, scene, &view_layout, &samplers)?;
             let view = GpuView::new(&gpu.device, &view_layout);
-            let frame = Frame::new(vec![Box::new(LightmapPass::new()), Box::new(TonemapPass::new(&gpu))])?;
+            let frame = Frame::new(vec![
+                Box::new(ProbePass),
+                Box::new(LightmapPass::new()),
+                Box::new(TonemapPass::new(&gpu)),
+            ])?;
             Ok((scene, view, frame))
         })??;
         let timer = GpuTimer::new(&gpu);
@@ -108,6 +113,11 @@ impl Renderer {
         self.scene =
             gpu.checked("scene upload", || GpuScene::upload(gpu, scene, &self.view_layout, &self.samplers))??;
         Ok(())
+    }
+
+    /// Replaces batch `batch`'s geometry (see [`GpuScene::update_batch`]).
+    pub fn update_mesh(&mut self, batch: usize, mesh: &lumel_scene::Mesh) -> Result<()> {
+        self.scene.update_batch(&self.gpu, batch, mesh)
     }
 
     /// Renders `camera`'s view into `output` and submits.
