@@ -289,3 +289,49 @@ fn a_manifest_sets_the_sky() {
     let e = load(write("sky = [1, -2, 3]\n").to_str().unwrap()).unwrap_err().to_string();
     assert!(e.contains("line 2") && e.contains("non-negative"), "{e}");
 }
+
+#[test]
+fn a_manifest_adds_probes_and_reflective_materials() {
+    let dir = tempfile::tempdir().unwrap();
+    fixture(dir.path());
+    let p = dir.path().join("lumel.toml");
+    let body = r#"scene = "room.glb"
+
+[[probes]]
+name = "courtyard"
+position = [0.5, 0.5, 0.5]
+size = 64
+box_min = [0, 0, 0]
+box_max = [1, 2, 1]
+
+[[probes]]
+position = [0, 1, 0]
+dynamic = true
+faces_per_frame = 2
+exclude = "quad1"
+
+[[materials]]
+name = "Metal"
+reflectivity = 0.6
+roughness = 0.2
+"#;
+    std::fs::write(&p, body).unwrap();
+    let scene = load(p.to_str().unwrap()).unwrap();
+    assert_eq!(scene.probes.len(), 2);
+    let (a, b) = (&scene.probes[0], &scene.probes[1]);
+    assert_eq!((a.name.as_str(), a.size, a.dynamic), ("courtyard", 64, false));
+    assert_eq!(a.box_extent, Some((Vec3::ZERO, Vec3::new(1.0, 2.0, 1.0))));
+    assert_eq!((b.dynamic, b.faces_per_frame, b.exclude.as_deref(), b.size), (true, 2, Some("quad1"), 128));
+    let metal = scene.materials.iter().find(|m| m.name == "Metal").unwrap();
+    assert_eq!((metal.reflectivity, metal.roughness), (0.6, 0.2));
+    for (bad, line, what) in [
+        // A probe's error points at its table.
+        ("[[probes]]\nposition = [0, 0, 0]\nfaces_per_frame = 7\n", 2, "faces_per_frame"),
+        ("[[probes]]\nposition = [0, 0, 0]\nbox_min = [1, 1, 1]\nbox_max = [0, 2, 2]\n", 2, "box_min"),
+        ("[[materials]]\nname = \"Metal\"\nreflectivity = 1.5\n", 4, "reflectivity"),
+    ] {
+        std::fs::write(&p, format!("scene = \"room.glb\"\n{bad}")).unwrap();
+        let e = load(p.to_str().unwrap()).unwrap_err().to_string();
+        assert!(e.contains("lumel.toml") && e.contains(&format!("line {line}")) && e.contains(what), "{e}");
+    }
+}

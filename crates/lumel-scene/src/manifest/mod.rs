@@ -7,10 +7,10 @@ use crate::builtin::weathering;
 use crate::gltf_layers::MASK_SOURCES;
 use crate::{
     validate_layers, EnvironmentMap, LayerMask, LayerOp, LayerStage, Light, LightKind, MaskSource,
-    MaterialLayer, Result, Scene, SceneError, Sky, Texture, TextureRef, UvTransform, MAX_LAYERS,
+    MaterialLayer, Probe, Result, Scene, SceneError, Sky, Texture, TextureRef, UvTransform, MAX_LAYERS,
 };
 use glam::{Vec2, Vec3, Vec4};
-use raw::{MaskTable, RawBake, RawLayer, RawLight, RawManifest, RawMask};
+use raw::{MaskTable, RawBake, RawLayer, RawLight, RawManifest, RawMask, RawProbe};
 use std::collections::HashMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -34,6 +34,8 @@ pub struct Manifest {
     pub textures: Vec<Texture>,
     /// `sky`: replaces the scene's sky (`Some(None)`: `sky = "none"`).
     pub sky: Option<Option<Sky>>,
+    /// `[[probes]]`: reflection probes added to the scene's.
+    pub probes: Vec<Probe>,
 }
 
 /// `[bake]`: each set key overrides the bake flag of the same name the command line left out.
@@ -72,6 +74,9 @@ pub struct MaterialLayers {
     pub layers: Vec<MaterialLayer>,
     /// `directional_lightmap`: when set, replaces the material's own choice.
     pub directional_lightmap: Option<bool>,
+    /// `reflectivity` (Schlick F0) and `roughness` for reflection probes, when set.
+    pub reflectivity: Option<f32>,
+    pub roughness: Option<f32>,
     /// Where the entry's `name` stands in the manifest (1-based).
     pub line: usize,
     pub column: usize,
@@ -103,15 +108,20 @@ pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
         let layers = m.layers.iter().map(|l| r.layer(l, &mut textures)).collect::<Result<Vec<_>>>()?;
         let (line, column) = line_column(&text, m.name.span().start);
         let directional_lightmap = m.directional_lightmap;
+        let reflectivity = r.unit(&m.reflectivity, "reflectivity")?;
+        let roughness = r.unit(&m.roughness, "roughness")?;
         materials.push(MaterialLayers {
             name: m.name.get_ref().clone(),
             layers,
             directional_lightmap,
+            reflectivity,
+            roughness,
             line,
             column,
         });
     }
     let sky = r.sky(&raw)?;
+    let probes = raw.probes.iter().enumerate().map(|(i, p)| r.probe(i, p)).collect::<Result<Vec<_>>>()?;
     Ok(Manifest {
         path: path.to_path_buf(),
         scene,
@@ -120,6 +130,7 @@ pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
         materials,
         textures: textures.textures,
         sky,
+        probes,
     })
 }
 
@@ -148,6 +159,12 @@ impl Manifest {
                 if let Some(d) = m.directional_lightmap {
                     mat.directional_lightmap = d;
                 }
+                if let Some(r) = m.reflectivity {
+                    mat.reflectivity = r;
+                }
+                if let Some(r) = m.roughness {
+                    mat.roughness = r;
+                }
                 validate_layers(&mat.layers, scene.textures.len())
                     .map_err(|e| at(m, format!("material \"{}\": {e}", m.name)))?;
             }
@@ -156,6 +173,7 @@ impl Manifest {
         if let Some(sky) = &self.sky {
             scene.sky = sky.clone();
         }
+        scene.probes.extend(self.probes.iter().cloned());
         Ok(())
     }
 }
@@ -226,6 +244,51 @@ impl Reader<'_> {
             return Err(self.at(s, &format!("scene \"{spec}\": no such file {}", file.display())));
         }
         Ok(file.to_string_lossy().into_owned())
+    }
+
+    /// An optional number in [0, 1].
+    fn unit(&self, v: &Option<Spanned<f32>>, key: &str) -> Result<Option<f32>> {
+        match v {
+            Some(x) if !(0.0..=1.0).contains(x.get_ref()) => {
+                Err(self.at(x, &format!("{key} {} is not a number from 0 to 1", x.get_ref())))
+            }
+            Some(x) => Ok(Some(*x.get_ref())),
+            None => Ok(None),
+        }
+    }
+
+    fn probe(&self, i: usize, p: &Spanned<RawProbe>) -> Result<Probe> {
+        let raw = p.get_ref();
+        let bad = |m: String| self.at(p, &format!("probe {i}: {m}"));
+        let size = raw.size.unwrap_or(128);
+        if !(4..=2048).contains(&size) {
+            return Err(bad(format!("size {size} is not 4 to 2048 texels")));
+        }
+        let faces = raw.faces_per_frame.unwrap_or(6);
+        if !(1..=6).contains(&faces) {
+            return Err(bad(format!("faces_per_frame {faces} is not 1 to 6")));
+        }
+        let finite = |v: &[f32; 3]| v.iter().all(|c| c.is_finite());
+        if !finite(&raw.position) {
+            return Err(bad("position is not finite".into()));
+        }
+        let box_extent = match (raw.box_min, raw.box_max) {
+            (None, None) => None,
+            (Some(lo), Some(hi)) if finite(&lo) && finite(&hi) && (0..3).all(|k| lo[k] < hi[k]) => {
+                Some((Vec3::from(lo), Vec3::from(hi)))
+            }
+            (Some(_), Some(_)) => return Err(bad("box_min must be below box_max on every axis".into())),
+            _ => return Err(bad("box_min and box_max go together".into())),
+        };
+        Ok(Probe {
+            name: raw.name.clone().unwrap_or_else(|| format!("manifest probe {i}")),
+            position: Vec3::from(raw.position),
+            size,
+            box_extent,
+            dynamic: raw.dynamic,
+            faces_per_frame: faces,
+            exclude: raw.exclude.clone(),
+        })
     }
 
     fn sky(&self, raw: &RawManifest) -> Result<Option<Option<Sky>>> {

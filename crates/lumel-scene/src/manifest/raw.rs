@@ -16,6 +16,23 @@ pub(super) struct RawManifest {
     pub(super) lights: Vec<Spanned<RawLight>>,
     #[serde(default)]
     pub(super) materials: Vec<RawMaterial>,
+    #[serde(default)]
+    pub(super) probes: Vec<Spanned<RawProbe>>,
+}
+
+/// One `[[probes]]` table: a reflection probe.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawProbe {
+    pub(super) name: Option<String>,
+    pub(super) position: [f32; 3],
+    pub(super) size: Option<u32>,
+    pub(super) box_min: Option<[f32; 3]>,
+    pub(super) box_max: Option<[f32; 3]>,
+    #[serde(default)]
+    pub(super) dynamic: bool,
+    pub(super) faces_per_frame: Option<u32>,
+    pub(super) exclude: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -55,6 +72,8 @@ pub(super) struct RawLight {
 pub(super) struct RawMaterial {
     pub(super) name: Spanned<String>,
     pub(super) directional_lightmap: Option<bool>,
+    pub(super) reflectivity: Option<Spanned<f32>>,
+    pub(super) roughness: Option<Spanned<f32>>,
     #[serde(default)]
     pub(super) layers: Vec<Spanned<RawLayer>>,
 }
