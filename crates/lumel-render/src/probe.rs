@@ -362,22 +362,8 @@ impl GpuScene {
         let Some(kit) = &self.probe_kit else { return };
         for (m, source) in p.mip_sources.iter().enumerate() {
             for face in 0..6u32 {
-                let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("probe mip"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &p.targets[m + 1][face as usize],
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    ..Default::default()
-                });
-                rp.set_pipeline(&kit.mip_pipeline);
-                rp.set_bind_group(0, source, &[]);
-                rp.draw(0..3, face..face + 1);
+                let target = &p.targets[m + 1][face as usize];
+                cube_face_pass(encoder, "probe mip", target, &kit.mip_pipeline, source, face);
             }
         }
     }
@@ -467,24 +453,8 @@ impl crate::Renderer {
                 ],
             });
             let mut encoder = gpu.device.create_command_encoder(&Default::default());
-            {
-                let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("probe readback"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view: &flat.create_view(&Default::default()),
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    ..Default::default()
-                });
-                rp.set_pipeline(&kit.copy_pipeline);
-                rp.set_bind_group(0, &source, &[]);
-                rp.draw(0..3, face..face + 1);
-            }
+            let flat_view = flat.create_view(&Default::default());
+            cube_face_pass(&mut encoder, "probe readback", &flat_view, &kit.copy_pipeline, &source, face);
             encoder.copy_texture_to_buffer(
                 flat.as_image_copy(),
                 wgpu::TexelCopyBufferInfo {
@@ -510,6 +480,34 @@ impl crate::Renderer {
         }
         Ok(crate::HdrImage { width: size, height: size, pixels })
     }
+}
+
+/// One full-screen triangle into `target` reading face `face` of the cube bound at group 0
+/// (the mip filter and the face readback).
+fn cube_face_pass(
+    encoder: &mut wgpu::CommandEncoder,
+    label: &str,
+    target: &wgpu::TextureView,
+    pipeline: &wgpu::RenderPipeline,
+    source: &wgpu::BindGroup,
+    face: u32,
+) {
+    let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some(label),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations {
+                load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                store: wgpu::StoreOp::Store,
+            },
+        })],
+        ..Default::default()
+    });
+    rp.set_pipeline(pipeline);
+    rp.set_bind_group(0, source, &[]);
+    rp.draw(0..3, face..face + 1);
 }
 
 #[cfg(test)]
