@@ -98,7 +98,16 @@ pub fn layout(scene: &Scene, settings: &GridSettings) -> Result<Atlas, AtlasErro
     let charts = out.triangle_count();
     let covered_texels =
         pages.iter().map(|p| crate::layout::covered_texels(p.width, p.height, &p.footprints)).sum();
-    Ok(Atlas { scene: out, pages, vertices_in, vertices_out, charts, covered_texels, uv2: None })
+    Ok(Atlas {
+        scene: out,
+        pages,
+        vertices_in,
+        vertices_out,
+        charts,
+        covered_texels,
+        uv2: None,
+        moving: Vec::new(),
+    })
 }
 
 /// Merges the meshes of one material into one batch mesh, cloning every vertex per triangle

@@ -55,6 +55,8 @@ pub struct Atlas {
     pub covered_texels: u64,
     /// From-file mode: the check of the file's TEXCOORD_1 (also when it fell back).
     pub uv2: Option<crate::Uv2Report>,
+    /// Meshes with a [`lumel_scene::Motion`]: not laid out nor baked, put back after the bake.
+    pub moving: Vec<lumel_scene::Mesh>,
 }
 
 impl Atlas {

@@ -33,13 +33,25 @@ impl Default for AtlasSettings {
     }
 }
 
-/// Lays out the lightmap UVs of a scene.
+/// Lays out the lightmap UVs of a scene's meshes; moving ones are set aside in
+/// [`Atlas::moving`].
 pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasError> {
-    match settings {
+    let (moving, still): (Vec<_>, Vec<_>) =
+        scene.meshes.iter().cloned().partition(|m| scene.motion_of(&m.name).is_some());
+    let fixed;
+    let scene = if moving.is_empty() {
+        scene
+    } else {
+        fixed = Scene { meshes: still, ..scene.clone() };
+        &fixed
+    };
+    let mut atlas = match settings {
         AtlasSettings::Grid(g) => grid::layout(scene, g),
         AtlasSettings::Charts(c) => charts::layout(scene, c),
         AtlasSettings::FromFile(f) => from_file::layout(scene, f),
-    }
+    }?;
+    atlas.moving = moving;
+    Ok(atlas)
 }
 
 /// Errors of atlas layout, each saying what to change.

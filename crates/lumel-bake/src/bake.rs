@@ -385,5 +385,6 @@ pub fn world_triangles(scene: &Scene) -> Vec<[Vec3; 3]> {
 pub fn baked_scene(atlas: &Atlas, pages: Vec<Lightmap>) -> Scene {
     let mut scene = atlas.scene.clone();
     scene.lightmaps = pages;
+    scene.meshes.extend(atlas.moving.iter().cloned());
     scene
 }

@@ -144,3 +144,27 @@ fn the_sun_of_the_map_casts_a_shadow() {
     let (q, f) = far.expect("a texel near (0, 0, -0.9)");
     assert!(((*f - open).abs() / open).max_element() < 0.05, "texel at {q}: {f} vs {open}");
 }
+
+#[test]
+fn a_moving_occluder_casts_no_baked_shadow_and_gets_no_page() {
+    let map = sun_sky();
+    let open = upward_irradiance(&map);
+    let mut scene = scene_with(Sky::Map(map), true);
+    scene.meshes[1].name = "mover".into();
+    scene.motions.push(lumel_scene::Motion {
+        mesh: "mover".into(),
+        pivot: Vec3::ZERO,
+        axis: Vec3::Y,
+        period: 10.0,
+    });
+    let (atlas, pages) = bake_direct(&scene, 16);
+    assert_eq!(atlas.moving.len(), 1);
+    assert!(atlas.scene.meshes.iter().all(|m| m.name != "mover"), "the mover was laid out");
+    let texels = ground(&atlas, &pages);
+    let (p, e) = texels.iter().min_by(|a, b| a.0.length().total_cmp(&b.0.length())).unwrap();
+    // Where the still occluder's umbra was (the test above), open ground.
+    assert!(((*e - open).abs() / open).max_element() < 0.015, "texel at {p}: {e} vs open {open}");
+    let baked = lumel_bake::baked_scene(&atlas, pages);
+    let mover = baked.meshes.iter().find(|m| m.name == "mover").expect("put back after the bake");
+    assert!(mover.uv1.is_none());
+}

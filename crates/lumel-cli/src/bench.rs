@@ -1,5 +1,5 @@
 //! `lumel bench`: ray-query throughput on the shared workload, bake throughput, and chart
-//! layout (utilisation and wall time, with exports for the xatlas comparison).
+//! layout (utilisation and wall time, with exports for the xatlas comparison), probe frame cost.
 
 use crate::commands;
 use anyhow::{bail, Context, Result};
@@ -64,10 +64,35 @@ pub enum BenchCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Frame cost of one reflection probe (static, dynamic at 128² and 256², time-sliced,
+    /// on change) as a ratio to the frame without it, in one run.
+    Probes {
+        /// Scene (builtin:NAME or a file) with a camera.
+        #[arg(long, default_value = "builtin:cornell")]
+        scene: String,
+        /// Mesh that becomes the probe's mirror (excluded from its capture).
+        #[arg(long, default_value = "short_block")]
+        object: String,
+        #[arg(long, default_value_t = 60)]
+        frames: usize,
+        #[arg(long, default_value_t = 640)]
+        width: u32,
+        #[arg(long, default_value_t = 480)]
+        height: u32,
+    },
 }
 
 pub fn run(which: BenchCommand) -> Result<()> {
     match which {
+        BenchCommand::Probes { scene, object, frames, width, height } => {
+            crate::bench_probes::run(&crate::bench_probes::ProbeBench {
+                scene,
+                object,
+                frames,
+                width,
+                height,
+            })
+        }
         BenchCommand::Rays { mesh, rays: ray_file, threads } => {
             let t0 = Instant::now();
             let tris = rays::read_obj_triangles(&mesh).with_context(|| format!("{}", mesh.display()))?;

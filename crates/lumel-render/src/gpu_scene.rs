@@ -9,7 +9,8 @@ use crate::material_pipelines::MaterialPipelines;
 use crate::material_shader::{
     self, LayerUniform, ProbeUniform, TextureSlot, FIRST_LAYER_BINDING, PROBE_BINDING,
 };
-use crate::probe::{GpuProbe, ProbeKit, ReflectionProbe};
+use crate::probe::{GpuProbe, ReflectionProbe};
+use crate::probe_filter::ProbeKit;
 use crate::texture::{self, Samplers};
 use crate::Gpu;
 use glam::{Vec3, Vec4};
@@ -64,6 +65,8 @@ pub struct MaterialUniform {
     pub blend: u32,
     /// Columns of the normal texture's UV transform.
     pub normal_uv: [[f32; 4]; 3],
+    /// xy, zw: UV velocities of an animated normal map's two reads.
+    pub normal_scroll: [f32; 4],
     pub layers: [LayerUniform; lumel_scene::MAX_LAYERS],
 }
 
@@ -82,6 +85,8 @@ pub struct GpuMaterial {
     pub probe: Option<usize>,
     /// Reflective materials drawn into a probe: a black cube instead of the probe's.
     pub capture_bind: Option<wgpu::BindGroup>,
+    /// The probe uniform of a reflective material, rewritten when its probe moves.
+    pub probe_uniform: Option<(wgpu::Buffer, ProbeUniform)>,
 }
 
 impl GpuMaterial {
@@ -221,6 +226,7 @@ impl GpuScene {
                     .normal_texture
                     .map_or(UvTransform::default().matrix(), |t| t.transform.matrix())
                     .map(|c| [c[0], c[1], c[2], 0.0]),
+                normal_scroll: m.normal_scroll.map_or([0.0; 4], |[a, b]| [a.x, a.y, b.x, b.y]),
                 layers: program.uniforms,
             };
             let uniform = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -246,9 +252,9 @@ impl GpuScene {
                 let buffer = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                     label: Some("probe"),
                     contents: bytemuck::bytes_of(&u),
-                    usage: wgpu::BufferUsages::UNIFORM,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
                 });
-                (buffer, &probes[pi].cube_view)
+                (buffer, &probes[pi].cubes.specular_view, u)
             });
             let bind = |sampler: &wgpu::Sampler, black: bool| {
                 let mut entries = vec![
@@ -271,7 +277,7 @@ impl GpuScene {
                     binding: FIRST_LAYER_BINDING + k as u32,
                     resource: wgpu::BindingResource::TextureView(v),
                 }));
-                if let (Some((buffer, cube)), Some(kit)) = (&probe_uniform, &probe_kit) {
+                if let (Some((buffer, cube, _)), Some(kit)) = (&probe_uniform, &probe_kit) {
                     let cube = if black { &kit.black_view } else { cube };
                     entries.extend([
                         wgpu::BindGroupEntry { binding: PROBE_BINDING, resource: buffer.as_entire_binding() },
@@ -301,6 +307,7 @@ impl GpuScene {
                 capture_bind: reflective.then(|| bind(samplers.lightmap(filter), true)),
                 probe: probe.filter(|_| reflective),
                 uniform,
+                probe_uniform: probe_uniform.map(|(b, _, u)| (b, u)),
             });
         }
 
@@ -341,17 +348,40 @@ impl GpuScene {
     }
 
     /// Replaces batch `b`'s geometry with `mesh` (e.g. an object that moved), keeping its
-    /// material; dynamic probes see it next frame, static ones after [`Self::recapture_probe`].
+    /// material; dynamic and on-change probes see it next frame, static ones after
+    /// [`Self::recapture_probe`].
     pub fn update_batch(&mut self, gpu: &Gpu, b: usize, mesh: &lumel_scene::Mesh) -> Result<()> {
         let Some(old) = self.batches.get(b) else {
             return Err(RenderError::InvalidScene(format!("no batch {b}")));
         };
         let mesh = lumel_scene::Mesh { material: old.material, ..mesh.clone() };
+        let before = old.centroid;
         match gpu_batch(&gpu.device, b, &mesh, self.materials.len())? {
             Some(batch) => self.batches[b] = batch,
             None => return Err(RenderError::InvalidScene(format!("mesh '{}' has no triangle", mesh.name))),
         }
+        // A live probe of a moving reflector rides with it.
+        let shift = self.batches[b].centroid - before;
+        for pi in 0..self.probes.len() {
+            let p = &self.probes[pi];
+            p.changed.store(true, std::sync::atomic::Ordering::Relaxed);
+            if p.probe.exclude == Some(b) && p.probe.mode != crate::probe::ProbeMode::Static {
+                self.move_probe(gpu, pi, p.probe.position + shift);
+            }
+        }
         Ok(())
+    }
+
+    /// Moves probe `pi` (and the lookups of the materials reading it) to `position`.
+    pub fn move_probe(&mut self, gpu: &Gpu, pi: usize, position: Vec3) {
+        let Some(p) = self.probes.get_mut(pi) else { return };
+        p.probe.position = position;
+        for m in self.materials.iter_mut().filter(|m| m.probe == Some(pi)) {
+            if let Some((buffer, u)) = &mut m.probe_uniform {
+                u.position = position.extend(u.position[3]).to_array();
+                gpu.queue.write_buffer(buffer, 0, bytemuck::bytes_of(u));
+            }
+        }
     }
 
     pub fn triangle_count(&self) -> u64 {
@@ -414,8 +444,16 @@ fn gpu_batch(
     }))
 }
 
-/// The probe nearest the centre of the meshes that use material `mi`.
+/// The probe of material `mi`: one that excludes a mesh of that material (the reflector's own),
+/// else the one nearest the centre of its meshes.
 fn nearest_probe(scene: &Scene, mi: usize, probes: &[GpuProbe]) -> Option<usize> {
+    let batches: Vec<&lumel_scene::Mesh> = scene.meshes.iter().filter(|m| m.indices.len() >= 3).collect();
+    let own = probes
+        .iter()
+        .position(|p| p.probe.exclude.is_some_and(|b| batches.get(b).is_some_and(|m| m.material == mi)));
+    if own.is_some() {
+        return own;
+    }
     let (sum, n) = scene
         .meshes
         .iter()

@@ -24,7 +24,8 @@ struct DynamicLight {
 struct View {
     view_proj: mat4x4<f32>,
     camera_pos: vec4<f32>,
-    // x: 1 = lightmaps on, 0 = E = π everywhere; y: AO multiplier strength; z: dynamic lights.
+    // x: 1 = lightmaps on, 0 = E = π everywhere; y: AO multiplier strength; z: dynamic lights;
+    // w: time in seconds.
     flags: vec4<f32>,
     lights: array<DynamicLight, 4>,
 };
@@ -57,6 +58,8 @@ struct Material {
     normal_uv_x: vec4<f32>,
     normal_uv_y: vec4<f32>,
     normal_uv_t: vec4<f32>,
+    // xy, zw: UV velocities of an animated normal map's two reads.
+    normal_scroll: vec4<f32>,
     layers: array<Layer, 8>,
 };
 

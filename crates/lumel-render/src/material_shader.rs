@@ -106,11 +106,25 @@ pub fn compile(material: &Material, directional: bool, probe: bool) -> Result<La
     if let Some(t) = &material.normal_texture {
         let k = slot(TextureSlot::Scene(t.texture), &mut program.textures)?;
         let uv = uv_of(t.tex_coord);
-        writeln!(
-            normal,
-            "    let nm = textureSample(layer_tex_{k}, base_sampler, transform_uv(material.normal_uv_x, material.normal_uv_y, material.normal_uv_t, {uv})).xyz * 2.0 - 1.0;"
-        )
-        .unwrap();
+        let uvn =
+            format!("transform_uv(material.normal_uv_x, material.normal_uv_y, material.normal_uv_t, {uv})");
+        if material.normal_scroll.is_some() {
+            // Two scrolled reads, whiteout-blended: (a.xy + b.xy, a.z · b.z).
+            writeln!(
+                normal,
+                "    let nuv = {uvn};
+    let na = textureSample(layer_tex_{k}, base_sampler, nuv + material.normal_scroll.xy * view.flags.w).xyz * 2.0 - 1.0;
+    let nb = textureSample(layer_tex_{k}, base_sampler, nuv + material.normal_scroll.zw * view.flags.w).xyz * 2.0 - 1.0;
+    let nm = vec3<f32>(na.xy + nb.xy, na.z * nb.z);"
+            )
+            .unwrap();
+        } else {
+            writeln!(
+                normal,
+                "    let nm = textureSample(layer_tex_{k}, base_sampler, {uvn}).xyz * 2.0 - 1.0;"
+            )
+            .unwrap();
+        }
         // Gram-Schmidt against the interpolated normal; no tangent, no normal mapping.
         normal.push_str(concat!(
             "    let has_tangent = dot(in.tangent.xyz, in.tangent.xyz) > 1e-12;

@@ -4,7 +4,7 @@
 use crate::error::{RenderError, Result};
 use crate::frame::{OutputTarget, HDR_FORMAT};
 use crate::stats::FrameStats;
-use crate::{RenderOptions, Renderer};
+use crate::{Gpu, RenderOptions, Renderer};
 use lumel_scene::{Camera, Scene};
 
 /// Offscreen output format: the hardware does the sRGB encoding on store.
@@ -182,59 +182,67 @@ impl Renderer {
         let targets =
             self.targets.as_ref().ok_or_else(|| RenderError::Readback("no frame targets".into()))?;
         debug_assert_eq!(targets.hdr.format(), HDR_FORMAT);
-        let device = &self.gpu().device;
-        let padded_row =
-            (width * 8).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("hdr readback"),
-            size: padded_row as u64 * height as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
         let gpu = self.gpu();
-        gpu.checked("hdr readback", || {
-            let mut encoder = device
-                .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("hdr readback") });
-            encoder.copy_texture_to_buffer(
-                wgpu::TexelCopyTextureInfo {
-                    texture: &targets.hdr,
-                    mip_level: 0,
-                    origin: wgpu::Origin3d::ZERO,
-                    aspect: wgpu::TextureAspect::All,
-                },
-                wgpu::TexelCopyBufferInfo {
-                    buffer: &buffer,
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(padded_row),
-                        rows_per_image: Some(height),
-                    },
-                },
-                targets.hdr.size(),
-            );
-            gpu.queue.submit([encoder.finish()]);
-        })?;
-        let bytes = map_read(self, &buffer)?;
-        let mut pixels = Vec::with_capacity(width as usize * height as usize);
-        for y in 0..height as usize {
-            let row = &bytes[y * padded_row as usize..][..width as usize * 8];
-            pixels.extend(row.chunks_exact(8).map(|p| {
-                let c = |i: usize| half::f16::from_le_bytes([p[2 * i], p[2 * i + 1]]).to_f32();
-                [c(0), c(1), c(2), c(3)]
-            }));
-        }
-        Ok((HdrImage { width, height, pixels }, image, stats))
+        let encoder = gpu
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("hdr readback") });
+        let hdr = read_rgba16f(gpu, &targets.hdr, width, height, encoder)?;
+        Ok((hdr, image, stats))
     }
 }
 
+/// Records into `encoder` the copy of mip 0 of `texture` (Rgba16Float, `width` × `height`)
+/// to a buffer, submits it and reads the pixels back.
+pub(crate) fn read_rgba16f(
+    gpu: &Gpu,
+    texture: &wgpu::Texture,
+    width: u32,
+    height: u32,
+    mut encoder: wgpu::CommandEncoder,
+) -> Result<HdrImage> {
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded_row = (width * 8).div_ceil(align) * align;
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("rgba16f readback"),
+        size: padded_row as u64 * height as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    gpu.checked("rgba16f readback", || {
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            crate::texture::extent(width, height),
+        );
+        gpu.queue.submit([encoder.finish()]);
+    })?;
+    let bytes = map_read(gpu, &buffer)?;
+    let mut pixels = Vec::with_capacity(width as usize * height as usize);
+    for y in 0..height as usize {
+        let row = &bytes[y * padded_row as usize..][..width as usize * 8];
+        pixels.extend(row.chunks_exact(8).map(|p| {
+            let c = |i: usize| half::f16::from_le_bytes([p[2 * i], p[2 * i + 1]]).to_f32();
+            [c(0), c(1), c(2), c(3)]
+        }));
+    }
+    Ok(HdrImage { width, height, pixels })
+}
+
 /// Waits for the GPU, maps `buffer` and copies it out.
-pub(crate) fn map_read(renderer: &Renderer, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
+pub(crate) fn map_read(gpu: &Gpu, buffer: &wgpu::Buffer) -> Result<Vec<u8>> {
     let slice = buffer.slice(..);
     let (tx, rx) = std::sync::mpsc::channel();
     slice.map_async(wgpu::MapMode::Read, move |r| {
         let _ = tx.send(r);
     });
-    renderer.gpu().wait_idle()?;
+    gpu.wait_idle()?;
     rx.recv()
         .map_err(|e| RenderError::Readback(e.to_string()))?
         .map_err(|e| RenderError::Readback(e.to_string()))?;
@@ -244,7 +252,7 @@ pub(crate) fn map_read(renderer: &Renderer, buffer: &wgpu::Buffer) -> Result<Vec
 }
 
 fn read_back(renderer: &Renderer, t: &OffscreenTarget) -> Result<image::RgbaImage> {
-    let data = map_read(renderer, &t.buffer)?;
+    let data = map_read(renderer.gpu(), &t.buffer)?;
     let row = t.width as usize * 4;
     let mut pixels = Vec::with_capacity(row * t.height as usize);
     for y in 0..t.height as usize {

@@ -5,7 +5,7 @@ use crate::error::{RenderError, Result};
 use crate::frame::{Frame, FrameTargets, OutputTarget};
 use crate::gpu_scene::GpuScene;
 use crate::lightmap_pass::LightmapPass;
-use crate::probe::ProbePass;
+use crate::probe::{ProbeMode, ProbePass};
 use crate::stats::{FrameStats, GpuTimer};
 use crate::texture::Samplers;
 use crate::tonemap_pass::TonemapPass;
@@ -30,12 +30,16 @@ pub struct RenderOptions {
     /// Lights shaded per fragment on top of the lightmap (unshadowed; normal-mapped by Dot3):
     /// the first four point, spot or directional ones.
     pub dynamic_lights: Vec<lumel_scene::Light>,
+    /// Scene time in seconds: poses the scene's moving meshes ([`lumel_scene::Motion`]) and
+    /// scrolls animated normal maps.
+    pub time: f32,
 }
 
 impl RenderOptions {
-    /// The view uniform's switches.
+    /// The view uniform's switches (and the time in w).
     pub fn view_flags(&self) -> [f32; 4] {
-        [if self.lightmap { 1.0 } else { 0.0 }, self.ao_strength.clamp(0.0, 1.0), 0.0, 0.0]
+        let time = if self.time.is_finite() { self.time } else { 0.0 };
+        [if self.lightmap { 1.0 } else { 0.0 }, self.ao_strength.clamp(0.0, 1.0), 0.0, time]
     }
 }
 
@@ -48,6 +52,7 @@ impl Default for RenderOptions {
             clear_color: [0.0, 0.0, 0.0, 1.0],
             ao_strength: 0.0,
             dynamic_lights: Vec::new(),
+            time: 0.0,
         }
     }
 }
@@ -62,6 +67,21 @@ pub struct Renderer {
     pub(crate) targets: Option<FrameTargets>,
     timer: Option<GpuTimer>,
     pub(crate) offscreen: Option<crate::offscreen::OffscreenTarget>,
+    /// Moving meshes: (batch, motion, pose at t = 0).
+    motions: Vec<(usize, lumel_scene::Motion, lumel_scene::Mesh)>,
+    /// The time the moving meshes are posed at.
+    posed_at: f32,
+    /// Probe positions at t = 0.
+    probes_at_rest: Vec<glam::Vec3>,
+}
+
+/// The scene's moving meshes by batch (batches are the meshes with triangles, in order).
+fn moving_batches(scene: &Scene) -> Vec<(usize, lumel_scene::Motion, lumel_scene::Mesh)> {
+    let batches = scene.meshes.iter().filter(|m| m.indices.len() >= 3);
+    batches
+        .enumerate()
+        .filter_map(|(b, m)| scene.motion_of(&m.name).map(|motion| (b, motion.clone(), m.clone())))
+        .collect()
 }
 
 impl Renderer {
@@ -74,6 +94,7 @@ impl Renderer {
     pub fn with_gpu(gpu: Gpu, scene: &Scene) -> Result<Self> {
         let view_layout = view_layout(&gpu.device);
         let samplers = Samplers::new(&gpu.device);
+        let motions = moving_batches(scene);
         let (scene, view, frame) = gpu.checked("renderer setup", || -> Result<_> {
             let scene = GpuScene::upload(&gpu, scene, &view_layout, &samplers)?;
             let view = GpuView::new(&gpu.device, &view_layout);
@@ -85,7 +106,20 @@ impl Renderer {
             Ok((scene, view, frame))
         })??;
         let timer = GpuTimer::new(&gpu);
-        Ok(Self { gpu, view_layout, samplers, scene, view, frame, targets: None, timer, offscreen: None })
+        Ok(Self {
+            gpu,
+            view_layout,
+            samplers,
+            motions,
+            posed_at: 0.0,
+            probes_at_rest: scene.probes.iter().map(|p| p.probe.position).collect(),
+            scene,
+            view,
+            frame,
+            targets: None,
+            timer,
+            offscreen: None,
+        })
     }
 
     pub fn gpu(&self) -> &Gpu {
@@ -112,12 +146,35 @@ impl Renderer {
         let gpu = &self.gpu;
         self.scene =
             gpu.checked("scene upload", || GpuScene::upload(gpu, scene, &self.view_layout, &self.samplers))??;
+        self.motions = moving_batches(scene);
+        self.posed_at = 0.0;
+        self.probes_at_rest = self.scene.probes.iter().map(|p| p.probe.position).collect();
         Ok(())
     }
 
     /// Replaces batch `batch`'s geometry (see [`GpuScene::update_batch`]).
     pub fn update_mesh(&mut self, batch: usize, mesh: &lumel_scene::Mesh) -> Result<()> {
         self.scene.update_batch(&self.gpu, batch, mesh)
+    }
+
+    /// Poses the moving meshes at time `t` (their probes follow; see [`GpuScene::update_batch`]).
+    fn pose(&mut self, t: f32) -> Result<()> {
+        if t == self.posed_at || !t.is_finite() {
+            return Ok(());
+        }
+        for (b, motion, rest) in &self.motions {
+            self.scene.update_batch(&self.gpu, *b, &motion.apply(rest, t))?;
+            // Exactly where the motion takes the probe's pose at t = 0.
+            for (pi, at_rest) in self.probes_at_rest.iter().enumerate() {
+                if self.scene.probes[pi].probe.exclude == Some(*b)
+                    && self.scene.probes[pi].probe.mode != ProbeMode::Static
+                {
+                    self.scene.move_probe(&self.gpu, pi, motion.transform(t).transform_point3(*at_rest));
+                }
+            }
+        }
+        self.posed_at = t;
+        Ok(())
     }
 
     /// Renders `camera`'s view into `output` and submits.
@@ -148,6 +205,7 @@ impl Renderer {
             return Err(RenderError::BadSize { width, height, max });
         }
         let start = Instant::now();
+        self.pose(opts.time)?;
         if self.targets.as_ref().is_none_or(|t| (t.width, t.height) != (width, height)) {
             self.targets = Some(FrameTargets::new(&self.gpu.device, width, height));
         }

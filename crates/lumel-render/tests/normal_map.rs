@@ -100,3 +100,54 @@ fn a_directional_lightmap_turns_baked_light_towards_the_mapped_normal() {
     let ambient = centre(&scene, &opts);
     assert!(diff(ambient, flat) <= 1, "k = 0: {ambient:?} vs {flat:?}");
 }
+
+/// A 2×2 normal map and its four decoded normals, texel (x, y) at index x + 2y.
+fn normal_quad() -> (Texture, [Vec3; 4]) {
+    let normals = [
+        Vec3::new(0.0, 0.0, 1.0),
+        Vec3::new(0.6, 0.0, 0.8),
+        Vec3::new(0.0, -0.6, 0.8),
+        Vec3::new(-0.5, 0.5, 0.7),
+    ];
+    let bytes: Vec<[u8; 3]> = normals
+        .iter()
+        .map(|n| ((n.normalize() * 0.5 + 0.5) * 255.0).to_array().map(|v| v.round() as u8))
+        .collect();
+    let decoded = [0, 1, 2, 3].map(|i| Vec3::from(bytes[i].map(|v| v as f32 / 255.0 * 2.0 - 1.0)));
+    let rgba8 = bytes.iter().flat_map(|b| [b[0], b[1], b[2], 255]).collect();
+    (Texture { name: "ripples".into(), width: 2, height: 2, srgb: false, rgba8 }, decoded)
+}
+
+#[test]
+fn an_animated_normal_map_scrolls_its_two_reads_with_time() {
+    let sun = Light {
+        name: "sun".into(),
+        kind: LightKind::Directional,
+        intensity: PI,
+        direction: -light_dir(),
+        ..Default::default()
+    };
+    let (texture, n) = normal_quad();
+    let mut scene = plane(0.0, false);
+    scene.textures = vec![texture];
+    // Every fragment reads texel (0, 0)'s centre at t = 0; read a moves half the map along u a
+    // second (to texel (1, 0)), read b along v (to texel (0, 1)).
+    let still =
+        UvTransform { offset: glam::Vec2::splat(0.25), scale: glam::Vec2::ZERO, ..Default::default() };
+    scene.materials[0].normal_texture = Some(TextureRef { texture: 0, tex_coord: 0, transform: still });
+    scene.materials[0].normal_scroll = Some([glam::Vec2::new(0.5, 0.0), glam::Vec2::new(0.0, 0.5)]);
+    let whiteout = |a: Vec3, b: Vec3| Vec3::new(a.x + b.x, a.y + b.y, a.z * b.z).normalize();
+    let shade = |n: Vec3| expected_srgb8([ALBEDO * n.dot(light_dir()).max(0.0); 3], 1.0);
+    let at = |scene: &Scene, t: f32| {
+        centre(scene, &RenderOptions { dynamic_lights: vec![sun.clone()], time: t, ..Default::default() })
+    };
+    for (t, want) in [(0.0, whiteout(n[0], n[0])), (1.0, whiteout(n[1], n[2])), (2.0, whiteout(n[0], n[0]))] {
+        let got = at(&scene, t);
+        assert!(diff(got, shade(want)) <= 2, "t = {t}: got {got:?}, want {:?}", shade(want));
+    }
+    // The failing control: a still normal map does not move at t = 1.
+    scene.materials[0].normal_scroll = None;
+    let got = at(&scene, 1.0);
+    assert!(diff(got, shade(whiteout(n[1], n[2]))) > 8, "still map at t = 1: {got:?}");
+    assert!(diff(got, shade(n[0].normalize())) <= 2, "still map: {got:?}");
+}

@@ -1,7 +1,10 @@
 //! Reflection probes: cube faces against the Vulkan face selection table, mirror reflections
-//! of a six-colour room, box projection against the planar mirror image, dynamic updates.
+//! of a six-colour room, GGX mips against the prefiltered integral, box projection against the
+//! planar mirror image, dynamic, time-sliced and on-change updates.
 
 use glam::{Vec2, Vec3, Vec4};
+use lumel_render::probe::cube_direction;
+use lumel_render::probe_filter::ProbeCube::{Radiance, Specular};
 use lumel_render::{HdrImage, RenderOptions, Renderer};
 use lumel_scene::{Camera, Material, Mesh, Probe, Scene};
 
@@ -70,7 +73,7 @@ fn each_cube_face_sees_its_wall_with_the_vulkan_orientation() {
     scene.probes.push(Probe { name: "centre".into(), size: 32, ..Default::default() });
     let r = Renderer::new(&scene).expect("a GPU adapter (lavapipe)");
     for f in 0..6u32 {
-        let img = r.read_probe_face(0, f, 0).unwrap();
+        let img = r.read_probe_face(0, Specular, f, 0).unwrap();
         let wall = WALLS[f as usize];
         assert!(
             near(at(&img, [0.5, 0.5]), wall, 0.01),
@@ -84,13 +87,79 @@ fn each_cube_face_sees_its_wall_with_the_vulkan_orientation() {
         let flipped = [st[0], 1.0 - st[1]];
         assert!(near(at(&img, flipped), wall, 0.01), "face {f}: marker also at flipped {flipped:?}");
     }
-    // The mip chain: 6 levels for 32², the last one the face's mean, mostly its wall.
-    let last = r.read_probe_face(0, 0, 5).unwrap();
+    // The radiance chain: 6 levels for 32², the last one the face's mean, mostly its wall.
+    let last = r.read_probe_face(0, Radiance, 0, 5).unwrap();
     assert_eq!(last.width, 1);
     let p = last.get(0, 0);
     assert!(p[0] > 0.95 && p[1] > 0.0 && p[1] < 0.1 && (p[1] - p[2]).abs() < 1e-3, "1×1 mip {p:?}");
-    assert!(r.read_probe_face(0, 0, 6).is_err());
+    assert!(r.read_probe_face(0, Specular, 0, 6).is_err());
 }
+/// The split-sum prefiltered radiance toward `n` (N = V = R) of the cube `faces` (mip 0,
+/// texels as areas): Σ L(l) D(h) (n·l) dω / Σ D(h) (n·l) dω, h = (n + l)/|n + l|.
+fn ggx_reference(faces: &[HdrImage], n: Vec3, roughness: f32) -> Vec3 {
+    let a2 = roughness.powi(4);
+    let size = faces[0].width;
+    let (mut sum, mut weight) = (Vec3::ZERO, 0.0);
+    for (f, img) in faces.iter().enumerate() {
+        for y in 0..size {
+            for x in 0..size {
+                let st = (Vec2::new(x as f32, y as f32) + 0.5) / size as f32;
+                let d = cube_direction(f as u32, st);
+                let (l, d2) = (d.normalize(), d.length_squared());
+                let nl = n.dot(l);
+                if nl <= 0.0 {
+                    continue;
+                }
+                let nh = n.dot((n + l).normalize());
+                let ggx = a2 / (std::f32::consts::PI * (nh * nh * (a2 - 1.0) + 1.0).powi(2));
+                let w = ggx * nl / (d2 * d2.sqrt());
+                let p = img.get(x, y);
+                sum += Vec3::new(p[0], p[1], p[2]) * w;
+                weight += w;
+            }
+        }
+    }
+    sum / weight
+}
+
+#[test]
+fn ggx_mips_match_the_prefiltered_integral() {
+    let mut scene = room();
+    scene.probes.push(Probe { name: "centre".into(), size: 32, ..Default::default() });
+    let r = Renderer::new(&scene).unwrap();
+    let radiance: Vec<HdrImage> = (0..6).map(|f| r.read_probe_face(0, Radiance, f, 0).unwrap()).collect();
+    let last = 5;
+    for mip in 1..=last {
+        let roughness = mip as f32 / last as f32;
+        let (mut err, mut box_err, mut worst, mut count) = (0.0, 0.0, 0.0f32, 0);
+        for f in 0..6 {
+            let ggx = r.read_probe_face(0, Specular, f, mip).unwrap();
+            let boxed = r.read_probe_face(0, Radiance, f, mip).unwrap();
+            for y in 0..ggx.height {
+                for x in 0..ggx.width {
+                    let st = (Vec2::new(x as f32, y as f32) + 0.5) / ggx.width as f32;
+                    let want = ggx_reference(&radiance, cube_direction(f, st).normalize(), roughness);
+                    let diff = |p: [f32; 4]| (Vec3::new(p[0], p[1], p[2]) - want).abs().max_element();
+                    let e = diff(ggx.get(x, y));
+                    (err, box_err, worst, count) =
+                        (err + e, box_err + diff(boxed.get(x, y)), worst.max(e), count + 1);
+                }
+            }
+        }
+        let (mean, box_mean) = (err / count as f32, box_err / count as f32);
+        eprintln!(
+            "mip {mip} roughness {roughness}: mean {mean:.4} max {worst:.4}; box pyramid mean {box_mean:.4}"
+        );
+        assert!(mean < 0.015 && worst < 0.05, "mip {mip}: mean error {mean}, max {worst}");
+        if mip >= 3 {
+            assert!(
+                box_mean > 3.0 * mean,
+                "mip {mip}: the box pyramid ({box_mean}) is as close as GGX ({mean})"
+            );
+        }
+    }
+}
+
 /// A UV sphere, CCW seen from outside.
 fn sphere(name: &str, material: usize, c: Vec3, radius: f32) -> Mesh {
     let (nu, nv) = (32u32, 16u32);
@@ -203,26 +272,70 @@ fn dynamic_probes_follow_a_moving_object_and_static_ones_do_not() {
     scene.meshes.push(square("blocker", m, Vec3::new(0.0, 0.0, 5.0), Vec3::NEG_Z, 0.3));
     let blocker = scene.meshes.len() - 1;
     let probe = |dynamic, faces_per_frame| Probe { size: 16, dynamic, faces_per_frame, ..Default::default() };
-    scene.probes = vec![probe(false, 6), probe(true, 6), probe(true, 2)];
+    let on_change = Probe { on_change: true, ..probe(true, 6) };
+    scene.probes = vec![probe(false, 6), probe(true, 6), probe(true, 2), on_change];
     let mut r = Renderer::new(&scene).unwrap();
     let cam = Camera::look_at("c", Vec3::new(0.0, 0.0, -0.9), Vec3::ZERO, 1.0);
     let opts = RenderOptions::default();
-    let centre = |r: &Renderer, p: usize| r.read_probe_face(p, 4, 0).unwrap().get(8, 8);
-    for p in 0..3 {
+    let centre = |r: &Renderer, p: usize| r.read_probe_face(p, Specular, 4, 0).unwrap().get(8, 8);
+    for p in 0..4 {
         assert!(near(centre(&r, p), WALLS[4], 0.01), "probe {p} before the move");
     }
+    // Frames without a change leave an on-change probe alone (nothing to redraw)...
+    let before = r.render_hdr(&cam, 8, 8, &opts).unwrap().2.draw_calls;
     let moved = square("blocker", m, Vec3::new(0.0, 0.0, 0.5), Vec3::NEG_Z, 0.3);
     r.update_mesh(blocker, &moved).unwrap();
-    r.render_hdr(&cam, 8, 8, &opts).unwrap();
+    let after = r.render_hdr(&cam, 8, 8, &opts).unwrap().2.draw_calls;
+    // ...and the frame after a change draws its six faces, every batch (none excluded).
+    assert_eq!(after - before, 6 * scene.meshes.len() as u32, "on-change probe's draws");
+    assert!(near(centre(&r, 3), [0.5; 3], 0.01), "on-change probe missed the move");
     assert!(near(centre(&r, 0), WALLS[4], 0.01), "static probe changed");
     assert!(near(centre(&r, 1), [0.5; 3], 0.01), "dynamic probe missed the move: {:?}", centre(&r, 1));
-    // Two faces a frame: +Z (face 4) is drawn on the third frame.
-    assert!(near(centre(&r, 2), WALLS[4], 0.01), "time-sliced probe drew face 4 on frame 1");
-    r.render_hdr(&cam, 8, 8, &opts).unwrap();
+    // Two faces a frame: frame 1 drew faces 0, 1, frame 2 (after the move) 2, 3, frame 3 4, 5.
     assert!(near(centre(&r, 2), WALLS[4], 0.01), "time-sliced probe drew face 4 on frame 2");
-    r.render_hdr(&cam, 8, 8, &opts).unwrap();
-    assert!(near(centre(&r, 2), [0.5; 3], 0.01), "time-sliced probe: face 4 after 3 frames");
+    let again = r.render_hdr(&cam, 8, 8, &opts).unwrap().2.draw_calls;
+    assert!(near(centre(&r, 2), [0.5; 3], 0.01), "time-sliced probe: face 4 on frame 3");
+    assert_eq!(again, before, "on-change probe redrawn without a change");
     // A static probe follows on request.
     r.scene().recapture_probe(r.gpu(), 0, &opts);
     assert!(near(centre(&r, 0), [0.5; 3], 0.01), "static probe after recapture");
+}
+
+#[test]
+fn a_moving_mirror_carries_its_dynamic_probe() {
+    let mut scene = room();
+    scene.materials.push(mirror());
+    let m = scene.materials.len() - 1;
+    scene.meshes.push(sphere("ball", m, Vec3::new(0.5, 0.0, 0.0), 0.2));
+    let ball = scene.meshes.len() - 1;
+    // Half a turn about +Y every 2 s: at t = 2 the ball is at (−0.5, 0, 0).
+    scene.motions.push(lumel_scene::Motion {
+        mesh: "ball".into(),
+        pivot: Vec3::ZERO,
+        axis: Vec3::Y,
+        period: 4.0,
+    });
+    let probe = Probe {
+        name: "ball".into(),
+        position: Vec3::new(0.5, 0.0, 0.0),
+        size: 32,
+        dynamic: true,
+        exclude: Some("ball".into()),
+        ..Default::default()
+    };
+    scene.probes.push(probe);
+    let mut r = Renderer::new(&scene).unwrap();
+    let cam = Camera::look_at("c", Vec3::new(0.0, 0.0, -0.9), Vec3::new(-0.5, 0.0, 0.0), 0.5);
+    let centre = |r: &mut Renderer, t: f32| {
+        let opts = RenderOptions { time: t, ..Default::default() };
+        r.render_hdr(&cam, 33, 33, &opts).unwrap().0.get(16, 16)
+    };
+    // t = 0: the ball is elsewhere, the view runs on to the −X wall.
+    assert!(near(centre(&mut r, 0.0), WALLS[1], 0.02), "t = 0: {:?}", centre(&mut r, 0.0));
+    // t = 2: the ball is in view and mirrors the −Z wall behind the camera, seen from its probe.
+    let got = centre(&mut r, 2.0);
+    assert!(near(got, WALLS[5], 0.05), "t = 2: the ball shows {got:?}, want the −Z wall {:?}", WALLS[5]);
+    let p = r.scene().probes[0].probe.position;
+    assert!(p.distance(Vec3::new(-0.5, 0.0, 0.0)) < 1e-3, "the probe stayed at {p}");
+    assert_eq!(r.scene().probes[0].probe.exclude, Some(ball), "the ball is its probe's excluded batch");
 }

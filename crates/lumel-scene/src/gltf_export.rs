@@ -164,11 +164,14 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
                 mat["extras"]["lumel_lightmap_direction"] = d.clone();
             }
         }
-        if m.directional_lightmap {
+        let extras = crate::gltf_extras::material(m);
+        if !extras.is_empty() {
             if mat["extras"].is_null() {
                 mat["extras"] = json!({});
             }
-            mat["extras"]["lumel_directional_lightmap"] = json!(true);
+            if let Value::Object(o) = &mut mat["extras"] {
+                o.extend(extras);
+            }
         }
         if !extensions.is_empty() {
             mat["extensions"] = Value::Object(extensions);
@@ -286,6 +289,12 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
                 json!({ "lumel_sky": { "uri": uri_encode(&name), "intensity": map.intensity } });
             exr_files.push(name);
         }
+    }
+    if let Some(m) = crate::gltf_extras::motions(&scene.motions) {
+        if gltf_scene["extras"].is_null() {
+            gltf_scene["extras"] = json!({});
+        }
+        gltf_scene["extras"]["lumel_motions"] = m;
     }
     let mut root = json!({
         "asset": { "version": "2.0", "generator": GENERATOR },

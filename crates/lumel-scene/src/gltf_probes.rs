@@ -1,6 +1,6 @@
 //! Reflection probes in glTF: an (empty) node with `extras.lumel_probe`
 //! `{ "size": 128, "box_min": [x, y, z], "box_max": [x, y, z], "dynamic": false,
-//! "faces_per_frame": 6, "exclude": "mesh name" }`, every key optional. The probe sits at the
+//! "faces_per_frame": 6, "on_change": false, "exclude": "mesh name" }`, every key optional. The probe sits at the
 //! node's world origin; the box is given in the node's frame and becomes the world AABB of
 //! its corners. See docs/probes.md.
 
@@ -49,10 +49,14 @@ pub fn probe_from_node(json: &Value, index: usize, name: &str, world: Mat4) -> R
         }
         _ => return Err(format!("{what}: box_min and box_max must both be given, min < max")),
     };
-    let dynamic = match &p["dynamic"] {
-        Value::Null => false,
-        v => v.as_bool().ok_or_else(|| format!("{what}.dynamic {v} is not a boolean"))?,
+    let flag = |key: &str| match &p[key] {
+        Value::Null => Ok(false),
+        v => v.as_bool().ok_or_else(|| format!("{what}.{key} {v} is not a boolean")),
     };
+    let (dynamic, on_change) = (flag("dynamic")?, flag("on_change")?);
+    if on_change && !dynamic {
+        return Err(format!("{what}.on_change needs \"dynamic\": true"));
+    }
     let exclude = match &p["exclude"] {
         Value::Null => None,
         v => Some(v.as_str().ok_or_else(|| format!("{what}.exclude {v} is not a mesh name"))?.to_string()),
@@ -64,6 +68,7 @@ pub fn probe_from_node(json: &Value, index: usize, name: &str, world: Mat4) -> R
         box_extent,
         dynamic,
         faces_per_frame: uint("faces_per_frame", 6, 6)?,
+        on_change,
         exclude,
     }))
 }
@@ -72,6 +77,9 @@ pub fn probe_from_node(json: &Value, index: usize, name: &str, world: Mat4) -> R
 pub fn probe_node(p: &Probe) -> Value {
     let mut extras =
         json!({ "size": p.size, "dynamic": p.dynamic, "faces_per_frame": p.faces_per_frame.clamp(1, 6) });
+    if p.on_change {
+        extras["on_change"] = json!(true);
+    }
     if let Some((lo, hi)) = p.box_extent {
         extras["box_min"] = json!((lo - p.position).to_array());
         extras["box_max"] = json!((hi - p.position).to_array());

@@ -7,6 +7,7 @@ pub mod builtin;
 pub mod directional;
 pub mod error;
 pub mod gltf_export;
+pub mod gltf_extras;
 pub mod gltf_import;
 pub mod gltf_layers;
 pub mod gltf_probes;

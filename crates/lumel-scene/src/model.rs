@@ -33,6 +33,50 @@ pub struct Scene {
     pub skipped_primitives: usize,
     /// Reflection probes (the paper's environment maps); empty: no reflections.
     pub probes: Vec<Probe>,
+    /// Meshes that move at run time. A moving mesh is not baked: it casts no baked shadow and
+    /// gets no lightmap page (its materials read their probe, or show their base colour).
+    pub motions: Vec<Motion>,
+}
+
+impl Scene {
+    /// The motion of the mesh named `name`, if it moves.
+    pub fn motion_of(&self, name: &str) -> Option<&Motion> {
+        self.motions.iter().find(|m| m.mesh == name)
+    }
+}
+
+/// A rigid turn of mesh `mesh` about the line through `pivot` along `axis`, one turn every
+/// `period` seconds (negative: the other way), from its pose as stored at t = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    pub mesh: String,
+    pub pivot: Vec3,
+    /// Unit axis.
+    pub axis: Vec3,
+    pub period: f32,
+}
+
+impl Motion {
+    /// World transform at time `t` seconds.
+    pub fn transform(&self, t: f32) -> Mat4 {
+        let turns = if self.period != 0.0 { (t / self.period).fract() } else { 0.0 };
+        let angle = turns * std::f32::consts::TAU;
+        Mat4::from_translation(self.pivot)
+            * Mat4::from_axis_angle(self.axis.normalize_or(Vec3::Y), angle)
+            * Mat4::from_translation(-self.pivot)
+    }
+
+    /// `mesh` (its pose at t = 0) moved to time `t`: positions, normals and tangents.
+    pub fn apply(&self, mesh: &Mesh, t: f32) -> Mesh {
+        let m = self.transform(t);
+        let mut out = mesh.clone();
+        out.positions.iter_mut().for_each(|p| *p = m.transform_point3(*p));
+        out.normals.iter_mut().for_each(|n| *n = m.transform_vector3(*n));
+        if let Some(ts) = &mut out.tangents {
+            ts.iter_mut().for_each(|t| *t = m.transform_vector3(t.truncate()).extend(t.w));
+        }
+        out
+    }
 }
 
 /// A reflection probe: a cube map rendered around `position`, at load time (static) or
@@ -49,6 +93,8 @@ pub struct Probe {
     pub dynamic: bool,
     /// Faces a dynamic probe re-renders per frame (1..=6; 0 means 6).
     pub faces_per_frame: u32,
+    /// A dynamic probe re-renders (all six faces) only in the frame after the scene changed.
+    pub on_change: bool,
     /// Name of the mesh whose object is not drawn into this probe (the reflector itself).
     pub exclude: Option<String>,
 }
@@ -62,6 +108,7 @@ impl Default for Probe {
             box_extent: None,
             dynamic: false,
             faces_per_frame: 6,
+            on_change: false,
             exclude: None,
         }
     }
@@ -174,6 +221,10 @@ pub struct Material {
     pub reflectivity: f32,
     /// 0 sharp .. 1 the blurriest probe mip (glTF roughnessFactor).
     pub roughness: f32,
+    /// An animated normal map (water): the normal texture read twice, offset by
+    /// `normal_scroll[k] · t` (UV units a second), the two normals combined by whiteout
+    /// blending. `None`: a still normal map.
+    pub normal_scroll: Option<[Vec2; 2]>,
 }
 
 impl Default for Material {
@@ -192,6 +243,7 @@ impl Default for Material {
             layers: Vec::new(),
             reflectivity: 0.0,
             roughness: 1.0,
+            normal_scroll: None,
         }
     }
 }

@@ -25,11 +25,12 @@ fn scene() -> Scene {
         ..Default::default()
     };
     let live = Probe { name: "live".into(), dynamic: true, faces_per_frame: 2, ..Default::default() };
+    let on_change = Probe { name: "lazy".into(), dynamic: true, on_change: true, ..Default::default() };
     Scene {
         name: "probes".into(),
         meshes: vec![quad],
         materials: vec![Material { roughness: 0.25, ..Default::default() }],
-        probes: vec![fixed, live],
+        probes: vec![fixed, live, on_change],
         ..Default::default()
     }
 }
@@ -64,6 +65,8 @@ fn probe_extras_are_checked() {
         json!({ "box_min": [0, "a", 0], "box_max": [1, 1, 1] }),
         json!({ "dynamic": "yes" }),
         json!({ "exclude": 4 }),
+        json!({ "on_change": true }),
+        json!({ "dynamic": true, "on_change": 1 }),
     ] {
         assert!(probe_from_node(&doc(bad.clone()), 0, "p", at).is_err(), "{bad} accepted");
     }

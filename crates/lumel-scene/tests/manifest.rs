@@ -310,6 +310,11 @@ dynamic = true
 faces_per_frame = 2
 exclude = "quad1"
 
+[[probes]]
+position = [0, 2, 0]
+dynamic = true
+on_change = true
+
 [[materials]]
 name = "Metal"
 reflectivity = 0.6
@@ -317,7 +322,8 @@ roughness = 0.2
 "#;
     std::fs::write(&p, body).unwrap();
     let scene = load(p.to_str().unwrap()).unwrap();
-    assert_eq!(scene.probes.len(), 2);
+    assert_eq!(scene.probes.len(), 3);
+    assert!(scene.probes[2].on_change && !scene.probes[1].on_change);
     let (a, b) = (&scene.probes[0], &scene.probes[1]);
     assert_eq!((a.name.as_str(), a.size, a.dynamic), ("courtyard", 64, false));
     assert_eq!(a.box_extent, Some((Vec3::ZERO, Vec3::new(1.0, 2.0, 1.0))));
@@ -327,6 +333,7 @@ roughness = 0.2
     for (bad, line, what) in [
         // A probe's error points at its table.
         ("[[probes]]\nposition = [0, 0, 0]\nfaces_per_frame = 7\n", 2, "faces_per_frame"),
+        ("[[probes]]\nposition = [0, 0, 0]\non_change = true\n", 2, "on_change"),
         ("[[probes]]\nposition = [0, 0, 0]\nbox_min = [1, 1, 1]\nbox_max = [0, 2, 2]\n", 2, "box_min"),
         ("[[materials]]\nname = \"Metal\"\nreflectivity = 1.5\n", 4, "reflectivity"),
     ] {

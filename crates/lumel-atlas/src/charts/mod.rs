@@ -145,6 +145,7 @@ pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasErr
         vertices_out,
         charts: charts_total,
         covered_texels: covered_total,
+        moving: Vec::new(),
         uv2: None,
     })
 }

@@ -295,6 +295,7 @@ fn build(scene: &Scene, plans: Vec<PagePlan>, report: Uv2Report) -> Atlas {
         vertices_out,
         charts,
         covered_texels: covered,
+        moving: Vec::new(),
         uv2: Some(report),
     }
 }

@@ -98,16 +98,7 @@ impl<'a> MaterialImporter<'a> {
         }
         let name = m.name().map_or_else(|| format!("material{index}"), str::to_string);
         let layers = self.layers(scene, index, &name)?;
-        let directional_lightmap =
-            match &self.json["materials"][index]["extras"]["lumel_directional_lightmap"] {
-                serde_json::Value::Null => false,
-                serde_json::Value::Bool(b) => *b,
-                other => {
-                    return Err(self.bad(format!(
-                        "material {index} extras.lumel_directional_lightmap {other} is not true or false"
-                    )))
-                }
-            };
+        let extras = crate::gltf_extras::read_material(self.json, index).map_err(|e| self.bad(e))?;
         Ok(Material {
             name,
             base_color: Vec4::from(pbr.base_color_factor()),
@@ -118,11 +109,13 @@ impl<'a> MaterialImporter<'a> {
             emissive,
             emissive_texture,
             lightmap,
-            directional_lightmap,
+            directional_lightmap: extras.directional_lightmap,
             layers,
-            // metallicFactor defaults to 1 in glTF: mapping it would turn every file into mirrors.
-            reflectivity: 0.0,
+            // metallicFactor defaults to 1 in glTF: mapping it would turn every file into
+            // mirrors, so reflectivity is lumel's own extra.
+            reflectivity: extras.reflectivity,
             roughness: pbr.roughness_factor().clamp(0.0, 1.0),
+            normal_scroll: extras.normal_scroll,
         })
     }
 

@@ -56,6 +56,11 @@ pub fn load(path: &Path) -> Result<Scene> {
     walk.nodes(&doc, &mut scene)?;
     if let Some(index) = doc.default_scene().or_else(|| doc.scenes().next()).map(|s| s.index()) {
         scene.sky = sky::scene_sky(&json, index, dir).map_err(|m| SceneError::invalid(path, m))?;
+        scene.motions =
+            crate::gltf_extras::read_motions(&json, index).map_err(|m| SceneError::invalid(path, m))?;
+        if let Some(m) = scene.motions.iter().find(|m| !scene.meshes.iter().any(|x| x.name == m.mesh)) {
+            return Err(SceneError::invalid(path, format!("lumel_motions: no mesh named \"{}\"", m.mesh)));
+        }
     }
     scene.skipped_primitives = walk.skipped_primitives;
     scene.degenerate_triangles = drop_degenerate(&mut scene);

@@ -10,12 +10,13 @@ use crate::{
     MaterialLayer, Probe, Result, Scene, SceneError, Sky, Texture, TextureRef, UvTransform, MAX_LAYERS,
 };
 use glam::{Vec2, Vec3, Vec4};
-use raw::{MaskTable, RawBake, RawLayer, RawLight, RawManifest, RawMask, RawProbe};
+use raw::{MaskTable, RawBake, RawLayer, RawLight, RawManifest, RawMask};
 use std::collections::HashMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
+mod moving;
 mod raw;
 
 /// Texels per side of `builtin:NAME` textures.
@@ -36,6 +37,8 @@ pub struct Manifest {
     pub sky: Option<Option<Sky>>,
     /// `[[probes]]`: reflection probes added to the scene's.
     pub probes: Vec<Probe>,
+    /// `[[motions]]`: meshes that move at run time, added to the scene's.
+    pub motions: Vec<crate::Motion>,
 }
 
 /// `[bake]`: each set key overrides the bake flag of the same name the command line left out.
@@ -77,6 +80,8 @@ pub struct MaterialLayers {
     /// `reflectivity` (Schlick F0) and `roughness` for reflection probes, when set.
     pub reflectivity: Option<f32>,
     pub roughness: Option<f32>,
+    /// `normal_scroll = [[u, v], [u, v]]`: an animated normal map, when set.
+    pub normal_scroll: Option<[Vec2; 2]>,
     /// Where the entry's `name` stands in the manifest (1-based).
     pub line: usize,
     pub column: usize,
@@ -110,18 +115,26 @@ pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
         let directional_lightmap = m.directional_lightmap;
         let reflectivity = r.unit(&m.reflectivity, "reflectivity")?;
         let roughness = r.unit(&m.roughness, "roughness")?;
+        let normal_scroll = match &m.normal_scroll {
+            Some(v) if v.get_ref().iter().flatten().any(|x| !x.is_finite()) => {
+                return Err(r.at(v, "normal_scroll is not finite"))
+            }
+            v => v.as_ref().map(|v| v.get_ref().map(Vec2::from)),
+        };
         materials.push(MaterialLayers {
             name: m.name.get_ref().clone(),
             layers,
             directional_lightmap,
             reflectivity,
             roughness,
+            normal_scroll,
             line,
             column,
         });
     }
     let sky = r.sky(&raw)?;
     let probes = raw.probes.iter().enumerate().map(|(i, p)| r.probe(i, p)).collect::<Result<Vec<_>>>()?;
+    let motions = raw.motions.iter().enumerate().map(|(i, m)| r.motion(i, m)).collect::<Result<Vec<_>>>()?;
     Ok(Manifest {
         path: path.to_path_buf(),
         scene,
@@ -131,6 +144,7 @@ pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
         textures: textures.textures,
         sky,
         probes,
+        motions,
     })
 }
 
@@ -165,6 +179,9 @@ impl Manifest {
                 if let Some(r) = m.roughness {
                     mat.roughness = r;
                 }
+                if m.normal_scroll.is_some() {
+                    mat.normal_scroll = m.normal_scroll;
+                }
                 validate_layers(&mat.layers, scene.textures.len())
                     .map_err(|e| at(m, format!("material \"{}\": {e}", m.name)))?;
             }
@@ -174,6 +191,13 @@ impl Manifest {
             scene.sky = sky.clone();
         }
         scene.probes.extend(self.probes.iter().cloned());
+        if let Some(m) = self.motions.iter().find(|m| !scene.meshes.iter().any(|x| x.name == m.mesh)) {
+            return Err(SceneError::invalid(
+                &self.path,
+                format!("[[motions]]: no mesh named \"{}\" in the scene", m.mesh),
+            ));
+        }
+        scene.motions.extend(self.motions.iter().cloned());
         Ok(())
     }
 }
@@ -255,40 +279,6 @@ impl Reader<'_> {
             Some(x) => Ok(Some(*x.get_ref())),
             None => Ok(None),
         }
-    }
-
-    fn probe(&self, i: usize, p: &Spanned<RawProbe>) -> Result<Probe> {
-        let raw = p.get_ref();
-        let bad = |m: String| self.at(p, &format!("probe {i}: {m}"));
-        let size = raw.size.unwrap_or(128);
-        if !(4..=2048).contains(&size) {
-            return Err(bad(format!("size {size} is not 4 to 2048 texels")));
-        }
-        let faces = raw.faces_per_frame.unwrap_or(6);
-        if !(1..=6).contains(&faces) {
-            return Err(bad(format!("faces_per_frame {faces} is not 1 to 6")));
-        }
-        let finite = |v: &[f32; 3]| v.iter().all(|c| c.is_finite());
-        if !finite(&raw.position) {
-            return Err(bad("position is not finite".into()));
-        }
-        let box_extent = match (raw.box_min, raw.box_max) {
-            (None, None) => None,
-            (Some(lo), Some(hi)) if finite(&lo) && finite(&hi) && (0..3).all(|k| lo[k] < hi[k]) => {
-                Some((Vec3::from(lo), Vec3::from(hi)))
-            }
-            (Some(_), Some(_)) => return Err(bad("box_min must be below box_max on every axis".into())),
-            _ => return Err(bad("box_min and box_max go together".into())),
-        };
-        Ok(Probe {
-            name: raw.name.clone().unwrap_or_else(|| format!("manifest probe {i}")),
-            position: Vec3::from(raw.position),
-            size,
-            box_extent,
-            dynamic: raw.dynamic,
-            faces_per_frame: faces,
-            exclude: raw.exclude.clone(),
-        })
     }
 
     fn sky(&self, raw: &RawManifest) -> Result<Option<Option<Sky>>> {

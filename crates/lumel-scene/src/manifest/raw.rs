@@ -18,6 +18,18 @@ pub(super) struct RawManifest {
     pub(super) materials: Vec<RawMaterial>,
     #[serde(default)]
     pub(super) probes: Vec<Spanned<RawProbe>>,
+    #[serde(default)]
+    pub(super) motions: Vec<Spanned<RawMotion>>,
+}
+
+/// One `[[motions]]` table: a mesh turning about an axis.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawMotion {
+    pub(super) mesh: String,
+    pub(super) pivot: [f32; 3],
+    pub(super) axis: [f32; 3],
+    pub(super) period: f32,
 }
 
 /// One `[[probes]]` table: a reflection probe.
@@ -32,6 +44,8 @@ pub(super) struct RawProbe {
     #[serde(default)]
     pub(super) dynamic: bool,
     pub(super) faces_per_frame: Option<u32>,
+    #[serde(default)]
+    pub(super) on_change: bool,
     pub(super) exclude: Option<String>,
 }
 
@@ -74,6 +88,7 @@ pub(super) struct RawMaterial {
     pub(super) directional_lightmap: Option<bool>,
     pub(super) reflectivity: Option<Spanned<f32>>,
     pub(super) roughness: Option<Spanned<f32>>,
+    pub(super) normal_scroll: Option<Spanned<[[f32; 2]; 2]>>,
     #[serde(default)]
     pub(super) layers: Vec<Spanned<RawLayer>>,
 }
