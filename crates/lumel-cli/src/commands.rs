@@ -322,13 +322,11 @@ pub fn render(a: RenderArgs) -> Result<()> {
     check_ao_strength(a.ao_strength)?;
     let scene = if a.unlit { load(&a.scene)? } else { baked(&a.scene, &a.bake)? };
     let camera = pick_camera(&scene, &a.camera)?;
-    render_to_png(
-        &scene,
-        &camera,
-        size,
-        &render_options(&scene, a.exposure, a.unlit, a.ao_strength)?,
-        &a.output,
-    )
+    if !a.time.is_finite() {
+        bail!("--time {}: not a number of seconds", a.time);
+    }
+    let opts = RenderOptions { time: a.time, ..render_options(&scene, a.exposure, a.unlit, a.ao_strength)? };
+    render_to_png(&scene, &camera, size, &opts, &a.output)
 }
 
 pub fn view(a: ViewArgs) -> Result<()> {
@@ -355,18 +353,21 @@ pub fn demo(a: DemoArgs) -> Result<()> {
     dump_atlas(&baked, &a.out)?;
     let camera =
         pick_camera(&baked, &CameraArgs { camera: None, look_from: None, look_at: None, fov: 50.0 })?;
-    render_to_png(
-        &baked,
-        &camera,
-        size,
-        &render_options(&baked, None, false, 0.0)?,
-        &a.out.join("demo.png"),
-    )?;
+    let opts = render_options(&baked, None, false, 0.0)?;
+    render_to_png(&baked, &camera, size, &opts, &a.out.join("demo.png"))?;
+    // The paper's figure 20: the water, the car and the chrome ball, then 4 s later.
+    let fountain = baked.cameras.iter().find(|c| c.name == "fountain").context("no fountain camera")?;
+    for (t, name) in [(0.0, "demo-reflections.png"), (4.0, "demo-reflections-4s.png")] {
+        render_to_png(&baked, fountain, size, &RenderOptions { time: t, ..opts.clone() }, &a.out.join(name))?;
+    }
     let text = summary(&report);
     let json = serde_json::json!({ "scene": "builtin:cloister", "report": report, "summary": text });
     atomic::write(&a.out.join("summary.json"), serde_json::to_string_pretty(&json)?.as_bytes())?;
     println!("{text}");
-    println!("wrote {}/{{demo.glb, demo.png, atlas-*.png, atlas-*.exr, summary.json}}", a.out.display());
+    println!(
+        "wrote {}/{{demo.glb, demo.png, demo-reflections.png, demo-reflections-4s.png, atlas-*.png, atlas-*.exr, summary.json}}",
+        a.out.display()
+    );
     Ok(())
 }
 

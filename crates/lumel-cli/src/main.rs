@@ -189,6 +189,9 @@ pub struct RenderArgs {
     /// scene needs one (`--ao-distance` when baking).
     #[arg(long, default_value_t = 0.0)]
     pub ao_strength: f32,
+    /// Scene time in seconds: poses moving meshes and animated normal maps.
+    #[arg(long, default_value_t = 0.0)]
+    pub time: f32,
     #[command(flatten)]
     pub bake: BakeOptions,
 }

@@ -115,6 +115,8 @@ pub struct GpuScene {
     pub pipelines: MaterialPipelines,
     pub probes: Vec<GpuProbe>,
     pub probe_kit: Option<ProbeKit>,
+    /// What probes see where nothing is drawn: the sky's mean radiance (cd/m²).
+    pub sky_radiance: Vec3,
 }
 
 impl GpuScene {
@@ -317,7 +319,8 @@ impl GpuScene {
                 batches.push(b);
             }
         }
-        let this = Self { batches, materials, pipelines, probes, probe_kit };
+        let this =
+            Self { batches, materials, pipelines, probes, probe_kit, sky_radiance: sky_radiance(scene) };
         if !this.probes.is_empty() {
             let mut encoder =
                 dev.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("probes") });
@@ -442,6 +445,28 @@ fn gpu_batch(
         material: mesh.material,
         centroid,
     }))
+}
+
+/// The sky's radiance averaged over the sphere (a map's rows weighted by their solid angle).
+fn sky_radiance(scene: &Scene) -> Vec3 {
+    match &scene.sky {
+        None => Vec3::ZERO,
+        Some(lumel_scene::Sky::Uniform(l)) => *l,
+        Some(lumel_scene::Sky::Map(m)) => {
+            let (mut sum, mut weight) = (Vec3::ZERO, 0.0);
+            for (i, t) in m.texels.iter().enumerate() {
+                let row = (i as u32 / m.width.max(1)) as f32;
+                let w = (std::f32::consts::PI * (row + 0.5) / m.height.max(1) as f32).sin();
+                sum += Vec3::from(*t) * w;
+                weight += w;
+            }
+            if weight > 0.0 {
+                sum / weight * m.intensity
+            } else {
+                Vec3::ZERO
+            }
+        }
+    }
 }
 
 /// The probe of material `mi`: one that excludes a mesh of that material (the reflector's own),

@@ -10,8 +10,9 @@ use lumel_scene::{Camera, Scene};
 /// Offscreen output format: the hardware does the sRGB encoding on store.
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
-/// Renders one view of `scene` with a fresh headless device. To render several views,
-/// create a [`Renderer`] once and call [`Renderer::render_image`].
+/// Renders one view of `scene` at `opts.time` (see [`Renderer::settle`]) with a fresh headless
+/// device. To render several views, create a [`Renderer`] once and call
+/// [`Renderer::render_image`].
 pub fn render_offscreen(
     scene: &Scene,
     camera: &Camera,
@@ -19,7 +20,9 @@ pub fn render_offscreen(
     height: u32,
     opts: &RenderOptions,
 ) -> Result<(image::RgbaImage, FrameStats)> {
-    Renderer::new(scene)?.render_image(camera, width, height, opts)
+    let mut r = Renderer::new(scene)?;
+    r.settle(opts)?;
+    r.render_image(camera, width, height, opts)
 }
 
 /// Colour texture plus a readback buffer whose rows are padded to 256 bytes.

@@ -191,6 +191,8 @@ impl GpuScene {
     ) {
         let Some(p) = self.probes.get(i) else { return };
         let dummy = Camera::look_at("probe", p.probe.position, p.probe.position + Vec3::X, 1.0);
+        let l = self.sky_radiance.as_dvec3();
+        let sky = wgpu::Color { r: l.x, g: l.y, b: l.z, a: 1.0 };
         for &face in faces.iter().filter(|&&f| f < 6) {
             let mut u = ViewUniform::new(&dummy, 1.0, flags, lights);
             u.view_proj = face_view_proj(face, p.probe.position).to_cols_array_2d();
@@ -202,10 +204,7 @@ impl GpuScene {
                     view: p.cubes.capture_target(face),
                     depth_slice: None,
                     resolve_target: None,
-                    ops: wgpu::Operations {
-                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
-                        store: wgpu::StoreOp::Store,
-                    },
+                    ops: wgpu::Operations { load: wgpu::LoadOp::Clear(sky), store: wgpu::StoreOp::Store },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                     view: &p.depth_view,

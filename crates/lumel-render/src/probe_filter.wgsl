@@ -14,6 +14,7 @@
 @group(0) @binding(1) var src_sampler: sampler;
 
 const PI: f32 = 3.14159265358979;
+// Samples per texel (16: 2 % mean error, 32: 1.3–1.9 %, 48: 0.8–1.1 %; tests/probes.rs).
 const GGX_SAMPLES: u32 = 48u;
 
 struct VsOut {

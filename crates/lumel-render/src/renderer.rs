@@ -177,6 +177,19 @@ impl Renderer {
         Ok(())
     }
 
+    /// Brings the scene to `opts.time` at once: moving meshes posed, every dynamic and on-change
+    /// probe captured whole (a one-off render does not wait for time slices to come round).
+    pub fn settle(&mut self, opts: &RenderOptions) -> Result<()> {
+        self.pose(opts.time)?;
+        for i in 0..self.scene.probes.len() {
+            if self.scene.probes[i].probe.mode != ProbeMode::Static {
+                let (gpu, scene) = (&self.gpu, &self.scene);
+                gpu.checked("probe capture", || scene.recapture_probe(gpu, i, opts))?;
+            }
+        }
+        Ok(())
+    }
+
     /// Renders `camera`'s view into `output` and submits.
     pub fn render_to(
         &mut self,

@@ -1,4 +1,5 @@
-//! Windowed viewer (winit 0.30): fly camera, lightmap/filter toggles, screenshots.
+//! Windowed viewer (winit 0.30): fly camera, lightmap/filter toggles, screenshots, scene time
+//! (moving meshes, animated normal maps; `Space` pauses it).
 //! Uses the same [`Renderer`] and passes as the offscreen path.
 
 use crate::error::{RenderError, Result};
@@ -76,6 +77,8 @@ struct State {
     frames_since_title: u32,
     frames: u32,
     screenshots: u32,
+    /// Scene time stands still.
+    paused: bool,
     last_stats: FrameStats,
     /// The filter `F` switches away from: the first page's own.
     filter: LightmapFilter,
@@ -136,6 +139,7 @@ impl App {
             frames_since_title: 0,
             frames: 0,
             screenshots: 0,
+            paused: false,
             last_stats: FrameStats::default(),
             filter: self.scene.lightmaps.first().map_or(LightmapFilter::Nearest, |l| l.filter),
         })
@@ -143,11 +147,15 @@ impl App {
 }
 
 impl State {
-    fn redraw(&mut self, opts: &RenderOptions) -> Result<()> {
+    /// Draws a frame; `step` fixes the scene-time step (scripted runs), else real time.
+    fn redraw(&mut self, opts: &mut RenderOptions, step: Option<f32>) -> Result<()> {
         let now = Instant::now();
         let dt = (now - self.last_frame).as_secs_f32().min(0.1);
         self.last_frame = now;
         self.camera.update(&self.input, dt);
+        if !self.paused {
+            opts.time += step.unwrap_or(dt);
+        }
 
         let frame = match self.surface.get_current_texture() {
             wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
@@ -240,6 +248,7 @@ impl ApplicationHandler for App {
                     _ if !down || event.repeat => {}
                     KeyCode::Escape => event_loop.exit(),
                     KeyCode::KeyL => opts.lightmap = !opts.lightmap,
+                    KeyCode::Space => state.paused = !state.paused,
                     KeyCode::KeyF => {
                         let current = opts.force_filter.unwrap_or(state.filter);
                         opts.force_filter = Some(match current {
@@ -273,7 +282,8 @@ impl ApplicationHandler for App {
                 MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
             }),
             WindowEvent::RedrawRequested => {
-                result = state.redraw(opts);
+                let step = self.opts.exit_after_frames.map(|_| 1.0 / 60.0);
+                result = state.redraw(opts, step);
                 if result.is_ok() && self.opts.exit_after_frames.is_some_and(|n| state.frames >= n) {
                     if let Some(path) = self.opts.screenshot_on_exit.clone() {
                         result = state.screenshot(&path, opts);

@@ -224,8 +224,22 @@ fn cloister_geometry() {
 fn cloister_materials_lights_cameras() {
     let s = load("cloister");
     let names: Vec<&str> = s.materials.iter().map(|m| m.name.as_str()).collect();
-    assert_eq!(names, ["sandstone", "limestone", "flagstones", "timber", "roof_tiles"]);
-    for m in &s.materials {
+    assert_eq!(
+        names,
+        [
+            "sandstone",
+            "limestone",
+            "flagstones",
+            "timber",
+            "roof_tiles",
+            "water",
+            "car_paint",
+            "car_glass",
+            "tyres",
+            "chrome"
+        ]
+    );
+    for m in &s.materials[..5] {
         let t = m.base_color_texture.expect("textured");
         assert!(t.texture < s.textures.len());
         assert!(t.transform.scale.x > 0.0 && t.transform.scale.x <= 1.0);
@@ -270,9 +284,10 @@ fn luminance_std(t: &lumel_scene::Texture) -> f32 {
 #[test]
 fn cloister_textures_vary() {
     let s = load("cloister");
-    // Five base textures, then the layers' ice, stains and rust.
-    assert_eq!(s.textures.len(), 8);
-    for (i, t) in s.textures.iter().enumerate() {
+    // Five base textures, then the layers' ice, stains and rust, then the water's normals.
+    assert_eq!(s.textures.len(), 9);
+    assert_eq!((s.textures[8].name.as_str(), s.textures[8].srgb), ("water-normals", false));
+    for (i, t) in s.textures[..8].iter().enumerate() {
         assert!(t.srgb, "{}", t.name);
         assert!(t.width == 256 || t.width == 512);
         assert_eq!(t.width, t.height);
@@ -293,6 +308,48 @@ fn cloister_textures_vary() {
         let n = alpha.len();
         assert!(none > n / 10 && most > n / 10, "{name}: {none} clear and {most} over half of {n}");
     }
+}
+
+#[test]
+fn cloister_reflectors_probes_and_motion() {
+    use lumel_scene::builtin::reflectors::{BALL_ORBIT, BALL_PERIOD, BALL_RADIUS, WATER_LEVEL};
+    let s = load("cloister");
+    let m = |name: &str| s.materials.iter().find(|m| m.name == name).unwrap();
+    assert!(m("water").normal_scroll.is_some() && m("water").normal_texture.is_some());
+    assert!(
+        m("water").reflectivity > 0.0 && m("car_paint").reflectivity > 0.0 && m("chrome").reflectivity > 0.5
+    );
+    // The water lies flat inside the basin, under its rim.
+    let water = mesh(&s, "water");
+    assert!(water.positions.iter().all(|p| (p.y - WATER_LEVEL).abs() < 1e-6));
+    assert!(water.normals.iter().all(|n| n.distance(Vec3::Y) < 1e-5));
+    // The normal map is tileable: its first and last columns differ as little as neighbours.
+    let t = &s.textures[m("water").normal_texture.unwrap().texture];
+    let px = |x: u32, y: u32| &t.rgba8[((y * t.width + x) * 4) as usize..][..3];
+    let step = |a: &[u8], b: &[u8]| (0..3).map(|c| a[c].abs_diff(b[c])).max().unwrap();
+    let wrap = (0..t.height).map(|y| step(px(0, y), px(t.width - 1, y))).max().unwrap();
+    let inner = (0..t.height).map(|y| step(px(0, y), px(1, y))).max().unwrap();
+    assert!(wrap <= inner + 2, "seam step {wrap} vs neighbour step {inner}");
+    // Every probe excludes its reflector; the ball's is dynamic and the ball moves.
+    let names: Vec<&str> = s.probes.iter().map(|p| p.name.as_str()).collect();
+    assert_eq!(names, ["courtyard", "car", "ball"]);
+    for p in &s.probes {
+        let excluded = p.exclude.as_deref().unwrap();
+        mesh(&s, excluded);
+        assert_eq!(p.dynamic, excluded == "ball", "{}", p.name);
+    }
+    let motion = s.motion_of("ball").expect("the ball moves");
+    assert_eq!(motion.period, BALL_PERIOD);
+    let ball = mesh(&s, "ball");
+    let centre =
+        ball.positions.iter().copied().fold(Vec3::splat(f32::MIN), Vec3::max) - Vec3::splat(BALL_RADIUS);
+    assert!((centre.y - BALL_RADIUS).abs() < 1e-4, "the ball rests on the ground");
+    let half = motion.apply(ball, BALL_PERIOD / 2.0);
+    let moved =
+        half.positions.iter().copied().fold(Vec3::splat(f32::MIN), Vec3::max) - Vec3::splat(BALL_RADIUS);
+    // Half a turn takes it across the fountain, 2 × orbit radius away.
+    assert!((moved.distance(centre) - 2.0 * BALL_ORBIT).abs() < 0.02, "{centre} → {moved}");
+    assert!(s.probes[2].position.distance(centre) < 0.02, "the ball's probe at its centre");
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! `builtin:cloister`: a small Romanesque cloister at the end of the afternoon.
 //!
 //! Plan (metres, y up, north = −z): a paved courtyard of about 12 × 12 m (x, z ∈ −6 … 6.3)
-//! with a dry octagonal fountain in the middle; an L of two galleries, 3 m deep, on the north
+//! with an octagonal fountain in the middle; an L of two galleries, 3 m deep, on the north
 //! (z −9 … −6) and west (x −9 … −6) sides. Each gallery fronts the courtyard with an arcade
 //! of five round arches on a 0.4 m stylobate: four columns (base, shaft, necking, capital,
 //! abacus) between a corner pier and an end pier, arch rings of dressed stone standing 5 cm
@@ -18,6 +18,10 @@
 //! Materials (one draw batch each): sandstone ashlar (walls, spandrels, piers, stylobate,
 //! parapet), limestone (columns, arches, fountain), flagstones, timber, roof tiles.
 //!
+//! Reflections (the paper's figure 20, [`super::reflectors`]): water in the fountain's basin
+//! under an animated normal map, a glossy car in the south-west of the courtyard, a chrome
+//! ball rolling round the fountain (a moving mesh, not baked) with a dynamic probe.
+//!
 //! Layers (the paper's multi-texture stages, [`super::weathering`]): ageing stains on the
 //! sandstone and the limestone, rust bleeding from the capitals' iron ties (a height band),
 //! ice patches on the limestone up to the fountain's rim, dirt in the flagstones' occluded
@@ -33,7 +37,7 @@ use glam::{Vec2, Vec3};
 use std::f32::consts::{FRAC_PI_4, FRAC_PI_8};
 
 /// Triangles of the whole scene (asserted by the tests).
-pub const TRIANGLES: std::ops::RangeInclusive<usize> = 11_000..=13_500;
+pub const TRIANGLES: std::ops::RangeInclusive<usize> = 12_000..=15_000;
 
 /// The grid atlas gives every triangle one cell of a power-of-two grid per material, so each
 /// material is kept at ≤ 4096 triangles (a 64 × 64 grid, 1024² texels at 16 per cell).
@@ -70,6 +74,7 @@ const ROOF_EAVE: f32 = 4.8;
 const WALL_TOP: f32 = 6.0;
 const PARAPET: f32 = 0.9;
 const FOUNTAIN: Vec3 = Vec3::new(0.3, 0.0, 0.3);
+const FOUNTAIN_INNER: f32 = 1.05;
 
 /// Sun elevation and azimuth (from south toward east), degrees; illuminance in lux.
 pub const SUN_ELEVATION: f32 = 10.0;
@@ -245,7 +250,7 @@ fn roofs(ceiling: &mut MeshBuilder, roof: &mut MeshBuilder) {
 fn fountain(b: &mut MeshBuilder) {
     let c = FOUNTAIN;
     let up = |h: f32| c + Vec3::Y * h;
-    let (outer, inner, rim, floor) = (1.3, 1.05, 0.55, 0.35);
+    let (outer, inner, rim, floor) = (1.3, FOUNTAIN_INNER, 0.55, 0.35);
     b.prism(c, outer, outer, rim, 8, FRAC_PI_8, false);
     b.annulus(up(rim), inner, outer, 8, FRAC_PI_8, true);
     b.prism(up(floor), inner, inner, rim - floor, 8, FRAC_PI_8, true);
@@ -376,13 +381,14 @@ pub fn scene() -> Scene {
     let mut cameras = vec![
         Camera::look_at("gallery", v(-6.9, 1.6, -8.3), v(6.3, 1.2, -6.2), yfov),
         Camera::look_at("courtyard", v(4.8, 1.7, 3.0), v(-6.3, 2.4, -6.3), yfov),
+        Camera::look_at("fountain", v(4.4, 1.5, 4.6), v(-1.2, 0.55, 1.0), yfov),
     ];
     for c in &mut cameras {
         c.znear = 0.05;
         c.zfar = 100.0;
     }
 
-    Scene {
+    let mut scene = Scene {
         name: "cloister".into(),
         meshes,
         materials,
@@ -391,5 +397,10 @@ pub fn scene() -> Scene {
         cameras,
         sky: Some(Sky::Uniform(SKY_RADIANCE)),
         ..Default::default()
-    }
+    };
+    // The courtyard's walls for box projection: the arcades' and parapets' inner faces.
+    let inner = ARCADE + STYLOBATE_HALF;
+    let courtyard = (v(inner, 0.0, inner), v(FAR, 12.0, FAR));
+    super::reflectors::add(&mut scene, FOUNTAIN, FOUNTAIN_INNER, courtyard);
+    scene
 }

@@ -4,6 +4,7 @@
 pub mod cloister;
 pub mod cornell;
 pub mod procedural;
+pub mod reflectors;
 pub mod shapes;
 pub mod weathering;
 
