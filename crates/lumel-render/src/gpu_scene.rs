@@ -117,6 +117,8 @@ pub struct GpuScene {
     pub probe_kit: Option<ProbeKit>,
     /// What probes see where nothing is drawn: the sky's mean radiance (cd/m²).
     pub sky_radiance: Vec3,
+    pub billboards: Vec<crate::billboard::GpuBillboardSet>,
+    pub billboard_kit: Option<crate::billboard::BillboardKit>,
 }
 
 impl GpuScene {
@@ -319,8 +321,24 @@ impl GpuScene {
                 batches.push(b);
             }
         }
-        let this =
-            Self { batches, materials, pipelines, probes, probe_kit, sky_radiance: sky_radiance(scene) };
+        let billboard_kit =
+            (!scene.billboards.is_empty()).then(|| crate::billboard::BillboardKit::new(dev, view_layout));
+        let billboards = match &billboard_kit {
+            Some(kit) => {
+                scene.billboards.iter().map(|s| kit.upload(dev, s, &base_views)).collect::<Result<_>>()?
+            }
+            None => Vec::new(),
+        };
+        let this = Self {
+            batches,
+            materials,
+            pipelines,
+            probes,
+            probe_kit,
+            sky_radiance: sky_radiance(scene),
+            billboards,
+            billboard_kit,
+        };
         if !this.probes.is_empty() {
             let mut encoder =
                 dev.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("probes") });

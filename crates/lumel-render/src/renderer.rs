@@ -101,6 +101,7 @@ impl Renderer {
             let frame = Frame::new(vec![
                 Box::new(ProbePass),
                 Box::new(LightmapPass::new()),
+                Box::new(crate::billboard_pass::BillboardPass::default()),
                 Box::new(TonemapPass::new(&gpu)),
             ])?;
             Ok((scene, view, frame))

@@ -3,6 +3,7 @@
 //! Owns: the data every later stage reads. Must not depend on the atlas, baker or renderer.
 
 pub mod atomic;
+pub mod billboards;
 pub mod builtin;
 pub mod directional;
 pub mod error;
@@ -19,6 +20,7 @@ pub mod obj_import;
 pub mod sky;
 pub mod tangents;
 
+pub use billboards::*;
 pub use directional::directional_irradiance;
 pub use error::{Result, SceneError};
 pub use layers::*;

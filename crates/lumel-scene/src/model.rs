@@ -36,6 +36,8 @@ pub struct Scene {
     /// Meshes that move at run time. A moving mesh is not baked: it casts no baked shadow and
     /// gets no lightmap page (its materials read their probe, or show their base colour).
     pub motions: Vec<Motion>,
+    /// Billboard sets (smoke, fire, tree cards), drawn after the lightmapped meshes.
+    pub billboards: Vec<crate::billboards::BillboardSet>,
 }
 
 impl Scene {

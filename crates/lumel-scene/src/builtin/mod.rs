@@ -3,6 +3,7 @@
 
 pub mod cloister;
 pub mod cornell;
+pub mod flipbooks;
 pub mod procedural;
 pub mod reflectors;
 pub mod shapes;

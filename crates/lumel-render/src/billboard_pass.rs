@@ -1,0 +1,115 @@
+//! The billboard pass, after `lightmap`: each set one instanced draw call of 4-vertex strips,
+//! sets and their instances back to front (no depth writes: blended sets need the order, and
+//! alpha-tested foliage gets it too). The scene's depth is read, not attached: the shader
+//! tests against it and fades soft edges.
+
+use crate::billboard::{back_to_front, InstanceData};
+use crate::error::Result;
+use crate::frame::{Pass, PassContext, Slot};
+
+#[derive(Default)]
+pub struct BillboardPass {
+    order: Vec<u32>,
+    data: Vec<InstanceData>,
+    frame: Option<wgpu::Buffer>,
+}
+
+impl BillboardPass {
+    pub const NAME: &'static str = "billboards";
+}
+
+impl Pass for BillboardPass {
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+
+    fn reads(&self) -> &[Slot] {
+        &[Slot::Depth]
+    }
+
+    fn writes(&self) -> &[Slot] {
+        &[Slot::Hdr]
+    }
+
+    fn record(&mut self, ctx: &mut PassContext<'_>, encoder: &mut wgpu::CommandEncoder) -> Result<()> {
+        let scene = ctx.scene;
+        let Some(kit) = &scene.billboard_kit else { return Ok(()) };
+        if scene.billboards.is_empty() {
+            return Ok(());
+        }
+        let (device, queue) = (&ctx.gpu.device, &ctx.gpu.queue);
+        let clip = [ctx.camera.znear, ctx.camera.zfar, 0.0, 0.0];
+        let frame = self.frame.get_or_insert_with(|| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("billboard frame"),
+                size: 16,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            })
+        });
+        queue.write_buffer(frame, 0, bytemuck::cast_slice(&clip));
+        let depth_view = ctx.targets.depth.create_view(&wgpu::TextureViewDescriptor {
+            aspect: wgpu::TextureAspect::DepthOnly,
+            ..Default::default()
+        });
+        let depth = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("billboard depth"),
+            layout: &kit.depth_layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&depth_view),
+                },
+                wgpu::BindGroupEntry { binding: 1, resource: frame.as_entire_binding() },
+            ],
+        });
+        let eye = ctx.camera.position;
+        let mut sets: Vec<usize> = (0..scene.billboards.len()).collect();
+        sets.sort_by(|&a, &b| {
+            let d = |i: usize| scene.billboards[i].centre.distance_squared(eye);
+            d(b).total_cmp(&d(a))
+        });
+        for &s in &sets {
+            let set = &scene.billboards[s];
+            back_to_front(&set.instances, eye, &mut self.order);
+            self.data.clear();
+            self.data.extend(self.order.iter().map(|&i| InstanceData::new(&set.instances[i as usize])));
+            if !self.data.is_empty() {
+                queue.write_buffer(&set.buffer, 0, bytemuck::cast_slice(&self.data));
+            }
+        }
+        let timestamp_writes = ctx.timestamp_writes();
+        let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("billboards"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &ctx.targets.hdr_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: ctx.load_op(Slot::Hdr, wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: None,
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        rp.set_bind_group(0, &ctx.view.bind_group, &[]);
+        rp.set_bind_group(2, &depth, &[]);
+        for &s in &sets {
+            let set = &scene.billboards[s];
+            if set.instances.is_empty() {
+                continue;
+            }
+            rp.set_pipeline(kit.pipeline(set.blend));
+            rp.set_bind_group(1, &set.bind_group, &[]);
+            rp.set_vertex_buffer(0, set.buffer.slice(..));
+            rp.draw(0..4, 0..set.instances.len() as u32);
+            ctx.stats.draw_calls += 1;
+            ctx.stats.texture_binds += 1;
+            ctx.stats.triangles += 2 * set.instances.len() as u64;
+        }
+        Ok(())
+    }
+}
