@@ -107,6 +107,7 @@ pub fn layout(scene: &Scene, settings: &GridSettings) -> Result<Atlas, AtlasErro
         covered_texels,
         uv2: None,
         moving: Vec::new(),
+        shadow_cards: 0,
     })
 }
 

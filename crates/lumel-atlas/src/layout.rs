@@ -57,6 +57,9 @@ pub struct Atlas {
     pub uv2: Option<crate::Uv2Report>,
     /// Meshes with a [`lumel_scene::Motion`]: not laid out nor baked, put back after the bake.
     pub moving: Vec<lumel_scene::Mesh>,
+    /// Trailing meshes of `scene` (one material each, also trailing) that only cast shadows:
+    /// billboard cards, with no page; `lumel_bake::baked_scene` drops them.
+    pub shadow_cards: usize,
 }
 
 impl Atlas {

@@ -4,6 +4,7 @@
 //! and saying which triangle, and which point on it, each texel of each page stands for.
 //! Depends on the scene model only; never on the baker or the renderer.
 
+mod cards;
 pub mod charts;
 pub mod from_file;
 pub mod grid;
@@ -34,7 +35,8 @@ impl Default for AtlasSettings {
 }
 
 /// Lays out the lightmap UVs of a scene's meshes; moving ones are set aside in
-/// [`Atlas::moving`].
+/// [`Atlas::moving`]; shadow-casting billboards add caster-only cards at the end
+/// ([`Atlas::shadow_cards`]).
 pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasError> {
     let (moving, still): (Vec<_>, Vec<_>) =
         scene.meshes.iter().cloned().partition(|m| scene.motion_of(&m.name).is_some());
@@ -51,6 +53,10 @@ pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasErr
         AtlasSettings::FromFile(f) => from_file::layout(scene, f),
     }?;
     atlas.moving = moving;
+    let (cards, card_materials) = cards::shadow_cards(&atlas.scene);
+    atlas.shadow_cards = cards.len();
+    atlas.scene.meshes.extend(cards);
+    atlas.scene.materials.extend(card_materials);
     Ok(atlas)
 }
 

@@ -381,10 +381,13 @@ pub fn world_triangles(scene: &Scene) -> Vec<[Vec3; 3]> {
         .collect()
 }
 
-/// The baked scene: the atlas's batched scene with its lightmap pages filled in.
+/// The baked scene: the atlas's batched scene with its lightmap pages filled in, its shadow
+/// cards dropped and its moving meshes put back.
 pub fn baked_scene(atlas: &Atlas, pages: Vec<Lightmap>) -> Scene {
     let mut scene = atlas.scene.clone();
     scene.lightmaps = pages;
+    scene.meshes.truncate(scene.meshes.len() - atlas.shadow_cards);
+    scene.materials.truncate(scene.materials.len() - atlas.shadow_cards);
     scene.meshes.extend(atlas.moving.iter().cloned());
     scene
 }

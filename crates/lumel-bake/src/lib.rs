@@ -4,6 +4,7 @@
 
 pub mod bake;
 pub mod bench;
+pub mod billboard_light;
 pub mod bvh;
 pub mod denoise;
 pub mod direct;
@@ -17,5 +18,6 @@ pub mod texture;
 pub mod tiles;
 
 pub use bake::{bake, baked_scene, AoSettings, BakeError, BakeReport, BakeSettings, Samples};
+pub use billboard_light::light_billboards;
 pub use denoise::{denoise, DenoiseReport, DenoiseSettings, Guide};
 pub use pipeline::{bake_scene, PipelineError};

@@ -23,5 +23,7 @@ pub fn bake_scene(
     let (pages, mut report) = bake(&atlas, settings, progress)?;
     report.vertices_in = atlas.vertices_in;
     report.vertices_out = atlas.vertices_out;
-    Ok((baked_scene(&atlas, pages), report))
+    let mut baked = baked_scene(&atlas, pages);
+    crate::light_billboards(&mut baked);
+    Ok((baked, report))
 }

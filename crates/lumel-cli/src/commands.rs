@@ -154,7 +154,9 @@ pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeRepor
     let (pages, mut report) = result?;
     report.vertices_in = atlas.vertices_in;
     report.vertices_out = atlas.vertices_out;
-    Ok((lumel_bake::baked_scene(&atlas, pages), report))
+    let mut baked = lumel_bake::baked_scene(&atlas, pages);
+    lumel_bake::light_billboards(&mut baked);
+    Ok((baked, report))
 }
 
 fn is_baked(scene: &Scene) -> bool {

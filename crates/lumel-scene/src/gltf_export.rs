@@ -290,11 +290,16 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
             exr_files.push(name);
         }
     }
-    if let Some(m) = crate::gltf_extras::motions(&scene.motions) {
-        if gltf_scene["extras"].is_null() {
-            gltf_scene["extras"] = json!({});
+    for (key, value) in [
+        ("lumel_motions", crate::gltf_extras::motions(&scene.motions)),
+        ("lumel_billboards", crate::gltf_extras::billboards(&scene.billboards)),
+    ] {
+        if let Some(v) = value {
+            if gltf_scene["extras"].is_null() {
+                gltf_scene["extras"] = json!({});
+            }
+            gltf_scene["extras"][key] = v;
         }
-        gltf_scene["extras"]["lumel_motions"] = m;
     }
     let mut root = json!({
         "asset": { "version": "2.0", "generator": GENERATOR },

@@ -1,10 +1,12 @@
 //! lumel's glTF `extras`: on materials `lumel_directional_lightmap` (bool),
 //! `lumel_reflectivity` (Schlick F0, 0..=1) and `lumel_normal_scroll` ([[u, v], [u, v]], UV
-//! units a second); on the scene `lumel_motions` ([{ "mesh", "pivot", "axis", "period" }]).
+//! units a second); on the scene `lumel_motions` ([{ "mesh", "pivot", "axis", "period" }]) and
+//! `lumel_billboards` (docs/billboards.md).
 //! Readers name the material or scene and the key of a bad value.
 
+use crate::billboards::{BillboardBlend, BillboardInstance, BillboardSet, Orientation, PlayMode};
 use crate::model::{Material, Motion};
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use serde_json::{json, Map, Value};
 
 /// The material extras lumel reads.
@@ -113,4 +115,158 @@ pub fn read_motions(json: &Value, index: usize) -> Result<Vec<Motion>, String> {
             Ok(Motion { mesh, pivot: Vec3::from(pivot), axis: axis.normalize(), period: period as f32 })
         })
         .collect()
+}
+
+fn blend_json(b: BillboardBlend) -> Value {
+    match b {
+        BillboardBlend::AlphaTest(c) => json!({ "mode": "alpha-test", "cutoff": c }),
+        other => json!({ "mode": other.name() }),
+    }
+}
+
+/// The scene extras value for `sets` (`None` when there are none). The sheet is a glTF
+/// texture index: scene textures are written as textures 0..n in order.
+pub fn billboards(sets: &[BillboardSet]) -> Option<Value> {
+    (!sets.is_empty()).then(|| {
+        Value::Array(
+            sets.iter()
+                .map(|s| {
+                    let orientation = match s.orientation {
+                        Orientation::Spherical => json!("spherical"),
+                        Orientation::Cylindrical(a) => json!({ "cylindrical": a.to_array() }),
+                    };
+                    let instances: Vec<Value> = s
+                        .instances
+                        .iter()
+                        .map(|b| {
+                            let mut v = json!([
+                                b.position.x,
+                                b.position.y,
+                                b.position.z,
+                                b.size.x,
+                                b.size.y,
+                                b.rotation,
+                                b.start
+                            ]);
+                            if let (Some(l), Value::Array(a)) = (b.light, &mut v) {
+                                a.extend(l.to_array().map(|c| json!(c)));
+                            }
+                            v
+                        })
+                        .collect();
+                    json!({
+                        "name": s.name, "sheet": s.sheet, "cols": s.cols, "rows": s.rows, "frames": s.frames,
+                        "fps": s.fps, "play": s.play.name(), "blend_frames": s.blend_frames,
+                        "orientation": orientation, "blend": blend_json(s.blend), "tint": s.tint.to_array(),
+                        "lit": s.lit, "intensity": s.intensity, "soft_distance": s.soft_distance,
+                        "cast_shadows": s.cast_shadows, "instances": instances,
+                    })
+                })
+                .collect(),
+        )
+    })
+}
+
+/// Scene `index`'s `lumel_billboards`: sets whose instances are
+/// `[x, y, z, width, height, rotation, start]` plus the baked light `[r, g, b]` when baked.
+/// `sheet` is left as the glTF texture index (the importer maps and checks it).
+pub fn read_billboards(json: &Value, index: usize) -> Result<Vec<BillboardSet>, String> {
+    let v = &json["scenes"][index]["extras"]["lumel_billboards"];
+    if v.is_null() {
+        return Ok(Vec::new());
+    }
+    let what = format!("scene {index} extras.lumel_billboards");
+    let list = v.as_array().ok_or_else(|| format!("{what} is not a list"))?;
+    list.iter().enumerate().map(|(i, s)| read_set(s, &format!("{what}[{i}]"))).collect()
+}
+
+fn read_set(s: &Value, what: &str) -> Result<BillboardSet, String> {
+    let bad = |key: &str, want: &str| format!("{what}.{key} {} is not {want}", s[key]);
+    let uint = |key: &str, default: u32| match &s[key] {
+        Value::Null => Ok(default),
+        v => v
+            .as_u64()
+            .filter(|n| *n <= u32::MAX as u64)
+            .map(|n| n as u32)
+            .ok_or_else(|| bad(key, "an integer")),
+    };
+    let num = |key: &str, default: f32| match &s[key] {
+        Value::Null => Ok(default),
+        v => v.as_f64().filter(|x| x.is_finite()).map(|x| x as f32).ok_or_else(|| bad(key, "a number")),
+    };
+    let flag = |key: &str, default: bool| match &s[key] {
+        Value::Null => Ok(default),
+        v => v.as_bool().ok_or_else(|| bad(key, "true or false")),
+    };
+    let orientation = match &s["orientation"] {
+        Value::Null => Orientation::Spherical,
+        Value::String(o) if o == "spherical" => Orientation::Spherical,
+        v => Orientation::Cylindrical(
+            numbers::<3>(&v["cylindrical"])
+                .map(Vec3::from)
+                .filter(|a| a.length() > 1e-6)
+                .ok_or_else(|| bad("orientation", "\"spherical\" or {\"cylindrical\": [x, y, z]}"))?,
+        ),
+    };
+    let blend = match s["blend"]["mode"].as_str() {
+        None if s["blend"].is_null() => BillboardBlend::Alpha,
+        Some("alpha-test") => BillboardBlend::AlphaTest(s["blend"]["cutoff"].as_f64().unwrap_or(0.5) as f32),
+        Some("alpha") => BillboardBlend::Alpha,
+        Some("additive") => BillboardBlend::Additive,
+        Some("premultiplied") => BillboardBlend::Premultiplied,
+        _ => return Err(bad("blend", "{\"mode\": alpha-test | alpha | additive | premultiplied}")),
+    };
+    let play = match &s["play"] {
+        Value::Null => PlayMode::Loop,
+        v => {
+            v.as_str().and_then(PlayMode::from_name).ok_or_else(|| bad("play", "loop, once or ping-pong"))?
+        }
+    };
+    let tint = match &s["tint"] {
+        Value::Null => Vec4::ONE,
+        v => Vec4::from(numbers::<4>(v).ok_or_else(|| bad("tint", "four numbers"))?),
+    };
+    let list = s["instances"].as_array().ok_or_else(|| bad("instances", "a list"))?;
+    let instances = list
+        .iter()
+        .enumerate()
+        .map(|(k, b)| {
+            let a = b.as_array().filter(|a| a.len() == 7 || a.len() == 10);
+            let n: Option<Vec<f32>> = a.and_then(|a| {
+                a.iter().map(|x| x.as_f64().filter(|x| x.is_finite()).map(|x| x as f32)).collect()
+            });
+            let n = n.ok_or_else(|| {
+                format!(
+                    "{what}.instances[{k}] is not [x, y, z, width, height, rotation, start] (+ [r, g, b])"
+                )
+            })?;
+            Ok(BillboardInstance {
+                position: Vec3::new(n[0], n[1], n[2]),
+                size: Vec2::new(n[3], n[4]),
+                rotation: n[5],
+                start: n[6],
+                light: (n.len() == 10).then(|| Vec3::new(n[7], n[8], n[9])),
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let set = BillboardSet {
+        name: s["name"].as_str().unwrap_or("billboards").to_string(),
+        sheet: s["sheet"].as_u64().ok_or_else(|| bad("sheet", "a texture index"))? as usize,
+        cols: uint("cols", 1)?,
+        rows: uint("rows", 1)?,
+        frames: uint("frames", 1)?,
+        fps: num("fps", 0.0)?,
+        play,
+        blend_frames: flag("blend_frames", false)?,
+        orientation,
+        blend,
+        tint,
+        lit: flag("lit", true)?,
+        intensity: num("intensity", 1.0)?,
+        soft_distance: num("soft_distance", 0.0)?,
+        cast_shadows: flag("cast_shadows", false)?,
+        instances,
+    };
+    set.validate(set.sheet + 1).map_err(|e| format!("{what}: {e}"))?;
+    Ok(set)
 }

@@ -236,7 +236,8 @@ fn cloister_materials_lights_cameras() {
             "car_paint",
             "car_glass",
             "tyres",
-            "chrome"
+            "chrome",
+            "iron"
         ]
     );
     for m in &s.materials[..5] {
@@ -284,8 +285,11 @@ fn luminance_std(t: &lumel_scene::Texture) -> f32 {
 #[test]
 fn cloister_textures_vary() {
     let s = load("cloister");
-    // Five base textures, then the layers' ice, stains and rust, then the water's normals.
-    assert_eq!(s.textures.len(), 9);
+    // Five base textures, then the layers' ice, stains and rust, the water's normals, and the
+    // billboards' smoke, explosion and tree sheets.
+    assert_eq!(s.textures.len(), 12);
+    let names: Vec<&str> = s.textures[9..].iter().map(|t| t.name.as_str()).collect();
+    assert_eq!(names, ["smoke", "explosion", "tree"]);
     assert_eq!((s.textures[8].name.as_str(), s.textures[8].srgb), ("water-normals", false));
     for (i, t) in s.textures[..8].iter().enumerate() {
         assert!(t.srgb, "{}", t.name);
@@ -350,6 +354,42 @@ fn cloister_reflectors_probes_and_motion() {
     // Half a turn takes it across the fountain, 2 × orbit radius away.
     assert!((moved.distance(centre) - 2.0 * BALL_ORBIT).abs() < 0.02, "{centre} → {moved}");
     assert!(s.probes[2].position.distance(centre) < 0.02, "the ball's probe at its centre");
+}
+
+#[test]
+fn cloister_billboards() {
+    use lumel_scene::{BillboardBlend, Orientation};
+    let s = load("cloister");
+    let names: Vec<&str> = s.billboards.iter().map(|b| b.name.as_str()).collect();
+    assert_eq!(names, ["brazier flames", "brazier smoke", "trees"]);
+    for set in &s.billboards {
+        assert_eq!(set.validate(s.textures.len()), Ok(()), "{}", set.name);
+    }
+    let (fire, smoke, trees) = (&s.billboards[0], &s.billboards[1], &s.billboards[2]);
+    assert!(!fire.lit && fire.blend == BillboardBlend::Additive);
+    assert!(smoke.lit && smoke.blend == BillboardBlend::Alpha && smoke.soft_distance > 0.0);
+    assert!(trees.cast_shadows && trees.orientation == Orientation::Cylindrical(Vec3::Y));
+    // The smoke rises from the brazier to under the gallery ceiling (4.5 m).
+    let brazier = mesh(&s, "brazier");
+    let top = brazier.positions.iter().map(|p| p.y).fold(0.0, f32::max);
+    for b in &smoke.instances {
+        assert!(b.position.y > top && b.position.y + b.size.y * 0.5 < 4.6, "{}", b.position);
+    }
+    // The sheets: smoke thins out frame by frame.
+    let sheet = &s.textures[smoke.sheet];
+    let cell = sheet.width / smoke.cols;
+    let coverage = |k: u32| {
+        let (x0, y0) = ((k % smoke.cols) * cell, (k / smoke.cols) * cell);
+        let mut sum = 0u64;
+        for y in y0..y0 + cell {
+            for x in x0..x0 + cell {
+                sum += sheet.rgba8[((y * sheet.width + x) * 4 + 3) as usize] as u64;
+            }
+        }
+        sum
+    };
+    let (mid, late, last) = (coverage(32), coverage(48), coverage(62));
+    assert!(mid > late && late > last && last < mid / 10, "smoke should thin out: {mid} {late} {last}");
 }
 
 #[test]

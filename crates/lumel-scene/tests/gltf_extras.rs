@@ -4,7 +4,10 @@
 use glam::{Vec2, Vec3};
 use lumel_scene::gltf_export::write_glb;
 use lumel_scene::gltf_extras::{read_material, read_motions};
-use lumel_scene::{gltf_import, Material, Mesh, Motion, Scene};
+use lumel_scene::{
+    gltf_import, BillboardBlend, BillboardInstance, BillboardSet, Material, Mesh, Motion, Orientation,
+    PlayMode, Scene,
+};
 use serde_json::json;
 
 fn scene() -> Scene {
@@ -86,4 +89,46 @@ fn a_motion_of_a_missing_mesh_is_an_error() {
     write_glb(&s, &path).unwrap();
     let e = gltf_import::load(&path).unwrap_err().to_string();
     assert!(e.contains("orphan.glb") && e.contains("nothing"), "{e}");
+}
+
+#[test]
+fn billboards_round_trip_through_glb_with_their_sheet() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("smoke.glb");
+    let mut s = scene();
+    s.textures.push(lumel_scene::builtin::flipbooks::smoke(8));
+    let b = BillboardInstance {
+        position: Vec3::new(1.0, 2.0, 3.0),
+        size: Vec2::new(0.5, 0.7),
+        rotation: 0.3,
+        start: -1.5,
+        light: None,
+    };
+    s.billboards.push(BillboardSet {
+        name: "smoke".into(),
+        sheet: 0,
+        cols: 8,
+        rows: 8,
+        frames: 60,
+        fps: 12.0,
+        play: PlayMode::PingPong,
+        blend_frames: true,
+        orientation: Orientation::Cylindrical(Vec3::Y),
+        blend: BillboardBlend::AlphaTest(0.4),
+        tint: glam::Vec4::new(1.0, 0.9, 0.8, 0.7),
+        lit: true,
+        intensity: 3.0,
+        soft_distance: 0.25,
+        cast_shadows: true,
+        instances: vec![b, BillboardInstance { light: Some(Vec3::new(10.0, 20.0, 30.0)), ..b }],
+    });
+    write_glb(&s, &path).unwrap();
+    let back = gltf_import::load(&path).unwrap();
+    assert_eq!(back.billboards, s.billboards);
+    let sheet = &back.textures[back.billboards[0].sheet];
+    assert_eq!((sheet.width, sheet.height, &sheet.rgba8), (64, 64, &s.textures[0].rgba8));
+    // A bad set is an error naming the file and the key.
+    let e = lumel_scene::gltf_extras::read_billboards(&json!({ "scenes": [{ "extras": { "lumel_billboards": [{ "sheet": 0, "instances": [[0, 0, 0]] }] } }] }), 0)
+        .unwrap_err();
+    assert!(e.contains("instances[0]"), "{e}");
 }

@@ -342,3 +342,57 @@ roughness = 0.2
         assert!(e.contains("lumel.toml") && e.contains(&format!("line {line}")) && e.contains(what), "{e}");
     }
 }
+
+#[test]
+fn billboard_emitters_scatter_instances_in_their_box() {
+    let dir = tempfile::tempdir().unwrap();
+    fixture(dir.path());
+    let text = r#"scene = "room.glb"
+
+[[billboards]]
+name = "smoke"
+sheet = "builtin:smoke"
+cols = 8
+rows = 8
+fps = 12
+play = "ping-pong"
+blend = "alpha"
+soft_distance = 0.2
+position = [0.5, 2.0, 0.5]
+spread = [0.2, 0.5, 0.2]
+count = 50
+size = [0.6, 0.6]
+size_jitter = 0.3
+rotation_jitter = 3.0
+start_jitter = 4.0
+
+[[billboards]]
+sheet = "builtin:tree"
+orientation = "cylindrical"
+blend = "alpha-test"
+cast_shadows = true
+position = [0, 0, 0]
+"#;
+    let path = write(dir.path(), "lumel.toml", text);
+    let scene = lumel_scene::load(path.to_str().unwrap()).unwrap();
+    let (smoke, tree) = (&scene.billboards[0], &scene.billboards[1]);
+    assert_eq!((smoke.instances.len(), smoke.frames, smoke.play), (50, 64, PlayMode::PingPong));
+    assert_eq!(scene.textures[smoke.sheet].name, "smoke");
+    for b in &smoke.instances {
+        assert!(
+            (b.position - Vec3::new(0.5, 2.0, 0.5)).abs().cmple(Vec3::new(0.2, 0.5, 0.2)).all(),
+            "{}",
+            b.position
+        );
+        assert!(b.size.x >= 0.6 * 0.7 - 1e-6 && b.size.x <= 0.6 * 1.3 + 1e-6);
+        assert!((0.0..=4.0).contains(&b.start) && b.rotation.abs() <= 3.0);
+    }
+    // Deterministic: the same manifest gives the same instances.
+    let again = lumel_scene::load(path.to_str().unwrap()).unwrap();
+    assert_eq!(again.billboards, scene.billboards);
+    assert_eq!(tree.orientation, Orientation::Cylindrical(Vec3::Y));
+    assert!(tree.cast_shadows && matches!(tree.blend, BillboardBlend::AlphaTest(_)));
+    let bad = "scene = \"room.glb\"\n\n[[billboards]]\nsheet = \"builtin:smoke\"\nblend = \"glow\"\nposition = [0, 0, 0]\n";
+    let e = error_at(dir.path(), "bad.toml", bad, 3);
+    assert!(e.contains("blend"), "{e}");
+}

@@ -146,6 +146,7 @@ pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasErr
         charts: charts_total,
         covered_texels: covered_total,
         moving: Vec::new(),
+        shadow_cards: 0,
         uv2: None,
     })
 }

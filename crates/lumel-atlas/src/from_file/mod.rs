@@ -296,6 +296,7 @@ fn build(scene: &Scene, plans: Vec<PagePlan>, report: Uv2Report) -> Atlas {
         charts,
         covered_texels: covered,
         moving: Vec::new(),
+        shadow_cards: 0,
         uv2: Some(report),
     }
 }

@@ -22,6 +22,9 @@
 //! under an animated normal map, a glossy car in the south-west of the courtyard, a chrome
 //! ball rolling round the fountain (a moving mesh, not baked) with a dynamic probe.
 //!
+//! Billboards (the paper's figure 15, [`super::billboards`]): a brazier in the north gallery
+//! with flames and smoke, two trees in the courtyard as cards that cast baked shadows.
+//!
 //! Layers (the paper's multi-texture stages, [`super::weathering`]): ageing stains on the
 //! sandstone and the limestone, rust bleeding from the capitals' iron ties (a height band),
 //! ice patches on the limestone up to the fountain's rim, dirt in the flagstones' occluded
@@ -382,6 +385,7 @@ pub fn scene() -> Scene {
         Camera::look_at("gallery", v(-6.9, 1.6, -8.3), v(6.3, 1.2, -6.2), yfov),
         Camera::look_at("courtyard", v(4.8, 1.7, 3.0), v(-6.3, 2.4, -6.3), yfov),
         Camera::look_at("fountain", v(4.4, 1.5, 4.6), v(-1.2, 0.55, 1.0), yfov),
+        Camera::look_at("brazier", v(4.6, 1.7, -6.3), v(0.6, 1.6, -7.9), yfov),
     ];
     for c in &mut cameras {
         c.znear = 0.05;
@@ -402,5 +406,6 @@ pub fn scene() -> Scene {
     let inner = ARCADE + STYLOBATE_HALF;
     let courtyard = (v(inner, 0.0, inner), v(FAR, 12.0, FAR));
     super::reflectors::add(&mut scene, FOUNTAIN, FOUNTAIN_INNER, courtyard);
+    super::billboards::add(&mut scene);
     scene
 }

@@ -1,6 +1,7 @@
 //! Built-in scenes generated in code (nothing is downloaded): `cornell` (the published
 //! Cornell Box) and `cloister` (a stone arcade with procedural textures).
 
+pub mod billboards;
 pub mod cloister;
 pub mod cornell;
 pub mod flipbooks;

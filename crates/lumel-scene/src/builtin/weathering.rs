@@ -19,8 +19,21 @@ pub mod tile_metres {
 }
 
 /// Names accepted as `builtin:NAME` textures (manifests).
-pub const TEXTURES: &[&str] =
-    &["stone", "ice", "stains", "rust", "sandstone", "limestone", "flagstones", "timber", "roof-tiles"];
+pub const TEXTURES: &[&str] = &[
+    "stone",
+    "ice",
+    "stains",
+    "rust",
+    "sandstone",
+    "limestone",
+    "flagstones",
+    "timber",
+    "roof-tiles",
+    "water-normals",
+    "smoke",
+    "explosion",
+    "tree",
+];
 
 /// A built-in texture by name, `size` texels square.
 pub fn texture(name: &str, size: u32) -> Option<Texture> {
@@ -35,6 +48,11 @@ pub fn texture(name: &str, size: u32) -> Option<Texture> {
         "flagstones" => p::flagstones(size),
         "timber" => p::timber(size),
         "roof-tiles" => p::roof_tiles(size),
+        "water-normals" => super::reflectors::water_normals(size),
+        // Sprite sheets of `size`² (8 × 8 and 4 × 4 frames).
+        "smoke" => super::flipbooks::smoke((size / 8).max(1)),
+        "explosion" => super::flipbooks::explosion((size / 4).max(1)),
+        "tree" => super::flipbooks::tree(size),
         _ => return None,
     })
 }

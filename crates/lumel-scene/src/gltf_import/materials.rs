@@ -165,6 +165,17 @@ impl<'a> MaterialImporter<'a> {
         Ok(TextureRef { texture, tex_coord, transform })
     }
 
+    /// Index in `scene.textures` of glTF texture number `index` (a billboard sheet: sRGB).
+    pub fn texture_index(&mut self, scene: &mut Scene, index: usize, srgb: bool) -> Result<usize> {
+        let doc = self.doc;
+        let n = doc.textures().len();
+        let t = doc
+            .textures()
+            .nth(index)
+            .ok_or_else(|| self.bad(format!("texture {index} does not exist ({n} textures)")))?;
+        self.texture(scene, &t, srgb)
+    }
+
     /// Index in `scene.textures` of glTF texture `t`, decoding its image once per colour space.
     fn texture(&mut self, scene: &mut Scene, t: &gltf::Texture, srgb: bool) -> Result<usize> {
         if let Some(&i) = self.textures.get(&(t.index(), srgb)) {

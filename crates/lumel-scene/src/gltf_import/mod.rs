@@ -63,6 +63,16 @@ pub fn load(path: &Path) -> Result<Scene> {
         }
     }
     scene.skipped_primitives = walk.skipped_primitives;
+    if let Some(index) = doc.default_scene().or_else(|| doc.scenes().next()).map(|s| s.index()) {
+        let mut sets =
+            crate::gltf_extras::read_billboards(&json, index).map_err(|m| SceneError::invalid(path, m))?;
+        for (i, set) in sets.iter_mut().enumerate() {
+            set.sheet = mats.texture_index(&mut scene, set.sheet, true)?;
+            set.validate(scene.textures.len())
+                .map_err(|e| SceneError::invalid(path, format!("lumel_billboards[{i}]: {e}")))?;
+        }
+        scene.billboards = sets;
+    }
     scene.degenerate_triangles = drop_degenerate(&mut scene);
     crate::tangents::generate_missing(&mut scene);
     Ok(scene)

@@ -16,6 +16,7 @@ use std::ops::Range;
 use std::path::{Path, PathBuf};
 use toml::Spanned;
 
+mod emitters;
 mod moving;
 mod raw;
 
@@ -39,6 +40,8 @@ pub struct Manifest {
     pub probes: Vec<Probe>,
     /// `[[motions]]`: meshes that move at run time, added to the scene's.
     pub motions: Vec<crate::Motion>,
+    /// `[[billboards]]`: emitters, their sheets indexed into [`Manifest::textures`].
+    pub billboards: Vec<crate::BillboardSet>,
 }
 
 /// `[bake]`: each set key overrides the bake flag of the same name the command line left out.
@@ -135,6 +138,12 @@ pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
     let sky = r.sky(&raw)?;
     let probes = raw.probes.iter().enumerate().map(|(i, p)| r.probe(i, p)).collect::<Result<Vec<_>>>()?;
     let motions = raw.motions.iter().enumerate().map(|(i, m)| r.motion(i, m)).collect::<Result<Vec<_>>>()?;
+    let billboards = raw
+        .billboards
+        .iter()
+        .enumerate()
+        .map(|(i, b)| r.billboards(i, b, &mut textures))
+        .collect::<Result<Vec<_>>>()?;
     Ok(Manifest {
         path: path.to_path_buf(),
         scene,
@@ -145,6 +154,7 @@ pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
         sky,
         probes,
         motions,
+        billboards,
     })
 }
 
@@ -198,6 +208,9 @@ impl Manifest {
             ));
         }
         scene.motions.extend(self.motions.iter().cloned());
+        scene.billboards.extend(
+            self.billboards.iter().map(|b| crate::BillboardSet { sheet: b.sheet + offset, ..b.clone() }),
+        );
         Ok(())
     }
 }

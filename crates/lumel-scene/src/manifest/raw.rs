@@ -20,6 +20,39 @@ pub(super) struct RawManifest {
     pub(super) probes: Vec<Spanned<RawProbe>>,
     #[serde(default)]
     pub(super) motions: Vec<Spanned<RawMotion>>,
+    #[serde(default)]
+    pub(super) billboards: Vec<Spanned<RawBillboards>>,
+}
+
+/// One `[[billboards]]` table: an emitter of one sprite sheet.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawBillboards {
+    pub(super) name: Option<String>,
+    pub(super) sheet: Spanned<String>,
+    pub(super) cols: Option<u32>,
+    pub(super) rows: Option<u32>,
+    pub(super) frames: Option<u32>,
+    pub(super) fps: Option<f32>,
+    pub(super) play: Option<String>,
+    pub(super) blend_frames: Option<bool>,
+    pub(super) orientation: Option<String>,
+    pub(super) axis: Option<[f32; 3]>,
+    pub(super) blend: Option<String>,
+    pub(super) cutoff: Option<f32>,
+    pub(super) tint: Option<[f32; 4]>,
+    pub(super) lit: Option<bool>,
+    pub(super) intensity: Option<f32>,
+    pub(super) soft_distance: Option<f32>,
+    pub(super) cast_shadows: Option<bool>,
+    pub(super) position: [f32; 3],
+    pub(super) spread: Option<[f32; 3]>,
+    pub(super) count: Option<u32>,
+    pub(super) size: Option<[f32; 2]>,
+    pub(super) size_jitter: Option<f32>,
+    pub(super) rotation_jitter: Option<f32>,
+    pub(super) start_jitter: Option<f32>,
+    pub(super) seed: Option<u32>,
 }
 
 /// One `[[motions]]` table: a mesh turning about an axis.
