@@ -11,7 +11,8 @@ use crate::geometry::SceneGeometry;
 use crate::integrator::lights::DirectLight;
 use crate::integrator::{fill_invalid, Integrator, TexelResult};
 pub use crate::integrator::{AoSettings, Samples};
-use crate::tiles::tiles;
+use crate::shading::Shading;
+use crate::tiles::{tiles, Tile};
 use glam::{Vec3, Vec4};
 use lumel_atlas::Atlas;
 use lumel_scene::{Lightmap, Scene};
@@ -128,13 +129,179 @@ pub fn bake(
     settings: &BakeSettings,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<(Vec<Lightmap>, BakeReport), BakeError> {
+    in_pool(settings, || bake_in_pool(atlas, settings, progress))
+}
+
+/// Runs `f` on a pool of `settings.threads` threads (all cores by default).
+pub(crate) fn in_pool<T: Send>(
+    settings: &BakeSettings,
+    f: impl FnOnce() -> Result<T, BakeError> + Send,
+) -> Result<T, BakeError> {
     let mut builder = rayon::ThreadPoolBuilder::new();
     if let Some(n) = settings.threads {
         builder = builder.num_threads(n);
     }
     let pool =
         builder.build().map_err(|e| BakeError::Threads(settings.threads.unwrap_or(0), e.to_string()))?;
-    pool.install(|| bake_in_pool(atlas, settings, progress))
+    pool.install(f)
+}
+
+/// The integrator of `settings` over `geo`.
+pub(crate) fn integrator<'a>(
+    atlas: &'a Atlas,
+    geo: &'a SceneGeometry<'a>,
+    settings: &BakeSettings,
+) -> Integrator<'a> {
+    Integrator {
+        atlas,
+        geo,
+        direct: DirectLight::new(geo, settings.emissive_lights),
+        direct_samples: settings.direct_samples,
+        indirect_samples: settings.indirect_samples,
+        ao: settings.ao,
+        leak_probes: settings.leak_probes,
+    }
+}
+
+/// One pass's results per page, texel by texel (row-major); texels no triangle owns are
+/// `TexelResult::default()`.
+pub type PassResults = Vec<Vec<TexelResult>>;
+
+/// Pass `pass` over `work` (pass 0: direct light; pass k ≥ 1 a bounce over `previous`, the
+/// filled pages of pass k − 1): per tile its texels row by row, `None` where no triangle owns
+/// one. `progress(1)` is called as each tile finishes.
+pub(crate) fn run_tiles(
+    integrator: &Integrator,
+    work: &[Tile],
+    pass: u32,
+    previous: Option<&[Lightmap]>,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<Vec<Option<TexelResult>>> {
+    let texel = |pi: usize, x: u32, y: u32| match previous {
+        Some(previous) if pass > 0 => integrator.gather_texel(previous, pass, pi, x, y),
+        _ => integrator.direct_texel(pi, x, y),
+    };
+    work.par_iter()
+        .map(|tile| {
+            let mut out = Vec::with_capacity((tile.width * tile.height) as usize);
+            for y in tile.y..tile.y + tile.height {
+                for x in tile.x..tile.x + tile.width {
+                    out.push(texel(tile.page as usize, x, y));
+                }
+            }
+            progress();
+            out
+        })
+        .collect()
+}
+
+/// Tiles' results (as [`run_tiles`] gives them) placed into whole pages.
+pub fn assemble<'t>(
+    atlas: &Atlas,
+    tiles: impl IntoIterator<Item = (&'t Tile, Vec<Option<TexelResult>>)>,
+) -> PassResults {
+    let mut pages: PassResults =
+        atlas.pages.iter().map(|p| vec![TexelResult::default(); p.texel_count()]).collect();
+    for (tile, texels) in tiles {
+        let page = &mut pages[tile.page as usize];
+        let width = atlas.pages[tile.page as usize].width;
+        for (k, r) in texels.into_iter().enumerate() {
+            let (x, y) = (tile.x + k as u32 % tile.width, tile.y + k as u32 / tile.width);
+            if let Some(r) = r {
+                page[(y * width + x) as usize] = r;
+            }
+        }
+    }
+    pages
+}
+
+fn to_lightmaps(atlas: &Atlas, results: &[Vec<TexelResult>], base: Option<&[Lightmap]>) -> Vec<Lightmap> {
+    atlas
+        .pages
+        .iter()
+        .enumerate()
+        .map(|(pi, p)| {
+            let mut lm = Lightmap::new(p.width, p.height, p.filter);
+            for (i, r) in results[pi].iter().enumerate() {
+                let under = base.map_or(Vec3::ZERO, |b| Vec3::from(b[pi].texels[i]));
+                lm.texels[i] = (under + r.irradiance).to_array();
+            }
+            lm
+        })
+        .collect()
+}
+
+/// What the passes done so far leave for the next: pass 0's results, the filled pages of the
+/// last pass, and that pass's gather results when it was a bounce.
+pub struct Passes {
+    /// Pass 0's results (direct light, AO, directions, inside-geometry flags, normals).
+    pub first: PassResults,
+    /// Per page and texel: false for a texel inside geometry (filled from its neighbours).
+    pub valid: Vec<Vec<bool>>,
+    /// Pass 0's irradiance as pages, unfilled.
+    pub direct: Vec<Lightmap>,
+    /// The filled pages of the last pass done: what the next pass reads.
+    pub pages: Vec<Lightmap>,
+    /// The last pass's gather results, when it was a bounce.
+    pub last: Option<PassResults>,
+    /// Passes done (1 after direct light).
+    pub done: u32,
+    /// Rays and samples of every pass so far.
+    pub rays: u64,
+    pub samples: u64,
+}
+
+impl Passes {
+    /// After pass 0.
+    pub fn after_direct(atlas: &Atlas, first: PassResults) -> Self {
+        let valid: Vec<Vec<bool>> = first
+            .iter()
+            .zip(&atlas.pages)
+            .map(|(r, p)| {
+                (0..r.len())
+                    .map(|i| r[i].valid || p.owner(i as u32 % p.width, i as u32 / p.width).is_none())
+                    .collect()
+            })
+            .collect();
+        let direct = to_lightmaps(atlas, &first, None);
+        let mut pages = direct.clone();
+        fill(atlas, &mut pages, &valid);
+        let (rays, samples) = tally(&first);
+        Self { first, valid, direct, pages, last: None, done: 1, rays, samples }
+    }
+
+    /// Pass 0's results with `pages`, the filled pages of the pass `done − 1` (as a merged
+    /// state file keeps them); `rays` and `samples` of the passes so far.
+    pub fn resume(
+        atlas: &Atlas,
+        first: PassResults,
+        pages: Vec<Lightmap>,
+        done: u32,
+        rays: u64,
+        samples: u64,
+    ) -> Self {
+        let mut p = Self::after_direct(atlas, first);
+        p.pages = pages;
+        (p.done, p.rays, p.samples) = (done, rays, samples);
+        p
+    }
+
+    /// Adds the bounce pass `self.done` gathered over `self.pages`.
+    pub fn add_bounce(&mut self, atlas: &Atlas, gathered: PassResults) {
+        let (rays, samples) = tally(&gathered);
+        self.rays += rays;
+        self.samples += samples;
+        self.pages = to_lightmaps(atlas, &gathered, Some(&self.direct));
+        fill(atlas, &mut self.pages, &self.valid);
+        self.last = Some(gathered);
+        self.done += 1;
+    }
+}
+
+/// Rays and samples of one pass.
+fn tally(results: &[Vec<TexelResult>]) -> (u64, u64) {
+    let all = results.iter().flatten();
+    all.fold((0, 0), |(r, s), t| (r + t.rays as u64, s + t.samples as u64))
 }
 
 fn bake_in_pool(
@@ -143,86 +310,46 @@ fn bake_in_pool(
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<(Vec<Lightmap>, BakeReport), BakeError> {
     let start = Instant::now();
-    let scene = &atlas.scene;
-    let geo = SceneGeometry::new(scene, settings.relative_eps);
+    let geo = SceneGeometry::new(&atlas.scene, settings.relative_eps);
     let bvh_seconds = start.elapsed().as_secs_f64();
-    let integrator = Integrator {
-        atlas,
-        geo: &geo,
-        direct: DirectLight::new(&geo, settings.emissive_lights),
-        direct_samples: settings.direct_samples,
-        indirect_samples: settings.indirect_samples,
-        ao: settings.ao,
-        leak_probes: settings.leak_probes,
-    };
+    let integrator = integrator(atlas, &geo, settings);
     let work = tiles(&atlas.pages, settings.tile_size);
     let total = work.len() as u64 * (1 + settings.bounces as u64);
     let done = AtomicU64::new(0);
-    let mut report = BakeReport {
-        triangles: scene.triangle_count(),
-        degenerate_triangles: scene.degenerate_triangles,
-        batches: scene.meshes.len(),
-        pages: atlas.pages.len(),
-        texels: atlas.pages.iter().map(|p| p.texel_count() as u64).sum(),
-        tiles: work.len(),
-        threads: rayon::current_num_threads(),
-        bounces: settings.bounces,
-        bvh_seconds,
-        ..Default::default()
-    };
-    let run_pass = |texel: &(dyn Fn(usize, u32, u32) -> Option<TexelResult> + Sync)| {
-        let results: Vec<Vec<Option<TexelResult>>> = work
-            .par_iter()
-            .map(|tile| {
-                let mut out = Vec::with_capacity((tile.width * tile.height) as usize);
-                for y in tile.y..tile.y + tile.height {
-                    for x in tile.x..tile.x + tile.width {
-                        out.push(texel(tile.page as usize, x, y));
-                    }
-                }
-                progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-                out
-            })
-            .collect();
-        let mut pages: Vec<Vec<TexelResult>> =
-            atlas.pages.iter().map(|p| vec![TexelResult::default(); p.texel_count()]).collect();
-        for (tile, texels) in work.iter().zip(results) {
-            let page = &mut pages[tile.page as usize];
-            let width = atlas.pages[tile.page as usize].width;
-            for (k, r) in texels.into_iter().enumerate() {
-                let (x, y) = (tile.x + k as u32 % tile.width, tile.y + k as u32 / tile.width);
-                if let Some(r) = r {
-                    page[(y * width + x) as usize] = r;
-                }
-            }
-        }
-        pages
-    };
-    let to_lightmaps = |results: &[Vec<TexelResult>], base: Option<&[Lightmap]>| -> Vec<Lightmap> {
-        atlas
-            .pages
-            .iter()
-            .enumerate()
-            .map(|(pi, p)| {
-                let mut lm = Lightmap::new(p.width, p.height, p.filter);
-                for (i, r) in results[pi].iter().enumerate() {
-                    let under = base.map_or(Vec3::ZERO, |b| Vec3::from(b[pi].texels[i]));
-                    lm.texels[i] = (under + r.irradiance).to_array();
-                }
-                lm
-            })
-            .collect()
-    };
-
+    let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     // Pass 0: direct light, AO, points inside geometry.
-    let first = run_pass(&|pi, x, y| integrator.direct_texel(pi, x, y));
-    let tally = |report: &mut BakeReport, results: &[Vec<TexelResult>]| {
-        for r in results.iter().flatten() {
-            report.rays += r.rays as u64;
-            report.samples += r.samples as u64;
-        }
-    };
-    tally(&mut report, &first);
+    let first = assemble(atlas, work.iter().zip(run_tiles(&integrator, &work, 0, None, &tick)));
+    let mut passes = Passes::after_direct(atlas, first);
+    // Passes 1..: one bounce each over the previous pass's pages.
+    for pass in 1..=settings.bounces {
+        let gathered = run_tiles(&integrator, &work, pass, Some(&passes.pages), &tick);
+        passes.add_bounce(atlas, assemble(atlas, work.iter().zip(gathered)));
+    }
+    let mut report = BakeReport { tiles: work.len(), bvh_seconds, ..Default::default() };
+    let pages = finish(atlas, settings, &geo.shading, passes, &mut report);
+    report.seconds = start.elapsed().as_secs_f64();
+    Ok((pages, report))
+}
+
+/// After the last pass: AO and directional pages, denoising, seam stitching; fills in the
+/// report's counts (not its times, tiles or BVH time).
+pub fn finish(
+    atlas: &Atlas,
+    settings: &BakeSettings,
+    shading: &Shading,
+    passes: Passes,
+    report: &mut BakeReport,
+) -> Vec<Lightmap> {
+    let scene = &atlas.scene;
+    let Passes { first, valid, mut pages, last, rays, samples, .. } = passes;
+    report.triangles = scene.triangle_count();
+    report.degenerate_triangles = scene.degenerate_triangles;
+    report.batches = scene.meshes.len();
+    report.pages = atlas.pages.len();
+    report.texels = atlas.pages.iter().map(|p| p.texel_count() as u64).sum();
+    report.threads = rayon::current_num_threads();
+    report.bounces = settings.bounces;
+    (report.rays, report.samples) = (rays, samples);
     report.baked_texels = atlas
         .pages
         .iter()
@@ -231,29 +358,7 @@ fn bake_in_pool(
                 as u64
         })
         .sum();
-    let valid: Vec<Vec<bool>> = first
-        .iter()
-        .zip(&atlas.pages)
-        .map(|(r, p)| {
-            (0..r.len())
-                .map(|i| r[i].valid || p.owner(i as u32 % p.width, i as u32 / p.width).is_none())
-                .collect()
-        })
-        .collect();
     report.inside_texels = valid.iter().flatten().filter(|v| !**v).count() as u64;
-    let direct = to_lightmaps(&first, None);
-    let mut pages = direct.clone();
-    fill(atlas, &mut pages, &valid);
-    // Passes 1..: one bounce each over the previous pass's pages.
-    let mut last = None;
-    for pass in 1..=settings.bounces {
-        let previous = pages;
-        let gathered = run_pass(&|pi, x, y| integrator.gather_texel(&previous, pass, pi, x, y));
-        tally(&mut report, &gathered);
-        pages = to_lightmaps(&gathered, Some(&direct));
-        fill(atlas, &mut pages, &valid);
-        last = Some(gathered);
-    }
     // The AO channel goes through the same filling, denoising and stitching, as grey pages.
     // Directional pages: Σ luminance · direction of pass 0 and of the last bounce pass (whose
     // gather holds every bounce), filled like the irradiance, normalised after.
@@ -281,7 +386,7 @@ fn bake_in_pool(
     });
     if let Some(ds) = &settings.denoise {
         let t = Instant::now();
-        let mut guides = crate::denoise::atlas_guides(atlas, &geo.shading);
+        let mut guides = crate::denoise::atlas_guides(atlas, shading);
         let variance = |g: &mut [Vec<Option<crate::denoise::Guide>>], v: &dyn Fn(usize, usize) -> f32| {
             for (pi, page) in g.iter_mut().enumerate() {
                 for (i, g) in page.iter_mut().enumerate() {
@@ -318,8 +423,7 @@ fn bake_in_pool(
             lm.direction = Some(dirs.collect());
         }
     }
-    report.seconds = start.elapsed().as_secs_f64();
-    Ok((pages, report))
+    pages
 }
 
 /// Pages of `value(page, texel index)`.
