@@ -200,19 +200,28 @@ pub fn assemble<'t>(
     atlas: &Atlas,
     tiles: impl IntoIterator<Item = (&'t Tile, Vec<Option<TexelResult>>)>,
 ) -> PassResults {
-    let mut pages: PassResults =
-        atlas.pages.iter().map(|p| vec![TexelResult::default(); p.texel_count()]).collect();
+    let mut pages = empty_results(atlas);
     for (tile, texels) in tiles {
-        let page = &mut pages[tile.page as usize];
-        let width = atlas.pages[tile.page as usize].width;
-        for (k, r) in texels.into_iter().enumerate() {
-            let (x, y) = (tile.x + k as u32 % tile.width, tile.y + k as u32 / tile.width);
-            if let Some(r) = r {
-                page[(y * width + x) as usize] = r;
-            }
-        }
+        place(atlas, &mut pages, tile, texels);
     }
     pages
+}
+
+/// Default results for every texel of every page.
+pub fn empty_results(atlas: &Atlas) -> PassResults {
+    atlas.pages.iter().map(|p| vec![TexelResult::default(); p.texel_count()]).collect()
+}
+
+/// Puts one tile's results (row by row, `None` for texels no triangle owns) into its page.
+pub fn place(atlas: &Atlas, pages: &mut PassResults, tile: &Tile, texels: Vec<Option<TexelResult>>) {
+    let page = &mut pages[tile.page as usize];
+    let width = atlas.pages[tile.page as usize].width;
+    for (k, r) in texels.into_iter().enumerate() {
+        let (x, y) = (tile.x + k as u32 % tile.width, tile.y + k as u32 / tile.width);
+        if let Some(r) = r {
+            page[(y * width + x) as usize] = r;
+        }
+    }
 }
 
 fn to_lightmaps(atlas: &Atlas, results: &[Vec<TexelResult>], base: Option<&[Lightmap]>) -> Vec<Lightmap> {

@@ -12,6 +12,7 @@ pub mod integrator;
 pub mod pipeline;
 pub mod seams;
 pub mod shading;
+pub mod shard;
 pub mod surface;
 pub mod texture;
 pub mod tiles;

@@ -98,6 +98,7 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 atlas_size: None,
                 cell_texels: 32,
                 threads,
+                tile_size: 64,
                 // The paper's bake: one point per texel, direct light.
                 bounces: 0,
                 samples: 1,

@@ -96,9 +96,13 @@ impl BakeOptions {
     }
 
     pub fn bake_settings(&self) -> Result<BakeSettings> {
+        if self.tile_size == 0 {
+            bail!("--tile-size 0: expected at least 1 texel");
+        }
+        let tile_size = self.tile_size;
         if self.paper_bake {
             let (threads, directional) = (self.threads, self.directional);
-            return Ok(BakeSettings { threads, directional, ..BakeSettings::direct_only() });
+            return Ok(BakeSettings { threads, directional, tile_size, ..BakeSettings::direct_only() });
         }
         let d = BakeSettings::default();
         if self.samples == 0 || self.indirect_samples == 0 {
@@ -116,6 +120,7 @@ impl BakeOptions {
             ao: self.ao_distance.map(|distance| AoSettings { distance, ..Default::default() }),
             denoise: if self.no_denoise { None } else { d.denoise.clone() },
             directional: self.directional,
+            tile_size,
             ..d
         })
     }
@@ -171,7 +176,7 @@ fn baked(spec: &str, opts: &BakeOptions) -> Result<Scene> {
 }
 
 /// Refuses an output whose folder does not exist, before any work is done.
-fn check_output(path: &Path) -> Result<()> {
+pub fn check_output(path: &Path) -> Result<()> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     if !dir.is_dir() {
         bail!("{}: output folder does not exist", dir.display());
@@ -180,6 +185,12 @@ fn check_output(path: &Path) -> Result<()> {
 }
 
 pub fn bake(a: BakeArgs) -> Result<()> {
+    if a.shard.shard.is_some() {
+        if a.dump_atlas.is_some() {
+            bail!("--dump-atlas goes with lumel merge of the last pass, not with --shard");
+        }
+        return crate::shard::bake(&a.scene, &a.shard, &a.bake, &a.output, a.json);
+    }
     check_output(&a.output)?;
     let scene = load(&a.scene)?;
     let (baked, report) = bake_scene(&scene, &a.bake)?;

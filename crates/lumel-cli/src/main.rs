@@ -3,6 +3,7 @@
 mod bench;
 mod commands;
 mod progress;
+mod shard;
 
 use clap::parser::ValueSource;
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
@@ -30,6 +31,10 @@ enum Command {
     View(ViewArgs),
     /// Bake and render the built-in cloister into a folder.
     Demo(DemoArgs),
+    /// Merge the part files of a sharded bake (`lumel bake --shard`): checks they are one whole
+    /// set of one pass (same scene and settings, every shard once), then writes the merged state
+    /// the next pass reads or, after the last pass, the .glb and lightmaps `lumel bake` writes.
+    Merge(shard::MergeArgs),
     /// Print a scene's triangles, batches, pages and texels.
     Info(InfoArgs),
     /// Render a scene's view in linear HDR and compare it with a reference render (EXR of
@@ -42,8 +47,10 @@ enum Command {
     },
 }
 
-/// Atlas and bake settings shared by every command that bakes.
-#[derive(Args, Clone)]
+/// Atlas and bake settings shared by every command that bakes. A sharded bake records them
+/// in its part files (JSON, less threads and quiet) and merge bakes on with them.
+#[derive(Args, Clone, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub struct BakeOptions {
     /// Lightmap layout: `charts` (charts packed by shape, bilinear) or `grid` (the paper's
     /// G.L: one cell per triangle, nearest).
@@ -81,7 +88,11 @@ pub struct BakeOptions {
     pub cell_texels: u32,
     /// Bake threads (default: all cores).
     #[arg(long)]
+    #[serde(skip)]
     pub threads: Option<usize>,
+    /// Tile side in texels: the unit of work that threads and shards share out.
+    #[arg(long, default_value_t = 64)]
+    pub tile_size: u32,
     /// Diffuse bounces after direct light (0: direct light only).
     #[arg(long, default_value_t = 2)]
     pub bounces: u32,
@@ -116,18 +127,21 @@ pub struct BakeOptions {
     pub paper_bake: bool,
     /// No progress bar.
     #[arg(long, short)]
+    #[serde(skip)]
     pub quiet: bool,
 }
 
 /// Where the lightmap UV comes from.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Uv2Source {
     Generate,
     FromFile,
 }
 
 /// What `--uv2 from-file` does with a TEXCOORD_1 that fails the check.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum Uv2Invalid {
     Error,
     Fallback,
@@ -147,6 +161,8 @@ pub struct BakeArgs {
     /// Print the bake report as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub shard: shard::ShardArgs,
     #[command(flatten)]
     pub bake: BakeOptions,
 }
@@ -289,6 +305,7 @@ fn main() -> ExitCode {
         Command::Render(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::render(a)),
         Command::View(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::view(a)),
         Command::Demo(a) => commands::demo(a),
+        Command::Merge(a) => shard::merge(a),
         Command::Info(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::info(a)),
         Command::Compare(mut a) => {
             a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::compare(a))

@@ -1,0 +1,302 @@
+//! Part files: one shard's tiles of one pass, and their merge.
+//!
+//! The section holds the tile count (u32), then per tile its index in the bake's tile list
+//! (u32) and its texels row by row: a flag byte (0 no triangle owns the texel, 1 a result
+//! follows) and the [`TexelResult`] record.
+
+use super::format::{self, Cursor, Reader, PART_MAGIC, RECORD};
+use super::{check_set, BakeId, Plan, ShardError, ShardId, State, FORMAT};
+use crate::bake::{empty_results, in_pool, integrator, place, run_tiles, Passes};
+use crate::geometry::SceneGeometry;
+use crate::BakeSettings;
+use lumel_atlas::Atlas;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+/// The merged state a part of pass k ≥ 1 was baked over.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Previous {
+    /// As the command line named it.
+    pub file: String,
+    /// The state file's id.
+    pub id: String,
+}
+
+/// The readable head of a part file.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PartHeader {
+    pub format: u32,
+    #[serde(flatten)]
+    pub bake: BakeId,
+    /// 0 direct light, k ≥ 1 bounce k.
+    pub pass: u32,
+    pub shard: u32,
+    pub shards: u32,
+    pub previous: Option<Previous>,
+    /// Tiles in this part, of all the bake's.
+    pub tiles: usize,
+    pub total_tiles: usize,
+    /// Estimated cost of this part's tiles, of all ([`super::tile_cost`]).
+    pub cost: u64,
+    pub total_cost: u64,
+}
+
+/// Figures of one shard's run, printed by `lumel bake --shard … --json`.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct ShardReport {
+    pub shard: u32,
+    pub shards: u32,
+    pub pass: u32,
+    pub passes: u32,
+    pub tiles: usize,
+    pub total_tiles: usize,
+    /// Texels a triangle owns in this shard's tiles (its estimated cost).
+    pub texels: u64,
+    /// This shard's share of the estimated cost.
+    pub cost_share: f64,
+    pub rays: u64,
+    pub threads: usize,
+    pub bvh_seconds: f64,
+    /// The integrator over this shard's tiles.
+    pub bake_seconds: f64,
+    pub write_seconds: f64,
+}
+
+/// Bakes pass `pass` of `shard`'s tiles and writes them to `out` (atomically). Pass k ≥ 1
+/// needs the merged state of pass k − 1 (`previous`: its file as named, and the state).
+#[allow(clippy::too_many_arguments)]
+pub fn bake_shard(
+    atlas: &Atlas,
+    settings: &BakeSettings,
+    bake: &BakeId,
+    shard: ShardId,
+    pass: u32,
+    previous: Option<(&Path, &State)>,
+    out: &Path,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<ShardReport, ShardError> {
+    if shard.count == 0 || shard.index >= shard.count {
+        return Err(ShardError::Set(format!("shard {shard}: the index must be below the count")));
+    }
+    if pass > settings.bounces {
+        return Err(ShardError::Set(format!(
+            "pass {pass}: a bake with {} bounces has passes 0 to {}",
+            settings.bounces, settings.bounces
+        )));
+    }
+    let previous_pages = match (pass, previous) {
+        (0, None) => None,
+        (0, Some((path, _))) => {
+            return Err(ShardError::file(path, "pass 0 (direct light) reads no previous state"));
+        }
+        (_, None) => {
+            return Err(ShardError::Set(format!(
+                "pass {pass} reads the merged state of pass {} (give the state file)",
+                pass - 1
+            )))
+        }
+        (_, Some((path, state))) => {
+            state.check(path, bake, pass)?;
+            Some((path, state))
+        }
+    };
+    let plan = Plan::new(atlas, settings.tile_size, shard.count);
+    let mine = plan.tiles_of(shard.index);
+    let work: Vec<_> = mine.iter().map(|&i| plan.tiles[i]).collect();
+    let mut report = ShardReport {
+        shard: shard.index,
+        shards: shard.count,
+        pass,
+        passes: bake.passes,
+        tiles: work.len(),
+        total_tiles: plan.tiles.len(),
+        texels: plan.cost_of(shard.index),
+        cost_share: plan.cost_of(shard.index) as f64 / plan.total_cost().max(1) as f64,
+        ..Default::default()
+    };
+    let results = in_pool(settings, || {
+        let t = Instant::now();
+        let geo = SceneGeometry::new(&atlas.scene, settings.relative_eps);
+        report.bvh_seconds = t.elapsed().as_secs_f64();
+        report.threads = rayon::current_num_threads();
+        let t = Instant::now();
+        let integrator = integrator(atlas, &geo, settings);
+        let done = AtomicU64::new(0);
+        let total = work.len() as u64;
+        let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+        let pages = previous_pages.map(|(_, s)| s.pages.as_slice());
+        let results = run_tiles(&integrator, &work, pass, pages, &tick);
+        report.bake_seconds = t.elapsed().as_secs_f64();
+        Ok(results)
+    })?;
+    let t = Instant::now();
+    let mut section =
+        Vec::with_capacity(4 + results.iter().map(|r| 4 + r.len() * (1 + RECORD)).sum::<usize>());
+    section.extend_from_slice(&(mine.len() as u32).to_le_bytes());
+    for (&i, texels) in mine.iter().zip(&results) {
+        section.extend_from_slice(&(i as u32).to_le_bytes());
+        for r in texels {
+            section.push(r.is_some() as u8);
+            if let Some(r) = r {
+                report.rays += r.rays as u64;
+                format::put_result(&mut section, r);
+            }
+        }
+    }
+    let header = PartHeader {
+        format: FORMAT,
+        bake: bake.clone(),
+        pass,
+        shard: shard.index,
+        shards: shard.count,
+        previous: previous_pages
+            .map(|(path, s)| Previous { file: path.display().to_string(), id: s.id.clone() }),
+        tiles: mine.len(),
+        total_tiles: plan.tiles.len(),
+        cost: plan.cost_of(shard.index),
+        total_cost: plan.total_cost(),
+    };
+    let json = serde_json::to_vec_pretty(&header).map_err(|e| ShardError::file(out, e.to_string()))?;
+    format::write(out, PART_MAGIC, &json, &[&section])?;
+    report.write_seconds = t.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+/// Parses a header, checking its format version first.
+pub(crate) fn parse_header<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    bytes: &[u8],
+) -> Result<T, ShardError> {
+    let value: serde_json::Value =
+        serde_json::from_slice(bytes).map_err(|e| ShardError::file(path, format!("bad header: {e}")))?;
+    let format = value.get("format").and_then(|f| f.as_u64());
+    if format != Some(FORMAT as u64) {
+        return Err(ShardError::file(
+            path,
+            format!(
+                "format {} (this lumel reads format {FORMAT})",
+                format.map_or("?".into(), |f| f.to_string())
+            ),
+        ));
+    }
+    serde_json::from_value(value).map_err(|e| ShardError::file(path, format!("bad header: {e}")))
+}
+
+/// Reads a part file's header only.
+pub fn read_part_header(path: &Path) -> Result<PartHeader, ShardError> {
+    let r = Reader::open(path, PART_MAGIC, "part")?;
+    parse_header(path, &r.header)
+}
+
+/// Merges one pass's parts: checks they are one whole set ([`check_set`]) whose tiles are the
+/// plan's, then gives the passes done with this one. Pass k ≥ 1 needs the merged state of
+/// pass k − 1 the parts were baked over, read with its pass-0 results.
+pub fn merge(
+    atlas: &Atlas,
+    settings: &BakeSettings,
+    parts: &[(PathBuf, PartHeader)],
+    previous: Option<(&Path, State)>,
+) -> Result<Passes, ShardError> {
+    check_set(parts)?;
+    let (first_path, h) = &parts[0];
+    if h.bake.passes != settings.bounces + 1 {
+        return Err(ShardError::file(
+            first_path,
+            format!("{} passes, not {}", h.bake.passes, settings.bounces + 1),
+        ));
+    }
+    let plan = Plan::new(atlas, settings.tile_size, h.shards);
+    let mut results = empty_results(atlas);
+    for (path, header) in parts {
+        read_tiles(path, header, atlas, &plan, &mut results)?;
+    }
+    if h.pass == 0 {
+        return Ok(Passes::after_direct(atlas, results));
+    }
+    let Some((state_path, state)) = previous else {
+        let named = h.previous.as_ref().map_or(String::new(), |p| format!(" ({})", p.file));
+        return Err(ShardError::Set(format!(
+            "pass {} needs the merged state of pass {} its parts were baked over{named}",
+            h.pass,
+            h.pass - 1
+        )));
+    };
+    state.check(state_path, &h.bake, h.pass)?;
+    if h.previous.as_ref().map(|p| &p.id) != Some(&state.id) {
+        let named = h.previous.as_ref().map_or(String::new(), |p| format!(" ({})", p.file));
+        return Err(ShardError::file(
+            state_path,
+            format!("not the state the parts were baked over{named}: it was merged again or changed"),
+        ));
+    }
+    let Some(first) = state.first else {
+        return Err(ShardError::file(state_path, "read without its pass-0 results"));
+    };
+    let mut passes =
+        Passes::resume(atlas, first, state.pages, h.pass, state.header.rays, state.header.samples);
+    passes.add_bounce(atlas, results);
+    Ok(passes)
+}
+
+/// Reads a part's tiles into `results`, checking they are its shard's tiles of the plan.
+fn read_tiles(
+    path: &Path,
+    header: &PartHeader,
+    atlas: &Atlas,
+    plan: &Plan,
+    results: &mut crate::bake::PassResults,
+) -> Result<(), ShardError> {
+    let mut r = Reader::open(path, PART_MAGIC, "part")?;
+    let section = r.section()?;
+    r.finish()?;
+    let expected = plan.tiles_of(header.shard);
+    let bad = |m: String| ShardError::file(path, m);
+    let mut c = Cursor::new(&section);
+    let n = c.u32().map_err(&bad)? as usize;
+    if n != expected.len() || header.tiles != n {
+        return Err(bad(format!(
+            "{n} tiles, but shard {} of {} has {} in this layout (another tile size or layout?)",
+            header.shard,
+            header.shards,
+            expected.len()
+        )));
+    }
+    for &want in &expected {
+        let i = c.u32().map_err(&bad)? as usize;
+        if i != want {
+            return Err(bad(format!("tile {i} where the plan has tile {want}")));
+        }
+        let tile = &plan.tiles[i];
+        let mut texels = Vec::with_capacity((tile.width * tile.height) as usize);
+        for _ in 0..tile.width * tile.height {
+            texels.push(match c.u8().map_err(&bad)? {
+                0 => None,
+                1 => Some(format::get_result(&mut c).map_err(&bad)?),
+                v => return Err(bad(format!("bad texel flag {v} in tile {i}"))),
+            });
+        }
+        place(atlas, results, tile, texels);
+    }
+    c.end().map_err(bad)
+}
+
+/// After the last pass's merge, what a bake does after its integrator (AO and directional
+/// pages, denoising, seams), on `settings.threads` threads: the pages and the bake's report.
+pub fn finish(
+    atlas: &Atlas,
+    settings: &BakeSettings,
+    passes: Passes,
+) -> Result<(Vec<lumel_scene::Lightmap>, crate::BakeReport), ShardError> {
+    let start = Instant::now();
+    let tiles = crate::tiles::tiles(&atlas.pages, settings.tile_size).len();
+    let (pages, mut report) = in_pool(settings, || {
+        let mut report = crate::BakeReport { tiles, ..Default::default() };
+        let shading = crate::shading::Shading::new(&atlas.scene);
+        let pages = crate::bake::finish(atlas, settings, &shading, passes, &mut report);
+        Ok((pages, report))
+    })?;
+    report.seconds = start.elapsed().as_secs_f64();
+    Ok((pages, report))
+}

@@ -1,0 +1,276 @@
+//! `lumel bake --shard` and `lumel merge`: one bake as independent scheduler tasks.
+
+use crate::commands::{check_output, dump_atlas, layout, load, summary};
+use crate::progress::BakeProgress;
+use crate::BakeOptions;
+use anyhow::{bail, Context, Result};
+use clap::Args;
+use lumel_bake::shard::{self, BakeId, PartHeader, ShardId};
+use lumel_scene::{gltf_export, Scene};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Environment variables that carry a task's index, in the order they are looked at.
+const INDEX_VARS: [&str; 4] =
+    ["LUMEL_SHARD_INDEX", "JOB_COMPLETION_INDEX", "SLURM_ARRAY_TASK_ID", "AWS_BATCH_JOB_ARRAY_INDEX"];
+
+#[derive(Args, Clone, Default)]
+pub struct ShardArgs {
+    /// Bake only shard I of N (0-based: `I/N`) of one pass and write a part file to -o, for
+    /// `lumel merge`; `auto` takes I from the scheduler's environment (LUMEL_SHARD_INDEX,
+    /// JOB_COMPLETION_INDEX of a Kubernetes Indexed Job, SLURM_ARRAY_TASK_ID minus
+    /// SLURM_ARRAY_TASK_MIN, AWS_BATCH_JOB_ARRAY_INDEX) and N from --shard-count,
+    /// LUMEL_SHARD_COUNT or SLURM_ARRAY_TASK_COUNT.
+    #[arg(long, value_name = "I/N|auto")]
+    pub shard: Option<String>,
+    /// With --shard auto: the number of shards.
+    #[arg(long, requires = "shard")]
+    pub shard_count: Option<u32>,
+    /// With --shard: the pass to bake, 0 (direct light) to --bounces; by default 0, or the
+    /// one after --previous's.
+    #[arg(long, requires = "shard")]
+    pub pass: Option<u32>,
+    /// With --shard, passes ≥ 1: the merged state of the previous pass (`lumel merge` of its
+    /// parts), whose pages this pass's bounce reads.
+    #[arg(long, requires = "shard")]
+    pub previous: Option<PathBuf>,
+}
+
+#[derive(Args)]
+pub struct MergeArgs {
+    /// The part files of one pass, every shard once.
+    #[arg(required = true)]
+    pub parts: Vec<PathBuf>,
+    /// After the last pass: the output .glb (lightmaps beside it, as `lumel bake` writes
+    /// them); before: the merged state file the next pass reads.
+    #[arg(short, long)]
+    pub output: PathBuf,
+    /// The merged state of the previous pass (passes ≥ 1; default: the one the parts name).
+    #[arg(long)]
+    pub previous: Option<PathBuf>,
+    /// The scene, when it is not where the parts name it (its content must be the same).
+    #[arg(long)]
+    pub scene: Option<String>,
+    /// After the last pass: also write each page as EXR and tone-mapped PNG into this folder.
+    #[arg(long)]
+    pub dump_atlas: Option<PathBuf>,
+    /// Print the merge's report as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Threads for denoising and seams (default: all cores).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress output.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// The shard `spec` names (`I/N` or `auto`), the environment read through `env`.
+pub fn resolve(spec: &str, count: Option<u32>, env: &dyn Fn(&str) -> Option<String>) -> Result<ShardId> {
+    let number = |what: &str, s: &str| -> Result<u32> {
+        s.trim().parse().with_context(|| format!("{what} '{s}': expected a whole number"))
+    };
+    let id = if spec == "auto" {
+        let Some((var, value)) = INDEX_VARS.iter().find_map(|v| env(v).map(|x| (*v, x))) else {
+            bail!("--shard auto: no shard index in the environment (set one of {})", INDEX_VARS.join(", "));
+        };
+        let mut index = number(var, &value)?;
+        if var == "SLURM_ARRAY_TASK_ID" {
+            let min = env("SLURM_ARRAY_TASK_MIN").map(|m| number("SLURM_ARRAY_TASK_MIN", &m)).transpose()?;
+            let step =
+                env("SLURM_ARRAY_TASK_STEP").map(|s| number("SLURM_ARRAY_TASK_STEP", &s)).transpose()?;
+            let (min, step) = (min.unwrap_or(0), step.unwrap_or(1).max(1));
+            if index < min || (index - min) % step != 0 {
+                bail!("SLURM_ARRAY_TASK_ID {index} is not in the array from {min} by {step}");
+            }
+            index = (index - min) / step;
+        }
+        let count = match count {
+            Some(c) => c,
+            None => match ["LUMEL_SHARD_COUNT", "SLURM_ARRAY_TASK_COUNT"]
+                .iter()
+                .find_map(|v| env(v).map(|x| (*v, x)))
+            {
+                Some((v, x)) => number(v, &x)?,
+                None => bail!("--shard auto: give --shard-count N (or set LUMEL_SHARD_COUNT)"),
+            },
+        };
+        if index >= count {
+            bail!("--shard auto: {var}={value} gives shard {index}, not below the count {count} (a contiguous array of {count} tasks?)");
+        }
+        ShardId { index, count }
+    } else {
+        if count.is_some() {
+            bail!("--shard-count goes with --shard auto (--shard {spec} names the count)");
+        }
+        let (i, n) =
+            spec.split_once('/').with_context(|| format!("--shard '{spec}': expected I/N or auto"))?;
+        let (index, count) = (number("--shard index", i)?, number("--shard count", n)?);
+        if count == 0 || index >= count {
+            bail!("--shard {spec}: expected 0 ≤ I < N");
+        }
+        ShardId { index, count }
+    };
+    Ok(id)
+}
+
+/// The scene as bakes see it: loaded, its sky replaced by --sky.
+fn prepared(spec: &str, opts: &BakeOptions) -> Result<Scene> {
+    let mut scene = load(spec)?;
+    if let Some(sky) = &opts.sky {
+        scene.sky = lumel_scene::parse_sky(sky, opts.sky_intensity).context("--sky")?;
+    }
+    Ok(scene)
+}
+
+/// What a shard's part records as its settings.
+fn settings_json(opts: &BakeOptions) -> Result<serde_json::Value> {
+    Ok(serde_json::to_value(opts)?)
+}
+
+/// `lumel bake <scene> --shard I/N [--pass K --previous STATE] -o PART`.
+pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, json: bool) -> Result<()> {
+    let Some(spec) = &args.shard else { bail!("--shard is missing") };
+    let id = resolve(spec, args.shard_count, &|v| std::env::var(v).ok())?;
+    check_output(out)?;
+    let settings = opts.bake_settings()?;
+    let t = Instant::now();
+    let scene = prepared(scene_spec, opts)?;
+    let load_seconds = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let hash = shard::scene_hash(&scene);
+    let hash_seconds = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let atlas = layout(&scene, opts)?;
+    drop(scene);
+    let layout_seconds = t.elapsed().as_secs_f64();
+    let bake = BakeId::new(scene_spec, hash, settings_json(opts)?, settings.bounces);
+    let previous = match &args.previous {
+        Some(path) => Some((path.as_path(), shard::read_state(path, &atlas, false)?)),
+        None => None,
+    };
+    let pass = args.pass.or(previous.as_ref().map(|(_, s)| s.header.done)).unwrap_or(0);
+    if !opts.quiet {
+        eprintln!("shard {id}, pass {pass} of 0..={}: {}", settings.bounces, scene_spec);
+    }
+    let progress = BakeProgress::new(opts.quiet);
+    let prev = previous.as_ref().map(|(p, s)| (*p, s));
+    let report =
+        shard::bake_shard(&atlas, &settings, &bake, id, pass, prev, out, &|d, t| progress.update(d, t));
+    progress.finish();
+    let report = report?;
+    if json {
+        let mut v = serde_json::to_value(&report)?;
+        if let Some(m) = v.as_object_mut() {
+            m.insert("load_seconds".into(), load_seconds.into());
+            m.insert("hash_seconds".into(), hash_seconds.into());
+            m.insert("layout_seconds".into(), layout_seconds.into());
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else if !opts.quiet {
+        eprintln!(
+            "shard {id}, pass {pass}: {} of {} tiles ({:.1}% of the estimated cost), {} rays; load {:.2} s, \
+             layout {:.2} s, BVH {:.2} s, bake {:.2} s on {} threads",
+            report.tiles,
+            report.total_tiles,
+            100.0 * report.cost_share,
+            report.rays,
+            load_seconds + hash_seconds,
+            layout_seconds,
+            report.bvh_seconds,
+            report.bake_seconds,
+            report.threads
+        );
+        eprintln!("wrote {}", out.display());
+    }
+    Ok(())
+}
+
+/// `lumel merge PARTS… -o OUT`.
+pub fn merge(a: MergeArgs) -> Result<()> {
+    let start = Instant::now();
+    check_output(&a.output)?;
+    let mut parts = Vec::with_capacity(a.parts.len());
+    for p in &a.parts {
+        parts.push((p.clone(), shard::read_part_header(p)?));
+    }
+    shard::check_set(&parts)?;
+    let (first_path, h): &(PathBuf, PartHeader) = &parts[0];
+    let last = h.pass + 1 == h.bake.passes;
+    let glb = a.output.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
+    if !last && a.dump_atlas.is_some() {
+        bail!(
+            "--dump-atlas: pass {} is not the last; dump the atlas when merging pass {}",
+            h.pass,
+            h.bake.passes - 1
+        );
+    }
+    if !last && glb {
+        bail!(
+            "{}: pass {} of 0..={} is not the last: merge writes the state the next pass reads, not a .glb \
+             (name it e.g. pass{}.lumelstate)",
+            a.output.display(),
+            h.pass,
+            h.bake.passes - 1,
+            h.pass
+        );
+    }
+    let mut opts: BakeOptions = serde_json::from_value(h.bake.settings.clone())
+        .map_err(|e| anyhow::anyhow!("{}: settings this lumel cannot read: {e}", first_path.display()))?;
+    (opts.threads, opts.quiet) = (a.threads, a.quiet);
+    let settings = opts.bake_settings().with_context(|| format!("{}: settings", first_path.display()))?;
+    let scene_spec = a.scene.as_deref().unwrap_or(&h.bake.scene);
+    let scene = prepared(scene_spec, &opts)
+        .context("the scene the parts were baked from (give --scene if it moved)")?;
+    let hash = shard::scene_hash(&scene);
+    if hash != h.bake.scene_hash {
+        bail!(
+            "{scene_spec}: not the scene the parts were baked from (content hash {}…, parts have {}…)",
+            &hash[..12],
+            &h.bake.scene_hash[..h.bake.scene_hash.len().min(12)]
+        );
+    }
+    let atlas = layout(&scene, &opts)?;
+    drop(scene);
+    let previous_path = match h.pass {
+        0 => None,
+        _ => a.previous.clone().or(h.previous.as_ref().map(|p| PathBuf::from(&p.file))),
+    };
+    let state = previous_path.as_ref().map(|p| shard::read_state(p, &atlas, true)).transpose()?;
+    let passes = shard::merge(&atlas, &settings, &parts, previous_path.as_deref().zip(state))?;
+    if !last {
+        let id = shard::write_state(&a.output, &h.bake, &passes)?;
+        if a.json {
+            let json = serde_json::json!({ "pass": h.pass, "shards": h.shards, "state": a.output, "id": id,
+                "seconds": start.elapsed().as_secs_f64() });
+            println!("{}", serde_json::to_string_pretty(&json)?);
+        } else if !a.quiet {
+            eprintln!(
+                "merged pass {} of {} shards; next: lumel bake {} --shard I/{} --previous {} -o PART",
+                h.pass,
+                h.shards,
+                h.bake.scene,
+                h.shards,
+                a.output.display()
+            );
+            eprintln!("wrote {}", a.output.display());
+        }
+        return Ok(());
+    }
+    let (pages, mut report) = shard::finish(&atlas, &settings, passes)?;
+    report.vertices_in = atlas.vertices_in;
+    report.vertices_out = atlas.vertices_out;
+    let baked = lumel_bake::baked_scene(&atlas, pages);
+    if let Some(dir) = &a.dump_atlas {
+        dump_atlas(&baked, dir)?;
+    }
+    gltf_export::write_glb(&baked, &a.output)?;
+    report.seconds = start.elapsed().as_secs_f64();
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else if !a.quiet {
+        eprintln!("{}", summary(&report));
+        eprintln!("wrote {}", a.output.display());
+    }
+    Ok(())
+}
