@@ -134,6 +134,15 @@ pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, 
     let id = resolve(spec, args.shard_count, &|v| std::env::var(v).ok())?;
     check_output(out)?;
     let settings = opts.bake_settings()?;
+    match (args.pass, &args.previous) {
+        (Some(k), _) if k > settings.bounces => {
+            bail!("--pass {k}: a bake with {} bounces has passes 0 to {}", settings.bounces, settings.bounces)
+        }
+        (Some(k), None) if k > 0 => {
+            bail!("pass {k} reads the merged state of pass {} (give --previous)", k - 1)
+        }
+        _ => {}
+    }
     let t = Instant::now();
     let scene = prepared(scene_spec, opts)?;
     let load_seconds = t.elapsed().as_secs_f64();
@@ -151,7 +160,7 @@ pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, 
     };
     let pass = args.pass.or(previous.as_ref().map(|(_, s)| s.header.done)).unwrap_or(0);
     if !opts.quiet {
-        eprintln!("shard {id}, pass {pass} of 0..={}: {}", settings.bounces, scene_spec);
+        eprintln!("shard {id}, pass {pass} (passes 0 to {}): {scene_spec}", settings.bounces);
     }
     let progress = BakeProgress::new(opts.quiet);
     let prev = previous.as_ref().map(|(p, s)| (*p, s));
