@@ -123,9 +123,20 @@ fn prepared(spec: &str, opts: &BakeOptions) -> Result<Scene> {
     Ok(scene)
 }
 
-/// What a shard's part records as its settings.
+/// CPU seconds this process has used, all threads (Linux: /proc/self/stat's utime + stime,
+/// in USER_HZ = 100 ticks a second); `None` elsewhere. For the benchmark's cost model.
+pub fn cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let fields: Vec<&str> = stat.rsplit_once(')')?.1.split_whitespace().collect();
+    let ticks = |i: usize| fields.get(i).and_then(|f| f.parse::<f64>().ok());
+    Some((ticks(11)? + ticks(12)?) / 100.0)
+}
+
+/// What a shard's part records as its settings. Through text, so an f32 is written as its
+/// shortest form (0.03, not 0.029999999329447746), which reads back to the same value and
+/// writes again the same.
 fn settings_json(opts: &BakeOptions) -> Result<serde_json::Value> {
-    Ok(serde_json::to_value(opts)?)
+    Ok(serde_json::from_str(&serde_json::to_string(opts)?)?)
 }
 
 /// `lumel bake <scene> --shard I/N [--pass K --previous STATE] -o PART`.
@@ -143,7 +154,7 @@ pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, 
         }
         _ => {}
     }
-    let t = Instant::now();
+    let (t, cpu) = (Instant::now(), cpu_seconds());
     let scene = prepared(scene_spec, opts)?;
     let load_seconds = t.elapsed().as_secs_f64();
     let t = Instant::now();
@@ -162,18 +173,24 @@ pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, 
     if !opts.quiet {
         eprintln!("shard {id}, pass {pass} (passes 0 to {}): {scene_spec}", settings.bounces);
     }
+    let setup_cpu = cpu_seconds().zip(cpu).map(|(b, a)| b - a);
     let progress = BakeProgress::new(opts.quiet);
     let prev = previous.as_ref().map(|(p, s)| (*p, s));
+    let cpu = cpu_seconds();
     let report =
         shard::bake_shard(&atlas, &settings, &bake, id, pass, prev, out, &|d, t| progress.update(d, t));
     progress.finish();
     let report = report?;
+    let bake_cpu = cpu_seconds().zip(cpu).map(|(b, a)| b - a);
     if json {
         let mut v = serde_json::to_value(&report)?;
         if let Some(m) = v.as_object_mut() {
             m.insert("load_seconds".into(), load_seconds.into());
             m.insert("hash_seconds".into(), hash_seconds.into());
             m.insert("layout_seconds".into(), layout_seconds.into());
+            // Load, hash, layout and the previous state; then BVH, bake and write.
+            m.insert("setup_cpu_seconds".into(), setup_cpu.into());
+            m.insert("bake_cpu_seconds".into(), bake_cpu.into());
         }
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else if !opts.quiet {
@@ -226,6 +243,9 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     }
     let mut opts: BakeOptions = serde_json::from_value(h.bake.settings.clone())
         .map_err(|e| anyhow::anyhow!("{}: settings this lumel cannot read: {e}", first_path.display()))?;
+    if settings_json(&opts)? != h.bake.settings {
+        bail!("{}: settings this lumel does not read back the same", first_path.display());
+    }
     (opts.threads, opts.quiet) = (a.threads, a.quiet);
     let settings = opts.bake_settings().with_context(|| format!("{}: settings", first_path.display()))?;
     let scene_spec = a.scene.as_deref().unwrap_or(&h.bake.scene);
@@ -251,7 +271,7 @@ pub fn merge(a: MergeArgs) -> Result<()> {
         let id = shard::write_state(&a.output, &h.bake, &passes)?;
         if a.json {
             let json = serde_json::json!({ "pass": h.pass, "shards": h.shards, "state": a.output, "id": id,
-                "seconds": start.elapsed().as_secs_f64() });
+                "seconds": start.elapsed().as_secs_f64(), "cpu_seconds": cpu_seconds() });
             println!("{}", serde_json::to_string_pretty(&json)?);
         } else if !a.quiet {
             eprintln!(
@@ -276,7 +296,11 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     gltf_export::write_glb(&baked, &a.output)?;
     report.seconds = start.elapsed().as_secs_f64();
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        let mut v = serde_json::to_value(&report)?;
+        if let Some(m) = v.as_object_mut() {
+            m.insert("cpu_seconds".into(), cpu_seconds().into());
+        }
+        println!("{}", serde_json::to_string_pretty(&v)?);
     } else if !a.quiet {
         eprintln!("{}", summary(&report));
         eprintln!("wrote {}", a.output.display());

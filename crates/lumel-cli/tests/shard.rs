@@ -330,3 +330,31 @@ fn the_shard_index_comes_from_the_scheduler() {
     let (ok, _, err) = run(&[("SLURM_ARRAY_TASK_ID", "9"), ("SLURM_ARRAY_TASK_COUNT", "4")], &[]);
     assert!(!ok && err.contains("not below the count 4"), "{err}");
 }
+
+#[cfg(unix)]
+#[test]
+fn the_local_example_script_runs() {
+    let root = tempfile::tempdir().unwrap();
+    let settings = ["--texel-size", "0.03", "--samples", "2", "--indirect-samples", "2", "--tile-size", "16"];
+    let mut with_bounces = settings.to_vec();
+    with_bounces.extend(["--bounces", "1"]);
+    let single = unsharded(root.path(), "builtin:cornell", &with_bounces);
+    let dir = root.path().join("local");
+    std::fs::create_dir_all(&dir).unwrap();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/cluster/local.sh");
+    let out = Command::new("bash")
+        .arg(script)
+        .args(["builtin:cornell", "3", "out.glb"])
+        .args(settings)
+        .current_dir(&dir)
+        .env("LUMEL", env!("CARGO_BIN_EXE_lumel"))
+        .env("BOUNCES", "1")
+        .env("THREADS", "1")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "local.sh failed: {}", String::from_utf8_lossy(&out.stderr));
+    let mut merged = files(&dir);
+    merged.retain(|(name, _)| name.starts_with("out."));
+    assert_same(&single, &merged, "local.sh, 3 shards");
+    assert!(dir.join("out.parts/pass0.lumelstate").is_file());
+}
