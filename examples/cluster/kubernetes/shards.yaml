@@ -26,7 +26,7 @@ spec:
           args:
             - >-
               mkdir -p /data/@BAKE@ &&
-              lumel bake "$SCENE" --bounces @BOUNCES@ --quiet --shard auto @PREVIOUS@
+              lumel bake "$SCENE" --bounces @BOUNCES@ @FLAGS@ --quiet --shard auto @PREVIOUS@
               -o /data/@BAKE@/pass@PASS@-$JOB_COMPLETION_INDEX.lumelpart
           env:
             - name: SCENE
