@@ -320,6 +320,15 @@ fn the_shard_index_comes_from_the_scheduler() {
     let (ok, out, err) = run(&slurm, &[]);
     assert!(ok, "{err}");
     assert_eq!(shard(&out), (2, 4), "Slurm counts from SLURM_ARRAY_TASK_MIN");
+    let stepped = [
+        ("SLURM_ARRAY_TASK_ID", "7"),
+        ("SLURM_ARRAY_TASK_MIN", "1"),
+        ("SLURM_ARRAY_TASK_STEP", "3"),
+        ("SLURM_ARRAY_TASK_COUNT", "3"),
+    ];
+    let (ok, out, err) = run(&stepped, &[]);
+    assert!(ok, "{err}");
+    assert_eq!(shard(&out), (2, 3), "Slurm --array=1-7:3");
     let (ok, out, err) = run(&[("AWS_BATCH_JOB_ARRAY_INDEX", "0"), ("LUMEL_SHARD_COUNT", "3")], &[]);
     assert!(ok, "{err}");
     assert_eq!(shard(&out), (0, 3), "AWS Batch");
