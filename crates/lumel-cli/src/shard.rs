@@ -106,8 +106,8 @@ pub fn resolve(spec: &str, count: Option<u32>, env: &dyn Fn(&str) -> Option<Stri
         let (i, n) =
             spec.split_once('/').with_context(|| format!("--shard '{spec}': expected I/N or auto"))?;
         let (index, count) = (number("--shard index", i)?, number("--shard count", n)?);
-        if count == 0 || index >= count {
-            bail!("--shard {spec}: expected 0 ≤ I < N");
+        if count == 0 || index >= count || count > shard::MAX_SHARDS {
+            bail!("--shard {spec}: expected 0 ≤ I < N ≤ {}", shard::MAX_SHARDS);
         }
         ShardId { index, count }
     };
@@ -222,13 +222,13 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     }
     shard::check_set(&parts)?;
     let (first_path, h): &(PathBuf, PartHeader) = &parts[0];
-    let last = h.pass + 1 == h.bake.passes;
+    let last = h.pass.checked_add(1) == Some(h.bake.passes);
     let glb = a.output.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
     if !last && a.dump_atlas.is_some() {
         bail!(
             "--dump-atlas: pass {} is not the last; dump the atlas when merging pass {}",
             h.pass,
-            h.bake.passes - 1
+            h.bake.passes.saturating_sub(1)
         );
     }
     if !last && glb {
@@ -237,7 +237,7 @@ pub fn merge(a: MergeArgs) -> Result<()> {
              (name it e.g. pass{}.lumelstate)",
             a.output.display(),
             h.pass,
-            h.bake.passes - 1,
+            h.bake.passes.saturating_sub(1),
             h.pass
         );
     }
@@ -255,8 +255,8 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     if hash != h.bake.scene_hash {
         bail!(
             "{scene_spec}: not the scene the parts were baked from (content hash {}…, parts have {}…)",
-            &hash[..12],
-            &h.bake.scene_hash[..h.bake.scene_hash.len().min(12)]
+            shard::short(&hash),
+            shard::short(&h.bake.scene_hash)
         );
     }
     let atlas = layout(&scene, &opts)?;

@@ -92,9 +92,9 @@ impl BakeId {
             return Some(format!(
                 "a different scene ('{}', content hash {}…, not '{}', {}…)",
                 other.scene,
-                &other.scene_hash[..other.scene_hash.len().min(12)],
+                short(&other.scene_hash),
                 self.scene,
-                &self.scene_hash[..self.scene_hash.len().min(12)]
+                short(&self.scene_hash)
             ));
         }
         if self.settings != other.settings {
@@ -112,6 +112,14 @@ impl BakeId {
         None
     }
 }
+
+/// The first 12 characters of a hash, for messages.
+pub fn short(hash: &str) -> String {
+    hash.chars().take(12).collect()
+}
+
+/// The most shards a bake is cut into.
+pub const MAX_SHARDS: u32 = 1 << 20;
 
 /// The keys whose values differ, `key: theirs, not ours`.
 fn settings_difference(ours: &serde_json::Value, theirs: &serde_json::Value) -> String {
@@ -212,6 +220,9 @@ pub fn check_set(parts: &[(PathBuf, PartHeader)]) -> Result<(), ShardError> {
         }
     }
     let n = first.shards;
+    if n == 0 || n > MAX_SHARDS {
+        return Err(ShardError::file(first_path, format!("{n} shards (expected 1 to {MAX_SHARDS})")));
+    }
     let mut seen: Vec<Option<&PathBuf>> = vec![None; n as usize];
     for (path, h) in parts {
         let Some(slot) = seen.get_mut(h.shard as usize) else {

@@ -77,8 +77,11 @@ pub fn bake_shard(
     out: &Path,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<ShardReport, ShardError> {
-    if shard.count == 0 || shard.index >= shard.count {
-        return Err(ShardError::Set(format!("shard {shard}: the index must be below the count")));
+    if shard.count == 0 || shard.index >= shard.count || shard.count > super::MAX_SHARDS {
+        return Err(ShardError::Set(format!(
+            "shard {shard}: the index must be below the count, the count at most {}",
+            super::MAX_SHARDS
+        )));
     }
     if pass > settings.bounces {
         return Err(ShardError::Set(format!(
