@@ -1,12 +1,13 @@
 //! The baked light billboards stand in: after the bake, each instance of a lit set reads the
 //! lightmap texel under it (a ray straight down from its position), as the renderer reads
-//! that texel. Smoke in a dark corner is dark; a tree on a sunlit lawn is sunlit.
+//! that texel; a cylindrical one (a tree) the mean of the texels under its foot and four points
+//! half its width round it. Smoke in a dark corner is dark; a tree on a sunlit lawn is sunlit.
 
 use crate::bvh::Ray;
 use crate::geometry::SceneGeometry;
 use crate::integrator::sample_page;
 use glam::{Vec2, Vec3};
-use lumel_scene::Scene;
+use lumel_scene::{Orientation, Scene};
 
 /// Fills `light` of every instance of every lit set of `scene` (a baked scene: materials
 /// point at their pages); `None` where nothing lightmapped lies below.
@@ -20,7 +21,16 @@ pub fn light_billboards(scene: &mut Scene) {
             .billboards
             .iter()
             .map(|set| {
-                set.instances.iter().map(|b| if set.lit { below(&geo, b.position) } else { None }).collect()
+                let ring = matches!(set.orientation, Orientation::Cylindrical(_));
+                set.instances
+                    .iter()
+                    .map(|b| match (set.lit, ring) {
+                        (false, _) => None,
+                        (true, false) => below(&geo, b.position),
+                        // A tree is lit by the ground round its foot, not by its own shadow.
+                        (true, true) => around(&geo, b.position, b.size.x * 0.5),
+                    })
+                    .collect()
             })
             .collect()
     };
@@ -29,6 +39,13 @@ pub fn light_billboards(scene: &mut Scene) {
             b.light = l;
         }
     }
+}
+
+/// The mean of [`below`] at `p` and at four points `r` from it (north, south, east, west).
+fn around(geo: &SceneGeometry, p: Vec3, r: f32) -> Option<Vec3> {
+    let offsets = [Vec3::ZERO, Vec3::X, Vec3::NEG_X, Vec3::Z, Vec3::NEG_Z];
+    let found: Vec<Vec3> = offsets.iter().filter_map(|d| below(geo, p + *d * r)).collect();
+    (!found.is_empty()).then(|| found.iter().sum::<Vec3>() / found.len() as f32)
 }
 
 /// The irradiance of the lightmapped surface straight below `p` (a few centimetres of

@@ -80,10 +80,28 @@ pub enum BenchCommand {
         #[arg(long, default_value_t = 480)]
         height: u32,
     },
+    /// Frame time against billboard count (alpha-blended smoke, sorted every frame) as a
+    /// ratio to the frame without billboards, in one run.
+    Billboards {
+        #[arg(long, default_value = "builtin:cornell")]
+        scene: String,
+        /// Instance counts to time.
+        #[arg(long, value_delimiter = ',', default_values_t = [1000, 10000, 100000])]
+        counts: Vec<usize>,
+        #[arg(long, default_value_t = 30)]
+        frames: usize,
+        #[arg(long, default_value_t = 640)]
+        width: u32,
+        #[arg(long, default_value_t = 480)]
+        height: u32,
+    },
 }
 
 pub fn run(which: BenchCommand) -> Result<()> {
     match which {
+        BenchCommand::Billboards { scene, counts, frames, width, height } => {
+            crate::bench_billboards::run(&scene, &counts, frames, (width, height))
+        }
         BenchCommand::Probes { scene, object, frames, width, height } => {
             crate::bench_probes::run(&crate::bench_probes::ProbeBench {
                 scene,

@@ -1,6 +1,7 @@
 //! `lumel`: bake lightmaps and render pre-computed textures.
 
 mod bench;
+mod bench_billboards;
 mod bench_probes;
 mod commands;
 mod progress;

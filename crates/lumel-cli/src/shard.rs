@@ -289,7 +289,8 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     let (pages, mut report) = shard::finish(&atlas, &settings, passes)?;
     report.vertices_in = atlas.vertices_in;
     report.vertices_out = atlas.vertices_out;
-    let baked = lumel_bake::baked_scene(&atlas, pages);
+    let mut baked = lumel_bake::baked_scene(&atlas, pages);
+    lumel_bake::light_billboards(&mut baked);
     if let Some(dir) = &a.dump_atlas {
         dump_atlas(&baked, dir)?;
     }

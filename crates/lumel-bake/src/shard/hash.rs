@@ -1,5 +1,6 @@
 //! The content hash of a scene: SHA-256 over everything a bake reads or writes back out
-//! (meshes, materials, textures, lights, cameras, sky, probes, existing lightmaps), not the
+//! (meshes, materials, textures, lights, cameras, sky, probes, motions, billboards, existing
+//! lightmaps), not the
 //! path it was read from, so the same file under another mount point has the same hash.
 
 use lumel_scene::Scene;
@@ -18,7 +19,8 @@ impl Write for HashWriter {
 
 /// Hex SHA-256 of the scene's content. Fields go in by their `Debug` form (exact for floats:
 /// the shortest text that reads back as the same bits), so a field added to a mesh or material
-/// is covered without a change here; a field added to `Scene` itself must be listed.
+/// is covered without a change here; a field added to `Scene` itself must be listed (the
+/// destructuring below fails to compile until it is).
 pub fn scene_hash(scene: &Scene) -> String {
     let mut w = HashWriter(Sha256::new());
     let Scene {
@@ -34,13 +36,14 @@ pub fn scene_hash(scene: &Scene) -> String {
         degenerate_triangles,
         skipped_primitives,
         probes,
-        ..
+        motions,
+        billboards,
     } = scene;
     // Writing into the hash cannot fail.
     let _ = write!(
         w,
         "{name:?}{meshes:?}{materials:?}{textures:?}{lights:?}{cameras:?}{lightmaps:?}{sky:?}\
-         {degenerate_triangles}/{skipped_primitives}{probes:?}"
+         {degenerate_triangles}/{skipped_primitives}{probes:?}{motions:?}{billboards:?}"
     );
     super::format::hex(&w.0.finalize())
 }
