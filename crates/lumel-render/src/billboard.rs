@@ -226,6 +226,27 @@ impl BillboardKit {
         }
     }
 
+    /// Group 2: `depth` (the scene's, read) and `clip` (znear, zfar of the view).
+    pub fn depth_bind(
+        &self,
+        device: &wgpu::Device,
+        depth: &wgpu::Texture,
+        clip: &wgpu::Buffer,
+    ) -> wgpu::BindGroup {
+        let view = depth.create_view(&wgpu::TextureViewDescriptor {
+            aspect: wgpu::TextureAspect::DepthOnly,
+            ..Default::default()
+        });
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("billboard depth"),
+            layout: &self.depth_layout,
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(&view) },
+                wgpu::BindGroupEntry { binding: 1, resource: clip.as_entire_binding() },
+            ],
+        })
+    }
+
     pub fn pipeline(&self, blend: BillboardBlend) -> &wgpu::RenderPipeline {
         &self.pipelines[blend_index(blend)]
     }

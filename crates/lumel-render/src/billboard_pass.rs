@@ -6,6 +6,7 @@
 use crate::billboard::{back_to_front, InstanceData};
 use crate::error::Result;
 use crate::frame::{Pass, PassContext, Slot};
+use crate::gpu_scene::GpuScene;
 
 #[derive(Default)]
 pub struct BillboardPass {
@@ -48,27 +49,9 @@ impl Pass for BillboardPass {
             })
         });
         queue.write_buffer(frame, 0, bytemuck::cast_slice(&clip));
-        let depth_view = ctx.targets.depth.create_view(&wgpu::TextureViewDescriptor {
-            aspect: wgpu::TextureAspect::DepthOnly,
-            ..Default::default()
-        });
-        let depth = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("billboard depth"),
-            layout: &kit.depth_layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: wgpu::BindingResource::TextureView(&depth_view),
-                },
-                wgpu::BindGroupEntry { binding: 1, resource: frame.as_entire_binding() },
-            ],
-        });
+        let depth = kit.depth_bind(device, &ctx.targets.depth, frame);
         let eye = ctx.camera.position;
-        let mut sets: Vec<usize> = (0..scene.billboards.len()).collect();
-        sets.sort_by(|&a, &b| {
-            let d = |i: usize| scene.billboards[i].centre.distance_squared(eye);
-            d(b).total_cmp(&d(a))
-        });
+        let sets = sets_back_to_front(scene, eye);
         for &s in &sets {
             let set = &scene.billboards[s];
             back_to_front(&set.instances, eye, &mut self.order);
@@ -79,37 +62,75 @@ impl Pass for BillboardPass {
             }
         }
         let timestamp_writes = ctx.timestamp_writes();
-        let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("billboards"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &ctx.targets.hdr_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: ctx.load_op(Slot::Hdr, wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: None,
+        let load = ctx.load_op(Slot::Hdr, wgpu::Color::TRANSPARENT);
+        let drawn = draw_sets(
+            scene,
+            &sets,
+            encoder,
+            &ctx.targets.hdr_view,
+            load,
+            &ctx.view.bind_group,
+            &depth,
             timestamp_writes,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
-        rp.set_bind_group(0, &ctx.view.bind_group, &[]);
-        rp.set_bind_group(2, &depth, &[]);
-        for &s in &sets {
-            let set = &scene.billboards[s];
-            if set.instances.is_empty() {
-                continue;
-            }
-            rp.set_pipeline(kit.pipeline(set.blend));
-            rp.set_bind_group(1, &set.bind_group, &[]);
-            rp.set_vertex_buffer(0, set.buffer.slice(..));
-            rp.draw(0..4, 0..set.instances.len() as u32);
-            ctx.stats.draw_calls += 1;
-            ctx.stats.texture_binds += 1;
-            ctx.stats.triangles += 2 * set.instances.len() as u64;
-        }
+        );
+        ctx.stats.draw_calls += drawn.0;
+        ctx.stats.texture_binds += drawn.0;
+        ctx.stats.triangles += drawn.1;
         Ok(())
     }
+}
+
+/// The scene's billboard sets, farthest from `eye` first.
+pub fn sets_back_to_front(scene: &GpuScene, eye: glam::Vec3) -> Vec<usize> {
+    let mut sets: Vec<usize> = (0..scene.billboards.len()).collect();
+    sets.sort_by(|&a, &b| {
+        let d = |i: usize| scene.billboards[i].centre.distance_squared(eye);
+        d(b).total_cmp(&d(a))
+    });
+    sets
+}
+
+/// Draws billboard sets `order` into `target` (instances in their buffers' order) with view
+/// bind group `view` and depth bind group `depth`; (draw calls, triangles).
+#[allow(clippy::too_many_arguments)]
+pub fn draw_sets(
+    scene: &GpuScene,
+    order: &[usize],
+    encoder: &mut wgpu::CommandEncoder,
+    target: &wgpu::TextureView,
+    load: wgpu::LoadOp<wgpu::Color>,
+    view: &wgpu::BindGroup,
+    depth: &wgpu::BindGroup,
+    timestamp_writes: Option<wgpu::RenderPassTimestampWrites<'_>>,
+) -> (u32, u64) {
+    let Some(kit) = &scene.billboard_kit else { return (0, 0) };
+    let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+        label: Some("billboards"),
+        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+            view: target,
+            depth_slice: None,
+            resolve_target: None,
+            ops: wgpu::Operations { load, store: wgpu::StoreOp::Store },
+        })],
+        depth_stencil_attachment: None,
+        timestamp_writes,
+        occlusion_query_set: None,
+        multiview_mask: None,
+    });
+    rp.set_bind_group(0, view, &[]);
+    rp.set_bind_group(2, depth, &[]);
+    let (mut draws, mut triangles) = (0, 0);
+    for &s in order {
+        let set = &scene.billboards[s];
+        if set.instances.is_empty() {
+            continue;
+        }
+        rp.set_pipeline(kit.pipeline(set.blend));
+        rp.set_bind_group(1, &set.bind_group, &[]);
+        rp.set_vertex_buffer(0, set.buffer.slice(..));
+        rp.draw(0..4, 0..set.instances.len() as u32);
+        draws += 1;
+        triangles += 2 * set.instances.len() as u64;
+    }
+    (draws, triangles)
 }

@@ -138,7 +138,10 @@ pub fn box_projected(p: Vec3, r: Vec3, probe: Vec3, lo: Vec3, hi: Vec3) -> Optio
 pub struct GpuProbe {
     pub probe: ReflectionProbe,
     pub cubes: ProbeCubes,
+    depth: wgpu::Texture,
     depth_view: wgpu::TextureView,
+    /// znear, zfar of the faces, for billboards' soft edges.
+    clip: wgpu::Buffer,
     faces: Vec<GpuView>,
     /// The face a time-sliced dynamic probe draws next.
     next_face: AtomicU32,
@@ -161,12 +164,22 @@ impl GpuProbe {
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
             format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
             view_formats: &[],
         });
+        let clip = wgpu::util::DeviceExt::create_buffer_init(
+            device,
+            &wgpu::util::BufferInitDescriptor {
+                label: Some("probe clip"),
+                contents: bytemuck::cast_slice(&[ZNEAR, ZFAR, 0.0, 0.0]),
+                usage: wgpu::BufferUsages::UNIFORM,
+            },
+        );
         Self {
             cubes: ProbeCubes::new(device, kit, size),
             depth_view: depth.create_view(&Default::default()),
+            depth,
+            clip,
             faces: (0..6).map(|_| GpuView::new(device, view_layout)).collect(),
             next_face: AtomicU32::new(0),
             changed: AtomicBool::new(false),
@@ -210,7 +223,8 @@ impl GpuScene {
                     view: &p.depth_view,
                     depth_ops: Some(wgpu::Operations {
                         load: wgpu::LoadOp::Clear(1.0),
-                        store: wgpu::StoreOp::Discard,
+                        // Kept for the billboards drawn next.
+                        store: wgpu::StoreOp::Store,
                     }),
                     stencil_ops: None,
                 }),
@@ -232,6 +246,24 @@ impl GpuScene {
                 rp.set_vertex_buffer(0, batch.vertices.slice(..));
                 rp.set_index_buffer(batch.indices.slice(..), wgpu::IndexFormat::Uint32);
                 rp.draw_indexed(0..batch.index_count, 0, 0..1);
+            }
+            drop(rp);
+            // Billboards, in the order the last frame sorted them (sets from the probe).
+            if let Some(kit) = &self.billboard_kit {
+                let depth = kit.depth_bind(&gpu.device, &p.depth, &p.clip);
+                let order = crate::billboard_pass::sets_back_to_front(self, p.probe.position);
+                let target = p.cubes.capture_target(face);
+                let load = wgpu::LoadOp::Load;
+                crate::billboard_pass::draw_sets(
+                    self,
+                    &order,
+                    encoder,
+                    target,
+                    load,
+                    &view.bind_group,
+                    &depth,
+                    None,
+                );
             }
         }
         let Some(kit) = &self.probe_kit else { return };

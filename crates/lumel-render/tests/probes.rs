@@ -339,3 +339,35 @@ fn a_moving_mirror_carries_its_dynamic_probe() {
     assert!(p.distance(Vec3::new(-0.5, 0.0, 0.0)) < 1e-3, "the probe stayed at {p}");
     assert_eq!(r.scene().probes[0].probe.exclude, Some(ball), "the ball is its probe's excluded batch");
 }
+
+#[test]
+fn probes_capture_billboards() {
+    let mut scene = room();
+    scene.textures.push(lumel_scene::Texture {
+        name: "grey".into(),
+        width: 1,
+        height: 1,
+        srgb: false,
+        rgba8: vec![128, 128, 128, 255],
+    });
+    let puff = lumel_scene::BillboardInstance {
+        position: Vec3::new(0.0, 0.0, 0.8),
+        size: Vec2::splat(0.5),
+        rotation: 0.0,
+        start: 0.0,
+        light: None,
+    };
+    scene.billboards.push(lumel_scene::BillboardSet {
+        name: "puff".into(),
+        sheet: scene.textures.len() - 1,
+        lit: false,
+        instances: vec![puff],
+        ..Default::default()
+    });
+    scene.probes.push(Probe { name: "centre".into(), size: 16, ..Default::default() });
+    let r = Renderer::new(&scene).unwrap();
+    let face = r.read_probe_face(0, Radiance, 4, 0).unwrap();
+    let want = 128.0 / 255.0;
+    assert!(near(face.get(8, 8), [want; 3], 0.01), "+Z face centre {:?}: the billboard", face.get(8, 8));
+    assert!(near(face.get(1, 1), WALLS[4], 0.01), "+Z face corner {:?}: the wall", face.get(1, 1));
+}
