@@ -4,6 +4,7 @@
 
 use crate::error::{RenderError, Result};
 use crate::frame::HDR_FORMAT;
+use crate::texture::{sampler_entry, texture_2d_entry, texture_entry, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 use lumel_scene::{BillboardBlend, BillboardInstance, BillboardSet, Orientation, PlayMode};
@@ -87,56 +88,16 @@ pub struct BillboardKit {
     pub sampler: wgpu::Sampler,
 }
 
-fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Uniform,
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
-}
-
 impl BillboardKit {
     pub fn new(device: &wgpu::Device, view_layout: &wgpu::BindGroupLayout) -> Self {
         let set_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("billboard set"),
-            entries: &[
-                uniform_entry(0),
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 2,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
+            entries: &[uniform_entry(0), texture_2d_entry(1), sampler_entry(2)],
         });
         let depth_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("billboard depth"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Depth,
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
+                texture_entry(0, wgpu::TextureViewDimension::D2, wgpu::TextureSampleType::Depth),
                 uniform_entry(1),
             ],
         });

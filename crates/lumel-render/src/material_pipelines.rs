@@ -135,22 +135,7 @@ fn build_pipeline(
 }
 
 fn material_layout(device: &wgpu::Device, layer_textures: usize, probe: bool) -> wgpu::BindGroupLayout {
-    let tex = |binding| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Texture {
-            sample_type: wgpu::TextureSampleType::Float { filterable: true },
-            view_dimension: wgpu::TextureViewDimension::D2,
-            multisampled: false,
-        },
-        count: None,
-    };
-    let sampler = |binding| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-        count: None,
-    };
+    let (tex, sampler) = (crate::texture::texture_2d_entry, crate::texture::sampler_entry);
     let mut entries = vec![
         wgpu::BindGroupLayoutEntry {
             binding: 0,
@@ -179,16 +164,9 @@ fn material_layout(device: &wgpu::Device, layer_textures: usize, probe: bool) ->
             },
             count: None,
         });
-        entries.push(wgpu::BindGroupLayoutEntry {
-            binding: PROBE_BINDING + 1,
-            visibility: wgpu::ShaderStages::FRAGMENT,
-            ty: wgpu::BindingType::Texture {
-                sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                view_dimension: wgpu::TextureViewDimension::Cube,
-                multisampled: false,
-            },
-            count: None,
-        });
+        let filterable = wgpu::TextureSampleType::Float { filterable: true };
+        let cube = wgpu::TextureViewDimension::Cube;
+        entries.push(crate::texture::texture_entry(PROBE_BINDING + 1, cube, filterable));
         entries.push(sampler(PROBE_BINDING + 2));
     }
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

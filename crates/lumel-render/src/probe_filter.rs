@@ -10,6 +10,7 @@
 
 use crate::error::{RenderError, Result};
 use crate::frame::HDR_FORMAT;
+use crate::texture::{sampler_entry, texture_entry};
 
 pub const PROBE_FORMAT: wgpu::TextureFormat = HDR_FORMAT;
 
@@ -38,22 +39,12 @@ impl ProbeKit {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("probe filter"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::Cube,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
+                texture_entry(
+                    0,
+                    wgpu::TextureViewDimension::Cube,
+                    wgpu::TextureSampleType::Float { filterable: true },
+                ),
+                sampler_entry(1),
             ],
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {

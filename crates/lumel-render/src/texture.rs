@@ -250,6 +250,50 @@ fn check_size(gpu: &Gpu, name: &str, w: u32, h: u32) -> Result<()> {
     Ok(())
 }
 
+/// A fragment-stage texture binding of a bind group layout.
+pub fn texture_entry(
+    binding: u32,
+    view_dimension: wgpu::TextureViewDimension,
+    sample_type: wgpu::TextureSampleType,
+) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Texture { sample_type, view_dimension, multisampled: false },
+        count: None,
+    }
+}
+
+/// A filterable 2D float texture binding (fragment stage).
+pub fn texture_2d_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    let filterable = wgpu::TextureSampleType::Float { filterable: true };
+    texture_entry(binding, wgpu::TextureViewDimension::D2, filterable)
+}
+
+/// A filtering sampler binding (fragment stage).
+pub fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+        count: None,
+    }
+}
+
+/// A uniform buffer binding seen by both stages.
+pub fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Uniform,
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

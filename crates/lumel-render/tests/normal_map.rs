@@ -34,6 +34,17 @@ fn light_dir() -> Vec3 {
     Vec3::new(0.3, 0.5, 0.8).normalize()
 }
 
+/// A dynamic sun of E⊥ = π along `light_dir`.
+fn sun() -> Light {
+    Light {
+        name: "sun".into(),
+        kind: LightKind::Directional,
+        intensity: PI,
+        direction: -light_dir(),
+        ..Default::default()
+    }
+}
+
 /// The full-frame quad facing +Z, tangent +X (bitangent +Y), under a constant lightmap `e`;
 /// normal-mapped when `mapped`.
 fn plane(e: f32, mapped: bool) -> Scene {
@@ -60,13 +71,7 @@ fn diff(a: [u8; 3], b: [u8; 3]) -> u8 {
 
 #[test]
 fn a_dynamic_light_on_a_normal_map_follows_the_mapped_normal() {
-    let sun = Light {
-        name: "sun".into(),
-        kind: LightKind::Directional,
-        intensity: PI,
-        direction: -light_dir(),
-        ..Default::default()
-    };
+    let sun = sun();
     let opts = RenderOptions { dynamic_lights: vec![sun], ..Default::default() };
     let n = normal_map().1;
     let want = expected_srgb8([ALBEDO * n.dot(light_dir()).max(0.0); 3], 1.0);
@@ -120,13 +125,7 @@ fn normal_quad() -> (Texture, [Vec3; 4]) {
 
 #[test]
 fn an_animated_normal_map_scrolls_its_two_reads_with_time() {
-    let sun = Light {
-        name: "sun".into(),
-        kind: LightKind::Directional,
-        intensity: PI,
-        direction: -light_dir(),
-        ..Default::default()
-    };
+    let sun = sun();
     let (texture, n) = normal_quad();
     let mut scene = plane(0.0, false);
     scene.textures = vec![texture];
