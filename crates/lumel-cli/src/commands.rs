@@ -290,7 +290,7 @@ fn check_ao_strength(s: f32) -> Result<()> {
     Ok(())
 }
 
-fn render_options(
+pub(crate) fn render_options(
     scene: &Scene,
     exposure: Option<f32>,
     unlit: bool,
@@ -300,18 +300,18 @@ fn render_options(
     if ao_strength > 0.0 && !scene.lightmaps.iter().any(|l| l.ao.is_some()) {
         eprintln!("warning: --ao-strength: the scene has no baked AO channel (bake with --ao-distance)");
     }
-    Ok(RenderOptions {
-        exposure: exposure.unwrap_or_else(|| lumel_render::auto_exposure(scene)),
-        lightmap: !unlit,
-        ao_strength,
-        // A muted evening sky where nothing is drawn (linear display colour).
-        clear_color: [0.18, 0.26, 0.42, 1.0],
-        ..Default::default()
-    })
+    let exposure = exposure.unwrap_or_else(|| lumel_render::auto_exposure(scene));
+    // Where nothing is drawn: a uniform sky's radiance as exposed (the tone map is about
+    // linear that low), else a muted evening sky (linear display colour).
+    let clear_color = match &scene.sky {
+        Some(lumel_scene::Sky::Uniform(l)) if !unlit => (*l * exposure).min(Vec3::ONE).extend(1.0).to_array(),
+        _ => [0.18, 0.26, 0.42, 1.0],
+    };
+    Ok(RenderOptions { exposure, lightmap: !unlit, ao_strength, clear_color, ..Default::default() })
 }
 
 /// Renders one view and writes it atomically as PNG.
-fn render_to_png(
+pub(crate) fn render_to_png(
     scene: &Scene,
     camera: &Camera,
     size: (u32, u32),
@@ -373,6 +373,10 @@ pub fn demo(a: DemoArgs) -> Result<()> {
     for (t, name) in [(0.0, "demo-reflections.png"), (4.0, "demo-reflections-4s.png")] {
         render_to_png(&baked, fountain, size, &RenderOptions { time: t, ..opts.clone() }, &a.out.join(name))?;
     }
+    if let Some(dir) = &a.gallery {
+        crate::gallery::write(dir, size, &a.bake, &baked)?;
+        println!("wrote the gallery to {}/index.md", dir.display());
+    }
     let text = summary(&report);
     let json = serde_json::json!({ "scene": "builtin:cloister", "report": report, "summary": text });
     atomic::write(&a.out.join("summary.json"), serde_json::to_string_pretty(&json)?.as_bytes())?;
@@ -428,7 +432,7 @@ pub fn info(a: InfoArgs) -> Result<()> {
     Ok(())
 }
 
-fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
+pub(crate) fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
     let mut png = Vec::new();
     image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).context("PNG encoding")?;
     atomic::write(out, &png).with_context(|| format!("{}: cannot write", out.display()))

@@ -4,6 +4,7 @@ mod bench;
 mod bench_billboards;
 mod bench_probes;
 mod commands;
+mod gallery;
 mod progress;
 mod shard;
 
@@ -239,6 +240,9 @@ pub struct DemoArgs {
     /// Output folder.
     #[arg(long, default_value = "lumel-demo")]
     pub out: PathBuf,
+    /// Also write the paper's figures here (figures 11–20: see its index.md).
+    #[arg(long)]
+    pub gallery: Option<PathBuf>,
     /// Image size WxH.
     #[arg(long, default_value = "1280x720")]
     pub size: String,

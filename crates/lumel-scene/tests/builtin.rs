@@ -64,7 +64,7 @@ fn unknown_builtin_is_an_error() {
         }
         other => panic!("expected UnknownBuiltin, got {other:?}"),
     }
-    assert_eq!(lumel_scene::builtin::NAMES, &["cornell", "cornell-points", "cloister"]);
+    assert_eq!(lumel_scene::builtin::NAMES, &["cornell", "cornell-points", "cloister", "cloister-night"]);
 }
 
 #[test]
@@ -354,6 +354,20 @@ fn cloister_reflectors_probes_and_motion() {
     // Half a turn takes it across the fountain, 2 × orbit radius away.
     assert!((moved.distance(centre) - 2.0 * BALL_ORBIT).abs() < 0.02, "{centre} → {moved}");
     assert!(s.probes[2].position.distance(centre) < 0.02, "the ball's probe at its centre");
+}
+
+#[test]
+fn cloister_night_is_lit_by_lamps_alone() {
+    let day = load("cloister");
+    let night = load("cloister-night");
+    assert_eq!(night.meshes.len(), day.meshes.len());
+    assert!(night.lights.iter().all(|l| l.kind == LightKind::Point));
+    assert_eq!(night.lights.len(), 4 + 12);
+    let (lo, hi) = night.bounds().unwrap();
+    for l in &night.lights {
+        assert!(l.position.cmpgt(lo).all() && l.position.cmplt(hi).all(), "{} at {}", l.name, l.position);
+    }
+    assert_eq!(night.sky, Some(lumel_scene::Sky::Uniform(cloister::NIGHT_SKY)));
 }
 
 #[test]

@@ -41,7 +41,7 @@ pub fn add(scene: &mut Scene) {
     let r = |k: u32, c: i32| rand(k as i32, c, 7) * 2.0 - 1.0;
     let flames = (0..6)
         .map(|k| {
-            let p = c + Vec3::new(0.12 * r(k, 0), 1.0 + 0.05 * r(k, 1), 0.12 * r(k, 2));
+            let p = c + Vec3::new(0.12 * r(k, 0), 1.1 + 0.05 * r(k, 1), 0.12 * r(k, 2));
             instance(p, 0.42 + 0.06 * r(k, 3), 0.6 * r(k, 4), 0.5 * r(k, 5))
         })
         .collect();
@@ -68,8 +68,8 @@ pub fn add(scene: &mut Scene) {
             blend_frames: true,
             blend: BillboardBlend::Additive,
             lit: false,
-            // Glowing coals and flame: cd/m², against about 30 for the lantern-lit gallery.
-            intensity: 900.0,
+            // Flame: cd/m², against about 30 for the lantern-lit gallery.
+            intensity: 4000.0,
             soft_distance: 0.1,
             instances: flames,
             ..Default::default()

@@ -409,3 +409,37 @@ pub fn scene() -> Scene {
     super::billboards::add(&mut scene);
     scene
 }
+
+/// Moonlight: a dim blue sky, cd/m² (π·L ≈ 0.1 lux on open ground).
+pub const NIGHT_SKY: Vec3 = Vec3::new(0.02, 0.03, 0.05);
+/// The lamps round the courtyard at night, candela each.
+pub const NIGHT_LAMP_CANDELA: f32 = 150.0;
+
+/// `builtin:cloister-night` (the paper's figure 19, a night exterior lit by many lamps): the
+/// cloister without its sun under a moonlit sky, the four gallery lanterns and twelve lamps
+/// round the courtyard, 2.6 m up along the arcades and parapets.
+pub fn night() -> Scene {
+    let mut s = scene();
+    s.name = "cloister-night".into();
+    s.lights.retain(|l| l.kind != LightKind::Directional);
+    s.sky = Some(Sky::Uniform(NIGHT_SKY));
+    let (a, f) = (ARCADE + 0.9, FAR - 0.5);
+    let spots = [-4.0, 0.3, 4.6];
+    let mut at: Vec<Vec3> = Vec::new();
+    for &t in &spots {
+        at.extend([v(t, 2.6, a), v(a, 2.6, t), v(t, 2.6, f), v(f, 2.6, t)]);
+    }
+    for (k, p) in at.into_iter().enumerate() {
+        s.lights.push(Light {
+            name: format!("courtyard_lamp_{k}"),
+            kind: LightKind::Point,
+            color: Vec3::new(1.0, 0.7, 0.42),
+            intensity: NIGHT_LAMP_CANDELA,
+            range: None,
+            position: p,
+            direction: -Vec3::Y,
+            radius: 0.05,
+        });
+    }
+    s
+}

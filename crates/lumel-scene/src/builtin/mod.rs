@@ -1,5 +1,5 @@
 //! Built-in scenes generated in code (nothing is downloaded): `cornell` (the published
-//! Cornell Box) and `cloister` (a stone arcade with procedural textures).
+//! Cornell Box) and `cloister` (a stone arcade with procedural textures), by day and by night.
 
 pub mod billboards;
 pub mod cloister;
@@ -12,7 +12,7 @@ pub mod weathering;
 
 use crate::{Result, Scene, SceneError};
 
-pub const NAMES: &[&str] = &["cornell", "cornell-points", "cloister"];
+pub const NAMES: &[&str] = &["cornell", "cornell-points", "cloister", "cloister-night"];
 
 pub fn load(name: &str) -> Result<Scene> {
     match name {
@@ -20,6 +20,7 @@ pub fn load(name: &str) -> Result<Scene> {
         // The paper's way of lighting it: 4×4 point lights under the opening.
         "cornell-points" => Ok(cornell::scene(4)),
         "cloister" => Ok(cloister::scene()),
+        "cloister-night" => Ok(cloister::night()),
         _ => Err(SceneError::UnknownBuiltin(name.to_string(), NAMES.join(", "))),
     }
 }
