@@ -90,6 +90,7 @@ pub fn layout(scene: &Scene, settings: &GridSettings) -> Result<Atlas, AtlasErro
             batch,
             ownership: Ownership::Grid { k, cell, triangles: triangles as u32 },
             footprints,
+            target_texel_size: Vec::new(),
             filter: LightmapFilter::Nearest,
         });
     }

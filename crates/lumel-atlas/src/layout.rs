@@ -35,6 +35,9 @@ pub struct Page {
     pub ownership: Ownership,
     /// Per batch triangle, its corners in texel coordinates (x right, y down).
     pub footprints: Vec<[Vec2; 3]>,
+    /// Per batch triangle, the world units per texel the layout aimed at; empty when it has
+    /// no target (grid cells, from-file pages kept at the file's lightmap size).
+    pub target_texel_size: Vec<f32>,
     /// How the renderer must sample this page.
     pub filter: LightmapFilter,
 }
@@ -73,6 +76,14 @@ impl Atlas {
 impl Page {
     pub fn texel_count(&self) -> usize {
         (self.width * self.height) as usize
+    }
+
+    /// The chart of batch triangle `t` (numbered per page; grid: one chart per triangle).
+    pub fn chart(&self, t: u32) -> u32 {
+        match &self.ownership {
+            Ownership::Grid { .. } => t,
+            Ownership::Raster { chart, .. } => chart[t as usize],
+        }
     }
 
     /// The triangle owning texel (x, y), if any.

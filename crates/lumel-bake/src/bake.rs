@@ -111,8 +111,13 @@ pub struct BakeReport {
     /// pages; 0 when stitching is off.
     pub seam_edges: usize,
     pub bvh_seconds: f64,
+    /// Wall time of each pass: direct light (with AO and the inside-geometry probes), then one
+    /// per bounce, each with the filling of its pages; empty for a merged sharded bake.
+    pub pass_seconds: Vec<f64>,
     /// Wall time of denoising (0 when off).
     pub denoise_seconds: f64,
+    /// Wall time of seam stitching (AO pages included).
+    pub seam_seconds: f64,
     /// Wall time of the whole bake (BVH build included).
     pub seconds: f64,
 }
@@ -327,14 +332,18 @@ fn bake_in_pool(
     let done = AtomicU64::new(0);
     let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
     // Pass 0: direct light, AO, points inside geometry.
+    let t = Instant::now();
     let first = assemble(atlas, work.iter().zip(run_tiles(&integrator, &work, 0, None, &tick)));
     let mut passes = Passes::after_direct(atlas, first);
+    let mut pass_seconds = vec![t.elapsed().as_secs_f64()];
     // Passes 1..: one bounce each over the previous pass's pages.
     for pass in 1..=settings.bounces {
+        let t = Instant::now();
         let gathered = run_tiles(&integrator, &work, pass, Some(&passes.pages), &tick);
         passes.add_bounce(atlas, assemble(atlas, work.iter().zip(gathered)));
+        pass_seconds.push(t.elapsed().as_secs_f64());
     }
-    let mut report = BakeReport { tiles: work.len(), bvh_seconds, ..Default::default() };
+    let mut report = BakeReport { tiles: work.len(), bvh_seconds, pass_seconds, ..Default::default() };
     let pages = finish(atlas, settings, &geo.shading, passes, &mut report);
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
@@ -417,9 +426,13 @@ pub fn finish(
         }
         report.denoise_seconds = t.elapsed().as_secs_f64();
     }
+    let t = Instant::now();
     report.seam_edges = crate::seams::stitch(atlas, &mut pages, settings.seam_sweeps);
-    if let Some(mut ao) = ao_pages {
-        crate::seams::stitch(atlas, &mut ao, settings.seam_sweeps);
+    if let Some(ao) = &mut ao_pages {
+        crate::seams::stitch(atlas, ao, settings.seam_sweeps);
+    }
+    report.seam_seconds = t.elapsed().as_secs_f64();
+    if let Some(ao) = ao_pages {
         for (lm, a) in pages.iter_mut().zip(ao) {
             lm.ao = Some(a.texels.iter().map(|t| t[0].clamp(0.0, 1.0)).collect());
         }

@@ -142,6 +142,20 @@ pub fn layout(scene: &Scene, opts: &BakeOptions) -> Result<Atlas> {
 
 /// Lays out and bakes a scene with a progress bar.
 pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeReport)> {
+    let b = bake_atlas(scene, opts)?;
+    Ok((b.scene, b.report))
+}
+
+/// A bake with its atlas, for the report.
+pub struct Baked {
+    pub scene: Scene,
+    pub report: BakeReport,
+    pub atlas: Atlas,
+    pub layout_seconds: f64,
+}
+
+/// [`bake_scene`], keeping the atlas and the layout's wall time.
+pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
     let with_sky;
     let scene = match &opts.sky {
         Some(spec) => {
@@ -151,7 +165,9 @@ pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeRepor
         }
         None => scene,
     };
+    let t = std::time::Instant::now();
     let atlas = layout(scene, opts)?;
+    let layout_seconds = t.elapsed().as_secs_f64();
     let progress = BakeProgress::new(opts.quiet);
     let result =
         lumel_bake::bake(&atlas, &opts.bake_settings()?, &|done, total| progress.update(done, total));
@@ -161,7 +177,7 @@ pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeRepor
     report.vertices_out = atlas.vertices_out;
     let mut baked = lumel_bake::baked_scene(&atlas, pages);
     lumel_bake::light_billboards(&mut baked);
-    Ok((baked, report))
+    Ok(Baked { scene: baked, report, atlas, layout_seconds })
 }
 
 fn is_baked(scene: &Scene) -> bool {
@@ -188,23 +204,36 @@ pub fn check_output(path: &Path) -> Result<()> {
 
 pub fn bake(a: BakeArgs) -> Result<()> {
     if a.shard.shard.is_some() {
-        if a.dump_atlas.is_some() {
-            bail!("--dump-atlas goes with lumel merge of the last pass, not with --shard");
+        if a.dump_atlas.is_some() || a.report.is_some() {
+            bail!("--dump-atlas and --report go with lumel merge of the last pass or an unsharded bake, not with --shard");
         }
         return crate::shard::bake(&a.scene, &a.shard, &a.bake, &a.output, a.json);
     }
     check_output(&a.output)?;
-    let scene = load(&a.scene)?;
-    let (baked, report) = bake_scene(&scene, &a.bake)?;
+    let staging = a.report.as_deref().map(crate::report::Staging::create).transpose()?;
+    let mut clock = crate::report::Clock::start();
+    let scene = clock.stage("load", || load(&a.scene))?;
+    let b = bake_atlas(&scene, &a.bake)?;
+    clock.bake(&b);
     if let Some(dir) = &a.dump_atlas {
-        dump_atlas(&baked, dir)?;
+        clock.stage("dump atlas", || dump_atlas(&b.scene, dir))?;
     }
-    gltf_export::write_glb(&baked, &a.output)?;
+    if let Some(s) = &staging {
+        crate::report::write_images(s, &b)?;
+    }
+    clock.stage("export", || gltf_export::write_glb(&b.scene, &a.output))?;
+    if let Some(s) = staging {
+        crate::report::finish(s, &a, &b, &clock.finish())?;
+    }
+    let report = b.report;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else if !a.bake.quiet {
         eprintln!("{}", summary(&report));
         eprintln!("wrote {}", a.output.display());
+        if let Some(dir) = &a.report {
+            eprintln!("wrote {}", dir.join("index.html").display());
+        }
     }
     Ok(())
 }

@@ -5,6 +5,8 @@ mod bench_billboards;
 mod bench_probes;
 mod commands;
 mod progress;
+mod report;
+mod report_images;
 mod shard;
 
 use clap::parser::ValueSource;
@@ -160,6 +162,10 @@ pub struct BakeArgs {
     /// Also write each G.L page as EXR and as a tone-mapped PNG into this folder.
     #[arg(long)]
     pub dump_atlas: Option<PathBuf>,
+    /// Write an HTML bake report into this folder: the pages as baked, their charts, a
+    /// texel-density heat map, stage timings and the settings (see docs/report.md).
+    #[arg(long)]
+    pub report: Option<PathBuf>,
     /// Print the bake report as JSON on stdout.
     #[arg(long)]
     pub json: bool,

@@ -64,6 +64,8 @@ struct Merged<'a> {
     /// Per merged triangle (mesh, original vertex indices).
     tris: Vec<(usize, [u32; 3])>,
     positions: Vec<[Vec3; 3]>,
+    /// World units per texel of these meshes.
+    texel_size: f32,
 }
 
 /// The most surface texels one layout may need (2²⁸ ≈ 3 GiB of f32 RGB).
@@ -104,7 +106,7 @@ pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasErr
         for &size in &sizes {
             let members: Vec<&Mesh> =
                 scene.meshes.iter().filter(|m| m.material == mi && size_of(m) == size).collect();
-            let merged = merge(members);
+            let merged = merge(members, size);
             if merged.tris.is_empty() {
                 continue;
             }
@@ -160,7 +162,7 @@ fn tri_area(m: &Mesh, t: &[u32]) -> f32 {
     0.5 * (b - a).cross(c - a).length()
 }
 
-fn merge(members: Vec<&Mesh>) -> Merged<'_> {
+fn merge(members: Vec<&Mesh>, texel_size: f32) -> Merged<'_> {
     let mut tris = Vec::new();
     let mut positions = Vec::new();
     for (k, m) in members.iter().enumerate() {
@@ -169,7 +171,7 @@ fn merge(members: Vec<&Mesh>) -> Merged<'_> {
             positions.push([0, 1, 2].map(|i| m.positions[t[i] as usize]));
         }
     }
-    Merged { members, tris, positions }
+    Merged { members, tris, positions, texel_size }
 }
 
 /// Charts of one material, each flattened within the stretch bound and small enough for a page.
@@ -438,6 +440,7 @@ fn build_batch(
     let mut footprints = Vec::new();
     let mut owner = vec![u32::MAX; (width * height) as usize];
     let mut chart_of = Vec::new();
+    let mut target_texel_size = Vec::new();
     let mut covered = 0;
     let mut placements = on_page.clone();
     placements.sort_unstable();
@@ -474,6 +477,7 @@ fn build_batch(
             }
             footprints.push(fp);
             chart_of.push(ci as u32);
+            target_texel_size.push(m.texel_size);
         }
         for y in 0..raster.height {
             for x in 0..raster.width {
@@ -491,6 +495,7 @@ fn build_batch(
         batch,
         ownership: Ownership::Raster { owner, chart: chart_of },
         footprints,
+        target_texel_size,
         filter: LightmapFilter::Bilinear,
     };
     (mesh, page, covered)

@@ -60,6 +60,8 @@ struct PagePlan {
     footprints: Vec<[Vec2; 3]>,
     chart: Vec<u32>,
     owner: Vec<u32>,
+    /// The texel size the page was sized for; `None` when it keeps the file's lightmap size.
+    target: Option<f32>,
 }
 
 pub fn layout(scene: &Scene, s: &FromFileSettings) -> Result<Atlas, AtlasError> {
@@ -158,7 +160,9 @@ fn plan(
                 let pairs = raster::overlaps(width, height, &fp);
                 (fp, pairs)
             });
-            plans.push(check_page(scene, mi, group, (width, height), footprints, &pairs, report));
+            let mut plan = check_page(scene, mi, group, (width, height), footprints, &pairs, report);
+            plan.target = (file.is_none() || !keep_file_size).then_some(texel_size);
+            plans.push(plan);
         }
     }
     Ok(plans)
@@ -210,7 +214,7 @@ fn check_page(
             add(mb, ProblemKind::TightPadding, tb, None);
         }
     }
-    PagePlan { material, members, width, height, footprints, chart, owner: owners.owner }
+    PagePlan { material, members, width, height, footprints, chart, owner: owners.owner, target: None }
 }
 
 /// Per page triangle, (mesh index, triangle of that mesh).
@@ -281,6 +285,7 @@ fn build(scene: &Scene, plans: Vec<PagePlan>, report: Uv2Report) -> Atlas {
             height: plan.height,
             batch: out.meshes.len(),
             ownership: Ownership::Raster { owner: plan.owner, chart: plan.chart },
+            target_texel_size: plan.target.map_or(Vec::new(), |t| vec![t; plan.footprints.len()]),
             footprints: plan.footprints,
             filter: LightmapFilter::Bilinear,
         });

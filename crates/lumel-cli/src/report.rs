@@ -1,0 +1,347 @@
+//! `lumel bake --report DIR`: an HTML page of the bake (pages as baked, their charts, a
+//! texel-density heat map, stage timings, settings) with its images and a `report.json`
+//! beside it. Everything is written into a staging folder first and moved into place at the
+//! end, so a failed bake leaves no report behind.
+
+use crate::commands::Baked;
+use crate::report_images::{self, Density};
+use crate::BakeArgs;
+use anyhow::{bail, Context, Result};
+use serde_json::json;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// The report's staging folder: beside `DIR` when it does not exist yet (renamed to it at the
+/// end), inside it when it does (its files moved up at the end, `index.html` last). Removed
+/// when dropped unfinished.
+pub struct Staging {
+    target: PathBuf,
+    dir: PathBuf,
+    into_existing: bool,
+    done: bool,
+}
+
+impl Staging {
+    /// Checks `target` and creates the staging folder, before any work is done.
+    pub fn create(target: &Path) -> Result<Self> {
+        let shown = target.display();
+        if target.exists() && !target.is_dir() {
+            bail!("--report {shown}: is a file; expected a folder (existing or to be created)");
+        }
+        let name = target.file_name().map(|n| n.to_string_lossy().into_owned());
+        let Some(name) = name.filter(|n| n != "..") else {
+            bail!("--report {shown}: expected a folder name");
+        };
+        let parent = target.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        if !parent.is_dir() {
+            bail!("--report {shown}: folder {} does not exist", parent.display());
+        }
+        let pid = std::process::id();
+        let into_existing = target.is_dir();
+        let dir = match into_existing {
+            true => target.join(format!(".lumel-report.{pid}.tmp")),
+            false => parent.join(format!(".{name}.{pid}.tmp")),
+        };
+        std::fs::create_dir(&dir).with_context(|| format!("--report {shown}: cannot write there"))?;
+        Ok(Self { target: target.to_path_buf(), dir, into_existing, done: false })
+    }
+
+    fn write(&self, name: &str, bytes: &[u8]) -> Result<()> {
+        let path = self.dir.join(name);
+        std::fs::write(&path, bytes).with_context(|| format!("{}: cannot write", path.display()))
+    }
+
+    /// Moves the staged files into place.
+    fn commit(mut self) -> Result<()> {
+        let shown = self.target.display().to_string();
+        if self.into_existing {
+            let mut names: Vec<_> = std::fs::read_dir(&self.dir)?
+                .map(|e| e.map(|e| e.file_name()))
+                .collect::<Result<_, _>>()
+                .with_context(|| format!("{}: cannot read", self.dir.display()))?;
+            // The page last, so that it only ever names images already in place.
+            names.sort_by_key(|n| n == "index.html");
+            for n in names {
+                std::fs::rename(self.dir.join(&n), self.target.join(&n))
+                    .with_context(|| format!("{shown}: cannot move {} into place", n.to_string_lossy()))?;
+            }
+            std::fs::remove_dir(&self.dir)
+                .with_context(|| format!("{}: cannot remove", self.dir.display()))?;
+        } else {
+            std::fs::rename(&self.dir, &self.target).with_context(|| format!("{shown}: cannot create"))?;
+        }
+        self.done = true;
+        Ok(())
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.done {
+            let _ = std::fs::remove_dir_all(&self.dir);
+        }
+    }
+}
+
+/// Wall times of the stages of `lumel bake`, measured one after the other.
+pub struct Clock {
+    start: Instant,
+    stages: Vec<(String, f64)>,
+}
+
+/// The stages and the whole run's wall time (from loading to the end of the export).
+pub struct Timings {
+    pub stages: Vec<(String, f64)>,
+    pub total: f64,
+}
+
+impl Clock {
+    pub fn start() -> Self {
+        Self { start: Instant::now(), stages: Vec::new() }
+    }
+
+    /// Runs and times `f` as stage `name`.
+    pub fn stage<T, E>(&mut self, name: &str, f: impl FnOnce() -> Result<T, E>) -> Result<T, E> {
+        let t = Instant::now();
+        let out = f();
+        self.stages.push((name.to_string(), t.elapsed().as_secs_f64()));
+        out
+    }
+
+    /// The layout and the stages the baker measured.
+    pub fn bake(&mut self, b: &Baked) {
+        let r = &b.report;
+        self.stages.push(("layout".into(), b.layout_seconds));
+        self.stages.push(("BVH build".into(), r.bvh_seconds));
+        for (k, s) in r.pass_seconds.iter().enumerate() {
+            let name = match k {
+                0 => "direct light (with AO and inside-geometry probes)".to_string(),
+                k => format!("bounce {k}"),
+            };
+            self.stages.push((name, *s));
+        }
+        if r.denoise_seconds > 0.0 {
+            self.stages.push(("denoise".into(), r.denoise_seconds));
+        }
+        self.stages.push(("seam stitching".into(), r.seam_seconds));
+    }
+
+    pub fn finish(self) -> Timings {
+        Timings { total: self.start.elapsed().as_secs_f64(), stages: self.stages }
+    }
+}
+
+fn page_image(i: usize) -> String {
+    format!("page-{i}.png")
+}
+fn charts_image(i: usize) -> String {
+    format!("page-{i}-charts.png")
+}
+fn density_image(i: usize) -> String {
+    format!("page-{i}-density.png")
+}
+
+/// Writes each page's three images into the staging folder.
+pub fn write_images(s: &Staging, b: &Baked) -> Result<()> {
+    for (i, (page, lm)) in b.atlas.pages.iter().zip(&b.scene.lightmaps).enumerate() {
+        s.write(&page_image(i), &lumel_scene::hdr::tonemap_png(lm))?;
+        s.write(&charts_image(i), &report_images::charts_png(page)?)?;
+        let density = Density::of(&b.atlas, i);
+        s.write(&density_image(i), &report_images::density_png(page, &density)?)?;
+    }
+    Ok(())
+}
+
+/// Every flag of the bake as `(--flag, value)`, as used (after a manifest's `[bake]` keys).
+fn settings(a: &BakeArgs, threads: usize) -> Result<Vec<(String, String)>> {
+    let path = |p: &Option<PathBuf>| p.as_ref().map_or("(none)".to_string(), |p| p.display().to_string());
+    let mut out = vec![
+        ("scene".to_string(), a.scene.clone()),
+        ("--output".into(), a.output.display().to_string()),
+        ("--report".into(), path(&a.report)),
+        ("--dump-atlas".into(), path(&a.dump_atlas)),
+        ("--json".into(), a.json.to_string()),
+    ];
+    let options = serde_json::to_value(&a.bake)?;
+    for (k, v) in options.as_object().into_iter().flatten() {
+        let v = match v {
+            serde_json::Value::Null => "(default)".to_string(),
+            serde_json::Value::String(s) => s.clone(),
+            // The options' fractional numbers are f32: shown as given, not widened.
+            serde_json::Value::Number(n) if n.as_u64().is_none() => {
+                n.as_f64().map_or(n.to_string(), |f| (f as f32).to_string())
+            }
+            other => other.to_string(),
+        };
+        out.push((format!("--{k}"), v));
+    }
+    let t = a.bake.threads.map_or(format!("all cores ({threads})"), |n| n.to_string());
+    out.push(("--threads".into(), t));
+    out.push(("--quiet".into(), a.bake.quiet.to_string()));
+    Ok(out)
+}
+
+/// Writes `report.json` and `index.html`, then moves the report into place.
+pub fn finish(s: Staging, a: &BakeArgs, b: &Baked, t: &Timings) -> Result<()> {
+    let r = &b.report;
+    let settings = settings(a, r.threads)?;
+    let densities: Vec<Density> = (0..b.atlas.pages.len()).map(|i| Density::of(&b.atlas, i)).collect();
+    let pages: Vec<_> = b
+        .atlas
+        .pages
+        .iter()
+        .zip(&densities)
+        .enumerate()
+        .map(|(i, (p, d))| {
+            json!({
+                "width": p.width, "height": p.height, "batch": p.batch,
+                "image": page_image(i), "charts_image": charts_image(i), "density_image": density_image(i),
+                "charts": report_images::chart_count(p),
+                "density": d.stats().map(|(min, median, max)| json!({
+                    "against": d.against(), "min": min, "median": median, "max": max })),
+            })
+        })
+        .collect();
+    let stages: Vec<_> = t.stages.iter().map(|(n, s)| json!({ "name": n, "seconds": s })).collect();
+    let doc = json!({
+        "scene": a.scene,
+        "settings": settings.iter().map(|(k, v)| (k.clone(), json!(v))).collect::<serde_json::Map<_, _>>(),
+        "charts": b.atlas.charts,
+        "utilisation": b.atlas.utilisation(),
+        "bake": r,
+        "stages": stages,
+        "total_seconds": t.total,
+        "pages": pages,
+    });
+    s.write("report.json", serde_json::to_string_pretty(&doc)?.as_bytes())?;
+    s.write("index.html", html(a, b, &settings, &densities, t).as_bytes())?;
+    s.commit()
+}
+
+/// `s` with the characters HTML gives a meaning to escaped.
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+}
+
+const STYLE: &str = "body{font:15px/1.45 system-ui,sans-serif;margin:2em auto;max-width:72em;padding:0 1em;color:#222}
+h1,h2,h3{font-weight:600}table{border-collapse:collapse;margin:.5em 0}
+td,th{padding:.2em .8em;border-bottom:1px solid #ddd;text-align:left;vertical-align:top}
+td.n{text-align:right;font-variant-numeric:tabular-nums}.bar{background:#4a7fb5;height:.8em}
+figure{display:inline-block;margin:0 1em 1em 0;vertical-align:top}figcaption{font-size:90%;color:#555}
+img{max-width:100%;background:#000}img.px{image-rendering:pixelated}
+.legend{width:24em}.ramp{height:1em;border:1px solid #888}.ticks{display:flex;justify-content:space-between;font-size:85%}
+.other td{color:#777;font-style:italic}";
+
+fn html(
+    a: &BakeArgs,
+    b: &Baked,
+    settings: &[(String, String)],
+    densities: &[Density],
+    t: &Timings,
+) -> String {
+    let r = &b.report;
+    let mut h = String::new();
+    let title = format!("lumel bake report: {}", esc(&a.scene));
+    let _ =
+        write!(h, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{title}</title>");
+    let _ = write!(h, "<style>{STYLE}</style></head><body>\n<h1>{title}</h1>\n<h2>Scene</h2><table>\n");
+    let targets: Vec<f32> = b.atlas.pages.iter().flat_map(|p| p.target_texel_size.iter().copied()).collect();
+    let target = match (targets.iter().copied().reduce(f32::min), targets.iter().copied().reduce(f32::max)) {
+        (Some(lo), Some(hi)) if lo == hi => format!("{lo:.4} m"),
+        (Some(lo), Some(hi)) => format!("{lo:.4}–{hi:.4} m"),
+        _ => "none (grid cells or the file's lightmap size)".to_string(),
+    };
+    let rows = [
+        ("triangles", format!("{} ({} degenerate skipped)", r.triangles, r.degenerate_triangles)),
+        ("batches", r.batches.to_string()),
+        ("pages", r.pages.to_string()),
+        ("charts", b.atlas.charts.to_string()),
+        ("texels", format!("{} ({} owned by a triangle)", r.texels, r.baked_texels)),
+        ("utilisation", format!("{:.1} % of page texels covered", 100.0 * b.atlas.utilisation())),
+        ("target texel size", target),
+        ("rays", r.rays.to_string()),
+        ("samples", r.samples.to_string()),
+        ("vertices", format!("{} → {}", r.vertices_in, r.vertices_out)),
+        ("tiles, threads", format!("{}, {}", r.tiles, r.threads)),
+        ("seam edges stitched", r.seam_edges.to_string()),
+    ];
+    for (k, v) in rows {
+        let _ = writeln!(h, "<tr><th>{k}</th><td>{}</td></tr>", esc(&v));
+    }
+    h.push_str(
+        "</table>\n<h2>Timings</h2><table><tr><th>stage</th><th>seconds</th><th>share</th><th></th></tr>\n",
+    );
+    let total = t.total.max(1e-9);
+    for (name, s) in &t.stages {
+        let share = 100.0 * s / total;
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td class=\"n\">{s:.3}</td><td class=\"n\">{share:.1} %</td>\
+             <td style=\"width:12em\"><div class=\"bar\" style=\"width:{share:.1}%\"></div></td></tr>",
+            esc(name)
+        );
+    }
+    let other = (t.total - t.stages.iter().map(|(_, s)| s).sum::<f64>()).max(0.0);
+    let _ = writeln!(
+        h,
+        "<tr class=\"other\"><td>other (page assembly, filling, report images)</td><td class=\"n\">{other:.3}</td><td></td><td></td></tr>\
+         <tr><th>total</th><th class=\"n\">{:.3}</th><td></td><td></td></tr></table>",
+        t.total
+    );
+    h.push_str("<h2>Settings</h2><table>\n");
+    for (k, v) in settings {
+        let _ = writeln!(h, "<tr><th><code>{}</code></th><td><code>{}</code></td></tr>", esc(k), esc(v));
+    }
+    h.push_str("</table>\n<h2>Pages</h2>\n");
+    h.push_str(&legend());
+    for (i, (p, d)) in b.atlas.pages.iter().zip(densities).enumerate() {
+        let batch = b.atlas.scene.meshes.get(p.batch).map_or("", |m| m.name.as_str());
+        let width = (p.width * (512 / p.width.max(1)).max(1)).min(512);
+        let _ = writeln!(
+            h,
+            "<h3>Page {i}: {}×{} texels, {} charts</h3><p>Batch {}: <code>{}</code></p>",
+            p.width,
+            p.height,
+            report_images::chart_count(p),
+            p.batch,
+            esc(batch)
+        );
+        let stats = match d.stats() {
+            Some((min, med, max)) => {
+                format!("texel size ÷ {}: min {min:.3}, median {med:.3}, max {max:.3}", d.against())
+            }
+            None => "no triangle with area".to_string(),
+        };
+        for (file, caption) in [
+            (page_image(i), "as baked (tone-mapped)".to_string()),
+            (charts_image(i), "charts, one colour each".to_string()),
+            (density_image(i), stats),
+        ] {
+            let _ = writeln!(
+                h,
+                "<figure><img class=\"px\" src=\"{file}\" width=\"{width}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
+                esc(&caption),
+                esc(&caption)
+            );
+        }
+    }
+    h.push_str("</body></html>\n");
+    h
+}
+
+/// The density colour map's legend: a CSS gradient of its stops with the ratios under it.
+fn legend() -> String {
+    let stops: Vec<String> = report_images::DENSITY_STOPS
+        .iter()
+        .map(|(t, [r, g, b])| format!("rgb({r},{g},{b}) {:.0}%", 50.0 * (t + 1.0)))
+        .collect();
+    format!(
+        "<div class=\"legend\"><p>Texel-density heat map: each triangle's world-space texel size \
+         (√(surface area ÷ texel area)) over its target texel size, log scale; blue is finer than \
+         the target, red coarser; grey is no triangle.</p>\
+         <div class=\"ramp\" style=\"background:linear-gradient(to right,{})\"></div>\
+         <div class=\"ticks\"><span>≤ ¼</span><span>½</span><span>1</span><span>2</span><span>≥ 4</span></div></div>\n",
+        stops.join(",")
+    )
+}
