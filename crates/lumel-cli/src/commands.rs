@@ -219,7 +219,7 @@ pub fn bake(a: BakeArgs) -> Result<()> {
         clock.stage("dump atlas", || dump_atlas(&b.scene, dir))?;
     }
     if let Some(s) = &staging {
-        crate::report::write_images(s, &b)?;
+        clock.stage("report images", || crate::report::write_images(s, &b))?;
     }
     clock.stage("export", || gltf_export::write_glb(&b.scene, &a.output))?;
     if let Some(s) = staging {

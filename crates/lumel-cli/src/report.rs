@@ -285,7 +285,7 @@ fn html(
     let other = (t.total - t.stages.iter().map(|(_, s)| s).sum::<f64>()).max(0.0);
     let _ = writeln!(
         h,
-        "<tr class=\"other\"><td>other (page assembly, filling, report images)</td><td class=\"n\">{other:.3}</td><td></td><td></td></tr>\
+        "<tr class=\"other\"><td>other (page assembly, AO and directional pages, billboards)</td><td class=\"n\">{other:.3}</td><td></td><td></td></tr>\
          <tr><th>total</th><th class=\"n\">{:.3}</th><td></td><td></td></tr></table>",
         t.total
     );
@@ -300,10 +300,13 @@ fn html(
         let width = (p.width * (512 / p.width.max(1)).max(1)).min(512);
         let _ = writeln!(
             h,
-            "<h3>Page {i}: {}×{} texels, {} charts</h3><p>Batch {}: <code>{}</code></p>",
+            "<h3>Page {i}: {}×{} texels, {}</h3><p>Batch {}: <code>{}</code></p>",
             p.width,
             p.height,
-            report_images::chart_count(p),
+            match report_images::chart_count(p) {
+                1 => "1 chart".to_string(),
+                n => format!("{n} charts"),
+            },
             p.batch,
             esc(batch)
         );

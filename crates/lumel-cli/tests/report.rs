@@ -120,7 +120,9 @@ fn report_of_a_chart_bake() {
     // The stages, measured one after the other, fit in the total.
     let stages = doc["stages"].as_array().unwrap();
     let names: Vec<&str> = stages.iter().map(|s| s["name"].as_str().unwrap()).collect();
-    for want in ["load", "layout", "BVH build", "bounce 1", "denoise", "seam stitching", "export"] {
+    for want in
+        ["load", "layout", "BVH build", "bounce 1", "denoise", "seam stitching", "report images", "export"]
+    {
         assert!(names.contains(&want), "stage {want} missing: {names:?}");
     }
     assert!(names.iter().any(|n| n.starts_with("direct light")), "{names:?}");
