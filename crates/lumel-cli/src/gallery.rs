@@ -33,7 +33,15 @@ struct Gallery<'a> {
 
 impl Gallery<'_> {
     /// Renders `camera` of `scene` at `time` to `name.png` with `name.json`.
-    fn figure(&mut self, name: &str, paper: &str, title: &str, scene: &Scene, camera: &Camera, time: f32) -> Result<()> {
+    fn figure(
+        &mut self,
+        name: &str,
+        paper: &str,
+        title: &str,
+        scene: &Scene,
+        camera: &Camera,
+        time: f32,
+    ) -> Result<()> {
         let opts = RenderOptions { time, ..render_options(scene, None, false, 0.0)? };
         render_to_png(scene, camera, self.size, &opts, &self.dir.join(format!("{name}.png")))?;
         let settings = json!({
@@ -75,22 +83,57 @@ pub fn write(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene)
     let mut g = Gallery { dir, size, bake, index: Vec::new() };
 
     let stones = look("stonework", Vec3::new(2.6, 1.25, 2.2), Vec3::new(-0.2, 0.7, -0.6));
-    g.figure("fig11-13-materials", "figures 11-13", "Texture stages: ice on the fountain, ageing stains, rust at the capitals, AO dirt in the paving", cloister, &stones, 0.0)?;
+    g.figure(
+        "fig11-13-materials",
+        "figures 11-13",
+        "Texture stages: ice on the fountain, ageing stains, rust at the capitals, AO dirt in the paving",
+        cloister,
+        &stones,
+        0.0,
+    )?;
     let smoke = look("smoke", Vec3::new(3.9, 1.3, -6.5), Vec3::new(1.2, 1.7, -7.7));
-    g.figure("fig15-smoke", "figure 15", "An animated smoke flipbook (lit by the gallery's baked light) over a brazier's additive flames", cloister, &smoke, 2.0)?;
+    g.figure(
+        "fig15-smoke",
+        "figure 15",
+        "An animated smoke flipbook (lit by the gallery's baked light) over a brazier's additive flames",
+        cloister,
+        &smoke,
+        2.0,
+    )?;
     if let Some(set) = cloister.billboards.iter().find(|b| b.name == "brazier smoke") {
         let t = &cloister.textures[set.sheet];
         let sheet = image::RgbaImage::from_raw(t.width, t.height, t.rgba8.clone()).context("smoke sheet")?;
         write_png(&sheet, &dir.join("fig15-sheet.png"))?;
     }
-    g.figure("fig17-tree-shadows", "figure 17", "Baked shadows of trees made of textured, alpha-tested cards", cloister, camera(cloister, "brazier")?, 2.0)?;
+    g.figure(
+        "fig17-tree-shadows",
+        "figure 17",
+        "Baked shadows of trees made of textured, alpha-tested cards",
+        cloister,
+        camera(cloister, "brazier")?,
+        2.0,
+    )?;
     g.figure("fig20-reflections", "figure 20", "Water under an animated normal map and a glossy car reflecting static cube maps; a chrome ball with a dynamic one", cloister, camera(cloister, "fountain")?, 0.0)?;
 
     let lights = bake_scene(&commands::load("builtin:cornell-points")?, bake)?.0;
-    g.figure("fig16-lights", "figure 16", "Sixteen point lights with cast shadows", &lights, &lights.cameras[0], 0.0)?;
+    g.figure(
+        "fig16-lights",
+        "figure 16",
+        "Sixteen point lights with cast shadows",
+        &lights,
+        &lights.cameras[0],
+        0.0,
+    )?;
 
     let night = bake_scene(&commands::load("builtin:cloister-night")?, bake)?.0;
-    g.figure("fig19-night", "figure 19", "A night exterior lit by many lamps", &night, camera(&night, "courtyard")?, 0.0)?;
+    g.figure(
+        "fig19-night",
+        "figure 19",
+        "A night exterior lit by many lamps",
+        &night,
+        camera(&night, "courtyard")?,
+        0.0,
+    )?;
 
     compare_figure(&mut g)?;
     index(&g)
@@ -100,13 +143,20 @@ pub fn write(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene)
 /// path-traced direct light of the same scene and camera, their difference and PSNR.
 fn compare_figure(g: &mut Gallery) -> Result<()> {
     let reference_path = g.dir.join("fig18-reference.exr");
-    atomic::write(&reference_path, MITSUBA_DIRECT).with_context(|| format!("{}: cannot write", reference_path.display()))?;
+    atomic::write(&reference_path, MITSUBA_DIRECT)
+        .with_context(|| format!("{}: cannot write", reference_path.display()))?;
     let reference = commands::read_hdr_image(&reference_path)?;
     let opts = BakeOptions { paper_bake: true, ..g.bake.clone() };
     let scene = bake_scene(&commands::load("builtin:cornell-points")?, &opts)?.0;
-    let (render, supersample) = commands::render_linear(&scene, &scene.cameras[0], (reference.width, reference.height), 4)?;
+    let (render, supersample) =
+        commands::render_linear(&scene, &scene.cameras[0], (reference.width, reference.height), 4)?;
     let exposure = lumel_render::exposure::image_exposure(&reference);
-    let c = lumel_render::compare::compare_hdr(&render, &reference, exposure, commands::emitter_threshold(&scene));
+    let c = lumel_render::compare::compare_hdr(
+        &render,
+        &reference,
+        exposure,
+        commands::emitter_threshold(&scene),
+    );
     let (mine, theirs) = (render.tonemap(exposure), reference.tonemap(exposure));
     write_png(&mine, &g.dir.join("fig18-lumel.png"))?;
     write_png(&theirs, &g.dir.join("fig18-mitsuba.png"))?;
@@ -118,7 +168,10 @@ fn compare_figure(g: &mut Gallery) -> Result<()> {
         "reference": "Mitsuba 3 path tracer, direct light of the same 16 point lights (tools/mitsuba_cornell.py --mode direct-points)",
         "difference": "|lumel − Mitsuba| × 4, 8-bit sRGB",
     });
-    let title = format!("lumel's real-time lightmapped render against a Mitsuba 3 path-traced reference: PSNR {:.1} dB", c.psnr);
+    let title = format!(
+        "lumel's real-time lightmapped render against a Mitsuba 3 path-traced reference: PSNR {:.1} dB",
+        c.psnr
+    );
     g.note("fig18-lumel", "figure 18", &title, settings)
 }
 

@@ -34,7 +34,8 @@ fn the_gallery_writes_every_figure_with_its_settings() {
         let (lo, hi) = (lum.iter().min().unwrap(), lum.iter().max().unwrap());
         assert!(hi - lo > 40, "{f}: flat image ({lo}..{hi})");
         let json: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(gallery.join(format!("{f}.json"))).unwrap()).unwrap();
+            serde_json::from_str(&std::fs::read_to_string(gallery.join(format!("{f}.json"))).unwrap())
+                .unwrap();
         assert!(json["figure"].as_str().unwrap().starts_with("figure"), "{f}: {json}");
         assert!(json["bake"].is_object() && json["scene"].is_string(), "{f}: settings missing");
         assert!(index.contains(&format!("({f}.png)")), "index.md does not show {f}");
