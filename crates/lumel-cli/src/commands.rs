@@ -10,7 +10,7 @@ use glam::Vec3;
 use lumel_atlas::{Atlas, AtlasSettings, ChartSettings, FromFileSettings, GridSettings, OnInvalid};
 use lumel_bake::{AoSettings, BakeReport, BakeSettings, Samples};
 use lumel_render::{compare::HdrComparison, HdrImage, RenderOptions, Renderer, ViewerOptions};
-use lumel_scene::{atomic, gltf_export, hdr, Camera, Lightmap, LightmapFilter, Scene};
+use lumel_scene::{atomic, gltf_export, hdr, Camera, Lightmap, LightmapFilter, LoadOptions, Scene};
 use std::path::{Path, PathBuf};
 
 impl BakeOptions {
@@ -20,7 +20,7 @@ impl BakeOptions {
         if !scene.to_ascii_lowercase().ends_with(".toml") {
             return Ok(());
         }
-        let b = lumel_scene::manifest::read_manifest(scene)?.bake;
+        let b = lumel_scene::manifest::read_manifest_with(scene.as_ref(), &load_options())?.bake;
         let unset = |id: &str| !given(id);
         if let Some(v) = b.texel_size.filter(|_| unset("texel_size")) {
             self.texel_size = Some(v);
@@ -126,9 +126,25 @@ impl BakeOptions {
     }
 }
 
+/// What scene files may reach (`--allow-dir`, `--max-memory`), set once from the command line.
+static LOAD_OPTIONS: std::sync::OnceLock<LoadOptions> = std::sync::OnceLock::new();
+
+pub fn set_load_options(allow_dirs: &[PathBuf], max_memory: &str) -> Result<()> {
+    let max_memory = lumel_scene::parse_size(max_memory).map_err(|e| anyhow::anyhow!("--max-memory {e}"))?;
+    for d in allow_dirs.iter().filter(|d| !d.is_dir()) {
+        bail!("--allow-dir {}: no such folder", d.display());
+    }
+    let opts = LoadOptions { allow_dirs: allow_dirs.to_vec(), max_memory };
+    LOAD_OPTIONS.set(opts).map_err(|_| anyhow::anyhow!("load options set twice"))
+}
+
+pub fn load_options() -> LoadOptions {
+    LOAD_OPTIONS.get().cloned().unwrap_or_default()
+}
+
 /// Loads a scene file or built-in scene.
 pub fn load(spec: &str) -> Result<Scene> {
-    Ok(lumel_scene::load(spec)?)
+    Ok(lumel_scene::load_with(spec, &load_options())?)
 }
 
 /// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.

@@ -21,6 +21,15 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// A folder besides the scene's own that the scene's URIs (glTF buffers and images,
+    /// lumel's extras, OBJ material libraries and maps, manifest textures) may reach; repeatable.
+    #[arg(long, global = true, value_name = "DIR")]
+    allow_dir: Vec<PathBuf>,
+    /// Memory the scene loader may hold for one scene's data (files, decoded images, vertex
+    /// arrays), in bytes or with K, M, G or T (powers of 1024); a file that declares more fails
+    /// before it is allocated.
+    #[arg(long, global = true, value_name = "BYTES", default_value = "4G")]
+    max_memory: String,
 }
 
 #[derive(Subcommand)]
@@ -300,6 +309,10 @@ pub struct CompareArgs {
 fn main() -> ExitCode {
     let matches = Cli::command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    if let Err(e) = commands::set_load_options(&cli.allow_dir, &cli.max_memory) {
+        eprintln!("error: {e:#}");
+        return ExitCode::FAILURE;
+    }
     // A lumel.toml scene's [bake] settings stand in for the flags the command line left out.
     let given = |id: &str| {
         let sub = matches.subcommand().map(|(_, m)| m);

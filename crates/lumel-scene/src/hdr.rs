@@ -69,6 +69,14 @@ pub fn read_exr(path: &Path) -> Result<Lightmap> {
     decode_exr(&bytes).map_err(|message| SceneError::invalid(path, message))
 }
 
+/// The texel count an EXR file's first layer declares, read from its header alone.
+pub(crate) fn exr_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
+    let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
+        .map_err(|e| format!("cannot decode EXR: {e}"))?;
+    let h = meta.headers.first().ok_or("cannot decode EXR: it has no layer")?;
+    Ok(h.layer_size.width() as u64 * h.layer_size.height() as u64)
+}
+
 /// Decodes EXR bytes; the error is a message without the file name.
 pub(crate) fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
     use exr::prelude::{read, ReadChannels, ReadLayers};

@@ -17,6 +17,7 @@ pub mod layers;
 pub mod manifest;
 pub mod model;
 pub mod obj_import;
+pub mod sandbox;
 pub mod sky;
 pub mod tangents;
 
@@ -25,6 +26,7 @@ pub use directional::directional_irradiance;
 pub use error::{Result, SceneError};
 pub use layers::*;
 pub use model::*;
+pub use sandbox::{parse_size, LoadOptions, DEFAULT_MAX_MEMORY};
 pub use sky::parse_sky;
 
 use std::path::Path;
@@ -32,17 +34,22 @@ use std::path::Path;
 /// Loads a scene from a `.gltf`, `.glb` or `.obj` file, a built-in name (`builtin:cornell`),
 /// or a `lumel.toml` manifest (its scene, with the manifest's layers and lights applied).
 pub fn load(spec: &str) -> Result<Scene> {
+    load_with(spec, &LoadOptions::default())
+}
+
+/// [`load`] with the folders a scene's URIs may reach besides its own and a memory budget.
+pub fn load_with(spec: &str, opts: &LoadOptions) -> Result<Scene> {
     if let Some(name) = spec.strip_prefix("builtin:") {
         return builtin::load(name);
     }
     let path = Path::new(spec);
     let ext = path.extension().and_then(|e| e.to_str()).map(|e| e.to_ascii_lowercase());
     match ext.as_deref() {
-        Some("gltf") | Some("glb") => gltf_import::load(path),
-        Some("obj") => obj_import::load(path),
+        Some("gltf") | Some("glb") => gltf_import::load_with(path, opts),
+        Some("obj") => obj_import::load_with(path, opts),
         Some("toml") => {
-            let m = manifest::read_manifest(path)?;
-            let mut scene = load(&m.scene)?;
+            let m = manifest::read_manifest_with(path, opts)?;
+            let mut scene = load_with(&m.scene, opts)?;
             m.apply(&mut scene)?;
             Ok(scene)
         }

@@ -4,16 +4,25 @@
 //! left, so `v` is flipped to `1 - v` on the way in.
 
 use crate::gltf_import::geometry::{check_indices, drop_degenerate, finish_normals};
+use crate::sandbox::{LoadOptions, Sandbox};
 use crate::{AlphaMode, Material, Mesh, Result, Scene, SceneError, Texture, TextureRef, UvTransform};
 use glam::{Vec2, Vec3, Vec4};
 use std::cell::RefCell;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
-/// Loads an `.obj` file and the `.mtl` libraries it names.
+/// Loads an `.obj` file and the `.mtl` libraries it names (inside its folder).
 pub fn load(path: &Path) -> Result<Scene> {
+    load_with(path, &LoadOptions::default())
+}
+
+/// [`load`] with the folders its libraries and textures may come from and a memory budget.
+pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
     let bad = |m: String| SceneError::invalid(path, m);
     let text = std::fs::read(path).map_err(|e| bad(format!("cannot read file: {e}")))?;
+    let sandbox = Sandbox::new(path, opts).map_err(bad)?;
+    // Parsed, a line of text becomes at most a few times its size in vertices and indices.
+    sandbox.charge((text.len() as u64).saturating_mul(4), "the parsed file").map_err(bad)?;
     check_finite_lines(path, &text)?;
     let dir = path.parent().unwrap_or(Path::new(""));
 
@@ -21,15 +30,16 @@ pub fn load(path: &Path) -> Result<Scene> {
     let libraries: RefCell<Vec<(PathBuf, usize)>> = RefCell::new(Vec::new());
     let mtl_error: RefCell<Option<String>> = RefCell::new(None);
     let loader = |name: &Path| {
-        let file = dir.join(name);
         let fail = |m: String, e: tobj::LoadError| {
             mtl_error.borrow_mut().get_or_insert(m);
             Err(e)
         };
-        let bytes = match std::fs::read(&file) {
+        let uri = name.to_string_lossy().replace('\\', "/");
+        let read = sandbox.resolve(dir, &uri, &uri).and_then(|f| Ok((sandbox.read_resolved(&f, &uri)?, f)));
+        let (bytes, file) = match read {
             Ok(b) => b,
             Err(e) => {
-                let m = format!("material library \"{}\": cannot read: {e}", name.display());
+                let m = format!("material library: {e}");
                 return fail(m, tobj::LoadError::OpenFileFailed);
             }
         };
@@ -54,7 +64,7 @@ pub fn load(path: &Path) -> Result<Scene> {
         source: Some(path.to_path_buf()),
         ..Default::default()
     };
-    let mut textures = TextureCache { path, files: HashMap::new() };
+    let mut textures = TextureCache { path, sandbox: &sandbox, files: HashMap::new() };
     let mut first = 0;
     for (file, count) in libraries.into_inner() {
         let mtl_dir = file.parent().unwrap_or(Path::new("")).to_path_buf();
@@ -128,16 +138,17 @@ fn convert_mesh(path: &Path, model: &tobj::Model, material: usize) -> Result<Mes
 
 struct TextureCache<'a> {
     path: &'a Path,
+    sandbox: &'a Sandbox,
     files: HashMap<(PathBuf, Option<PathBuf>), usize>,
 }
 
 impl TextureCache<'_> {
     fn read(&self, material: &str, key: &str, file: &Path, name: &str) -> Result<image::DynamicImage> {
-        let what = format!("material \"{material}\" {key} \"{name}\"");
-        let bytes = std::fs::read(file)
-            .map_err(|e| SceneError::invalid(self.path, format!("{what}: cannot read: {e}")))?;
-        image::load_from_memory(&bytes)
-            .map_err(|e| SceneError::invalid(self.path, format!("{what}: cannot decode: {e}")))
+        let what = format!("material \"{material}\" {key}");
+        let bad = |m: String| SceneError::invalid(self.path, format!("{what}: {m}"));
+        let real = self.sandbox.resolve(file, name, name).map_err(bad)?;
+        let bytes = self.sandbox.read_resolved(&real, name).map_err(bad)?;
+        self.sandbox.decode_image(&bytes).map_err(|e| bad(format!("\"{name}\": {e}")))
     }
 
     /// Base colour texture from `map_Kd`, with `map_d` (if any) moved into its alpha channel.
@@ -145,10 +156,11 @@ impl TextureCache<'_> {
         &mut self,
         scene: &mut Scene,
         material: &str,
-        kd: Option<(PathBuf, &str)>,
-        d: Option<(PathBuf, &str)>,
+        kd: Option<(PathBuf, String)>,
+        d: Option<(PathBuf, String)>,
     ) -> Result<usize> {
-        let key = (kd.as_ref().map(|k| k.0.clone()).unwrap_or_default(), d.as_ref().map(|d| d.0.clone()));
+        let file = |t: &(PathBuf, String)| t.0.join(&t.1);
+        let key = (kd.as_ref().map(file).unwrap_or_default(), d.as_ref().map(file));
         if let Some(&i) = self.files.get(&key) {
             return Ok(i);
         }
@@ -186,13 +198,14 @@ impl TextureCache<'_> {
     }
 }
 
-/// The file name of a texture statement, skipping `-option value` flags before it.
-fn texture_file<'s>(dir: &Path, statement: &'s str) -> (PathBuf, &'s str) {
+/// The file name of a texture statement, skipping `-option value` flags before it, with the
+/// folder it is relative to.
+fn texture_file(dir: &Path, statement: &str) -> (PathBuf, String) {
     let name = match statement.starts_with('-') {
         true => statement.split_whitespace().last().unwrap_or(statement),
         false => statement,
     };
-    (dir.join(name.replace('\\', "/")), name)
+    (dir.to_path_buf(), name.replace('\\', "/"))
 }
 
 fn convert_material(

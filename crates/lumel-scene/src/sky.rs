@@ -1,6 +1,7 @@
 //! Sky light from files and command lines: equirectangular HDR environment maps (Radiance
 //! `.hdr` or OpenEXR) and constant colours.
 
+use crate::sandbox::{Sandbox, DEFAULT_MAX_MEMORY};
 use crate::{hdr, EnvironmentMap, Result, SceneError, Sky};
 use std::path::Path;
 
@@ -12,32 +13,36 @@ impl EnvironmentMap {
     /// `intensity`), laid out as [`EnvironmentMap::direction`] says: the top row looks up (+Y),
     /// the left column towards −X, the centre towards +X.
     pub fn read(path: &Path, intensity: f32) -> Result<EnvironmentMap> {
-        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, e))?;
+        let budget = Sandbox::budget_only(DEFAULT_MAX_MEMORY);
+        Self::decode(&bytes, path, intensity, &budget).map_err(|m| SceneError::invalid(path, m))
+    }
+
+    /// Decodes a map's bytes (the format from `name`'s extension), its texels charged to the
+    /// sandbox's budget before they are allocated; the error is a message without the file name.
+    pub(crate) fn decode(
+        bytes: &[u8],
+        name: &Path,
+        intensity: f32,
+        sandbox: &Sandbox,
+    ) -> std::result::Result<EnvironmentMap, String> {
+        let ext = name.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         let (width, height, texels) = match ext.as_deref() {
             Some("exr") => {
-                let lm = hdr::read_exr(path)?;
+                let n = hdr::exr_texels(bytes)?;
+                sandbox.charge(n.saturating_mul(12), &format!("an EXR environment map of {n} texels"))?;
+                let lm = hdr::decode_exr(bytes)?;
                 (lm.width, lm.height, lm.texels)
             }
             Some("hdr") => {
-                let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, e))?;
-                let reader =
-                    image::ImageReader::with_format(std::io::Cursor::new(bytes), image::ImageFormat::Hdr);
-                let img = reader
-                    .decode()
-                    .map_err(|e| SceneError::invalid(path, format!("cannot decode Radiance HDR: {e}")))?
-                    .to_rgb32f();
+                let img = sandbox.decode_image(bytes).map_err(|e| format!("Radiance HDR: {e}"))?.to_rgb32f();
                 let (w, h) = img.dimensions();
                 (w, h, img.pixels().map(|p| p.0).collect())
             }
-            _ => {
-                return Err(SceneError::invalid(
-                    path,
-                    "unsupported environment map format (expected .hdr or .exr)",
-                ))
-            }
+            _ => return Err("unsupported environment map format (expected .hdr or .exr)".into()),
         };
         let map = EnvironmentMap { width, height, texels, intensity };
-        map.check().map_err(|m| SceneError::invalid(path, m))?;
+        map.check()?;
         Ok(map)
     }
 

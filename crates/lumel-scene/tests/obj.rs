@@ -145,7 +145,7 @@ fn obj_missing_mtl() {
     let dir = tempfile::tempdir().unwrap();
     let path = write(dir.path(), OBJ, None, true);
     let text = err(&path);
-    assert!(text.contains("material library \"mats/room.mtl\": cannot read"), "{text}");
+    assert!(text.contains("material library: cannot read \"mats/room.mtl\": No such file"), "{text}");
 }
 
 #[test]
@@ -153,7 +153,10 @@ fn obj_missing_texture() {
     let dir = tempfile::tempdir().unwrap();
     let path = write(dir.path(), OBJ, Some(MTL), false);
     let text = err(&path);
-    assert!(text.contains("material \"checker\" map_Kd \"checker.png\": cannot read"), "{text}");
+    assert!(
+        text.contains("material \"checker\" map_Kd: cannot read \"checker.png\": No such file"),
+        "{text}"
+    );
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! glTF byte sources: the GLB container, buffer URIs, buffer views and accessors.
 //! Every range is checked before it is sliced, so bad files give messages, not panics.
 
+use crate::sandbox::Sandbox;
 use crate::{Result, SceneError};
 use base64::Engine;
 use gltf::accessor::{DataType, Dimensions};
@@ -87,29 +88,28 @@ pub(crate) fn percent_decode(uri: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
-/// Reads the bytes a URI names: a base64 `data:` URI or a file relative to `dir`.
-pub(crate) fn read_uri(path: &Path, dir: &Path, uri: &str, what: &str) -> Result<Vec<u8>> {
+/// Reads the bytes a URI names: a base64 `data:` URI or a file relative to `dir`, which must
+/// stay inside the sandbox (the scene's folder or an allowed one).
+pub(crate) fn read_uri(path: &Path, sandbox: &Sandbox, dir: &Path, uri: &str, what: &str) -> Result<Vec<u8>> {
     let bad = |m: String| SceneError::invalid(path, format!("{what}: {m}"));
     if let Some(rest) = uri.strip_prefix("data:") {
         let (header, data) = rest.split_once(',').ok_or_else(|| bad("data URI has no ','".into()))?;
         if !header.ends_with(";base64") {
             return Err(bad(format!("data URI \"data:{header},…\" is not base64")));
         }
+        sandbox.charge(data.len() as u64 / 4 * 3, "data URI").map_err(bad)?;
         return base64::engine::general_purpose::STANDARD
             .decode(data.trim())
             .map_err(|e| bad(format!("data URI is not valid base64: {e}")));
     }
-    if let Some((scheme, _)) = uri.split_once("://") {
-        return Err(bad(format!("unsupported URI scheme \"{scheme}\" in \"{uri}\"")));
-    }
-    let file = dir.join(percent_decode(uri));
-    std::fs::read(&file).map_err(|e| bad(format!("cannot read \"{uri}\": {e}")))
+    sandbox.read(dir, uri, &percent_decode(uri)).map_err(bad)
 }
 
 /// Loads every buffer and checks it holds at least its declared `byteLength`.
 pub(super) fn load_buffers(
     doc: &gltf::Document,
     path: &Path,
+    sandbox: &Sandbox,
     dir: &Path,
     bin: Option<&[u8]>,
 ) -> Result<Vec<Vec<u8>>> {
@@ -127,7 +127,7 @@ pub(super) fn load_buffers(
                 (data.to_vec(), "GLB BIN chunk".to_string())
             }
             gltf::buffer::Source::Uri(uri) => {
-                let data = read_uri(path, dir, uri, &format!("buffer {i}"))?;
+                let data = read_uri(path, sandbox, dir, uri, &format!("buffer {i}"))?;
                 let source = if uri.starts_with("data:") { "data URI".into() } else { format!("\"{uri}\"") };
                 (data, source)
             }
@@ -178,11 +178,18 @@ pub(super) fn view_bytes<'b>(buffers: &'b [Vec<u8>], view: &View) -> &'b [u8] {
 pub(super) struct Accessors<'a> {
     pub path: &'a Path,
     pub buffers: &'a [Vec<u8>],
+    pub sandbox: &'a Sandbox,
 }
 
 impl Accessors<'_> {
     fn err(&self, acc: &Accessor, label: &str, m: String) -> SceneError {
         SceneError::invalid(self.path, format!("accessor {} ({label}) {m}", acc.index()))
+    }
+
+    /// Charges the decoded copy of an accessor to the memory budget before it is allocated.
+    fn charge(&self, acc: &Accessor, label: &str, count: usize, size: usize) -> Result<()> {
+        let what = format!("accessor {} ({label})", acc.index());
+        self.sandbox.charge_elements(count, size, &what).map_err(|m| SceneError::invalid(self.path, m))
     }
 
     /// Reads `count` elements of `elem` bytes each from a view, `stride` apart.
@@ -247,13 +254,17 @@ impl Accessors<'_> {
         let mut out = match acc.view() {
             Some(view) => {
                 let elements = self.elements(acc, label, &view, acc.offset(), acc.count(), elem)?;
+                self.charge(acc, label, acc.count(), 4 * n)?;
                 let mut out = vec![0.0f32; acc.count() * n];
                 for (i, e) in elements.enumerate() {
                     decode(e, ty, &mut out[i * n..(i + 1) * n]);
                 }
                 out
             }
-            None if acc.count() <= MAX_ZERO_ELEMENTS => vec![0.0f32; acc.count() * n],
+            None if acc.count() <= MAX_ZERO_ELEMENTS => {
+                self.charge(acc, label, acc.count(), 4 * n)?;
+                vec![0.0f32; acc.count() * n]
+            }
             None => {
                 let m = format!("has no buffer view and an implausible count {}", acc.count());
                 return Err(self.err(acc, label, m));
@@ -304,10 +315,9 @@ impl Accessors<'_> {
         let Some(view) = acc.view() else {
             return Err(self.err(acc, label, "has no buffer view".into()));
         };
-        Ok(self
-            .elements(acc, label, &view, acc.offset(), acc.count(), ty.size())?
-            .map(|e| index_value(e, ty))
-            .collect())
+        let elements = self.elements(acc, label, &view, acc.offset(), acc.count(), ty.size())?;
+        self.charge(acc, label, acc.count(), 4)?;
+        Ok(elements.map(|e| index_value(e, ty)).collect())
     }
 }
 

@@ -1,6 +1,7 @@
 //! glTF materials, textures and the MOZ_lightmap read-back.
 
 use super::buffers::{percent_decode, read_uri, view_bytes};
+use crate::sandbox::Sandbox;
 use crate::{gltf_layers, MaterialLayer, Texture, TextureRef, UvTransform};
 use crate::{hdr, AlphaMode, LightmapFilter, LightmapRef, Material, Result, Scene, SceneError};
 use glam::{Vec2, Vec3, Vec4};
@@ -17,6 +18,7 @@ enum PageKey {
 
 pub(super) struct MaterialImporter<'a> {
     pub path: &'a Path,
+    sandbox: &'a Sandbox,
     pub dir: &'a Path,
     pub doc: &'a gltf::Document,
     pub json: &'a Value,
@@ -31,6 +33,7 @@ pub(super) struct MaterialImporter<'a> {
 impl<'a> MaterialImporter<'a> {
     pub fn new(
         path: &'a Path,
+        sandbox: &'a Sandbox,
         dir: &'a Path,
         doc: &'a gltf::Document,
         json: &'a Value,
@@ -38,6 +41,7 @@ impl<'a> MaterialImporter<'a> {
     ) -> Self {
         Self {
             path,
+            sandbox,
             dir,
             doc,
             json,
@@ -51,6 +55,19 @@ impl<'a> MaterialImporter<'a> {
 
     fn bad(&self, m: String) -> SceneError {
         SceneError::invalid(self.path, m)
+    }
+
+    /// Reads an EXR file a lumel extra names (inside the sandbox) and charges its texels
+    /// (`texel` bytes each) to the budget before they are decoded.
+    fn read_exr(&self, uri: &str, what: &str, texel: u64) -> Result<Vec<u8>> {
+        let bytes = self
+            .sandbox
+            .read(self.dir, uri, &percent_decode(uri))
+            .map_err(|e| self.bad(format!("{what}: {e}")))?;
+        let n = hdr::exr_texels(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?;
+        let page = format!("{what} \"{uri}\" ({n} texels)");
+        self.sandbox.charge(n.saturating_mul(texel), &page).map_err(|e| self.bad(e))?;
+        Ok(bytes)
     }
 
     /// Converts every material in file order, so glTF material i is `scene.materials[i]`.
@@ -206,7 +223,7 @@ impl<'a> MaterialImporter<'a> {
                     format!("image {i} (buffer view {})", view.index()),
                 ),
                 gltf::image::Source::Uri { uri, .. } => {
-                    let bytes = read_uri(self.path, self.dir, uri, &format!("image {i}"))?;
+                    let bytes = read_uri(self.path, self.sandbox, self.dir, uri, &format!("image {i}"))?;
                     let what = if uri.starts_with("data:") {
                         format!("image {i} (data URI)")
                     } else {
@@ -215,8 +232,7 @@ impl<'a> MaterialImporter<'a> {
                     (bytes, what)
                 }
             };
-            let decoded = image::load_from_memory(&bytes)
-                .map_err(|e| self.bad(format!("{what}: cannot decode: {e}")))?;
+            let decoded = self.sandbox.decode_image(&bytes).map_err(|e| self.bad(format!("{what}: {e}")))?;
             self.images.insert(i, decoded.to_rgba8());
         }
         Ok(&self.images[&i])
@@ -262,13 +278,10 @@ impl<'a> MaterialImporter<'a> {
             let page = match self.pages.get(&key) {
                 Some(&p) => p,
                 None => {
-                    let file = self.dir.join(percent_decode(uri));
-                    let bytes = std::fs::read(&file).map_err(|e| {
-                        self.bad(format!("material {index} lightmap HDR page: cannot read \"{uri}\": {e}"))
-                    })?;
-                    let mut lm = hdr::decode_exr(&bytes).map_err(|e| {
-                        self.bad(format!("material {index} lightmap HDR page \"{uri}\": {e}"))
-                    })?;
+                    let what = format!("material {index} lightmap HDR page");
+                    let bytes = self.read_exr(uri, &what, 12)?;
+                    let mut lm =
+                        hdr::decode_exr(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?;
                     lm.filter = filter;
                     scene.lightmaps.push(lm);
                     self.pages.insert(key, scene.lightmaps.len() - 1);
@@ -305,9 +318,7 @@ impl<'a> MaterialImporter<'a> {
         }
         let what = format!("material {index} extras.lumel_lightmap_direction");
         let (w, h, texels) = if let Some(uri) = d["uri"].as_str() {
-            let file = self.dir.join(percent_decode(uri));
-            let bytes =
-                std::fs::read(&file).map_err(|e| self.bad(format!("{what}: cannot read \"{uri}\": {e}")))?;
+            let bytes = self.read_exr(uri, &what, 16)?;
             hdr::decode_direction_exr(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?
         } else if let Some(texture) = d["index"].as_u64() {
             let Some(t) = self.doc.textures().nth(texture as usize) else {

@@ -9,6 +9,7 @@ mod lights;
 mod materials;
 mod sky;
 
+use crate::sandbox::{LoadOptions, Sandbox};
 use crate::{Camera, Light, LightKind, Material, Mesh, Result, Scene, SceneError};
 use buffers::Accessors;
 use geometry::{check_finite, check_indices, drop_degenerate, finish_normals, flip_winding, rgba_colors};
@@ -21,10 +22,18 @@ use std::path::Path;
 /// glTF cameras may have an infinite far plane; the renderer needs a finite one.
 const INFINITE_ZFAR: f32 = 1000.0;
 
-/// Loads a `.gltf` or `.glb` file into a world-space [`Scene`].
+/// Loads a `.gltf` or `.glb` file into a world-space [`Scene`], its URIs confined to its folder.
 pub fn load(path: &Path) -> Result<Scene> {
+    load_with(path, &LoadOptions::default())
+}
+
+/// [`load`] with the folders its URIs may reach and a memory budget.
+pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
     let bytes =
         std::fs::read(path).map_err(|e| SceneError::invalid(path, format!("cannot read file: {e}")))?;
+    let sandbox = Sandbox::new(path, opts).map_err(|m| SceneError::invalid(path, m))?;
+    let size = format!("the file ({})", crate::sandbox::bytes_text(bytes.len() as u64));
+    sandbox.charge(bytes.len() as u64, &size).map_err(|m| SceneError::invalid(path, m))?;
     let is_glb_name = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
     let (json_bytes, bin) = if bytes.starts_with(b"glTF") || is_glb_name {
         buffers::split_glb(path, &bytes)?
@@ -35,7 +44,7 @@ pub fn load(path: &Path) -> Result<Scene> {
         .map_err(|e| SceneError::invalid(path, format!("malformed JSON: {e}")))?;
     let doc = parse_document(json_bytes).map_err(|m| SceneError::invalid(path, m))?;
     let dir = path.parent().unwrap_or(Path::new(""));
-    let buffers = buffers::load_buffers(&doc, path, dir, bin)?;
+    let buffers = buffers::load_buffers(&doc, path, &sandbox, dir, bin)?;
     buffers::check_views(&doc, path)?;
 
     let mut scene = Scene {
@@ -43,11 +52,11 @@ pub fn load(path: &Path) -> Result<Scene> {
         source: Some(path.to_path_buf()),
         ..Default::default()
     };
-    let mut mats = materials::MaterialImporter::new(path, dir, &doc, &json, &buffers);
+    let mut mats = materials::MaterialImporter::new(path, &sandbox, dir, &doc, &json, &buffers);
     mats.load_all(&mut scene)?;
     let mut walk = Walk {
         path,
-        accessors: Accessors { path, buffers: &buffers },
+        accessors: Accessors { path, buffers: &buffers, sandbox: &sandbox },
         json: &json,
         lightmap_on_uv0: &mats.lightmap_on_uv0,
         default_material: None,
@@ -55,7 +64,7 @@ pub fn load(path: &Path) -> Result<Scene> {
     };
     walk.nodes(&doc, &mut scene)?;
     if let Some(index) = doc.default_scene().or_else(|| doc.scenes().next()).map(|s| s.index()) {
-        scene.sky = sky::scene_sky(&json, index, dir).map_err(|m| SceneError::invalid(path, m))?;
+        scene.sky = sky::scene_sky(&json, index, &sandbox, dir).map_err(|m| SceneError::invalid(path, m))?;
         scene.motions =
             crate::gltf_extras::read_motions(&json, index).map_err(|m| SceneError::invalid(path, m))?;
         if let Some(m) = scene.motions.iter().find(|m| !scene.meshes.iter().any(|x| x.name == m.mesh)) {

@@ -3,13 +3,19 @@
 //! beside the file).
 
 use super::buffers::percent_decode;
+use crate::sandbox::Sandbox;
 use crate::{EnvironmentMap, Sky};
 use glam::Vec3;
 use serde_json::Value;
 use std::path::Path;
 
 /// The sky of scene `index`, if it names one; the error is a message without the file name.
-pub(super) fn scene_sky(json: &Value, index: usize, dir: &Path) -> Result<Option<Sky>, String> {
+pub(super) fn scene_sky(
+    json: &Value,
+    index: usize,
+    sandbox: &Sandbox,
+    dir: &Path,
+) -> Result<Option<Sky>, String> {
     let v = &json["scenes"][index]["extras"]["lumel_sky"];
     if v.is_null() {
         return Ok(None);
@@ -37,8 +43,9 @@ pub(super) fn scene_sky(json: &Value, index: usize, dir: &Path) -> Result<Option
     let Some(uri) = v["uri"].as_str() else {
         return Err(format!("{what} has neither \"color\" nor \"uri\""));
     };
-    let file = dir.join(percent_decode(uri));
-    EnvironmentMap::read(&file, intensity)
+    let name = percent_decode(uri);
+    let bytes = sandbox.read(dir, uri, &name).map_err(|e| format!("{what}: {e}"))?;
+    EnvironmentMap::decode(&bytes, Path::new(&name), intensity, sandbox)
         .map(|m| Some(Sky::Map(m)))
         .map_err(|e| format!("{what} \"{uri}\": {e}"))
 }

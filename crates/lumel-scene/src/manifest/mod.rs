@@ -5,6 +5,7 @@
 
 use crate::builtin::weathering;
 use crate::gltf_layers::MASK_SOURCES;
+use crate::sandbox::{LoadOptions, Sandbox};
 use crate::{
     validate_layers, EnvironmentMap, LayerMask, LayerOp, LayerStage, Light, LightKind, MaskSource,
     MaterialLayer, Probe, Result, Scene, SceneError, Sky, Texture, TextureRef, UvTransform, MAX_LAYERS,
@@ -92,9 +93,15 @@ pub struct MaterialLayers {
 
 /// Reads and checks a manifest, loading the textures it names.
 pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
-    let path = path.as_ref();
+    read_manifest_with(path.as_ref(), &LoadOptions::default())
+}
+
+/// [`read_manifest`] with its textures and sky confined to its folder (or allowed ones) and a
+/// memory budget. Its `scene` is the user's choice, like a command-line argument.
+pub fn read_manifest_with(path: &Path, opts: &LoadOptions) -> Result<Manifest> {
     let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, e))?;
-    let r = Reader { path, text: &text, dir: path.parent().unwrap_or(Path::new("")) };
+    let sandbox = Sandbox::new(path, opts).map_err(|m| SceneError::invalid(path, m))?;
+    let r = Reader { path, text: &text, dir: path.parent().unwrap_or(Path::new("")), sandbox: &sandbox };
     let raw: RawManifest = toml::from_str(&text).map_err(|e| r.error(e.span(), e.message()))?;
     let mut textures = Loaded::default();
     let scene = r.scene(&raw.scene)?;
@@ -242,6 +249,7 @@ struct Reader<'a> {
     path: &'a Path,
     text: &'a str,
     dir: &'a Path,
+    sandbox: &'a Sandbox,
 }
 
 /// The manifest's textures so far.
@@ -306,7 +314,8 @@ impl Reader<'_> {
         let sky = match v.get_ref() {
             toml::Value::String(s) if s == "none" => None,
             toml::Value::String(s) => {
-                let map = EnvironmentMap::read(&self.dir.join(s), k)
+                let map = (self.sandbox.read(self.dir, s, s))
+                    .and_then(|b| EnvironmentMap::decode(&b, Path::new(s), k, self.sandbox))
                     .map_err(|e| self.at(v, &format!("sky \"{s}\": {e}")))?;
                 Some(Sky::Map(map))
             }
@@ -599,8 +608,9 @@ impl Reader<'_> {
                 )
             })?,
             None => {
-                let img = image::open(&key)
-                    .map_err(|e| self.at(name, &format!("texture \"{spec}\": cannot read {key}: {e}")))?;
+                let img = (self.sandbox.read(self.dir, spec, spec))
+                    .and_then(|b| self.sandbox.decode_image(&b))
+                    .map_err(|e| self.at(name, &format!("texture \"{spec}\": {e}")))?;
                 let rgba = img.to_rgba8();
                 let stem = Path::new(spec)
                     .file_stem()

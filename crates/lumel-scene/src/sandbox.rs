@@ -1,0 +1,239 @@
+//! What a scene file may reach while it loads: files under its own folder or a folder the user
+//! allows, and no more memory than a budget. Every URI a loader follows (glTF buffers, images,
+//! lumel's extras, OBJ `mtllib` and `map_*`, manifest textures) resolves here, and every
+//! allocation sized by a declared count is charged here first.
+
+use image::DynamicImage;
+use std::cell::Cell;
+use std::path::{Component, Path, PathBuf};
+
+/// The default `--max-memory`: 4 GiB.
+pub const DEFAULT_MAX_MEMORY: u64 = 4 << 30;
+
+/// How far a scene load may reach.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Folders besides the scene's own that its URIs may reach (`--allow-dir`).
+    pub allow_dirs: Vec<PathBuf>,
+    /// Bytes the loader may hold for the scene's data: files read, decoded images, vertex
+    /// arrays (`--max-memory`).
+    pub max_memory: u64,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        LoadOptions { allow_dirs: Vec::new(), max_memory: DEFAULT_MAX_MEMORY }
+    }
+}
+
+/// Parses a byte count: `1048576`, `512K`, `512M`, `4G`, `1T` (powers of 1024; a trailing
+/// `B` or `iB` is allowed, e.g. `4GiB`).
+pub fn parse_size(s: &str) -> Result<u64, String> {
+    let t = s.trim();
+    let t = t.strip_suffix("iB").or_else(|| t.strip_suffix('B')).unwrap_or(t);
+    let (digits, shift) = match t.char_indices().last() {
+        Some((i, c)) if c.is_ascii_alphabetic() => {
+            let shift = match c.to_ascii_uppercase() {
+                'K' => 10,
+                'M' => 20,
+                'G' => 30,
+                'T' => 40,
+                _ => return Err(format!("\"{s}\": unknown unit '{c}' (expected K, M, G or T)")),
+            };
+            (&t[..i], shift)
+        }
+        _ => (t, 0),
+    };
+    let n: u64 =
+        digits.trim().parse().map_err(|_| format!("\"{s}\" is not a byte count such as 512M or 4G"))?;
+    n.checked_mul(1 << shift).filter(|&b| b > 0).ok_or_else(|| format!("\"{s}\" is not a byte count above 0"))
+}
+
+/// Human-readable bytes for messages.
+pub(crate) fn bytes_text(b: u64) -> String {
+    match b {
+        b if b >= 1 << 30 => format!("{:.1} GiB", b as f64 / (1u64 << 30) as f64),
+        b if b >= 1 << 20 => format!("{:.1} MiB", b as f64 / (1u64 << 20) as f64),
+        b => format!("{b} bytes"),
+    }
+}
+
+/// The folders one load may read from and the memory it has used.
+pub(crate) struct Sandbox {
+    roots: Vec<PathBuf>,
+    max: u64,
+    used: Cell<u64>,
+}
+
+impl Sandbox {
+    /// The sandbox of the scene file `scene`: its folder and the allowed ones.
+    pub fn new(scene: &Path, opts: &LoadOptions) -> Result<Self, String> {
+        let dir = match scene.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d,
+            _ => Path::new("."),
+        };
+        let mut roots = vec![std::fs::canonicalize(dir)
+            .map_err(|e| format!("cannot open the scene's folder {}: {e}", dir.display()))?];
+        for d in &opts.allow_dirs {
+            let c = std::fs::canonicalize(d).map_err(|e| format!("--allow-dir {}: {e}", d.display()))?;
+            roots.push(c);
+        }
+        Ok(Sandbox { roots, max: opts.max_memory, used: Cell::new(0) })
+    }
+
+    /// A budget with no folders: for decoding bytes the caller read itself.
+    pub fn budget_only(max: u64) -> Self {
+        Sandbox { roots: Vec::new(), max, used: Cell::new(0) }
+    }
+
+    /// The real path of `name` (a relative reference, already percent-decoded) seen from
+    /// `base`, if it stays inside the sandbox and is a regular file. `uri` is the reference as
+    /// the file spells it, for messages.
+    pub fn resolve(&self, base: &Path, uri: &str, name: &str) -> Result<PathBuf, String> {
+        if let Some(scheme) = uri_scheme(uri) {
+            return Err(match scheme.to_ascii_lowercase().as_str() {
+                "file" => format!("\"{uri}\": file: URIs are refused; name files relative to the scene"),
+                "http" | "https" | "ftp" | "ftps" | "ws" | "wss" | "sftp" | "smb" => {
+                    format!("\"{uri}\": network URIs are refused (lumel reads local files only)")
+                }
+                _ => format!("\"{uri}\": unsupported URI scheme \"{scheme}\""),
+            });
+        }
+        let p = Path::new(name);
+        if p.has_root() || name.starts_with(['/', '\\']) || has_drive(name) {
+            return Err(format!(
+                "\"{uri}\" is an absolute path; scene files may only name files relative to the scene"
+            ));
+        }
+        // Refuse a lexical escape before touching the file system, so nothing outside is probed.
+        let base = std::fs::canonicalize(base).map_err(|e| format!("cannot read \"{uri}\": {e}"))?;
+        let mut lexical = base.clone();
+        for c in p.components() {
+            match c {
+                Component::ParentDir => {
+                    lexical.pop();
+                }
+                Component::Normal(n) => lexical.push(n),
+                _ => {}
+            }
+        }
+        if !self.inside(&lexical) {
+            return Err(format!(
+                "\"{uri}\" leaves the scene's folder; refused (allow a folder with --allow-dir)"
+            ));
+        }
+        let real = std::fs::canonicalize(&lexical).map_err(|e| format!("cannot read \"{uri}\": {e}"))?;
+        if !self.inside(&real) {
+            return Err(format!(
+                "\"{uri}\" leads out of the scene's folder through a symbolic link; refused (allow a folder with --allow-dir)"
+            ));
+        }
+        if !real.is_file() {
+            return Err(format!("\"{uri}\" is not a regular file"));
+        }
+        Ok(real)
+    }
+
+    fn inside(&self, p: &Path) -> bool {
+        self.roots.iter().any(|r| p.starts_with(r))
+    }
+
+    /// Reads the file a reference names, charging its size to the budget first.
+    pub fn read(&self, base: &Path, uri: &str, name: &str) -> Result<Vec<u8>, String> {
+        let real = self.resolve(base, uri, name)?;
+        self.read_resolved(&real, uri)
+    }
+
+    /// Reads a file [`Sandbox::resolve`] returned, charging its size first.
+    pub fn read_resolved(&self, real: &Path, uri: &str) -> Result<Vec<u8>, String> {
+        let len = std::fs::metadata(real).map_err(|e| format!("cannot read \"{uri}\": {e}"))?.len();
+        self.charge(len, &format!("\"{uri}\" ({})", bytes_text(len)))?;
+        std::fs::read(real).map_err(|e| format!("cannot read \"{uri}\": {e}"))
+    }
+
+    /// Counts `bytes` against the budget; fails, naming `what`, when they do not fit.
+    pub fn charge(&self, bytes: u64, what: &str) -> Result<(), String> {
+        let used = self.used.get().saturating_add(bytes);
+        if used > self.max {
+            return Err(format!(
+                "{what} would take the scene past its memory budget of {} (--max-memory; {} used so far)",
+                bytes_text(self.max),
+                bytes_text(self.used.get())
+            ));
+        }
+        self.used.set(used);
+        Ok(())
+    }
+
+    /// Charges `count` elements of `size` bytes each.
+    pub fn charge_elements(&self, count: usize, size: usize, what: &str) -> Result<(), String> {
+        let bytes = (count as u64).saturating_mul(size as u64);
+        self.charge(bytes, &format!("{what}: {count} elements of {size} bytes"))
+    }
+
+    /// Decodes an image after checking its declared size against the budget; the decoder may
+    /// use no more than what is left.
+    pub fn decode_image(&self, bytes: &[u8]) -> Result<DynamicImage, String> {
+        let reader = || {
+            image::ImageReader::new(std::io::Cursor::new(bytes))
+                .with_guessed_format()
+                .map_err(|e| format!("cannot decode: {e}"))
+        };
+        let (w, h) = reader()?.into_dimensions().map_err(|e| format!("cannot decode: {e}"))?;
+        let texels = w as u64 * h as u64;
+        if texels == 0 {
+            return Err(format!("cannot decode: the image is {w}x{h}"));
+        }
+        self.charge(texels.saturating_mul(4), &format!("a {w}x{h} image"))?;
+        let mut limits = image::Limits::default();
+        limits.max_alloc = Some(self.max.saturating_sub(self.used.get()).max(1 << 20));
+        let mut r = reader()?;
+        r.limits(limits);
+        r.decode().map_err(|e| format!("cannot decode: {e}"))
+    }
+}
+
+/// The scheme of an absolute URI (`http` of `http://…`); none for a relative reference.
+/// One letter before ':' is a drive letter, not a scheme.
+fn uri_scheme(uri: &str) -> Option<&str> {
+    let (scheme, _) = uri.split_once(':')?;
+    let mut chars = scheme.chars();
+    let first = chars.next()?;
+    let ok = first.is_ascii_alphabetic()
+        && scheme.len() > 1
+        && chars.all(|c| c.is_ascii_alphanumeric() || matches!(c, '+' | '-' | '.'));
+    ok.then_some(scheme)
+}
+
+/// `C:` or `C:\…`: a Windows drive path.
+fn has_drive(name: &str) -> bool {
+    let b = name.as_bytes();
+    b.len() >= 2 && b[0].is_ascii_alphabetic() && b[1] == b':'
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes() {
+        assert_eq!(parse_size("4G"), Ok(4 << 30));
+        assert_eq!(parse_size("512M"), Ok(512 << 20));
+        assert_eq!(parse_size("512MiB"), Ok(512 << 20));
+        assert_eq!(parse_size("64k"), Ok(64 << 10));
+        assert_eq!(parse_size("1000"), Ok(1000));
+        assert!(parse_size("0").is_err());
+        assert!(parse_size("4X").is_err());
+        assert!(parse_size("lots").is_err());
+        assert!(parse_size("99999999999T").is_err());
+    }
+
+    #[test]
+    fn schemes() {
+        assert_eq!(uri_scheme("http://a/b.bin"), Some("http"));
+        assert_eq!(uri_scheme("file:///etc/passwd"), Some("file"));
+        assert_eq!(uri_scheme("C:/x.png"), None);
+        assert_eq!(uri_scheme("textures/a:b.png"), None);
+        assert_eq!(uri_scheme("brick.png"), None);
+    }
+}
