@@ -38,6 +38,7 @@ impl Default for AtlasSettings {
 /// [`Atlas::moving`]; shadow-casting billboards add caster-only cards at the end
 /// ([`Atlas::shadow_cards`]).
 pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasError> {
+    check_finite(scene)?;
     let (moving, still): (Vec<_>, Vec<_>) =
         scene.meshes.iter().cloned().partition(|m| scene.motion_of(&m.name).is_some());
     let fixed;
@@ -63,6 +64,8 @@ pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasErr
 /// Errors of atlas layout, each saying what to change.
 #[derive(Debug, thiserror::Error)]
 pub enum AtlasError {
+    #[error("mesh \"{mesh}\": {what} of vertex {vertex} is not finite")]
+    NonFinite { mesh: String, what: &'static str, vertex: usize },
     #[error("batch '{material}': {triangles} triangles need a {k}×{k} grid; at most {max} texels per side gives cells of {cell} texels (< {min}); raise --atlas-size or use --atlas charts")]
     GridTooFine { material: String, triangles: usize, k: u32, max: u32, cell: u32, min: u32 },
     #[error("atlas size {0} is not a power of two")]
@@ -79,4 +82,17 @@ pub enum AtlasError {
     /// the meshes and their problems.
     #[error("{0}")]
     InvalidUv2(Box<Uv2Report>),
+}
+
+/// Fails on the first NaN or infinite position or normal: a scene built in code has not been
+/// through the importers' checks.
+fn check_finite(scene: &Scene) -> Result<(), AtlasError> {
+    for m in &scene.meshes {
+        for (what, values) in [("position", &m.positions), ("normal", &m.normals)] {
+            if let Some(vertex) = values.iter().position(|v| !v.is_finite()) {
+                return Err(AtlasError::NonFinite { mesh: m.name.clone(), what, vertex });
+            }
+        }
+    }
+    Ok(())
 }
