@@ -209,6 +209,9 @@ pub fn bake(a: BakeArgs) -> Result<()> {
         }
         return crate::shard::bake(&a.scene, &a.shard, &a.bake, &a.output, a.json);
     }
+    if a.resume {
+        return crate::resume::bake(&a.scene, &a.bake, &a.output, a.json);
+    }
     check_output(&a.output)?;
     let scene = load(&a.scene)?;
     let (baked, report) = bake_scene(&scene, &a.bake)?;

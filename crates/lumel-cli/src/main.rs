@@ -5,6 +5,7 @@ mod bench_billboards;
 mod bench_probes;
 mod commands;
 mod progress;
+mod resume;
 mod shard;
 
 use clap::parser::ValueSource;
@@ -172,6 +173,12 @@ pub struct BakeArgs {
     /// Print the bake report as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Checkpoint the bake into OUT.resume/ beside the output (each pass as 8 parts, the
+    /// sharded bake's files) and continue from the parts already there, so a bake killed
+    /// midway and run again with --resume loses at most the parts it was baking; the result
+    /// has the bytes of an uninterrupted bake. The folder is removed when the bake is done.
+    #[arg(long, conflicts_with_all = ["shard", "dump_atlas"])]
+    pub resume: bool,
     #[command(flatten)]
     pub shard: shard::ShardArgs,
     #[command(flatten)]

@@ -115,7 +115,7 @@ pub fn resolve(spec: &str, count: Option<u32>, env: &dyn Fn(&str) -> Option<Stri
 }
 
 /// The scene as bakes see it: loaded, its sky replaced by --sky.
-fn prepared(spec: &str, opts: &BakeOptions) -> Result<Scene> {
+pub(crate) fn prepared(spec: &str, opts: &BakeOptions) -> Result<Scene> {
     let mut scene = load(spec)?;
     if let Some(sky) = &opts.sky {
         scene.sky = lumel_scene::parse_sky(sky, opts.sky_intensity).context("--sky")?;
@@ -135,7 +135,7 @@ pub fn cpu_seconds() -> Option<f64> {
 /// What a shard's part records as its settings. Through text, so an f32 is written as its
 /// shortest form (0.03, not 0.029999999329447746), which reads back to the same value and
 /// writes again the same.
-fn settings_json(opts: &BakeOptions) -> Result<serde_json::Value> {
+pub(crate) fn settings_json(opts: &BakeOptions) -> Result<serde_json::Value> {
     Ok(serde_json::from_str(&serde_json::to_string(opts)?)?)
 }
 
