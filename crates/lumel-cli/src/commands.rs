@@ -131,7 +131,7 @@ static LOAD_OPTIONS: std::sync::OnceLock<LoadOptions> = std::sync::OnceLock::new
 
 pub fn set_load_options(allow_dirs: &[PathBuf], max_memory: &str) -> Result<()> {
     let max_memory = lumel_scene::parse_size(max_memory).map_err(|e| anyhow::anyhow!("--max-memory {e}"))?;
-    for d in allow_dirs.iter().filter(|d| !d.is_dir()) {
+    if let Some(d) = allow_dirs.iter().find(|d| !d.is_dir()) {
         bail!("--allow-dir {}: no such folder", d.display());
     }
     let opts = LoadOptions { allow_dirs: allow_dirs.to_vec(), max_memory };
