@@ -13,6 +13,13 @@ impl EnvironmentMap {
     /// `intensity`), laid out as [`EnvironmentMap::direction`] says: the top row looks up (+Y),
     /// the left column towards −X, the centre towards +X.
     pub fn read(path: &Path, intensity: f32) -> Result<EnvironmentMap> {
+        let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        if !matches!(ext.as_deref(), Some("exr" | "hdr")) {
+            return Err(SceneError::invalid(
+                path,
+                "unsupported environment map format (expected .hdr or .exr)",
+            ));
+        }
         let bytes = std::fs::read(path).map_err(|e| SceneError::io(path, e))?;
         let budget = Sandbox::budget_only(DEFAULT_MAX_MEMORY);
         Self::decode(&bytes, path, intensity, &budget).map_err(|m| SceneError::invalid(path, m))
