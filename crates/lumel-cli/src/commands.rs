@@ -346,12 +346,17 @@ pub fn view(a: ViewArgs) -> Result<()> {
     check_ao_strength(a.ao_strength)?;
     let scene = baked(&a.scene, &a.bake)?;
     let (width, height) = parse_size(&a.size)?;
+    if let Some(n) = a.camera.filter(|&n| n >= scene.cameras.len()) {
+        bail!("--camera {n}: the scene has {} camera(s)", scene.cameras.len());
+    }
     let opts = ViewerOptions {
         render: render_options(&scene, a.exposure, false, a.ao_strength)?,
         width,
         height,
         exit_after_frames: a.frames,
         screenshot_on_exit: a.screenshot,
+        overlay: !a.no_overlay,
+        camera: a.camera,
         ..Default::default()
     };
     Ok(lumel_render::run_viewer(scene, opts)?)

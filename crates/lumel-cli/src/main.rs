@@ -227,9 +227,15 @@ pub struct ViewArgs {
     /// Quit by itself after this many frames (scripted runs).
     #[arg(long)]
     pub frames: Option<u32>,
-    /// With --frames: save the last frame here as PNG.
+    /// With --frames: save the last frame here as PNG (rendered without the overlay).
     #[arg(long, requires = "frames")]
     pub screenshot: Option<PathBuf>,
+    /// Start at the scene's camera N (0-based; C cycles them in the viewer).
+    #[arg(long)]
+    pub camera: Option<usize>,
+    /// Hide the on-screen overlay (Tab toggles it).
+    #[arg(long)]
+    pub no_overlay: bool,
     #[command(flatten)]
     pub bake: BakeOptions,
 }

@@ -35,7 +35,7 @@ impl Pass for BillboardPass {
     fn record(&mut self, ctx: &mut PassContext<'_>, encoder: &mut wgpu::CommandEncoder) -> Result<()> {
         let scene = ctx.scene;
         let Some(kit) = &scene.billboard_kit else { return Ok(()) };
-        if scene.billboards.is_empty() {
+        if scene.billboards.is_empty() || !ctx.opts.billboards {
             return Ok(());
         }
         let (device, queue) = (&ctx.gpu.device, &ctx.gpu.queue);

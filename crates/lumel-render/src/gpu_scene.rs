@@ -54,7 +54,7 @@ pub struct MaterialUniform {
     pub base_factor: [f32; 4],
     /// Columns of the 3×3 base UV transform (xyz used).
     pub uv_transform: [[f32; 4]; 3],
-    /// rgb: emitted radiance added on top of the lit colour.
+    /// rgb: emitted radiance added on top of the lit colour; w: the lightmap page (−1 none).
     pub emissive: [f32; 4],
     /// Alpha MASK cutoff; negative disables the test.
     pub alpha_cutoff: f32,
@@ -218,7 +218,8 @@ impl GpuScene {
             let u = MaterialUniform {
                 base_factor: m.base_color.to_array(),
                 uv_transform: uv.map(|c| [c[0], c[1], c[2], 0.0]),
-                emissive: m.emissive.extend(0.0).to_array(),
+                // w: the lightmap page, for the atlas view's false colour.
+                emissive: m.emissive.extend(m.lightmap.map_or(-1.0, |r| r.page as f32)).to_array(),
                 alpha_cutoff: match m.alpha_mode {
                     AlphaMode::Mask(c) => c,
                     _ => -1.0,

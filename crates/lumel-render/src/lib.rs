@@ -10,6 +10,7 @@
 
 pub mod billboard;
 pub mod billboard_pass;
+mod capture;
 pub mod color;
 pub mod compare;
 pub mod context;
@@ -23,6 +24,8 @@ pub mod lightmap_pass;
 pub mod material_pipelines;
 pub mod material_shader;
 pub mod offscreen;
+pub mod orbit_camera;
+pub mod overlay;
 pub mod probe;
 pub mod probe_filter;
 pub mod renderer;
@@ -31,12 +34,13 @@ pub mod texture;
 pub mod tonemap_pass;
 pub mod view;
 pub mod viewer;
+pub mod viewer_panel;
 
 pub use context::Gpu;
 pub use error::{RenderError, Result};
 pub use exposure::auto_exposure;
 pub use frame::{Frame, FrameTargets, OutputTarget, Pass, PassContext, Slot};
 pub use offscreen::{render_offscreen, HdrImage};
-pub use renderer::{RenderOptions, Renderer};
+pub use renderer::{RenderOptions, Renderer, SurfaceView};
 pub use stats::FrameStats;
 pub use viewer::{run_viewer, ViewerOptions};

@@ -28,6 +28,9 @@ struct View {
     // w: time in seconds.
     flags: vec4<f32>,
     lights: array<DynamicLight, 4>,
+    // x: 1 = probe reflections on; y: surface view (0 shaded, 1 page hue, 2 texel density);
+    // z: the density view's reference (texels per metre).
+    modes: vec4<f32>,
 };
 
 // Mirrors LayerUniform in material_shader.rs.
@@ -169,10 +172,42 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     c = c * e / PI;
     //@LIT_LAYERS
     //@REFLECTION
+    // Atlas views: a false colour as the albedo, lit by the lightmap alone.
+    let mode = u32(view.modes.y + 0.5);
+    if mode == 1u {
+        c = page_hue(material.emissive.w) * e / PI;
+    } else if mode == 2u {
+        c = density_heat(texel_density(in.uv1, in.world) / max(view.modes.z, 1e-6)) * e / PI;
+    }
+    let emissive = select(material.emissive.rgb, vec3<f32>(0.0), mode != 0u);
     // Every sample is taken above, in uniform control flow.
     if material.alpha_cutoff >= 0.0 && base.a < material.alpha_cutoff {
         discard;
     }
     let alpha = select(1.0, base.a, material.blend == 1u);
-    return vec4<f32>(c + material.emissive.rgb, alpha);
+    return vec4<f32>(c + emissive, alpha);
+}
+
+fn hue(h: f32) -> vec3<f32> {
+    let k = fract(h + vec3<f32>(0.0, 2.0 / 3.0, 1.0 / 3.0)) * 6.0;
+    return clamp(abs(k - 3.0) - 1.0, vec3<f32>(0.0), vec3<f32>(1.0));
+}
+
+// Page i's hue by the golden ratio, so neighbouring pages differ; grey without a page.
+fn page_hue(page: f32) -> vec3<f32> {
+    return select(vec3<f32>(0.5), hue(fract(page * 0.618034)), page >= 0.0);
+}
+
+// Lightmap texels per metre of surface here.
+fn texel_density(uv1: vec2<f32>, world: vec3<f32>) -> f32 {
+    let texels = uv1 * vec2<f32>(textureDimensions(lightmap_tex));
+    let du = length(dpdx(texels)) + length(dpdy(texels));
+    let dw = length(dpdx(world)) + length(dpdy(world));
+    return du / max(dw, 1e-9);
+}
+
+// log2 of density / reference: −2 (blue) … 0 (green) … +2 (red).
+fn density_heat(ratio: f32) -> vec3<f32> {
+    let x = clamp(log2(max(ratio, 1e-6)) * 0.25 + 0.5, 0.0, 1.0);
+    return hue((1.0 - x) * 2.0 / 3.0);
 }

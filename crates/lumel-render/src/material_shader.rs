@@ -49,7 +49,7 @@ const REFLECTION: &str = "    {
         let env = textureSampleLevel(probe_cube, probe_sampler, r, probe.params.y * probe.position.w).rgb;
         let f0 = clamp(probe.params.x, 0.0, 1.0);
         let f = f0 + (1.0 - f0) * pow(1.0 - clamp(dot(n, v), 0.0, 1.0), 5.0);
-        c = mix(c, env, f);
+        c = mix(c, env, f * view.modes.x);
     }
 ";
 

@@ -33,9 +33,42 @@ pub struct RenderOptions {
     /// Scene time in seconds: poses the scene's moving meshes ([`lumel_scene::Motion`]) and
     /// scrolls animated normal maps.
     pub time: f32,
+    /// `false`: reflective materials show no probe reflection (as with reflectivity 0).
+    pub reflections: bool,
+    /// `false`: the billboard pass draws nothing (probes keep what they captured).
+    pub billboards: bool,
+    /// What the surfaces show: shaded, or a false-colour view of the atlas.
+    pub surface_view: SurfaceView,
+}
+
+/// False-colour views of the lightmap atlas; both keep the lightmap's shading.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SurfaceView {
+    #[default]
+    Shaded,
+    /// Each lightmap page (G.L batch) a distinct hue as the surface colour.
+    Batches,
+    /// Lightmap texels per metre, blue (sparse) to red (dense), relative to `density_ref`.
+    TexelDensity { density_ref: u32 },
+}
+
+impl SurfaceView {
+    fn code(self) -> (f32, f32) {
+        match self {
+            SurfaceView::Shaded => (0.0, 0.0),
+            SurfaceView::Batches => (1.0, 0.0),
+            SurfaceView::TexelDensity { density_ref } => (2.0, density_ref.max(1) as f32),
+        }
+    }
 }
 
 impl RenderOptions {
+    /// The view uniform's `modes`: reflections on, surface view, its parameter.
+    pub fn view_modes(&self) -> [f32; 4] {
+        let (mode, param) = self.surface_view.code();
+        [if self.reflections { 1.0 } else { 0.0 }, mode, param, 0.0]
+    }
+
     /// The view uniform's switches (and the time in w).
     pub fn view_flags(&self) -> [f32; 4] {
         let time = if self.time.is_finite() { self.time } else { 0.0 };
@@ -53,6 +86,9 @@ impl Default for RenderOptions {
             ao_strength: 0.0,
             dynamic_lights: Vec::new(),
             time: 0.0,
+            reflections: true,
+            billboards: true,
+            surface_view: SurfaceView::Shaded,
         }
     }
 }
@@ -225,7 +261,8 @@ impl Renderer {
         }
         let targets = self.targets.as_ref().expect("just created");
         let aspect = width as f32 / height as f32;
-        let view = ViewUniform::new(camera, aspect, opts.view_flags(), &opts.dynamic_lights);
+        let mut view = ViewUniform::new(camera, aspect, opts.view_flags(), &opts.dynamic_lights);
+        view.modes = opts.view_modes();
         self.view.update(&self.gpu.queue, &view);
 
         let gpu = &self.gpu;

@@ -1,13 +1,19 @@
-//! Windowed viewer (winit 0.30): fly camera, lightmap/filter toggles, screenshots, scene time
+//! Windowed viewer (winit 0.30): fly and orbit cameras, the scene's cameras, an egui overlay
+//! with pass toggles and atlas views ([`crate::viewer_panel`]), screenshots, scene time
 //! (moving meshes, animated normal maps; `Space` pauses it).
-//! Uses the same [`Renderer`] and passes as the offscreen path.
+//! Uses the same [`Renderer`] and passes as the offscreen path; screenshots are rendered
+//! offscreen from the same view, so they never show the overlay.
 
 use crate::error::{RenderError, Result};
+use crate::capture::SwapchainCapture;
 use crate::fly_camera::{FlyCamera, MoveInput};
 use crate::frame::OutputTarget;
+use crate::orbit_camera::OrbitCamera;
+use crate::overlay::Overlay;
 use crate::stats::FrameStats;
-use crate::{Gpu, RenderOptions, Renderer};
-use lumel_scene::{LightmapFilter, Scene};
+use crate::viewer_panel::{panel, Controls};
+use crate::{Gpu, RenderOptions, Renderer, SurfaceView};
+use lumel_scene::{Camera, LightmapFilter, Scene};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -28,6 +34,10 @@ pub struct ViewerOptions {
     pub exit_after_frames: Option<u32>,
     /// Save a screenshot here when quitting by `exit_after_frames`.
     pub screenshot_on_exit: Option<PathBuf>,
+    /// Show the egui overlay (`Tab` toggles it).
+    pub overlay: bool,
+    /// Start at this scene camera (else the first, else the default view).
+    pub camera: Option<usize>,
 }
 
 impl Default for ViewerOptions {
@@ -39,6 +49,8 @@ impl Default for ViewerOptions {
             screenshot_dir: PathBuf::from("."),
             exit_after_frames: None,
             screenshot_on_exit: None,
+            overlay: true,
+            camera: None,
         }
     }
 }
@@ -69,6 +81,11 @@ struct State {
     config: wgpu::SurfaceConfiguration,
     renderer: Renderer,
     camera: FlyCamera,
+    orbit: OrbitCamera,
+    overlay: Option<Overlay>,
+    controls: Controls,
+    /// Scene size (bounds diagonal, metres).
+    size_m: f32,
     input: MoveInput,
     dragging: bool,
     cursor: Option<(f64, f64)>,
@@ -77,11 +94,9 @@ struct State {
     frames_since_title: u32,
     frames: u32,
     screenshots: u32,
-    /// Scene time stands still.
-    paused: bool,
     last_stats: FrameStats,
-    /// The filter `F` switches away from: the first page's own.
-    filter: LightmapFilter,
+    /// The last frame's swapchain image, when it was asked for and could be read.
+    captured: Option<image::RgbaImage>,
 }
 
 impl App {
@@ -117,20 +132,33 @@ impl App {
             .get_default_config(&gpu.adapter, size.width.max(1), size.height.max(1))
             .ok_or_else(|| RenderError::Surface("surface unsupported by the adapter".into()))?;
         config.format = format;
+        // Lets scripted runs read back what the window shows.
+        if caps.usages.contains(wgpu::TextureUsages::COPY_SRC) {
+            config.usage |= wgpu::TextureUsages::COPY_SRC;
+        }
         config.present_mode = wgpu::PresentMode::AutoVsync;
         surface.configure(&gpu.device, &config);
         let renderer = Renderer::with_gpu(gpu, &self.scene)?;
         log::info!("viewer: presenting {format:?} via {}", renderer.gpu().adapter_summary());
 
-        let start = self.scene.cameras.first().cloned().unwrap_or_else(|| self.scene.default_camera());
+        let pick = self.opts.camera.unwrap_or(0);
+        let start = self.scene.cameras.get(pick).cloned().unwrap_or_else(|| self.scene.default_camera());
         let size_m = self.scene.bounds().map_or(2.0, |(lo, hi)| (hi - lo).length());
+        let camera = FlyCamera::from_camera(&start, size_m);
+        let overlay = self.opts.overlay.then(|| Overlay::new(&window, &renderer.gpu().device, format));
+        let mut controls = Controls::new(&self.scene, &self.opts.render);
+        controls.camera = pick.min(self.scene.cameras.len().saturating_sub(1));
         let now = Instant::now();
         Ok(State {
             window,
             surface,
             config,
             renderer,
-            camera: FlyCamera::from_camera(&start, size_m),
+            orbit: OrbitCamera::from_fly(&camera, orbit_distance(&self.scene, &camera, size_m)),
+            camera,
+            overlay,
+            controls,
+            size_m,
             input: MoveInput::default(),
             dragging: false,
             cursor: None,
@@ -139,21 +167,31 @@ impl App {
             frames_since_title: 0,
             frames: 0,
             screenshots: 0,
-            paused: false,
             last_stats: FrameStats::default(),
-            filter: self.scene.lightmaps.first().map_or(LightmapFilter::Nearest, |l| l.filter),
+            captured: None,
         })
     }
 }
 
 impl State {
-    /// Draws a frame; `step` fixes the scene-time step (scripted runs), else real time.
-    fn redraw(&mut self, opts: &mut RenderOptions, step: Option<f32>) -> Result<()> {
+    /// Draws a frame; `step` fixes the scene-time step (scripted runs), else real time. With
+    /// `capture`, reads the frame back into `captured` before the overlay is drawn on it.
+    fn redraw(
+        &mut self,
+        opts: &mut RenderOptions,
+        step: Option<f32>,
+        scene_cameras: &[Camera],
+        capture: bool,
+    ) -> Result<()> {
         let now = Instant::now();
         let dt = (now - self.last_frame).as_secs_f32().min(0.1);
         self.last_frame = now;
-        self.camera.update(&self.input, dt);
-        if !self.paused {
+        if self.controls.orbit {
+            self.orbit.update(&self.input, dt);
+        } else {
+            self.camera.update(&self.input, dt);
+        }
+        if !self.controls.paused {
             opts.time += step.unwrap_or(dt);
         }
 
@@ -170,9 +208,34 @@ impl State {
         };
         let view = frame.texture.create_view(&Default::default());
         let output = OutputTarget { view: &view, format: self.config.format };
-        let cam = self.camera.camera();
-        self.last_stats =
-            self.renderer.render_to(&cam, &output, self.config.width, self.config.height, opts)?;
+        let cam = self.view_camera();
+        let (w, h) = (self.config.width, self.config.height);
+        let copy_src = self.config.usage.contains(wgpu::TextureUsages::COPY_SRC);
+        let cap = (capture && copy_src)
+            .then(|| SwapchainCapture::new(&self.renderer.gpu().device, w, h, self.config.format))
+            .flatten();
+        self.last_stats = self.renderer.render_with(&cam, &output, w, h, opts, |encoder| {
+            if let Some(c) = &cap {
+                c.record(encoder, &frame.texture);
+            }
+        })?;
+        if let Some(c) = &cap {
+            self.captured = Some(c.read(self.renderer.gpu())?);
+        }
+        if let Some(overlay) = self.overlay.as_mut() {
+            let (c, stats) = (&mut self.controls, &self.last_stats);
+            let gpu = self.renderer.gpu();
+            let size = [self.config.width, self.config.height];
+            let (orbit, camera) = (c.orbit, c.camera);
+            overlay.draw(&self.window, &gpu.device, &gpu.queue, &view, size, |ui| panel(ui, opts, c, stats));
+            let (new_orbit, new_camera) = (c.orbit, c.camera);
+            if new_orbit != orbit {
+                self.set_orbit(new_orbit);
+            }
+            if new_camera != camera {
+                self.jump_to(new_camera, scene_cameras);
+            }
+        }
         self.window.pre_present_notify();
         self.renderer.gpu().queue.present(frame);
         self.frames += 1;
@@ -181,6 +244,7 @@ impl State {
         let since = now - self.title_at;
         if since >= Duration::from_millis(500) {
             let fps = self.frames_since_title as f64 / since.as_secs_f64();
+            self.controls.fps = fps;
             let s = &self.last_stats;
             let filter = match opts.force_filter {
                 Some(f) => format!("{f:?}"),
@@ -199,8 +263,37 @@ impl State {
         Ok(())
     }
 
+    fn view_camera(&self) -> Camera {
+        if self.controls.orbit {
+            self.orbit.camera()
+        } else {
+            self.camera.camera()
+        }
+    }
+
+    /// Switches between fly and orbit, keeping the view.
+    fn set_orbit(&mut self, orbit: bool) {
+        self.controls.orbit = orbit;
+        if orbit {
+            let d = self.orbit.distance.min(self.size_m).max(self.size_m * 0.05);
+            self.orbit = OrbitCamera::from_fly(&self.camera, d);
+        } else {
+            self.camera = FlyCamera { speed: self.camera.speed, ..FlyCamera::from_camera(&self.orbit.camera(), 1.0) };
+        }
+    }
+
+    /// Moves to scene camera `i`, in the current camera mode.
+    fn jump_to(&mut self, i: usize, cameras: &[Camera]) {
+        let Some(cam) = cameras.get(i) else { return };
+        self.controls.camera = i;
+        self.camera = FlyCamera { speed: self.camera.speed, ..FlyCamera::from_camera(cam, 1.0) };
+        if self.controls.orbit {
+            self.orbit = OrbitCamera::from_fly(&self.camera, self.size_m * 0.3);
+        }
+    }
+
     fn screenshot(&mut self, path: &std::path::Path, opts: &RenderOptions) -> Result<()> {
-        let cam = self.camera.camera();
+        let cam = self.view_camera();
         let (img, _) = self.renderer.render_image(&cam, self.config.width, self.config.height, opts)?;
         img.save(path)?;
         log::info!("viewer: saved {}", path.display());
@@ -226,6 +319,16 @@ impl ApplicationHandler for App {
         let Some(state) = self.state.as_mut() else { return };
         let opts = &mut self.opts.render;
         let mut result = Ok(());
+        if let Some(overlay) = state.overlay.as_mut() {
+            let key_up = matches!(&event, WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Released);
+            // Releases always reach the camera, so no key stays held.
+            if overlay.on_event(&state.window, &event) && !key_up {
+                if matches!(event, WindowEvent::MouseInput { .. }) {
+                    state.dragging = false;
+                }
+                return;
+            }
+        }
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) if size.width > 0 && size.height > 0 => {
@@ -248,21 +351,33 @@ impl ApplicationHandler for App {
                     _ if !down || event.repeat => {}
                     KeyCode::Escape => event_loop.exit(),
                     KeyCode::KeyL => opts.lightmap = !opts.lightmap,
-                    KeyCode::Space => state.paused = !state.paused,
+                    KeyCode::Space => state.controls.paused = !state.controls.paused,
+                    KeyCode::KeyO => state.set_orbit(!state.controls.orbit),
+                    KeyCode::KeyC if !self.scene.cameras.is_empty() => {
+                        let next = (state.controls.camera + 1) % self.scene.cameras.len();
+                        state.jump_to(next, &self.scene.cameras);
+                    }
+                    KeyCode::KeyV => {
+                        let density = SurfaceView::TexelDensity { density_ref: state.controls.density_ref };
+                        opts.surface_view = match opts.surface_view {
+                            SurfaceView::Shaded => SurfaceView::Batches,
+                            SurfaceView::Batches => density,
+                            SurfaceView::TexelDensity { .. } => SurfaceView::Shaded,
+                        };
+                    }
+                    KeyCode::Tab => {
+                        if let Some(o) = state.overlay.as_mut() {
+                            o.visible = !o.visible;
+                        }
+                    }
                     KeyCode::KeyF => {
-                        let current = opts.force_filter.unwrap_or(state.filter);
+                        let current = opts.force_filter.unwrap_or(state.controls.page_filter);
                         opts.force_filter = Some(match current {
                             LightmapFilter::Nearest => LightmapFilter::Bilinear,
                             LightmapFilter::Bilinear => LightmapFilter::Nearest,
                         });
                     }
-                    KeyCode::KeyP => {
-                        state.screenshots += 1;
-                        let name =
-                            format!("lumel-{}-{:03}.png", sanitize(&self.scene.name), state.screenshots);
-                        let path = self.opts.screenshot_dir.join(name);
-                        result = state.screenshot(&path, opts);
-                    }
+                    KeyCode::KeyP => state.controls.screenshot = true,
                     _ => {}
                 }
             }
@@ -273,20 +388,45 @@ impl ApplicationHandler for App {
             }
             WindowEvent::CursorMoved { position, .. } => {
                 if let (true, Some((x, y))) = (state.dragging, state.cursor) {
-                    state.camera.look((position.x - x) as f32, (position.y - y) as f32);
+                    let (dx, dy) = ((position.x - x) as f32, (position.y - y) as f32);
+                    if state.controls.orbit {
+                        state.orbit.look(dx, dy);
+                    } else {
+                        state.camera.look(dx, dy);
+                    }
                 }
                 state.cursor = Some((position.x, position.y));
             }
-            WindowEvent::MouseWheel { delta, .. } => state.camera.scroll(match delta {
-                MouseScrollDelta::LineDelta(_, y) => y,
-                MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
-            }),
+            WindowEvent::MouseWheel { delta, .. } => {
+                let steps = match delta {
+                    MouseScrollDelta::LineDelta(_, y) => y,
+                    MouseScrollDelta::PixelDelta(p) => p.y as f32 / 40.0,
+                };
+                if state.controls.orbit {
+                    state.orbit.scroll(steps);
+                } else {
+                    state.camera.scroll(steps);
+                }
+            }
             WindowEvent::RedrawRequested => {
                 let step = self.opts.exit_after_frames.map(|_| 1.0 / 60.0);
-                result = state.redraw(opts, step);
+                let last = self.opts.exit_after_frames.is_some_and(|n| state.frames + 1 >= n);
+                let capture = last && self.opts.screenshot_on_exit.is_some();
+                result = state.redraw(opts, step, &self.scene.cameras, capture);
+                if result.is_ok() && std::mem::take(&mut state.controls.screenshot) {
+                    state.screenshots += 1;
+                    let name = format!("lumel-{}-{:03}.png", sanitize(&self.scene.name), state.screenshots);
+                    result = state.screenshot(&self.opts.screenshot_dir.join(name), opts);
+                }
                 if result.is_ok() && self.opts.exit_after_frames.is_some_and(|n| state.frames >= n) {
                     if let Some(path) = self.opts.screenshot_on_exit.clone() {
-                        result = state.screenshot(&path, opts);
+                        result = match state.captured.take() {
+                            Some(img) => img.save(&path).map_err(RenderError::from),
+                            None => {
+                                log::warn!("viewer: the swapchain cannot be read back; rendering the shot offscreen");
+                                state.screenshot(&path, opts)
+                            }
+                        };
                     }
                     event_loop.exit();
                 }
@@ -309,6 +449,13 @@ impl ApplicationHandler for App {
         // Drop GPU resources before the window and display go away.
         self.state = None;
     }
+}
+
+/// How far ahead of the fly camera the orbit target starts: to the scene's centre along the
+/// view, at least a twentieth of the scene.
+fn orbit_distance(scene: &Scene, fly: &FlyCamera, size_m: f32) -> f32 {
+    let centre = scene.bounds().map_or(fly.position, |(lo, hi)| (lo + hi) * 0.5);
+    (centre - fly.position).dot(fly.forward()).max(size_m * 0.05)
 }
 
 fn sanitize(name: &str) -> String {

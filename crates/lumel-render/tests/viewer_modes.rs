@@ -1,0 +1,122 @@
+//! The viewer's pass toggles and atlas views: reflections or billboards switched off render
+//! as the scene without them; the page view gives each lightmap page its own hue; the
+//! density view is green at the reference density, red above and blue below.
+
+mod common;
+
+use common::*;
+use glam::{Vec2, Vec3};
+use lumel_render::{RenderOptions, Renderer, SurfaceView};
+use lumel_scene::*;
+
+fn render(scene: &Scene, opts: &RenderOptions) -> image::RgbaImage {
+    let mut r = Renderer::new(scene).expect("a GPU adapter (lavapipe)");
+    r.render_image(&framing_camera(), SIZE, SIZE, opts).unwrap().0
+}
+
+/// Largest per-channel difference, in 8-bit steps.
+fn max_diff(a: &image::RgbaImage, b: &image::RgbaImage) -> u8 {
+    a.as_raw().iter().zip(b.as_raw()).map(|(x, y)| x.abs_diff(*y)).max().unwrap_or(0)
+}
+
+/// A white mirror filling the view, a red wall behind the camera that its probe sees.
+fn mirror_scene(reflectivity: f32) -> Scene {
+    let mut s = constant_scene(std::f32::consts::PI);
+    s.materials[0].reflectivity = reflectivity;
+    s.materials[0].roughness = 0.0;
+    s.materials.push(Material { base_color: base_factor(1.0, 0.0, 0.0, 1.0), ..lit_material(0) });
+    let mut wall = quad("wall", 1, -4.0, 4.0, -4.0, 4.0, 3.0);
+    wall.indices = vec![0, 2, 1, 0, 3, 2];
+    wall.normals = vec![Vec3::NEG_Z; 4];
+    s.meshes.push(wall);
+    s.probes.push(Probe {
+        name: "mirror".into(),
+        position: Vec3::new(0.0, 0.0, 1.0),
+        size: 16,
+        exclude: Some("quad".into()),
+        ..Default::default()
+    });
+    s
+}
+
+#[test]
+fn reflections_off_render_as_a_scene_without_reflective_materials() {
+    let reflective = mirror_scene(1.0);
+    let on = render(&reflective, &RenderOptions::default());
+    let off = render(&reflective, &RenderOptions { reflections: false, ..Default::default() });
+    let without = render(&mirror_scene(0.0), &RenderOptions::default());
+    let centre = rgb(&on, SIZE / 2, SIZE / 2);
+    assert!(centre[0] > 150 && centre[1] < 60, "the mirror shows the red wall: {centre:?}");
+    assert!(max_diff(&on, &without) > 100, "the toggle must have something to remove");
+    let d = max_diff(&off, &without);
+    eprintln!("mirror {centre:?}; on vs none {}/255, off vs none {d}/255", max_diff(&on, &without));
+    assert!(d <= 1, "reflections off vs none: {d}/255");
+}
+
+fn with_billboard(on: bool) -> Scene {
+    let mut s = constant_scene(std::f32::consts::PI);
+    s.textures.push(Texture { name: "sheet".into(), width: 1, height: 1, srgb: true, rgba8: vec![0, 0, 255, 255] });
+    if on {
+        s.billboards.push(BillboardSet {
+            name: "one".into(),
+            instances: vec![BillboardInstance {
+                position: Vec3::new(0.0, 0.0, 0.5),
+                size: Vec2::splat(0.8),
+                rotation: 0.0,
+                start: 0.0,
+                light: None,
+            }],
+            ..Default::default()
+        });
+    }
+    s
+}
+
+#[test]
+fn billboards_off_render_as_a_scene_without_billboards() {
+    let scene = with_billboard(true);
+    let on = render(&scene, &RenderOptions::default());
+    let off = render(&scene, &RenderOptions { billboards: false, ..Default::default() });
+    let without = render(&with_billboard(false), &RenderOptions::default());
+    let centre = rgb(&on, SIZE / 2, SIZE / 2);
+    assert!(centre[2] > 150 && centre[0] < 60, "the billboard is drawn: {centre:?}");
+    assert!(max_diff(&on, &without) > 100);
+    let d = max_diff(&off, &without);
+    eprintln!("billboard {centre:?}; on vs none {}/255, off vs none {d}/255", max_diff(&on, &without));
+    assert!(d <= 1, "billboards off vs none: {d}/255");
+}
+
+#[test]
+fn page_view_gives_each_lightmap_page_its_own_hue() {
+    let mut s = constant_scene(std::f32::consts::PI);
+    s.meshes = vec![quad("left", 0, -1.0, 0.0, -1.0, 1.0, 0.0), quad("right", 1, 0.0, 1.0, -1.0, 1.0, 0.0)];
+    s.materials.push(lit_material(1));
+    s.lightmaps.push(s.lightmaps[0].clone());
+    let shaded = render(&s, &RenderOptions::default());
+    let pages = render(&s, &RenderOptions { surface_view: SurfaceView::Batches, ..Default::default() });
+    let (y, l, r) = (SIZE / 2, SIZE / 4, 3 * SIZE / 4);
+    assert_eq!(rgb(&shaded, l, y), rgb(&shaded, r, y), "one white material, one light");
+    let (a, b) = (rgb(&pages, l, y), rgb(&pages, r, y));
+    let spread = |c: [u8; 3]| c.iter().max().unwrap() - c.iter().min().unwrap();
+    assert!(spread(a) > 100 && spread(b) > 100, "saturated hues: {a:?} {b:?}");
+    let d = (0..3).map(|i| a[i].abs_diff(b[i])).max().unwrap();
+    eprintln!("page 0 {a:?}, page 1 {b:?}");
+    assert!(d > 100, "pages 0 and 1 differ: {a:?} {b:?}");
+    // Page 0's hue is red.
+    assert!(a[0] > 200 && a[1] < 40 && a[2] < 40, "{a:?}");
+}
+
+#[test]
+fn density_view_is_green_at_the_reference_red_above_blue_below() {
+    // A 4×4 page over the 2 m quad: 2 texels per metre.
+    let s = constant_scene(std::f32::consts::PI);
+    let at = |density_ref| {
+        let opts = RenderOptions { surface_view: SurfaceView::TexelDensity { density_ref }, ..Default::default() };
+        rgb(&render(&s, &opts), SIZE / 2, SIZE / 2)
+    };
+    let (green, red, blue) = (at(2), at(1), at(8));
+    eprintln!("density = ref {green:?}, 2× {red:?}, ¼ {blue:?}");
+    assert!(green[1] > 200 && green[0] < 40 && green[2] < 40, "at the reference: {green:?}");
+    assert!(red[0] > green[0] + 100 && red[2] < 40, "2× the reference: {red:?}");
+    assert!(blue[2] > 200 && blue[0] < 40 && blue[1] < 40, "a quarter of it: {blue:?}");
+}
