@@ -54,13 +54,14 @@ impl Overlay {
             return;
         }
         let raw = self.input.take_egui_input(window);
-        let out = self.ctx.run_ui(raw, ui);
+        let mut out = self.ctx.run_ui(raw, ui);
+        let mut textures = std::mem::take(&mut out.textures_delta);
         self.input.handle_platform_output(window, out.platform_output);
         let jobs = self.ctx.tessellate(out.shapes, out.pixels_per_point);
         let screen = ScreenDescriptor { size_in_pixels: size, pixels_per_point: out.pixels_per_point };
-        for (id, deltas) in &out.textures_delta.set {
-            for delta in deltas {
-                self.renderer.update_texture(device, queue, *id, delta);
+        for (id, deltas) in textures.set.drain() {
+            for delta in &deltas {
+                self.renderer.update_texture(device, queue, id, delta);
             }
         }
         let mut encoder =
@@ -84,8 +85,8 @@ impl Overlay {
             self.renderer.render(&mut rp, &jobs, &screen);
         }
         queue.submit(extra.into_iter().chain([encoder.finish()]));
-        for id in &out.textures_delta.free {
-            self.renderer.free_texture(id);
+        for id in textures.free.drain() {
+            self.renderer.free_texture(&id);
         }
     }
 }

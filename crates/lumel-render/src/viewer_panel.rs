@@ -20,6 +20,8 @@ pub struct Controls {
     pub scene_lights: Vec<lumel_scene::Light>,
     /// The density view's reference: the scene's mean, texels per metre.
     pub density_ref: u32,
+    /// The exposure the viewer started with; the slider moves in stops about it.
+    pub base_exposure: f32,
 }
 
 impl Controls {
@@ -34,6 +36,7 @@ impl Controls {
             page_filter: scene.lightmaps.first().map_or(LightmapFilter::Nearest, |l| l.filter),
             scene_lights: opts.dynamic_lights.clone(),
             density_ref: mean_texel_density(scene).map_or(1, |d| d.round().max(1.0) as u32),
+            base_exposure: if opts.exposure.is_finite() && opts.exposure > 0.0 { opts.exposure } else { 1.0 },
         }
     }
 }
@@ -82,7 +85,11 @@ pub fn panel(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stat
             opts.force_filter = Some(if nearest { LightmapFilter::Nearest } else { LightmapFilter::Bilinear });
         }
         ui.add(egui::Slider::new(&mut opts.ao_strength, 0.0..=1.0).text("AO strength"));
-        ui.add(egui::Slider::new(&mut opts.exposure, 0.01..=100.0).logarithmic(true).text("Exposure"));
+        // In stops about the start, so the slider's range never clamps the exposure.
+        let mut stops = (opts.exposure / c.base_exposure).log2();
+        if ui.add(egui::Slider::new(&mut stops, -8.0..=8.0).text("Exposure (stops)")).changed() {
+            opts.exposure = c.base_exposure * stops.exp2();
+        }
         ui.checkbox(&mut opts.reflections, "Reflections");
         ui.checkbox(&mut opts.billboards, "Billboards");
         if !c.scene_lights.is_empty() {
