@@ -10,7 +10,10 @@ fn lumel(args: &[&str]) {
 }
 
 fn has_xvfb() -> bool {
-    Command::new("sh").args(["-c", "command -v xvfb-run && command -v Xvfb"]).output().is_ok_and(|o| o.status.success())
+    Command::new("sh")
+        .args(["-c", "command -v xvfb-run && command -v Xvfb"])
+        .output()
+        .is_ok_and(|o| o.status.success())
 }
 
 #[test]

@@ -4,8 +4,8 @@
 //! Uses the same [`Renderer`] and passes as the offscreen path; screenshots are rendered
 //! offscreen from the same view, so they never show the overlay.
 
-use crate::error::{RenderError, Result};
 use crate::capture::SwapchainCapture;
+use crate::error::{RenderError, Result};
 use crate::fly_camera::{FlyCamera, MoveInput};
 use crate::frame::OutputTarget;
 use crate::orbit_camera::OrbitCamera;
@@ -278,7 +278,8 @@ impl State {
             let d = self.orbit.distance.min(self.size_m).max(self.size_m * 0.05);
             self.orbit = OrbitCamera::from_fly(&self.camera, d);
         } else {
-            self.camera = FlyCamera { speed: self.camera.speed, ..FlyCamera::from_camera(&self.orbit.camera(), 1.0) };
+            self.camera =
+                FlyCamera { speed: self.camera.speed, ..FlyCamera::from_camera(&self.orbit.camera(), 1.0) };
         }
     }
 
@@ -423,7 +424,9 @@ impl ApplicationHandler for App {
                         result = match state.captured.take() {
                             Some(img) => img.save(&path).map_err(RenderError::from),
                             None => {
-                                log::warn!("viewer: the swapchain cannot be read back; rendering the shot offscreen");
+                                log::warn!(
+                                    "viewer: the swapchain cannot be read back; rendering the shot offscreen"
+                                );
                                 state.screenshot(&path, opts)
                             }
                         };

@@ -52,7 +52,8 @@ pub fn mean_texel_density(scene: &Scene) -> Option<f32> {
         let (w, h) = (lm.width as f64, lm.height as f64);
         for t in mesh.indices.chunks_exact(3) {
             let [a, b, c] = [t[0], t[1], t[2]].map(|i| i as usize);
-            let (Some(&pa), Some(&pb), Some(&pc)) = (mesh.positions.get(a), mesh.positions.get(b), mesh.positions.get(c))
+            let (Some(&pa), Some(&pb), Some(&pc)) =
+                (mesh.positions.get(a), mesh.positions.get(b), mesh.positions.get(c))
             else {
                 continue;
             };
@@ -67,6 +68,12 @@ pub fn mean_texel_density(scene: &Scene) -> Option<f32> {
 /// Draws the panel; edits `opts` and `c` in place.
 pub fn panel(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats: &FrameStats) {
     egui::Panel::left("lumel").resizable(false).show(ui, |ui| {
+        egui::ScrollArea::vertical().show(ui, |ui| contents(ui, opts, c, stats));
+    });
+}
+
+fn contents(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats: &FrameStats) {
+    {
         ui.heading("lumel");
         ui.label(format!("{:.0} fps", c.fps));
         ui.label(format!("CPU {:.2} ms", stats.cpu_ms));
@@ -82,7 +89,8 @@ pub fn panel(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stat
         ui.checkbox(&mut opts.lightmap, "Lightmap (L)");
         let mut nearest = opts.force_filter.unwrap_or(c.page_filter) == LightmapFilter::Nearest;
         if ui.checkbox(&mut nearest, "Nearest texels (F)").changed() {
-            opts.force_filter = Some(if nearest { LightmapFilter::Nearest } else { LightmapFilter::Bilinear });
+            opts.force_filter =
+                Some(if nearest { LightmapFilter::Nearest } else { LightmapFilter::Bilinear });
         }
         ui.add(egui::Slider::new(&mut opts.ao_strength, 0.0..=1.0).text("AO strength"));
         // In stops about the start, so the slider's range never clamps the exposure.
@@ -135,7 +143,7 @@ pub fn panel(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stat
             c.screenshot = true;
         }
         ui.label("Tab hides this panel");
-    });
+    }
 }
 
 #[cfg(test)]
@@ -146,9 +154,8 @@ mod tests {
     fn mean_density_of_a_lightmapped_quad() {
         // A 2 m × 2 m quad over the whole of a 64×64 page: 32 texels per metre.
         let mut scene = Scene::default();
-        let mut m = lumel_scene::Material::default();
-        m.lightmap = Some(lumel_scene::LightmapRef { page: 0, intensity: 1.0 });
-        scene.materials.push(m);
+        let lightmap = Some(lumel_scene::LightmapRef { page: 0, intensity: 1.0 });
+        scene.materials.push(lumel_scene::Material { lightmap, ..Default::default() });
         scene.lightmaps.push(lumel_scene::Lightmap {
             width: 64,
             height: 64,

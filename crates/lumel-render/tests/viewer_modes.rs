@@ -55,7 +55,13 @@ fn reflections_off_render_as_a_scene_without_reflective_materials() {
 
 fn with_billboard(on: bool) -> Scene {
     let mut s = constant_scene(std::f32::consts::PI);
-    s.textures.push(Texture { name: "sheet".into(), width: 1, height: 1, srgb: true, rgba8: vec![0, 0, 255, 255] });
+    s.textures.push(Texture {
+        name: "sheet".into(),
+        width: 1,
+        height: 1,
+        srgb: true,
+        rgba8: vec![0, 0, 255, 255],
+    });
     if on {
         s.billboards.push(BillboardSet {
             name: "one".into(),
@@ -111,7 +117,8 @@ fn density_view_is_green_at_the_reference_red_above_blue_below() {
     // A 4×4 page over the 2 m quad: 2 texels per metre.
     let s = constant_scene(std::f32::consts::PI);
     let at = |density_ref| {
-        let opts = RenderOptions { surface_view: SurfaceView::TexelDensity { density_ref }, ..Default::default() };
+        let opts =
+            RenderOptions { surface_view: SurfaceView::TexelDensity { density_ref }, ..Default::default() };
         rgb(&render(&s, &opts), SIZE / 2, SIZE / 2)
     };
     let (green, red, blue) = (at(2), at(1), at(8));
