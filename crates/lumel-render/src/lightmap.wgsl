@@ -28,8 +28,8 @@ struct View {
     // w: time in seconds.
     flags: vec4<f32>,
     lights: array<DynamicLight, 4>,
-    // x: 1 = probe reflections on; y: surface view (0 shaded, 1 page hue, 2 texel density);
-    // z: the density view's reference (texels per metre).
+    // x: 1 = reflections on; y: surface view (0 shaded, 1 page hue, 2 texel density);
+    // z: the density view's reference (texels per metre); w: 1 = normal maps on.
     modes: vec4<f32>,
 };
 

@@ -135,7 +135,7 @@ pub fn compile(material: &Material, directional: bool, probe: bool) -> Result<La
 ",
             "    b = cross(ng, t) * select(1.0, -1.0, in.tangent.w < 0.0);
 ",
-            "    nt = select(vec3<f32>(0.0, 0.0, 1.0), normalize(nm), dot(t, t) > 0.0 && dot(nm, nm) > 1e-12);
+            "    nt = select(vec3<f32>(0.0, 0.0, 1.0), normalize(nm), dot(t, t) > 0.0 && dot(nm, nm) > 1e-12 && view.modes.w > 0.5);
 ",
         ));
     }

@@ -37,6 +37,8 @@ pub struct RenderOptions {
     pub reflections: bool,
     /// `false`: the billboard pass draws nothing (probes keep what they captured).
     pub billboards: bool,
+    /// `false`: normal maps are read but not applied (the geometric normal everywhere).
+    pub normal_maps: bool,
     /// What the surfaces show: shaded, or a false-colour view of the atlas.
     pub surface_view: SurfaceView,
 }
@@ -63,10 +65,11 @@ impl SurfaceView {
 }
 
 impl RenderOptions {
-    /// The view uniform's `modes`: reflections on, surface view, its parameter.
+    /// The view uniform's `modes`: reflections on, surface view, its parameter, normal maps on.
     pub fn view_modes(&self) -> [f32; 4] {
         let (mode, param) = self.surface_view.code();
-        [if self.reflections { 1.0 } else { 0.0 }, mode, param, 0.0]
+        let on = |b: bool| if b { 1.0 } else { 0.0 };
+        [on(self.reflections), mode, param, on(self.normal_maps)]
     }
 
     /// The view uniform's switches (and the time in w).
@@ -88,6 +91,7 @@ impl Default for RenderOptions {
             time: 0.0,
             reflections: true,
             billboards: true,
+            normal_maps: true,
             surface_view: SurfaceView::Shaded,
         }
     }

@@ -52,7 +52,7 @@ pub struct ViewUniform {
     pub flags: [f32; 4],
     pub lights: [DynamicLight; MAX_DYNAMIC_LIGHTS],
     /// x: 1 = probe reflections on; y: surface view (0 shaded, 1 lightmap page hue, 2 texel
-    /// density); z: the density view's reference in texels per metre.
+    /// density); z: the density view's reference in texels per metre; w: 1 = normal maps on.
     pub modes: [f32; 4],
 }
 
@@ -66,7 +66,7 @@ impl ViewUniform {
             camera_pos: camera.position.extend(1.0).to_array(),
             flags,
             lights: Default::default(),
-            modes: [1.0, 0.0, 0.0, 0.0],
+            modes: [1.0, 0.0, 0.0, 1.0],
         };
         let mut n = 0;
         for l in lights.iter().filter_map(DynamicLight::new).take(MAX_DYNAMIC_LIGHTS) {

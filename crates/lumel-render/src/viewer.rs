@@ -321,11 +321,21 @@ impl ApplicationHandler for App {
         let opts = &mut self.opts.render;
         let mut result = Ok(());
         if let Some(overlay) = state.overlay.as_mut() {
-            let key_up = matches!(&event, WindowEvent::KeyboardInput { event, .. } if event.state == ElementState::Released);
-            // Releases always reach the camera, so no key stays held.
-            if overlay.on_event(&state.window, &event) && !key_up {
-                if matches!(event, WindowEvent::MouseInput { .. }) {
-                    state.dragging = false;
+            let key = match &event {
+                WindowEvent::KeyboardInput { event, .. } => Some((event.state, event.physical_key)),
+                _ => None,
+            };
+            // Tab is the viewer's (egui would take it to move focus); releases always reach the
+            // camera, so no key stays held.
+            let ours =
+                matches!(key, Some((ElementState::Released, _)) | Some((_, PhysicalKey::Code(KeyCode::Tab))));
+            if overlay.on_event(&state.window, &event) && !ours {
+                match event {
+                    WindowEvent::MouseInput { .. } => state.dragging = false,
+                    WindowEvent::CursorMoved { position, .. } => {
+                        state.cursor = Some((position.x, position.y))
+                    }
+                    _ => {}
                 }
                 return;
             }

@@ -16,7 +16,8 @@ pub struct Controls {
     pub fps: f64,
     /// The first page's own filter, shown when nothing is forced.
     pub page_filter: LightmapFilter,
-    /// The scene's dynamic lights, restored when they are switched back on.
+    /// The lights the dynamic-lights switch turns on: those given, else the scene's punctual
+    /// ones (shaded per fragment on top of the lightmap, which already holds them).
     pub scene_lights: Vec<lumel_scene::Light>,
     /// The density view's reference: the scene's mean, texels per metre.
     pub density_ref: u32,
@@ -34,7 +35,12 @@ impl Controls {
             screenshot: false,
             fps: 0.0,
             page_filter: scene.lightmaps.first().map_or(LightmapFilter::Nearest, |l| l.filter),
-            scene_lights: opts.dynamic_lights.clone(),
+            scene_lights: if opts.dynamic_lights.is_empty() {
+                let punctual = |l: &&lumel_scene::Light| crate::view::DynamicLight::new(l).is_some();
+                scene.lights.iter().filter(punctual).cloned().collect()
+            } else {
+                opts.dynamic_lights.clone()
+            },
             density_ref: mean_texel_density(scene).map_or(1, |d| d.round().max(1.0) as u32),
             base_exposure: if opts.exposure.is_finite() && opts.exposure > 0.0 { opts.exposure } else { 1.0 },
         }
@@ -100,6 +106,7 @@ fn contents(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats
         }
         ui.checkbox(&mut opts.reflections, "Reflections");
         ui.checkbox(&mut opts.billboards, "Billboards");
+        ui.checkbox(&mut opts.normal_maps, "Normal maps");
         if !c.scene_lights.is_empty() {
             let mut on = !opts.dynamic_lights.is_empty();
             if ui.checkbox(&mut on, "Dynamic lights").changed() {

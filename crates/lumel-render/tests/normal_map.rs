@@ -150,3 +150,14 @@ fn an_animated_normal_map_scrolls_its_two_reads_with_time() {
     assert!(diff(got, shade(whiteout(n[1], n[2]))) > 8, "still map at t = 1: {got:?}");
     assert!(diff(got, shade(n[0].normalize())) <= 2, "still map: {got:?}");
 }
+
+#[test]
+fn normal_maps_off_render_as_the_unmapped_plane() {
+    let opts = RenderOptions { dynamic_lights: vec![sun()], ..Default::default() };
+    let off = RenderOptions { normal_maps: false, ..opts.clone() };
+    let (mapped, flat) = (plane(0.0, true), plane(0.0, false));
+    let (on, off, none) = (centre(&mapped, &opts), centre(&mapped, &off), centre(&flat, &opts));
+    eprintln!("normal map on {on:?}, off {off:?}, no map {none:?}");
+    assert!(diff(on, none) > 8, "the map must change the shading: {on:?} vs {none:?}");
+    assert!(diff(off, none) <= 1, "normal maps off {off:?} vs no map {none:?}");
+}
