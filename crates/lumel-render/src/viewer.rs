@@ -1,8 +1,9 @@
 //! Windowed viewer (winit 0.30): fly and orbit cameras, the scene's cameras, an egui overlay
 //! with pass toggles and atlas views ([`crate::viewer_panel`]), screenshots, scene time
 //! (moving meshes, animated normal maps; `Space` pauses it).
-//! Uses the same [`Renderer`] and passes as the offscreen path; screenshots are rendered
-//! offscreen from the same view, so they never show the overlay.
+//! Uses the same [`Renderer`] and passes as the offscreen path. Screenshots never show the
+//! overlay: a scripted run's last frame is read back from the swapchain before the overlay
+//! pass, `P` renders the view offscreen.
 
 use crate::capture::SwapchainCapture;
 use crate::error::{RenderError, Result};
@@ -32,7 +33,8 @@ pub struct ViewerOptions {
     pub screenshot_dir: PathBuf,
     /// Quit by itself after this many frames (smoke tests).
     pub exit_after_frames: Option<u32>,
-    /// Save a screenshot here when quitting by `exit_after_frames`.
+    /// Save the last frame here when quitting by `exit_after_frames` (the swapchain image
+    /// before the overlay; rendered offscreen where the swapchain cannot be read).
     pub screenshot_on_exit: Option<PathBuf>,
     /// Show the egui overlay (`Tab` toggles it).
     pub overlay: bool,
