@@ -142,6 +142,20 @@ pub fn layout(scene: &Scene, opts: &BakeOptions) -> Result<Atlas> {
 
 /// Lays out and bakes a scene with a progress bar.
 pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeReport)> {
+    let b = bake_atlas(scene, opts)?;
+    Ok((b.scene, b.report))
+}
+
+/// A bake with its atlas, for the report.
+pub struct Baked {
+    pub scene: Scene,
+    pub report: BakeReport,
+    pub atlas: Atlas,
+    pub layout_seconds: f64,
+}
+
+/// [`bake_scene`], keeping the atlas and the layout's wall time.
+pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
     let with_sky;
     let scene = match &opts.sky {
         Some(spec) => {
@@ -151,7 +165,9 @@ pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeRepor
         }
         None => scene,
     };
+    let t = std::time::Instant::now();
     let atlas = layout(scene, opts)?;
+    let layout_seconds = t.elapsed().as_secs_f64();
     let progress = BakeProgress::new(opts.quiet);
     let result =
         lumel_bake::bake(&atlas, &opts.bake_settings()?, &|done, total| progress.update(done, total));
@@ -161,7 +177,7 @@ pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeRepor
     report.vertices_out = atlas.vertices_out;
     let mut baked = lumel_bake::baked_scene(&atlas, pages);
     lumel_bake::light_billboards(&mut baked);
-    Ok((baked, report))
+    Ok(Baked { scene: baked, report, atlas, layout_seconds })
 }
 
 fn is_baked(scene: &Scene) -> bool {
@@ -188,23 +204,36 @@ pub fn check_output(path: &Path) -> Result<()> {
 
 pub fn bake(a: BakeArgs) -> Result<()> {
     if a.shard.shard.is_some() {
-        if a.dump_atlas.is_some() {
-            bail!("--dump-atlas goes with lumel merge of the last pass, not with --shard");
+        if a.dump_atlas.is_some() || a.report.is_some() {
+            bail!("--dump-atlas and --report go with lumel merge of the last pass or an unsharded bake, not with --shard");
         }
         return crate::shard::bake(&a.scene, &a.shard, &a.bake, &a.output, a.json);
     }
     check_output(&a.output)?;
-    let scene = load(&a.scene)?;
-    let (baked, report) = bake_scene(&scene, &a.bake)?;
+    let staging = a.report.as_deref().map(crate::report::Staging::create).transpose()?;
+    let mut clock = crate::report::Clock::start();
+    let scene = clock.stage("load", || load(&a.scene))?;
+    let b = bake_atlas(&scene, &a.bake)?;
+    clock.bake(&b);
     if let Some(dir) = &a.dump_atlas {
-        dump_atlas(&baked, dir)?;
+        clock.stage("dump atlas", || dump_atlas(&b.scene, dir))?;
     }
-    gltf_export::write_glb(&baked, &a.output)?;
+    if let Some(s) = &staging {
+        clock.stage("report images", || crate::report::write_images(s, &b))?;
+    }
+    clock.stage("export", || gltf_export::write_glb(&b.scene, &a.output))?;
+    if let Some(s) = staging {
+        crate::report::finish(s, &a, &b, &clock.finish())?;
+    }
+    let report = b.report;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else if !a.bake.quiet {
         eprintln!("{}", summary(&report));
         eprintln!("wrote {}", a.output.display());
+        if let Some(dir) = &a.report {
+            eprintln!("wrote {}", dir.join("index.html").display());
+        }
     }
     Ok(())
 }
@@ -290,7 +319,7 @@ fn check_ao_strength(s: f32) -> Result<()> {
     Ok(())
 }
 
-fn render_options(
+pub(crate) fn render_options(
     scene: &Scene,
     exposure: Option<f32>,
     unlit: bool,
@@ -300,18 +329,18 @@ fn render_options(
     if ao_strength > 0.0 && !scene.lightmaps.iter().any(|l| l.ao.is_some()) {
         eprintln!("warning: --ao-strength: the scene has no baked AO channel (bake with --ao-distance)");
     }
-    Ok(RenderOptions {
-        exposure: exposure.unwrap_or_else(|| lumel_render::auto_exposure(scene)),
-        lightmap: !unlit,
-        ao_strength,
-        // A muted evening sky where nothing is drawn (linear display colour).
-        clear_color: [0.18, 0.26, 0.42, 1.0],
-        ..Default::default()
-    })
+    let exposure = exposure.unwrap_or_else(|| lumel_render::auto_exposure(scene));
+    // Where nothing is drawn: a uniform sky's radiance as exposed (the tone map is about
+    // linear that low), else a muted evening sky (linear display colour).
+    let clear_color = match &scene.sky {
+        Some(lumel_scene::Sky::Uniform(l)) if !unlit => (*l * exposure).min(Vec3::ONE).extend(1.0).to_array(),
+        _ => [0.18, 0.26, 0.42, 1.0],
+    };
+    Ok(RenderOptions { exposure, lightmap: !unlit, ao_strength, clear_color, ..Default::default() })
 }
 
 /// Renders one view and writes it atomically as PNG.
-fn render_to_png(
+pub(crate) fn render_to_png(
     scene: &Scene,
     camera: &Camera,
     size: (u32, u32),
@@ -378,6 +407,10 @@ pub fn demo(a: DemoArgs) -> Result<()> {
     for (t, name) in [(0.0, "demo-reflections.png"), (4.0, "demo-reflections-4s.png")] {
         render_to_png(&baked, fountain, size, &RenderOptions { time: t, ..opts.clone() }, &a.out.join(name))?;
     }
+    if let Some(dir) = &a.gallery {
+        crate::gallery::write(dir, size, &a.bake, &baked)?;
+        println!("wrote the gallery to {}/index.md", dir.display());
+    }
     let text = summary(&report);
     let json = serde_json::json!({ "scene": "builtin:cloister", "report": report, "summary": text });
     atomic::write(&a.out.join("summary.json"), serde_json::to_string_pretty(&json)?.as_bytes())?;
@@ -433,7 +466,7 @@ pub fn info(a: InfoArgs) -> Result<()> {
     Ok(())
 }
 
-fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
+pub(crate) fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {
     let mut png = Vec::new();
     image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).context("PNG encoding")?;
     atomic::write(out, &png).with_context(|| format!("{}: cannot write", out.display()))

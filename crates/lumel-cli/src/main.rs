@@ -4,7 +4,10 @@ mod bench;
 mod bench_billboards;
 mod bench_probes;
 mod commands;
+mod gallery;
 mod progress;
+mod report;
+mod report_images;
 mod shard;
 
 use clap::parser::ValueSource;
@@ -160,6 +163,10 @@ pub struct BakeArgs {
     /// Also write each G.L page as EXR and as a tone-mapped PNG into this folder.
     #[arg(long)]
     pub dump_atlas: Option<PathBuf>,
+    /// Write an HTML bake report into this folder: the pages as baked, their charts, a
+    /// texel-density heat map, stage timings and the settings (see docs/report.md).
+    #[arg(long)]
+    pub report: Option<PathBuf>,
     /// Print the bake report as JSON on stdout.
     #[arg(long)]
     pub json: bool,
@@ -245,6 +252,9 @@ pub struct DemoArgs {
     /// Output folder.
     #[arg(long, default_value = "lumel-demo")]
     pub out: PathBuf,
+    /// Also write the paper's figures here (figures 11–20: see its index.md).
+    #[arg(long)]
+    pub gallery: Option<PathBuf>,
     /// Image size WxH.
     #[arg(long, default_value = "1280x720")]
     pub size: String,
