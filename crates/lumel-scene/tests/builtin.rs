@@ -471,3 +471,14 @@ fn dump_cloister_textures() {
         println!("{}", path.display());
     }
 }
+
+#[test]
+fn normal_mapped_builtin_meshes_have_tangents() {
+    let s = load("cloister");
+    let water = mesh(&s, "water");
+    let t = water.tangents.as_ref().expect("the water is normal-mapped: it needs tangents");
+    assert_eq!(t.len(), water.positions.len());
+    for (t, n) in t.iter().zip(&water.normals) {
+        assert!((t.truncate().length() - 1.0).abs() < 1e-3 && t.truncate().dot(*n).abs() < 1e-3, "{t}");
+    }
+}

@@ -15,6 +15,13 @@ use crate::{Result, Scene, SceneError};
 pub const NAMES: &[&str] = &["cornell", "cornell-points", "cloister", "cloister-night"];
 
 pub fn load(name: &str) -> Result<Scene> {
+    let mut scene = scene(name)?;
+    // As for imported files: normal-mapped meshes get MikkTSpace tangents.
+    crate::tangents::generate_missing(&mut scene);
+    Ok(scene)
+}
+
+fn scene(name: &str) -> Result<Scene> {
     match name {
         "cornell" => Ok(cornell::scene(cornell::DEFAULT_GRID)),
         // The paper's way of lighting it: 4×4 point lights under the opening.
