@@ -109,3 +109,19 @@ f 11 12 13\nf 11 12 14\nf 12 11 15\n";
     assert_eq!(triangles, 7);
     assert!(back.lightmaps.iter().flat_map(|l| l.texels.iter().flatten()).all(|c| c.is_finite()));
 }
+
+#[test]
+fn a_scene_named_without_a_folder_finds_its_pages() {
+    // `lumel info out.glb` run in out.glb's folder: the pages beside it are in the working
+    // folder (this once failed: the empty folder of a bare file name did not resolve).
+    let dir = tempfile::tempdir().unwrap();
+    let run =
+        |args: &[&str]| Command::new(env!("CARGO_BIN_EXE_lumel")).current_dir(dir.path()).args(args).output();
+    let o =
+        run(&["bake", "builtin:cornell", "-o", "out.glb", "-q", "--bounces", "0", "--samples", "1"]).unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = run(&["info", "out.glb", "--json"]).unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let info: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(info["pages"], 4, "{info}");
+}

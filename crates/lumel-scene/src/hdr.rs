@@ -13,6 +13,10 @@ use std::path::Path;
 /// Largest page `read_exr` accepts (16k × 16k).
 const MAX_TEXELS: usize = 1 << 28;
 
+/// EXR files at least this large are decompressed on several threads; smaller ones hold
+/// too few blocks to repay the thread pool's hand-offs.
+const PARALLEL_FROM: usize = 1 << 20;
+
 /// sRGB transfer function, decode direction (IEC 61966-2-1).
 pub fn srgb_to_linear(c: f32) -> f32 {
     if c <= 0.04045 {
@@ -46,6 +50,12 @@ fn check_page(path: &Path, lm: &Lightmap) -> Result<()> {
 
 /// Writes the page as an RGB 32-bit float OpenEXR file (ZIP, lossless), atomically.
 pub fn write_exr(path: &Path, lm: &Lightmap) -> Result<()> {
+    let bytes = encode_exr(path, lm)?;
+    atomic::write(path, &bytes).map_err(|e| SceneError::io(path, e))
+}
+
+/// The bytes [`write_exr`] writes; `path` is for messages.
+pub fn encode_exr(path: &Path, lm: &Lightmap) -> Result<Vec<u8>> {
     use exr::prelude::{Encoding, Image, SpecificChannels, Vec2, WritableImage};
     check_page(path, lm)?;
     let w = lm.width as usize;
@@ -59,7 +69,7 @@ pub fn write_exr(path: &Path, lm: &Lightmap) -> Result<()> {
         .write()
         .to_buffered(&mut bytes)
         .map_err(|e| SceneError::invalid(path, format!("cannot encode EXR: {e}")))?;
-    atomic::write(path, bytes.get_ref()).map_err(|e| SceneError::io(path, e))
+    Ok(bytes.into_inner())
 }
 
 /// Reads the R, G and B channels of the first layer of an OpenEXR file.
@@ -70,7 +80,7 @@ pub fn read_exr(path: &Path) -> Result<Lightmap> {
 }
 
 /// The texel count an EXR file's first layer declares, read from its header alone.
-pub(crate) fn exr_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
+pub fn exr_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
     let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
         .map_err(|e| format!("cannot decode EXR: {e}"))?;
     let h = meta.headers.first().ok_or("cannot decode EXR: it has no layer")?;
@@ -78,9 +88,9 @@ pub(crate) fn exr_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
 }
 
 /// Decodes EXR bytes; the error is a message without the file name.
-pub(crate) fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
+pub fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
     use exr::prelude::{read, ReadChannels, ReadLayers};
-    let image = read()
+    let reader = read()
         .no_deep_data()
         .largest_resolution_level()
         .rgb_channels(
@@ -104,9 +114,10 @@ pub(crate) fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> 
             },
         )
         .first_valid_layer()
-        .all_attributes()
-        .from_buffered(std::io::Cursor::new(bytes))
-        .map_err(|e| format!("cannot decode EXR: {e}"))?;
+        .all_attributes();
+    let reader = if bytes.len() < PARALLEL_FROM { reader.non_parallel() } else { reader };
+    let image =
+        reader.from_buffered(std::io::Cursor::new(bytes)).map_err(|e| format!("cannot decode EXR: {e}"))?;
     let lm = image.layer_data.channel_data.pixels;
     if lm.texels.len() != lm.width as usize * lm.height as usize || lm.texels.is_empty() {
         return Err(format!("EXR page {}x{} is empty or too large", lm.width, lm.height));
@@ -204,6 +215,12 @@ fn rgb8_png(lm: &Lightmap, scale: impl Fn(f32) -> f32) -> Vec<u8> {
 /// Writes a page's directional lightmap ([`Lightmap::direction`]) as an RGBA 32-bit float
 /// OpenEXR file: RGB the unit dominant direction (world space), A the directionality k.
 pub fn write_direction_exr(path: &Path, lm: &Lightmap) -> Result<()> {
+    let bytes = encode_direction_exr(path, lm)?;
+    atomic::write(path, &bytes).map_err(|e| SceneError::io(path, e))
+}
+
+/// The bytes [`write_direction_exr`] writes; `path` is for messages.
+pub fn encode_direction_exr(path: &Path, lm: &Lightmap) -> Result<Vec<u8>> {
     use exr::prelude::{Encoding, Image, SpecificChannels, Vec2, WritableImage};
     let dir = checked_direction(path, lm)?;
     let w = lm.width as usize;
@@ -217,7 +234,7 @@ pub fn write_direction_exr(path: &Path, lm: &Lightmap) -> Result<()> {
         .write()
         .to_buffered(&mut bytes)
         .map_err(|e| SceneError::invalid(path, format!("cannot encode direction EXR: {e}")))?;
-    atomic::write(path, bytes.get_ref()).map_err(|e| SceneError::io(path, e))
+    Ok(bytes.into_inner())
 }
 
 /// The page's direction texels, if it has them and they fit the page.
@@ -235,10 +252,10 @@ fn checked_direction<'a>(path: &Path, lm: &'a Lightmap) -> Result<&'a [[f32; 4]]
 
 /// Decodes a direction EXR (RGBA; A = 1 when absent): (width, height, texels). The error is a
 /// message without the file name.
-pub(crate) fn decode_direction_exr(bytes: &[u8]) -> std::result::Result<(u32, u32, Vec<[f32; 4]>), String> {
+pub fn decode_direction_exr(bytes: &[u8]) -> std::result::Result<(u32, u32, Vec<[f32; 4]>), String> {
     use exr::prelude::{read, ReadChannels, ReadLayers};
     type Page = (usize, usize, Vec<[f32; 4]>);
-    let image = read()
+    let reader = read()
         .no_deep_data()
         .largest_resolution_level()
         .rgba_channels(
@@ -253,9 +270,10 @@ pub(crate) fn decode_direction_exr(bytes: &[u8]) -> std::result::Result<(u32, u3
             },
         )
         .first_valid_layer()
-        .all_attributes()
-        .from_buffered(std::io::Cursor::new(bytes))
-        .map_err(|e| format!("cannot decode EXR: {e}"))?;
+        .all_attributes();
+    let reader = if bytes.len() < PARALLEL_FROM { reader.non_parallel() } else { reader };
+    let image =
+        reader.from_buffered(std::io::Cursor::new(bytes)).map_err(|e| format!("cannot decode EXR: {e}"))?;
     let (w, h, texels) = image.layer_data.channel_data.pixels;
     if texels.is_empty() || texels.len() != w * h {
         return Err(format!("EXR page {w}x{h} is empty or too large"));

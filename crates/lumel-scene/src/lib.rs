@@ -26,7 +26,7 @@ pub use directional::directional_irradiance;
 pub use error::{Result, SceneError};
 pub use layers::*;
 pub use model::*;
-pub use sandbox::{parse_size, LoadOptions, DEFAULT_MAX_MEMORY};
+pub use sandbox::{parse_size, LoadOptions, MemoryFiles, DEFAULT_MAX_MEMORY};
 pub use sky::parse_sky;
 
 use std::path::Path;

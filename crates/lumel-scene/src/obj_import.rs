@@ -4,7 +4,7 @@
 //! left, so `v` is flipped to `1 - v` on the way in.
 
 use crate::gltf_import::geometry::{check_indices, drop_degenerate, finish_normals};
-use crate::sandbox::{LoadOptions, Sandbox};
+use crate::sandbox::{LoadOptions, MemoryFiles, Sandbox};
 use crate::{AlphaMode, Material, Mesh, Result, Scene, SceneError, Texture, TextureRef, UvTransform};
 use glam::{Vec2, Vec3, Vec4};
 use std::cell::RefCell;
@@ -21,10 +21,20 @@ pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
     let bad = |m: String| SceneError::invalid(path, m);
     let text = std::fs::read(path).map_err(|e| bad(format!("cannot read file: {e}")))?;
     let sandbox = Sandbox::new(path, opts).map_err(bad)?;
+    load_bytes(path, &text, &sandbox, path.parent().unwrap_or(Path::new("")))
+}
+
+/// Loads an OBJ from its bytes, its `mtllib` and `map_*` files resolved in `files` rather
+/// than on disk; `name` is for messages.
+pub fn load_from_memory(name: &Path, bytes: &[u8], files: MemoryFiles, max_memory: u64) -> Result<Scene> {
+    load_bytes(name, bytes, &Sandbox::in_memory(files, max_memory), Path::new(""))
+}
+
+fn load_bytes(path: &Path, text: &[u8], sandbox: &Sandbox, dir: &Path) -> Result<Scene> {
+    let bad = |m: String| SceneError::invalid(path, m);
     // Parsed, a line of text becomes at most a few times its size in vertices and indices.
     sandbox.charge((text.len() as u64).saturating_mul(4), "the parsed file").map_err(bad)?;
-    check_finite_lines(path, &text)?;
-    let dir = path.parent().unwrap_or(Path::new(""));
+    check_finite_lines(path, text)?;
 
     // tobj merges libraries; remember which file each material came from and the first failure.
     let libraries: RefCell<Vec<(PathBuf, usize)>> = RefCell::new(Vec::new());
@@ -43,6 +53,9 @@ pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
                 return fail(m, tobj::LoadError::OpenFileFailed);
             }
         };
+        if let Err(m) = check_mtl(&bytes) {
+            return fail(format!("material library \"{uri}\": {m}"), tobj::LoadError::MaterialParseError);
+        }
         match tobj::load_mtl_buf(&mut std::io::Cursor::new(bytes)) {
             Ok((mats, map)) => {
                 libraries.borrow_mut().push((file, mats.len()));
@@ -52,8 +65,8 @@ pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
         }
     };
     let options = tobj::LoadOptions { triangulate: true, single_index: false, ..Default::default() };
-    let (models, materials) = tobj::load_obj_buf(&mut std::io::Cursor::new(&text), &options, loader)
-        .map_err(|e| bad(describe_obj_error(&text, e)))?;
+    let (models, materials) = tobj::load_obj_buf(&mut std::io::Cursor::new(text), &options, loader)
+        .map_err(|e| bad(describe_obj_error(text, e)))?;
     if let Some(m) = mtl_error.into_inner() {
         return Err(bad(m));
     }
@@ -64,7 +77,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
         source: Some(path.to_path_buf()),
         ..Default::default()
     };
-    let mut textures = TextureCache { path, sandbox: &sandbox, files: HashMap::new() };
+    let mut textures = TextureCache { path, sandbox, files: HashMap::new() };
     let mut first = 0;
     for (file, count) in libraries.into_inner() {
         let mtl_dir = file.parent().unwrap_or(Path::new("")).to_path_buf();
@@ -238,6 +251,21 @@ fn convert_material(
         emissive: Vec3::from(m.emissive.unwrap_or([0.0; 3])),
         ..Default::default()
     })
+}
+
+/// Rejects the MTL lines tobj cannot read safely: a colour (`Ka`, `Kd`, `Ks`, `Ke`) with fewer
+/// than three numbers makes it panic.
+fn check_mtl(text: &[u8]) -> std::result::Result<(), String> {
+    for (no, line) in String::from_utf8_lossy(text).lines().enumerate() {
+        let mut words = line.split_whitespace();
+        if let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() {
+            let n = words.count();
+            if n < 3 {
+                return Err(format!("line {}: \"{key}\" has {n} values, expected r g b", no + 1));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Rejects NaN or infinite numbers on `v`, `vt` and `vn` lines, naming the line.

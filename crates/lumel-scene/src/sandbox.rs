@@ -5,6 +5,7 @@
 
 use image::DynamicImage;
 use std::cell::Cell;
+use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
 
 /// The default `--max-memory`: 4 GiB.
@@ -58,9 +59,35 @@ pub(crate) fn bytes_text(b: u64) -> String {
     }
 }
 
+/// Files a scene loaded from memory may name instead of files on disk: relative names
+/// (`textures/brick.png`) and their bytes, all in one virtual folder, the scene's.
+#[derive(Clone, Debug, Default)]
+pub struct MemoryFiles {
+    files: HashMap<PathBuf, Vec<u8>>,
+}
+
+impl MemoryFiles {
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds (or replaces) the file `name`, relative to the virtual folder.
+    pub fn insert(&mut self, name: &str, bytes: Vec<u8>) {
+        self.files.insert(lexical(Path::new(""), Path::new(name)), bytes);
+    }
+}
+
+/// Where a sandbox's files come from.
+enum Files {
+    /// The file system, under these canonical folders.
+    Disk(Vec<PathBuf>),
+    /// A virtual folder: nothing on disk is touched.
+    Memory(MemoryFiles),
+}
+
 /// The folders one load may read from and the memory it has used.
 pub(crate) struct Sandbox {
-    roots: Vec<PathBuf>,
+    files: Files,
     max: u64,
     used: Cell<u64>,
 }
@@ -78,12 +105,26 @@ impl Sandbox {
             let c = std::fs::canonicalize(d).map_err(|e| format!("--allow-dir {}: {e}", d.display()))?;
             roots.push(c);
         }
-        Ok(Sandbox { roots, max: opts.max_memory, used: Cell::new(0) })
+        Ok(Sandbox { files: Files::Disk(roots), max: opts.max_memory, used: Cell::new(0) })
     }
 
     /// A budget with no folders: for decoding bytes the caller read itself.
     pub fn budget_only(max: u64) -> Self {
-        Sandbox { roots: Vec::new(), max, used: Cell::new(0) }
+        Self::in_memory(MemoryFiles::default(), max)
+    }
+
+    /// A sandbox over a virtual folder, for scenes loaded from memory.
+    pub fn in_memory(files: MemoryFiles, max: u64) -> Self {
+        Sandbox { files: Files::Memory(files), max, used: Cell::new(0) }
+    }
+
+    /// Whether `path`, named by the user rather than by a scene file (a manifest's `scene`),
+    /// is a file; the virtual folder's own for a sandbox in memory.
+    pub fn user_file_exists(&self, path: &Path) -> bool {
+        match &self.files {
+            Files::Disk(_) => path.is_file(),
+            Files::Memory(m) => m.files.contains_key(&lexical(Path::new(""), path)),
+        }
     }
 
     /// The real path of `name` (a relative reference, already percent-decoded) seen from
@@ -105,25 +146,41 @@ impl Sandbox {
                 "\"{uri}\" is an absolute path; scene files may only name files relative to the scene"
             ));
         }
-        // Refuse a lexical escape before touching the file system, so nothing outside is probed.
-        let base = std::fs::canonicalize(base).map_err(|e| format!("cannot read \"{uri}\": {e}"))?;
-        let mut lexical = base.clone();
-        for c in p.components() {
-            match c {
-                Component::ParentDir => {
-                    lexical.pop();
+        let leaves =
+            || format!("\"{uri}\" leaves the scene's folder; refused (allow a folder with --allow-dir)");
+        let roots = match &self.files {
+            Files::Disk(roots) => roots,
+            Files::Memory(m) => {
+                // The virtual folder is the root: a `..` above it leaves it.
+                let depth = |p: &Path| p.components().filter(|c| matches!(c, Component::Normal(_))).count();
+                let mut level = depth(base) as isize;
+                for c in p.components() {
+                    match c {
+                        Component::ParentDir => level -= 1,
+                        Component::Normal(_) => level += 1,
+                        _ => {}
+                    }
+                    if level < 0 {
+                        return Err(leaves());
+                    }
                 }
-                Component::Normal(n) => lexical.push(n),
-                _ => {}
+                let key = lexical(base, p);
+                return match m.files.contains_key(&key) {
+                    true => Ok(key),
+                    false => Err(format!("cannot read \"{uri}\": no such file")),
+                };
             }
-        }
-        if !self.inside(&lexical) {
-            return Err(format!(
-                "\"{uri}\" leaves the scene's folder; refused (allow a folder with --allow-dir)"
-            ));
+        };
+        // Refuse a lexical escape before touching the file system, so nothing outside is probed.
+        // An empty base (a scene named without a folder) is the working folder.
+        let base = if base.as_os_str().is_empty() { Path::new(".") } else { base };
+        let base = std::fs::canonicalize(base).map_err(|e| format!("cannot read \"{uri}\": {e}"))?;
+        let lexical = lexical(&base, p);
+        if !inside(roots, &lexical) {
+            return Err(leaves());
         }
         let real = std::fs::canonicalize(&lexical).map_err(|e| format!("cannot read \"{uri}\": {e}"))?;
-        if !self.inside(&real) {
+        if !inside(roots, &real) {
             return Err(format!(
                 "\"{uri}\" leads out of the scene's folder through a symbolic link; refused (allow a folder with --allow-dir)"
             ));
@@ -134,10 +191,6 @@ impl Sandbox {
         Ok(real)
     }
 
-    fn inside(&self, p: &Path) -> bool {
-        self.roots.iter().any(|r| p.starts_with(r))
-    }
-
     /// Reads the file a reference names, charging its size to the budget first.
     pub fn read(&self, base: &Path, uri: &str, name: &str) -> Result<Vec<u8>, String> {
         let real = self.resolve(base, uri, name)?;
@@ -146,9 +199,21 @@ impl Sandbox {
 
     /// Reads a file [`Sandbox::resolve`] returned, charging its size first.
     pub fn read_resolved(&self, real: &Path, uri: &str) -> Result<Vec<u8>, String> {
-        let len = std::fs::metadata(real).map_err(|e| format!("cannot read \"{uri}\": {e}"))?.len();
+        let memory = match &self.files {
+            Files::Disk(_) => None,
+            Files::Memory(m) => {
+                Some(m.files.get(real).ok_or_else(|| format!("cannot read \"{uri}\": no such file"))?)
+            }
+        };
+        let len = match memory {
+            Some(bytes) => bytes.len() as u64,
+            None => std::fs::metadata(real).map_err(|e| format!("cannot read \"{uri}\": {e}"))?.len(),
+        };
         self.charge(len, &format!("\"{uri}\" ({})", bytes_text(len)))?;
-        std::fs::read(real).map_err(|e| format!("cannot read \"{uri}\": {e}"))
+        match memory {
+            Some(bytes) => Ok(bytes.clone()),
+            None => std::fs::read(real).map_err(|e| format!("cannot read \"{uri}\": {e}")),
+        }
     }
 
     /// Counts `bytes` against the budget; fails, naming `what`, when they do not fit.
@@ -191,6 +256,31 @@ impl Sandbox {
         r.limits(limits);
         r.decode().map_err(|e| format!("cannot decode: {e}"))
     }
+}
+
+/// Decodes a texture (PNG, JPEG, Radiance HDR: the format from its first bytes) as every
+/// scene loader does, holding no more than `max_memory` bytes for it.
+pub fn decode_image(bytes: &[u8], max_memory: u64) -> Result<DynamicImage, String> {
+    Sandbox::budget_only(max_memory).decode_image(bytes)
+}
+
+/// `base` joined with `p`, `..` and `.` folded away without touching the file system.
+fn lexical(base: &Path, p: &Path) -> PathBuf {
+    let mut out = base.to_path_buf();
+    for c in p.components() {
+        match c {
+            Component::ParentDir => {
+                out.pop();
+            }
+            Component::Normal(n) => out.push(n),
+            _ => {}
+        }
+    }
+    out
+}
+
+fn inside(roots: &[PathBuf], p: &Path) -> bool {
+    roots.iter().any(|r| p.starts_with(r))
 }
 
 /// The scheme of an absolute URI (`http` of `http://…`); none for a relative reference.

@@ -25,6 +25,17 @@ impl EnvironmentMap {
         Self::decode(&bytes, path, intensity, &budget).map_err(|m| SceneError::invalid(path, m))
     }
 
+    /// Decodes a map from its bytes (the format from `name`'s extension), holding no more than
+    /// `max_memory` bytes for it; the error is a message without the file name.
+    pub fn from_memory(
+        bytes: &[u8],
+        name: &Path,
+        intensity: f32,
+        max_memory: u64,
+    ) -> std::result::Result<EnvironmentMap, String> {
+        Self::decode(bytes, name, intensity, &Sandbox::budget_only(max_memory))
+    }
+
     /// Decodes a map's bytes (the format from `name`'s extension), its texels charged to the
     /// sandbox's budget before they are allocated; the error is a message without the file name.
     pub(crate) fn decode(

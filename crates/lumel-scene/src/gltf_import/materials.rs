@@ -217,12 +217,20 @@ impl<'a> MaterialImporter<'a> {
     fn image(&mut self, image: &gltf::Image) -> Result<&image::RgbaImage> {
         let i = image.index();
         if !self.images.contains_key(&i) {
-            let (bytes, what) = match image.source() {
-                gltf::image::Source::View { view, .. } => (
-                    view_bytes(self.buffers, &view).to_vec(),
-                    format!("image {i} (buffer view {})", view.index()),
-                ),
-                gltf::image::Source::Uri { uri, .. } => {
+            // Not `image.source()`: it panics on an image with neither a uri nor a buffer
+            // view, and on a buffer view without a mimeType.
+            let raw = &self.doc.as_json().images[i];
+            let (bytes, what) = match (&raw.buffer_view, &raw.uri) {
+                (Some(v), None) => {
+                    let view = self.doc.views().nth(v.value()).ok_or_else(|| {
+                        self.bad(format!("image {i}: buffer view {} does not exist", v.value()))
+                    })?;
+                    (
+                        view_bytes(self.buffers, &view).to_vec(),
+                        format!("image {i} (buffer view {})", v.value()),
+                    )
+                }
+                (None, Some(uri)) => {
                     let bytes = read_uri(self.path, self.sandbox, self.dir, uri, &format!("image {i}"))?;
                     let what = if uri.starts_with("data:") {
                         format!("image {i} (data URI)")
@@ -231,6 +239,10 @@ impl<'a> MaterialImporter<'a> {
                     };
                     (bytes, what)
                 }
+                (Some(_), Some(_)) => {
+                    return Err(self.bad(format!("image {i} has both a uri and a bufferView")))
+                }
+                (None, None) => return Err(self.bad(format!("image {i} has neither a uri nor a bufferView"))),
             };
             let decoded = self.sandbox.decode_image(&bytes).map_err(|e| self.bad(format!("{what}: {e}")))?;
             self.images.insert(i, decoded.to_rgba8());

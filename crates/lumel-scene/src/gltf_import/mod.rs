@@ -9,7 +9,9 @@ mod lights;
 mod materials;
 mod sky;
 
-use crate::sandbox::{LoadOptions, Sandbox};
+pub(crate) use buffers::percent_decode;
+
+use crate::sandbox::{LoadOptions, MemoryFiles, Sandbox};
 use crate::{Camera, Light, LightKind, Material, Mesh, Result, Scene, SceneError};
 use buffers::Accessors;
 use geometry::{check_finite, check_indices, drop_degenerate, finish_normals, flip_winding, rgba_colors};
@@ -32,6 +34,17 @@ pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
     let bytes =
         std::fs::read(path).map_err(|e| SceneError::invalid(path, format!("cannot read file: {e}")))?;
     let sandbox = Sandbox::new(path, opts).map_err(|m| SceneError::invalid(path, m))?;
+    let dir = path.parent().unwrap_or(Path::new(""));
+    load_bytes(path, &bytes, &sandbox, dir)
+}
+
+/// Loads a `.gltf` or `.glb` from its bytes, its URIs (buffers, images, lumel's EXR pages and
+/// sky) resolved in `files` rather than on disk; `name` is for messages and the format.
+pub fn load_from_memory(name: &Path, bytes: &[u8], files: MemoryFiles, max_memory: u64) -> Result<Scene> {
+    load_bytes(name, bytes, &Sandbox::in_memory(files, max_memory), Path::new(""))
+}
+
+fn load_bytes(path: &Path, bytes: &[u8], sandbox: &Sandbox, dir: &Path) -> Result<Scene> {
     let size = format!("the file ({})", crate::sandbox::bytes_text(bytes.len() as u64));
     sandbox.charge(bytes.len() as u64, &size).map_err(|m| SceneError::invalid(path, m))?;
     let is_glb_name = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
@@ -43,8 +56,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
     let json: serde_json::Value = serde_json::from_slice(json_bytes)
         .map_err(|e| SceneError::invalid(path, format!("malformed JSON: {e}")))?;
     let doc = parse_document(json_bytes).map_err(|m| SceneError::invalid(path, m))?;
-    let dir = path.parent().unwrap_or(Path::new(""));
-    let buffers = buffers::load_buffers(&doc, path, &sandbox, dir, bin)?;
+    let buffers = buffers::load_buffers(&doc, path, sandbox, dir, bin)?;
     buffers::check_views(&doc, path)?;
 
     let mut scene = Scene {
@@ -52,11 +64,11 @@ pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
         source: Some(path.to_path_buf()),
         ..Default::default()
     };
-    let mut mats = materials::MaterialImporter::new(path, &sandbox, dir, &doc, &json, &buffers);
+    let mut mats = materials::MaterialImporter::new(path, sandbox, dir, &doc, &json, &buffers);
     mats.load_all(&mut scene)?;
     let mut walk = Walk {
         path,
-        accessors: Accessors { path, buffers: &buffers, sandbox: &sandbox },
+        accessors: Accessors { path, buffers: &buffers, sandbox },
         json: &json,
         lightmap_on_uv0: &mats.lightmap_on_uv0,
         default_material: None,
@@ -64,7 +76,7 @@ pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
     };
     walk.nodes(&doc, &mut scene)?;
     if let Some(index) = doc.default_scene().or_else(|| doc.scenes().next()).map(|s| s.index()) {
-        scene.sky = sky::scene_sky(&json, index, &sandbox, dir).map_err(|m| SceneError::invalid(path, m))?;
+        scene.sky = sky::scene_sky(&json, index, sandbox, dir).map_err(|m| SceneError::invalid(path, m))?;
         scene.motions =
             crate::gltf_extras::read_motions(&json, index).map_err(|m| SceneError::invalid(path, m))?;
         if let Some(m) = scene.motions.iter().find(|m| !scene.meshes.iter().any(|x| x.name == m.mesh)) {
@@ -93,6 +105,20 @@ fn parse_document(json: &[u8]) -> std::result::Result<gltf::Document, String> {
     use gltf::json::validation::{Error, Validate};
     let root: gltf::json::Root =
         gltf::json::deserialize::from_slice(json).map_err(|e| format!("invalid glTF: {e}"))?;
+    // gltf-json's check of POSITION's bounds indexes the accessor unchecked: out of range, it
+    // panics, so that index is checked first.
+    for (i, mesh) in root.meshes.iter().enumerate() {
+        for (j, prim) in mesh.primitives.iter().enumerate() {
+            let pos = prim.attributes.get(&gltf::json::validation::Checked::Valid(Semantic::Positions));
+            if let Some(a) = pos.filter(|a| a.value() >= root.accessors.len()) {
+                let n = root.accessors.len();
+                return Err(format!(
+                    "invalid glTF: meshes[{i}].primitives[{j}].attributes.POSITION: accessor {} does not exist ({n} accessors)",
+                    a.value()
+                ));
+            }
+        }
+    }
     let mut errors = Vec::new();
     root.validate(&root, gltf::json::Path::new, &mut |path, error| {
         let p = path();

@@ -5,7 +5,7 @@
 
 use crate::builtin::weathering;
 use crate::gltf_layers::MASK_SOURCES;
-use crate::sandbox::{LoadOptions, Sandbox};
+use crate::sandbox::{LoadOptions, MemoryFiles, Sandbox};
 use crate::{
     validate_layers, EnvironmentMap, LayerMask, LayerOp, LayerStage, Light, LightKind, MaskSource,
     MaterialLayer, Probe, Result, Scene, SceneError, Sky, Texture, TextureRef, UvTransform, MAX_LAYERS,
@@ -101,8 +101,23 @@ pub fn read_manifest(path: impl AsRef<Path>) -> Result<Manifest> {
 pub fn read_manifest_with(path: &Path, opts: &LoadOptions) -> Result<Manifest> {
     let text = std::fs::read_to_string(path).map_err(|e| SceneError::io(path, e))?;
     let sandbox = Sandbox::new(path, opts).map_err(|m| SceneError::invalid(path, m))?;
-    let r = Reader { path, text: &text, dir: path.parent().unwrap_or(Path::new("")), sandbox: &sandbox };
-    let raw: RawManifest = toml::from_str(&text).map_err(|e| r.error(e.span(), e.message()))?;
+    read_text(path, &text, &sandbox, path.parent().unwrap_or(Path::new("")))
+}
+
+/// Reads a manifest from its text, its textures, sky and `scene` looked up in `files` rather
+/// than on disk; `name` is for messages.
+pub fn read_manifest_from_memory(
+    name: &Path,
+    text: &str,
+    files: MemoryFiles,
+    max_memory: u64,
+) -> Result<Manifest> {
+    read_text(name, text, &Sandbox::in_memory(files, max_memory), Path::new(""))
+}
+
+fn read_text(path: &Path, text: &str, sandbox: &Sandbox, dir: &Path) -> Result<Manifest> {
+    let r = Reader { path, text, dir, sandbox };
+    let raw: RawManifest = toml::from_str(text).map_err(|e| r.error(e.span(), e.message()))?;
     let mut textures = Loaded::default();
     let scene = r.scene(&raw.scene)?;
     let bake = match &raw.bake {
@@ -121,7 +136,7 @@ pub fn read_manifest_with(path: &Path, opts: &LoadOptions) -> Result<Manifest> {
             return Err(r.error(Some(extra.span()), &msg));
         }
         let layers = m.layers.iter().map(|l| r.layer(l, &mut textures)).collect::<Result<Vec<_>>>()?;
-        let (line, column) = line_column(&text, m.name.span().start);
+        let (line, column) = line_column(text, m.name.span().start);
         let directional_lightmap = m.directional_lightmap;
         let reflectivity = r.unit(&m.reflectivity, "reflectivity")?;
         let roughness = r.unit(&m.roughness, "roughness")?;
@@ -285,7 +300,7 @@ impl Reader<'_> {
         if file.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) {
             return Err(self.at(s, "the scene cannot be another manifest"));
         }
-        if !file.is_file() {
+        if !self.sandbox.user_file_exists(&file) {
             return Err(self.at(s, &format!("scene \"{spec}\": no such file {}", file.display())));
         }
         Ok(file.to_string_lossy().into_owned())

@@ -1,0 +1,69 @@
+//! Inputs the fuzzers (`fuzz/`) found crashing, hanging or exhausting memory, each loaded as
+//! its fuzz target loads it: every one must now fail with a clear message, not a panic.
+//! The inputs are in `tests/fixtures/fuzz/<target>/`.
+
+use lumel_scene::{gltf_import, obj_import, MemoryFiles};
+use std::path::{Path, PathBuf};
+
+/// The fuzz targets' memory budget (`fuzz/src/lib.rs`).
+const MAX_MEMORY: u64 = 64 << 20;
+
+fn fixture(target: &str, name: &str) -> (PathBuf, Vec<u8>) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fuzz").join(target).join(name);
+    let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    (path, bytes)
+}
+
+/// The files the fuzz targets' virtual folder holds (`fuzz/assets/`).
+fn assets() -> MemoryFiles {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../fuzz/assets");
+    let mut files = MemoryFiles::new();
+    for e in std::fs::read_dir(&dir).unwrap().flatten() {
+        files.insert(&e.file_name().to_string_lossy(), std::fs::read(e.path()).unwrap());
+    }
+    files
+}
+
+fn gltf_error(name: &str) -> String {
+    let (path, bytes) = fixture("gltf", name);
+    match gltf_import::load_from_memory(&path, &bytes, assets(), MAX_MEMORY) {
+        Ok(_) => panic!("{name} loaded"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// As the obj target: the OBJ up to the first NUL byte, the rest the library `m.mtl`.
+fn obj_error(name: &str) -> String {
+    let (path, bytes) = fixture("obj", name);
+    let (obj, mtl) = match bytes.iter().position(|&b| b == 0) {
+        Some(i) => (&bytes[..i], &bytes[i + 1..]),
+        None => (&bytes[..], &[][..]),
+    };
+    let mut files = assets();
+    files.insert("m.mtl", mtl.to_vec());
+    match obj_import::load_from_memory(&path, obj, files, MAX_MEMORY) {
+        Ok(_) => panic!("{name} loaded"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn an_image_without_uri_or_buffer_view_is_refused() {
+    let e = gltf_error("image-without-source.gltf");
+    assert!(e.contains("image-without-source.gltf: image 3 has neither a uri nor a bufferView"), "{e}");
+}
+
+#[test]
+fn a_position_accessor_that_does_not_exist_is_refused() {
+    // gltf-json's own check indexed the accessor list with it and panicked.
+    let e = gltf_error("position-accessor-missing.gltf");
+    let want = "meshes[0].primitives[0].attributes.POSITION: accessor 3 does not exist (0 accessors)";
+    assert!(e.contains(want), "{e}");
+}
+
+#[test]
+fn an_mtl_colour_without_three_values_is_refused() {
+    // tobj unwrapped a short `Kd`/`Ka`/`Ks`/`Ke` and panicked.
+    let e = obj_error("kd-without-values.objmtl");
+    assert!(e.contains("kd-without-values.objmtl: material library \"m.mtl\": line 1: \"Kd\" has 0 values"), "{e}");
+}

@@ -1,0 +1,16 @@
+//! The EXR pages a lumel .glb names (`lumel_lightmap_hdr`, `lumel_lightmap_direction`), read
+//! as the importer reads them: the header's texel count against the budget, then the page.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+use lumel_scene::hdr;
+
+fuzz_target!(|data: &[u8]| {
+    let Ok(texels) = hdr::exr_texels(data) else { return };
+    // 16 bytes a texel: the larger of the two pages' costs.
+    if texels.saturating_mul(16) > lumel_fuzz::MAX_MEMORY {
+        return;
+    }
+    let _ = hdr::decode_exr(data);
+    let _ = hdr::decode_direction_exr(data);
+});
