@@ -243,7 +243,7 @@ pub fn bake(a: BakeArgs) -> Result<()> {
     if let Some(s) = &staging {
         clock.stage("report images", || crate::report::write_images(s, &b))?;
     }
-    clock.stage("export", || gltf_export::write_glb(&b.scene, &a.output))?;
+    clock.stage("export", || crate::stall::write_glb(&b.scene, &a.output))?;
     if let Some(s) = staging {
         crate::report::finish(s, &a, &b, &clock.finish())?;
     }

@@ -11,7 +11,6 @@ use crate::shard::{prepared, settings_json};
 use crate::BakeOptions;
 use anyhow::{Context, Result};
 use lumel_bake::shard::{self, BakeId, PartHeader, ShardId};
-use lumel_scene::gltf_export;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -107,7 +106,7 @@ pub fn bake(scene_spec: &str, opts: &BakeOptions, out: &Path, json: bool) -> Res
             report.vertices_out = atlas.vertices_out;
             let mut scene = lumel_bake::baked_scene(&atlas, pages);
             lumel_bake::light_billboards(&mut scene);
-            gltf_export::write_glb(&scene, out)?;
+            crate::stall::write_glb(&scene, out)?;
             std::fs::remove_dir_all(&dir).with_context(|| format!("{}: cannot remove", dir.display()))?;
             report.seconds = start.elapsed().as_secs_f64();
             if json {

@@ -6,7 +6,7 @@ use crate::BakeOptions;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use lumel_bake::shard::{self, BakeId, PartHeader, ShardId};
-use lumel_scene::{gltf_export, Scene};
+use lumel_scene::Scene;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -294,7 +294,7 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     if let Some(dir) = &a.dump_atlas {
         dump_atlas(&baked, dir)?;
     }
-    gltf_export::write_glb(&baked, &a.output)?;
+    crate::stall::write_glb(&baked, &a.output)?;
     report.seconds = start.elapsed().as_secs_f64();
     if a.json {
         let mut v = serde_json::to_value(&report)?;

@@ -17,6 +17,7 @@ pub mod layers;
 pub mod manifest;
 pub mod model;
 pub mod obj_import;
+pub mod output_set;
 pub mod sandbox;
 pub mod sky;
 pub mod tangents;

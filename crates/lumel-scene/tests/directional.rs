@@ -49,10 +49,16 @@ fn direction_pages_round_trip_exactly() {
     let path = dir.path().join("d.glb");
     let s = scene();
     let report = write_glb(&s, &path).unwrap();
-    let exr = dir.path().join("d.lightmap0.dir.exr");
+    // Each EXR is named by its kind and its content's hash.
     let names: Vec<_> = report.files.iter().map(|f| f.file_name().unwrap().to_str().unwrap()).collect();
-    let want = ["d.glb", "d.lightmap0.exr", "d.lightmap1.exr", "d.lightmap0.dir.exr", "d.lightmap1.dir.exr"];
-    assert_eq!(names, want);
+    assert_eq!(names[0], "d.glb");
+    for (f, kind) in
+        report.files[1..].iter().zip(["lightmap0", "lightmap1", "lightmap0.dir", "lightmap1.dir"])
+    {
+        let want = lumel_scene::output_set::sidecar_name("d", kind, &std::fs::read(f).unwrap());
+        assert_eq!(f, &dir.path().join(want));
+    }
+    let exr = report.files[3].clone();
     let back = gltf_import::load(&path).unwrap();
     assert_eq!(back.lightmaps.len(), 2);
     for (m, original) in back.materials.iter().zip(&s.materials) {
@@ -67,7 +73,7 @@ fn direction_pages_round_trip_exactly() {
     let len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
     let json: serde_json::Value = serde_json::from_slice(&glb[20..20 + len]).unwrap();
     let extras = &json["materials"][0]["extras"]["lumel_lightmap_direction"];
-    assert_eq!(extras["uri"], "d.lightmap0.dir.exr");
+    assert_eq!(extras["uri"].as_str().unwrap(), exr.file_name().unwrap().to_str().unwrap());
     assert_eq!(extras["texCoord"], 1);
     let texture = extras["index"].as_u64().unwrap() as usize;
     assert_eq!(json["textures"][texture]["name"], "lightmap0.dir");

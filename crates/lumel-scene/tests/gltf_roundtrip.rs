@@ -150,8 +150,10 @@ fn glb_round_trip_keeps_everything() {
     let path = dir.path().join("room.glb");
     let original = scene();
     let report = write_glb(&original, &path).unwrap();
-    let exr = dir.path().join("room.lightmap0.exr");
-    assert_eq!(report.files, vec![path.clone(), exr.clone()]);
+    // The page's EXR is named by its content.
+    let exr = report.files[1].clone();
+    let name = output_set::sidecar_name("room", "lightmap0", &std::fs::read(&exr).unwrap());
+    assert_eq!(report.files, vec![path.clone(), dir.path().join(name)]);
     let on_disk: u64 = report.files.iter().map(|f| std::fs::metadata(f).unwrap().len()).sum();
     assert_eq!(report.bytes, on_disk);
 
@@ -248,7 +250,9 @@ fn glb_json_declares_moz_lightmap_and_nearest_sampler() {
     let moz = &json["materials"][1]["extensions"]["MOZ_lightmap"];
     assert_eq!(moz["texCoord"], 1);
     assert_eq!(moz["intensity"].as_f64().unwrap() as f32, 100.0, "page max 50 × multiplier 2");
-    assert_eq!(json["materials"][1]["extras"]["lumel_lightmap_hdr"], "room.lightmap0.exr");
+    let hdr = json["materials"][1]["extras"]["lumel_lightmap_hdr"].as_str().unwrap();
+    assert!(hdr.starts_with("room.lightmap0.") && hdr.ends_with(".exr"), "{hdr}");
+    assert!(dir.path().join(hdr).is_file(), "{hdr}");
     assert_eq!(json["materials"][1]["extras"]["lumel_lightmap_filter"], "nearest");
     let tex = moz["index"].as_u64().unwrap() as usize;
     let sampler = json["textures"][tex]["sampler"].as_u64().unwrap() as usize;
@@ -265,11 +269,12 @@ fn without_the_exr_the_png_gives_8_bit_values() {
     let path = dir.path().join("room.glb");
     let mut original = scene();
     original.lightmaps[0].filter = LightmapFilter::Bilinear;
-    write_glb(&original, &path).unwrap();
-    std::fs::remove_file(dir.path().join("room.lightmap0.exr")).unwrap();
+    let report = write_glb(&original, &path).unwrap();
+    std::fs::remove_file(&report.files[1]).unwrap();
     // The extras still name the EXR: deleting it must fail loudly, naming it.
     let err = gltf_import::load(&path).unwrap_err().to_string();
-    assert!(err.contains("room.glb") && err.contains("room.lightmap0.exr"), "{err}");
+    let exr = report.files[1].file_name().unwrap().to_str().unwrap();
+    assert!(err.contains("room.glb") && err.contains(exr), "{err}");
 
     // Strip the HDR pointer from the JSON so the importer falls back to the PNG.
     let glb = std::fs::read(&path).unwrap();
@@ -310,5 +315,5 @@ fn export_rejects_inconsistent_meshes() {
     let err = write_glb(&s, &path).unwrap_err().to_string();
     assert!(err.contains("bad.glb") && err.contains("mesh 1 \"wall\": normals has 2 entries"), "{err}");
     assert!(!path.exists());
-    assert!(!dir.path().join("bad.lightmap0.exr").exists(), "nothing written on failure");
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "nothing written on failure");
 }

@@ -100,7 +100,9 @@ fn the_sky_survives_a_gltf_round_trip() {
         let back = gltf_import::load(&path).unwrap();
         assert_eq!(back.sky, Some(sky.clone()));
         if matches!(sky, Sky::Map(_)) {
-            assert!(report.files.iter().any(|f| f.ends_with("out.sky.exr")), "{:?}", report.files);
+            let sky = report.files.last().unwrap();
+            let name = lumel_scene::output_set::sidecar_name("out", "sky", &std::fs::read(sky).unwrap());
+            assert_eq!(sky, &dir.path().join(name), "{:?}", report.files);
         }
     }
     let path = dir.path().join("none.glb");
@@ -113,8 +115,10 @@ fn a_missing_sky_file_names_the_gltf_and_the_uri() {
     let dir = tempfile::tempdir().unwrap();
     let map = EnvironmentMap { width: 2, height: 1, texels: vec![[1.0; 3]; 2], intensity: 1.0 };
     let path = dir.path().join("out.glb");
-    write_glb(&one_triangle(Some(Sky::Map(map))), &path).unwrap();
-    std::fs::remove_file(dir.path().join("out.sky.exr")).unwrap();
+    let report = write_glb(&one_triangle(Some(Sky::Map(map))), &path).unwrap();
+    let sky = report.files.last().unwrap();
+    std::fs::remove_file(sky).unwrap();
     let e = gltf_import::load(&path).unwrap_err().to_string();
-    assert!(e.contains("out.glb") && e.contains("lumel_sky") && e.contains("out.sky.exr"), "{e}");
+    let name = sky.file_name().unwrap().to_str().unwrap();
+    assert!(e.contains("out.glb") && e.contains("lumel_sky") && e.contains(name), "{e}");
 }

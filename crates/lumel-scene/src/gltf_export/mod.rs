@@ -9,13 +9,16 @@
 //! the material's `extras.lumel_lightmap_direction` = `{uri, index, texCoord: 1}`.
 
 use crate::{
-    atomic, gltf_layers, hdr, AlphaMode, LightKind, Lightmap, LightmapFilter, Result, Scene, SceneError, Sky,
-    TextureRef, UvTransform,
+    gltf_layers, hdr, output_set, AlphaMode, LightKind, Lightmap, LightmapFilter, Result, Scene, SceneError,
+    Sky, TextureRef, UvTransform,
 };
 use glam::{Mat3, Quat, Vec2, Vec3};
 use image::{ExtendedColorType, ImageEncoder};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
+use validate::validate;
+
+mod validate;
 
 const ARRAY_BUFFER: u32 = 34962;
 const ELEMENT_ARRAY_BUFFER: u32 = 34963;
@@ -36,10 +39,20 @@ pub struct ExportReport {
     pub files: Vec<PathBuf>,
 }
 
-/// Writes `scene` as one .glb plus one `<stem>.lightmap<i>.exr` per lightmap page beside it (a
-/// `<stem>.lightmap<i>.dir.exr` for a page with a directional lightmap, and `<stem>.sky.exr` for
-/// an environment-map sky). The EXR files are written before the .glb, so a .glb on disk never names missing pages.
+/// Writes `scene` as one .glb plus one `<stem>.lightmap<i>.<hash>.exr` per lightmap page beside
+/// it (a `<stem>.lightmap<i>.dir.<hash>.exr` for a page with a directional lightmap, and
+/// `<stem>.sky.<hash>.exr` for an environment-map sky; `<hash>` is the file's content hash), as
+/// one set ([`output_set`]): an interrupted export leaves the previous set or the new one, whole.
 pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
+    write_glb_observed(scene, path, &mut |_| {})
+}
+
+/// [`write_glb`], calling `observe` at each stage of writing the set.
+pub fn write_glb_observed(
+    scene: &Scene,
+    path: &Path,
+    observe: &mut dyn FnMut(output_set::Stage),
+) -> Result<ExportReport> {
     validate(scene, path)?;
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
     let dir = path.parent().unwrap_or(Path::new(""));
@@ -60,6 +73,8 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
     let mut page_direction = Vec::new();
     let mut direction_files = Vec::new();
     let mut exr_files = Vec::new();
+    // (name, bytes) of every sidecar, written with the .glb as one set.
+    let mut sidecars: Vec<(String, Vec<u8>)> = Vec::new();
     for (i, lm) in scene.lightmaps.iter().enumerate() {
         let (png, intensity) = hdr::encode_lightmap_png(lm);
         let f = if lm.filter == LightmapFilter::Nearest { NEAREST } else { LINEAR };
@@ -78,9 +93,10 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         };
         page_ao.push(ao);
         page_intensity.push(intensity);
-        let name = format!("{stem}.lightmap{i}.exr");
-        hdr::write_exr(&dir.join(&name), lm)?;
-        exr_files.push(name);
+        let exr = hdr::encode_exr(path, lm)?;
+        let name = output_set::sidecar_name(&stem, &format!("lightmap{i}"), &exr);
+        exr_files.push(name.clone());
+        sidecars.push((name, exr));
         // The directional lightmap: exact RGBA EXR beside the .glb, RGBA8 PNG inside it.
         let direction = match hdr::direction_rgba8(lm) {
             Some(rgba) => {
@@ -88,9 +104,10 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
                     SceneError::invalid(path, format!("lightmap {i} direction: cannot encode PNG: {e}"))
                 })?;
                 let texture = b.push_texture(&png, &format!("lightmap{i}.dir"), sampler);
-                let name = format!("{stem}.lightmap{i}.dir.exr");
-                hdr::write_direction_exr(&dir.join(&name), lm)?;
+                let exr = hdr::encode_direction_exr(path, lm)?;
+                let name = output_set::sidecar_name(&stem, &format!("lightmap{i}.dir"), &exr);
                 direction_files.push(name.clone());
+                sidecars.push((name.clone(), exr));
                 Some(json!({ "uri": uri_encode(&name), "index": texture, "texCoord": 1 }))
             }
             None => None,
@@ -277,17 +294,18 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         None => {}
         Some(Sky::Uniform(l)) => gltf_scene["extras"] = json!({ "lumel_sky": { "color": l.to_array() } }),
         Some(Sky::Map(map)) => {
-            let name = format!("{stem}.sky.exr");
             let page = Lightmap {
                 width: map.width,
                 height: map.height,
                 texels: map.texels.clone(),
                 ..Lightmap::new(1, 1, LightmapFilter::Bilinear)
             };
-            hdr::write_exr(&dir.join(&name), &page)?;
+            let exr = hdr::encode_exr(path, &page)?;
+            let name = output_set::sidecar_name(&stem, "sky", &exr);
             gltf_scene["extras"] =
                 json!({ "lumel_sky": { "uri": uri_encode(&name), "intensity": map.intensity } });
-            exr_files.push(name);
+            exr_files.push(name.clone());
+            sidecars.push((name, exr));
         }
     }
     for (key, value) in [
@@ -339,14 +357,9 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
             format!("{} bytes exceed the 4 GiB a GLB can hold", glb.len()),
         ));
     }
-    atomic::write(path, &glb).map_err(|e| SceneError::io(path, e))?;
-    let mut files = vec![path.to_path_buf()];
-    let mut bytes = glb.len() as u64;
-    for name in &exr_files {
-        let f = dir.join(name);
-        bytes += std::fs::metadata(&f).map(|m| m.len()).unwrap_or(0);
-        files.push(f);
-    }
+    output_set::write(path, &glb, &sidecars, observe).map_err(|e| SceneError::io(path, e))?;
+    let files = std::iter::once(path.to_path_buf()).chain(exr_files.iter().map(|n| dir.join(n))).collect();
+    let bytes = glb.len() as u64 + sidecars.iter().map(|(_, b)| b.len() as u64).sum::<u64>();
     Ok(ExportReport { bytes, files })
 }
 
@@ -469,104 +482,6 @@ fn assemble_glb(root: &Value, bin: &[u8]) -> Vec<u8> {
         out.extend_from_slice(&bin);
     }
     out
-}
-
-/// Rejects scenes the glTF file could not represent faithfully, before anything is written.
-fn validate(scene: &Scene, path: &Path) -> Result<()> {
-    let bad = |m: String| Err(SceneError::invalid(path, m));
-    for (i, m) in scene.meshes.iter().enumerate() {
-        let what = format!("mesh {i} \"{}\"", m.name);
-        let n = m.positions.len();
-        if n == 0 || m.indices.is_empty() {
-            return bad(format!("{what} is empty"));
-        }
-        for (attr, len) in [
-            ("normals", m.normals.len()),
-            ("uv0", m.uv0.len()),
-            ("uv1", m.uv1.as_ref().map_or(n, Vec::len)),
-            ("colors", m.colors.as_ref().map_or(n, Vec::len)),
-            ("tangents", m.tangents.as_ref().map_or(n, Vec::len)),
-        ] {
-            if len != n {
-                return bad(format!("{what}: {attr} has {len} entries but positions has {n}"));
-            }
-        }
-        if let Some(&ix) = m.indices.iter().find(|&&ix| ix as usize >= n) {
-            return bad(format!("{what}: index {ix} is out of range of {n} vertices"));
-        }
-        if !m.indices.len().is_multiple_of(3) {
-            return bad(format!("{what}: index count {} is not a multiple of 3", m.indices.len()));
-        }
-        if m.material >= scene.materials.len() {
-            return bad(format!(
-                "{what}: material {} is out of range of {}",
-                m.material,
-                scene.materials.len()
-            ));
-        }
-        if scene.materials[m.material].lightmap.is_some() && m.uv1.is_none() {
-            let m = m.material;
-            return bad(format!("{what}: material {m} has a lightmap but the mesh has no uv1"));
-        }
-        if !m.positions.iter().all(|p| p.is_finite()) {
-            return bad(format!("{what} has a non-finite position"));
-        }
-        let unit = |t: &glam::Vec4| t.is_finite() && t.truncate().is_normalized() && t.w.abs() == 1.0;
-        if m.tangents.as_ref().is_some_and(|t| !t.iter().all(unit)) {
-            return bad(format!("{what} has a tangent that is not unit length with w = ±1"));
-        }
-        if m.colors.as_ref().is_some_and(|c| !c.iter().all(|v| v.is_finite())) {
-            return bad(format!("{what} has a non-finite vertex colour"));
-        }
-    }
-    for (i, m) in scene.materials.iter().enumerate() {
-        for t in [&m.base_color_texture, &m.normal_texture, &m.emissive_texture].into_iter().flatten() {
-            if t.texture >= scene.textures.len() {
-                return bad(format!("material {i} \"{}\": texture {} is out of range", m.name, t.texture));
-            }
-        }
-        if let Err(e) = m.validate_layers(scene.textures.len()) {
-            return bad(format!("material {i} \"{}\" layers: {e}", m.name));
-        }
-        if let Some(lr) = m.lightmap.filter(|lr| lr.page >= scene.lightmaps.len()) {
-            return bad(format!("material {i} \"{}\": lightmap page {} is out of range", m.name, lr.page));
-        }
-    }
-    for (i, t) in scene.textures.iter().enumerate() {
-        if t.width == 0 || t.height == 0 || t.rgba8.len() != t.width as usize * t.height as usize * 4 {
-            return bad(format!(
-                "texture {i} \"{}\" is {}x{} but holds {} bytes",
-                t.name,
-                t.width,
-                t.height,
-                t.rgba8.len()
-            ));
-        }
-    }
-    for (i, lm) in scene.lightmaps.iter().enumerate() {
-        if lm.width == 0 || lm.height == 0 || lm.texels.len() != lm.width as usize * lm.height as usize {
-            return bad(format!(
-                "lightmap {i} is {}x{} but holds {} texels",
-                lm.width,
-                lm.height,
-                lm.texels.len()
-            ));
-        }
-        match &lm.direction {
-            Some(d) if d.len() != lm.texels.len() => {
-                return bad(format!(
-                    "lightmap {i}: direction page holds {} texels, not {}",
-                    d.len(),
-                    lm.texels.len()
-                ))
-            }
-            Some(d) if !d.iter().flatten().all(|c| c.is_finite()) => {
-                return bad(format!("lightmap {i}: direction page has a non-finite texel"))
-            }
-            _ => {}
-        }
-    }
-    Ok(())
 }
 
 /// An area light as a node whose extras describe it (glTF has no area lights): emits along

@@ -1,0 +1,204 @@
+//! A .glb and the sidecar files it names (EXR pages, the sky map), written as one set: a run
+//! killed at any point leaves either the previous set or the new one, whole.
+//!
+//! Why this order: the .glb's rename is the only commit point. Sidecars are named by their
+//! content (`out.lightmap0.<hash>.exr`), so writing the new ones never touches a file the
+//! previous .glb names; they are written under hidden temporary names, synced, then renamed
+//! in, and only then is the new .glb renamed over the old. Before that rename the old .glb
+//! and its files are untouched; after it, the new .glb names only files already in place.
+//! The previous set's sidecars are removed last; a run killed before that leaves them as
+//! unreferenced leftovers, which the next export to the same .glb removes, as it does
+//! hidden temporary files of killed runs. Exports into one folder hold an advisory lock on
+//! it (Unix), so the sweep never removes another export's files in flight.
+
+use crate::atomic;
+use sha2::{Digest, Sha256};
+use std::collections::HashSet;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// Where an export is, for tests that interrupt it ([`crate::gltf_export::write_glb_observed`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Every file of the new set is written under its hidden temporary name.
+    Written,
+    /// The sidecars have their final names; the .glb is still the previous one (if any).
+    Renamed,
+    /// The new .glb is in place; the previous set's sidecars are not yet removed.
+    Committed,
+}
+
+/// Hex digits of the content hash in a sidecar's name.
+const HASH_DIGITS: usize = 16;
+
+/// `<stem>.<kind>.<hash>.exr`: the name of a sidecar of `<stem>.glb` with these bytes.
+pub fn sidecar_name(stem: &str, kind: &str, bytes: &[u8]) -> String {
+    let digest = Sha256::digest(bytes);
+    let hash: String = digest.iter().take(HASH_DIGITS / 2).map(|b| format!("{b:02x}")).collect();
+    format!("{stem}.{kind}.{hash}.exr")
+}
+
+/// Whether `name` is a sidecar name [`sidecar_name`] gives for `stem` (kinds `lightmapN`,
+/// `lightmapN.dir`, `sky`).
+fn is_sidecar(stem: &str, name: &str) -> bool {
+    let Some(rest) = name.strip_prefix(stem).and_then(|r| r.strip_prefix('.')) else {
+        return false;
+    };
+    let Some((kind, hash)) = rest.strip_suffix(".exr").and_then(|r| r.rsplit_once('.')) else {
+        return false;
+    };
+    let hex = hash.len() == HASH_DIGITS && hash.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'));
+    let page = |k: &str| {
+        k.strip_prefix("lightmap").is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+    };
+    hex && (kind == "sky" || page(kind) || kind.strip_suffix(".dir").is_some_and(page))
+}
+
+/// Writes `glb` to `path` and `sidecars` (names, bytes) beside it as one set; `observe` is
+/// called at each [`Stage`].
+pub fn write(
+    path: &Path,
+    glb: &[u8],
+    sidecars: &[(String, Vec<u8>)],
+    observe: &mut dyn FnMut(Stage),
+) -> std::io::Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let glb_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
+    let _lock = lock(dir)?;
+    sweep_temporaries(dir, &stem, &glb_name);
+    let previous = previous_sidecars(path, &stem);
+
+    let mut temps: Vec<(PathBuf, PathBuf)> = Vec::new();
+    let result = (|| {
+        for (name, bytes) in sidecars {
+            let target = dir.join(name);
+            temps.push((atomic::write_temp(&target, |f| f.write_all(bytes))?, target));
+        }
+        let glb_temp = atomic::write_temp(path, |f| f.write_all(glb))?;
+        temps.push((glb_temp, path.to_path_buf()));
+        observe(Stage::Written);
+        let (glb_temp, _) = temps.pop().expect("the .glb was pushed last");
+        for (temp, target) in temps.drain(..) {
+            std::fs::rename(&temp, &target)?;
+        }
+        temps.push((glb_temp, path.to_path_buf()));
+        sync_dir(dir)?;
+        observe(Stage::Renamed);
+        let (glb_temp, _) = temps.pop().expect("the .glb's temporary file");
+        std::fs::rename(&glb_temp, path)?;
+        sync_dir(dir)
+    })();
+    if let Err(e) = result {
+        for (temp, _) in temps {
+            let _ = std::fs::remove_file(temp);
+        }
+        return Err(e);
+    }
+    observe(Stage::Committed);
+
+    let keep: HashSet<&str> = sidecars.iter().map(|(n, _)| n.as_str()).collect();
+    let mut stale: Vec<String> = previous.into_iter().filter(|n| !keep.contains(n.as_str())).collect();
+    if let Ok(entries) = std::fs::read_dir(dir) {
+        for e in entries.flatten() {
+            let name = e.file_name().to_string_lossy().into_owned();
+            if is_sidecar(&stem, &name) && !keep.contains(name.as_str()) && !stale.contains(&name) {
+                stale.push(name);
+            }
+        }
+    }
+    for name in stale {
+        let _ = std::fs::remove_file(dir.join(name));
+    }
+    Ok(())
+}
+
+/// Removes hidden temporary files a killed export of this .glb left: only an export holding
+/// the folder's lock writes them, and this one holds it.
+fn sweep_temporaries(dir: &Path, stem: &str, glb_name: &str) {
+    let Ok(entries) = std::fs::read_dir(dir) else { return };
+    for e in entries.flatten() {
+        let name = e.file_name().to_string_lossy().into_owned();
+        let ours = atomic::temp_target(&name).is_some_and(|t| t == glb_name || is_sidecar(stem, t));
+        if ours {
+            let _ = std::fs::remove_file(e.path());
+        }
+    }
+}
+
+/// The sidecars beside it that the .glb now at `path` names (its EXR pages and sky), if it is
+/// one lumel wrote: names in the same folder that start with `<stem>.` and end in `.exr`.
+fn previous_sidecars(path: &Path, stem: &str) -> Vec<String> {
+    let Ok(bytes) = std::fs::read(path) else { return Vec::new() };
+    let Some(json) = glb_json(&bytes) else { return Vec::new() };
+    let mut uris: Vec<&str> = Vec::new();
+    for m in json["materials"].as_array().into_iter().flatten() {
+        uris.extend(m["extras"]["lumel_lightmap_hdr"].as_str());
+        uris.extend(m["extras"]["lumel_lightmap_direction"]["uri"].as_str());
+    }
+    for s in json["scenes"].as_array().into_iter().flatten() {
+        uris.extend(s["extras"]["lumel_sky"]["uri"].as_str());
+    }
+    let prefix = format!("{stem}.");
+    let mut names: Vec<String> = uris
+        .into_iter()
+        .map(crate::gltf_import::percent_decode)
+        .filter(|n| n.starts_with(&prefix) && n.ends_with(".exr") && !n.contains(['/', '\\']))
+        .collect();
+    names.sort();
+    names.dedup();
+    names
+}
+
+/// The JSON chunk of a GLB.
+fn glb_json(b: &[u8]) -> Option<serde_json::Value> {
+    if b.len() < 20 || &b[0..4] != b"glTF" || &b[16..20] != b"JSON" {
+        return None;
+    }
+    let len = u32::from_le_bytes(b[12..16].try_into().ok()?) as usize;
+    serde_json::from_slice(b.get(20..20usize.checked_add(len)?)?).ok()
+}
+
+/// Holds an exclusive advisory lock on the folder while the guard lives (Unix; elsewhere
+/// exports into one folder are not serialised).
+fn lock(dir: &Path) -> std::io::Result<Option<std::fs::File>> {
+    #[cfg(unix)]
+    {
+        let f = std::fs::File::open(dir)?;
+        f.lock()?;
+        Ok(Some(f))
+    }
+    #[cfg(not(unix))]
+    {
+        let _ = dir;
+        Ok(None)
+    }
+}
+
+/// Makes the renames in `dir` durable (Unix; a no-op elsewhere).
+fn sync_dir(dir: &Path) -> std::io::Result<()> {
+    #[cfg(unix)]
+    std::fs::File::open(dir)?.sync_all()?;
+    #[cfg(not(unix))]
+    let _ = dir;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sidecar_names() {
+        let n = sidecar_name("out", "lightmap3.dir", b"abc");
+        assert_eq!(n, "out.lightmap3.dir.ba7816bf8f01cfea.exr");
+        assert!(is_sidecar("out", &n));
+        assert!(is_sidecar("out", &sidecar_name("out", "sky", b"x")));
+        assert!(is_sidecar("out", &sidecar_name("out", "lightmap12", b"x")));
+        assert!(!is_sidecar("out2", &n));
+        assert!(!is_sidecar("out", "out.lightmap0.exr"), "a name without a hash is the user's");
+        assert!(!is_sidecar("out", "out.lightmapx.ba7816bf8f01cfea.exr"));
+        assert!(!is_sidecar("out", "out.sky.BA7816BF8F01CFEA.exr"));
+        assert!(!is_sidecar("out", "out.glb"));
+    }
+}
