@@ -248,3 +248,35 @@ fn the_budget_counts_the_files_read() {
     let opts = LoadOptions { max_memory: 1 << 20, ..Default::default() };
     assert_eq!(gltf_import::load_with(&path, &opts).unwrap().meshes.len(), 1);
 }
+
+/// A manifest's billboard counts are charged like any declared size: a few lines asking for
+/// millions of instances fail on the budget, not on the machine's memory.
+#[test]
+fn billboard_counts_are_charged_to_the_budget() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("sheet.png"), one_pixel_png()).unwrap();
+    let entry = "[[billboards]]\nsheet = \"sheet.png\"\nposition = [0.0, 0.0, 0.0]\ncount = 1000000\n";
+    let path = dir.path().join("lumel.toml");
+    std::fs::write(&path, format!("scene = \"builtin:cornell\"\n{}", entry.repeat(3))).unwrap();
+    let opts = LoadOptions { max_memory: 64 << 20, ..Default::default() };
+    let e = lumel_scene::manifest::read_manifest_with(&path, &opts).unwrap_err().to_string();
+    assert_has(&e, "lumel.toml: line ");
+    assert_has(
+        &e,
+        "billboards 1: 1000000 billboard instances would take the scene past its memory budget of 64.0 MiB",
+    );
+    // One entry fits.
+    std::fs::write(&path, format!("scene = \"builtin:cornell\"\n{entry}")).unwrap();
+    let m = lumel_scene::manifest::read_manifest_with(&path, &opts).unwrap();
+    assert_eq!(m.billboards[0].instances.len(), 1_000_000);
+}
+
+/// A 1×1 RGBA PNG.
+fn one_pixel_png() -> Vec<u8> {
+    use image::ImageEncoder;
+    let mut png = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut png)
+        .write_image(&[255, 255, 255, 255], 1, 1, image::ExtendedColorType::Rgba8)
+        .unwrap();
+    png
+}

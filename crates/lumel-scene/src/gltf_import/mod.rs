@@ -49,9 +49,9 @@ fn load_bytes(path: &Path, bytes: &[u8], sandbox: &Sandbox, dir: &Path) -> Resul
     sandbox.charge(bytes.len() as u64, &size).map_err(|m| SceneError::invalid(path, m))?;
     let is_glb_name = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("glb"));
     let (json_bytes, bin) = if bytes.starts_with(b"glTF") || is_glb_name {
-        buffers::split_glb(path, &bytes)?
+        buffers::split_glb(path, bytes)?
     } else {
-        (&bytes[..], None)
+        (bytes, None)
     };
     let json: serde_json::Value = serde_json::from_slice(json_bytes)
         .map_err(|e| SceneError::invalid(path, format!("malformed JSON: {e}")))?;

@@ -66,6 +66,9 @@ impl Reader<'_> {
         if count > 1_000_000 {
             return Err(bad(format!("count {count} is more than 1 000 000")));
         }
+        // The instances are a declared size like any other: charged before they are made.
+        let bytes = count as u64 * std::mem::size_of::<BillboardInstance>() as u64;
+        self.sandbox.charge(bytes, &format!("{count} billboard instances")).map_err(bad)?;
         let seed = raw.seed.unwrap_or(1);
         let r = |k: u32, c: i32| rand(k as i32, c, seed) * 2.0 - 1.0;
         let instances = (0..count)
