@@ -81,6 +81,10 @@ pub fn read_exr(path: &Path) -> Result<Lightmap> {
 
 /// The texel count an EXR file's first layer declares, read from its header alone.
 pub fn exr_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
+    crate::sandbox::guarded("EXR decoder", || exr_header_texels(bytes))
+}
+
+fn exr_header_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
     let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
         .map_err(|e| format!("cannot decode EXR: {e}"))?;
     let h = meta.headers.first().ok_or("cannot decode EXR: it has no layer")?;
@@ -89,6 +93,10 @@ pub fn exr_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
 
 /// Decodes EXR bytes; the error is a message without the file name.
 pub fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
+    crate::sandbox::guarded("EXR decoder", || decode_rgb_exr(bytes))
+}
+
+fn decode_rgb_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
     use exr::prelude::{read, ReadChannels, ReadLayers};
     let reader = read()
         .no_deep_data()
@@ -253,6 +261,10 @@ fn checked_direction<'a>(path: &Path, lm: &'a Lightmap) -> Result<&'a [[f32; 4]]
 /// Decodes a direction EXR (RGBA; A = 1 when absent): (width, height, texels). The error is a
 /// message without the file name.
 pub fn decode_direction_exr(bytes: &[u8]) -> std::result::Result<(u32, u32, Vec<[f32; 4]>), String> {
+    crate::sandbox::guarded("EXR decoder", || decode_rgba_exr(bytes))
+}
+
+fn decode_rgba_exr(bytes: &[u8]) -> std::result::Result<(u32, u32, Vec<[f32; 4]>), String> {
     use exr::prelude::{read, ReadChannels, ReadLayers};
     type Page = (usize, usize, Vec<[f32; 4]>);
     let reader = read()

@@ -4,7 +4,7 @@
 //! left, so `v` is flipped to `1 - v` on the way in.
 
 use crate::gltf_import::geometry::{check_indices, drop_degenerate, finish_normals};
-use crate::sandbox::{LoadOptions, MemoryFiles, Sandbox};
+use crate::sandbox::{guarded, LoadOptions, MemoryFiles, Sandbox};
 use crate::{AlphaMode, Material, Mesh, Result, Scene, SceneError, Texture, TextureRef, UvTransform};
 use glam::{Vec2, Vec3, Vec4};
 use std::cell::RefCell;
@@ -35,6 +35,7 @@ fn load_bytes(path: &Path, text: &[u8], sandbox: &Sandbox, dir: &Path) -> Result
     // Parsed, a line of text becomes at most a few times its size in vertices and indices.
     sandbox.charge((text.len() as u64).saturating_mul(4), "the parsed file").map_err(bad)?;
     check_finite_lines(path, text)?;
+    check_face_indices(path, text)?;
 
     // tobj merges libraries; remember which file each material came from and the first failure.
     let libraries: RefCell<Vec<(PathBuf, usize)>> = RefCell::new(Vec::new());
@@ -56,17 +57,26 @@ fn load_bytes(path: &Path, text: &[u8], sandbox: &Sandbox, dir: &Path) -> Result
         if let Err(m) = check_mtl(&bytes) {
             return fail(format!("material library \"{uri}\": {m}"), tobj::LoadError::MaterialParseError);
         }
-        match tobj::load_mtl_buf(&mut std::io::Cursor::new(bytes)) {
+        let parsed = guarded("MTL parser", || {
+            tobj::load_mtl_buf(&mut std::io::Cursor::new(bytes)).map_err(|e| e.to_string())
+        });
+        match parsed {
             Ok((mats, map)) => {
                 libraries.borrow_mut().push((file, mats.len()));
                 Ok((mats, map))
             }
-            Err(e) => fail(format!("material library \"{}\": {e}", name.display()), e),
+            Err(e) => fail(
+                format!("material library \"{}\": {e}", name.display()),
+                tobj::LoadError::MaterialParseError,
+            ),
         }
     };
     let options = tobj::LoadOptions { triangulate: true, single_index: false, ..Default::default() };
-    let (models, materials) = tobj::load_obj_buf(&mut std::io::Cursor::new(text), &options, loader)
-        .map_err(|e| bad(describe_obj_error(text, e)))?;
+    let (models, materials) = guarded("OBJ parser", || {
+        tobj::load_obj_buf(&mut std::io::Cursor::new(text), &options, loader)
+            .map_err(|e| describe_obj_error(text, e))
+    })
+    .map_err(bad)?;
     if let Some(m) = mtl_error.into_inner() {
         return Err(bad(m));
     }
@@ -296,8 +306,24 @@ fn describe_obj_error(text: &[u8], e: tobj::LoadError) -> String {
         FaceNormalOutOfBounds => 2,
         other => return format!("cannot parse OBJ: {other}"),
     };
-    let what = ["vertex", "texcoord", "normal"][slot];
-    let text = String::from_utf8_lossy(text);
+    face_index_problem(&String::from_utf8_lossy(text), &[slot])
+        .unwrap_or_else(|| format!("cannot parse OBJ: {e}"))
+}
+
+/// Refuses face and line indices outside the elements the file defines, before tobj sees
+/// them: it multiplies them unchecked (an index near 2⁶³ overflows).
+fn check_face_indices(path: &Path, text: &[u8]) -> Result<()> {
+    match face_index_problem(&String::from_utf8_lossy(text), &[0, 1, 2]) {
+        Some(m) => Err(SceneError::invalid(path, m)),
+        None => Ok(()),
+    }
+}
+
+/// The first `f` or `l` corner whose vertex, texcoord or normal index (the `slots` of
+/// `v/vt/vn`) is not one the file defines: 1..=count, or negative, counting back from the last
+/// one defined so far.
+fn face_index_problem(text: &str, slots: &[usize]) -> Option<String> {
+    const WHAT: [&str; 3] = ["vertex", "texcoord", "normal"];
     let mut totals = [0i64; 3];
     for line in text.lines() {
         match line.split_whitespace().next() {
@@ -314,26 +340,28 @@ fn describe_obj_error(text: &[u8], e: tobj::LoadError) -> String {
             Some("v") => seen[0] += 1,
             Some("vt") => seen[1] += 1,
             Some("vn") => seen[2] += 1,
-            Some("f") => {
+            Some("f" | "l") => {
                 for corner in words {
-                    let Some(Ok(i)) =
-                        corner.split('/').nth(slot).filter(|s| !s.is_empty()).map(str::parse::<i64>)
-                    else {
-                        continue;
-                    };
-                    // Negative indices count back from the last one defined so far.
-                    let resolved = if i < 0 { seen[slot] + i + 1 } else { i };
-                    if resolved < 1 || resolved > totals[slot] {
-                        return format!(
-                            "line {}: face {what} index {i} is out of range ({} defined)",
-                            no + 1,
-                            totals[slot]
-                        );
+                    for &slot in slots {
+                        let Some(Ok(i)) =
+                            corner.split('/').nth(slot).filter(|s| !s.is_empty()).map(str::parse::<i64>)
+                        else {
+                            continue;
+                        };
+                        let resolved = if i < 0 { seen[slot] + i + 1 } else { i };
+                        if resolved < 1 || resolved > totals[slot] {
+                            return Some(format!(
+                                "line {}: face {} index {i} is out of range ({} defined)",
+                                no + 1,
+                                WHAT[slot],
+                                totals[slot]
+                            ));
+                        }
                     }
                 }
             }
             _ => {}
         }
     }
-    format!("cannot parse OBJ: {e}")
+    None
 }

@@ -254,7 +254,25 @@ impl Sandbox {
         limits.max_alloc = Some(self.max.saturating_sub(self.used.get()).max(1 << 20));
         let mut r = reader()?;
         r.limits(limits);
-        r.decode().map_err(|e| format!("cannot decode: {e}"))
+        guarded("image decoder", || r.decode().map_err(|e| format!("cannot decode: {e}")))
+    }
+}
+
+/// Runs a third-party decoder on a file's bytes, a panic inside it turned into an error: a
+/// malformed file must not abort the program. (zune-jpeg multiplies some DC coefficients
+/// unchecked, which panics where overflow checks are on.) The panic's own message still goes
+/// to stderr through the panic hook.
+pub(crate) fn guarded<T>(what: &str, decode: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(decode)) {
+        Ok(result) => result,
+        Err(panic) => {
+            let why = panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "no message".into());
+            Err(format!("cannot decode: the {what} failed on this file ({why})"))
+        }
     }
 }
 

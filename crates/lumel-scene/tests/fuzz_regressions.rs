@@ -65,5 +65,53 @@ fn a_position_accessor_that_does_not_exist_is_refused() {
 fn an_mtl_colour_without_three_values_is_refused() {
     // tobj unwrapped a short `Kd`/`Ka`/`Ks`/`Ke` and panicked.
     let e = obj_error("kd-without-values.objmtl");
-    assert!(e.contains("kd-without-values.objmtl: material library \"m.mtl\": line 1: \"Kd\" has 0 values"), "{e}");
+    assert!(
+        e.contains("kd-without-values.objmtl: material library \"m.mtl\": line 1: \"Kd\" has 0 values"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_face_index_near_two_to_the_63_is_refused() {
+    // tobj multiplied the index unchecked: an overflow (a panic with overflow checks, a
+    // wrapped, wrong index without).
+    let e = obj_error("normal-index-overflow.objmtl");
+    let want = "line 2: face normal index 8888888888888888801 is out of range (1 defined)";
+    assert!(e.contains(want), "{e}");
+}
+
+#[test]
+fn a_jpeg_whose_dc_coefficient_overflows_is_refused() {
+    // zune-jpeg multiplies the DC prediction by the quantiser unchecked; with overflow checks
+    // on (debug builds, this test) that panics inside the decoder, which the loader turns into
+    // an error. Without them the product wraps and the image decodes to noise.
+    let (_, bytes) = fixture("texture", "jpeg-dc-overflow.jpg");
+    match lumel_scene::sandbox::decode_image(&bytes, MAX_MEMORY) {
+        Err(e) => assert!(
+            e.contains(
+                "cannot decode: the image decoder failed on this file (attempt to multiply with overflow)"
+            ),
+            "{e}"
+        ),
+        Ok(img) => assert!(
+            !cfg!(debug_assertions),
+            "decoded {}x{} with overflow checks on",
+            img.width(),
+            img.height()
+        ),
+    }
+}
+
+#[test]
+fn a_jpeg_that_breaks_the_decoder_is_an_error_naming_the_gltf() {
+    // The same JPEG as a glTF's image: the error names the file and the image.
+    let (_, jpeg) = fixture("texture", "jpeg-dc-overflow.jpg");
+    let mut files = assets();
+    files.insert("bad.jpg", jpeg);
+    let json = r#"{"asset":{"version":"2.0"},"images":[{"uri":"bad.jpg"}],"textures":[{"source":0}],
+        "materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}]}"#;
+    match gltf_import::load_from_memory(Path::new("scene.gltf"), json.as_bytes(), files, MAX_MEMORY) {
+        Err(e) => assert!(e.to_string().contains("scene.gltf: image 0 (\"bad.jpg\"): cannot decode"), "{e}"),
+        Ok(_) => assert!(!cfg!(debug_assertions), "loaded with overflow checks on"),
+    }
 }
