@@ -65,7 +65,7 @@ pub fn write(
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let glb_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
-    let _lock = lock(dir)?;
+    let _lock = lock(dir);
     sweep_temporaries(dir, &stem, &glb_name);
     let previous = previous_sidecars(path, &stem);
 
@@ -159,20 +159,16 @@ fn glb_json(b: &[u8]) -> Option<serde_json::Value> {
     serde_json::from_slice(b.get(20..20usize.checked_add(len)?)?).ok()
 }
 
-/// Holds an exclusive advisory lock on the folder while the guard lives (Unix; elsewhere
-/// exports into one folder are not serialised).
-fn lock(dir: &Path) -> std::io::Result<Option<std::fs::File>> {
-    #[cfg(unix)]
-    {
-        let f = std::fs::File::open(dir)?;
-        f.lock()?;
-        Ok(Some(f))
+/// Holds an exclusive advisory lock on the folder while the guard lives. Best effort: where
+/// folders cannot be locked (not Unix, or a file system without flock) exports into one
+/// folder are not serialised.
+fn lock(dir: &Path) -> Option<std::fs::File> {
+    if !cfg!(unix) {
+        return None;
     }
-    #[cfg(not(unix))]
-    {
-        let _ = dir;
-        Ok(None)
-    }
+    let f = std::fs::File::open(dir).ok()?;
+    f.lock().ok()?;
+    Some(f)
 }
 
 /// Makes the renames in `dir` durable (Unix; a no-op elsewhere).
