@@ -1,15 +1,16 @@
-//! lumel's .glb in three.js looks like `lumel render` of it: the Cornell box baked, then drawn
-//! by three.js (tools/threejs_render.js, headless Chromium, WebGL on SwiftShader) with its
-//! MOZ_lightmap pages on `lightMap` (channel 1, the extension's intensity, MeshLambertMaterial:
-//! base × E / π + emissive, as lumel shades), Khronos PBR Neutral at the same exposure, sRGB out,
-//! and by `lumel render` with the same camera. Controls: the lightmap read through TEXCOORD_0,
-//! and no lightmap, must be far off. Skipped, saying why, without node, the npm packages three
-//! and playwright-core (through NODE_PATH, as .ci/run installs them) or Chromium.
+//! lumel's .glb in three.js looks like `lumel render` of it. The Cornell box, and a room whose
+//! floor has a checker base texture, are baked, then drawn by three.js (tools/threejs_render.js,
+//! headless Chromium, WebGL on SwiftShader) with their MOZ_lightmap pages on `lightMap`
+//! (channel 1, the extension's intensity, MeshLambertMaterial: base × E / π + emissive, as
+//! lumel shades), Khronos PBR Neutral at the same exposure, sRGB out, and by `lumel render` with
+//! the same camera. Controls: the lightmap read through TEXCOORD_0, and no lightmap, must be far
+//! off. Skipped, saying why, without node, the npm packages three and playwright-core (through
+//! NODE_PATH, as .ci/run installs them) or Chromium.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The image size, camera and exposure both renderers use.
+/// The image size both renderers use, and the Cornell box's exposure.
 const SIZE: &str = "320x240";
 const EXPOSURE: &str = "0.0025";
 /// The agreement the test asserts (measured: see docs/interop.md) and how far the controls must
@@ -49,19 +50,13 @@ fn read(p: &Path) -> image::RgbaImage {
     image::open(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())).to_rgba8()
 }
 
-#[test]
-fn three_js_draws_the_lightmaps_as_lumel_does() {
-    if let Some(why) = unavailable() {
-        eprintln!("skipped: {why}");
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let f = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
-    let glb = f("cornell.glb");
-    let settings = ["--texel-size", "0.02", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
-    lumel(&[&["bake", "builtin:cornell", "-o", &glb, "-q"][..], &settings].concat());
-    lumel(&["render", &glb, "--camera", "0", "--size", SIZE, "--exposure", EXPOSURE, "-o", &f("lumel.png")]);
-
+/// Renders `glb` with lumel and with three.js (the lightmap as documented, and the two
+/// controls); returns the PSNRs of three.js against lumel: (as documented, channel 0, none).
+fn compare(glb: &Path, exposure: &str) -> (f64, f64, f64) {
+    let dir = glb.parent().unwrap();
+    let f = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let g = glb.to_str().unwrap();
+    lumel(&["render", g, "--camera", "0", "--size", SIZE, "--exposure", exposure, "-o", &f("lumel.png")]);
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let variants = [
         format!("lightmap={}", f("three.png")),
@@ -70,27 +65,153 @@ fn three_js_draws_the_lightmaps_as_lumel_does() {
     ];
     let o = Command::new("node")
         .arg(root.join("tools/threejs_render.js"))
-        .args([&glb, SIZE, EXPOSURE, "0"])
+        .args([g, SIZE, exposure, "0"])
         .args(&variants)
         .output()
         .unwrap();
     let log = String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr);
     assert!(o.status.success(), "tools/threejs_render.js: {log}");
-
-    let lumel = read(&dir.path().join("lumel.png"));
-    let psnr = |name: &str| {
-        let three = read(&dir.path().join(name));
-        assert_eq!(three.dimensions(), lumel.dimensions(), "{name}");
-        lumel_render::compare::psnr(&lumel, &three)
-    };
-    let (same, uv0, none) = (psnr("three.png"), psnr("uv0.png"), psnr("none.png"));
-    println!(
-        "three.js vs lumel render: {same:.2} dB; controls: channel 0 {uv0:.2} dB, no lightmap {none:.2} dB"
-    );
+    let lumel = read(&dir.join("lumel.png"));
     // The picture is not flat: the test compares something.
     let lum: Vec<u32> = lumel.pixels().map(|p| p[0] as u32 + p[1] as u32 + p[2] as u32).collect();
     assert!(lum.iter().max().unwrap() - lum.iter().min().unwrap() > 300, "lumel's render is flat");
-    assert!(same >= MIN_PSNR, "three.js vs lumel: {same:.2} dB < {MIN_PSNR}");
-    assert!(uv0 <= MAX_CONTROL_PSNR, "the lightmap on TEXCOORD_0 should be far off: {uv0:.2} dB");
-    assert!(none <= MAX_CONTROL_PSNR, "no lightmap should be far off: {none:.2} dB");
+    let psnr = |name: &str| {
+        let three = read(&dir.join(name));
+        assert_eq!(three.dimensions(), lumel.dimensions(), "{name}");
+        lumel_render::compare::psnr(&lumel, &three)
+    };
+    (psnr("three.png"), psnr("uv0.png"), psnr("none.png"))
+}
+
+fn check(what: &str, (same, uv0, none): (f64, f64, f64)) {
+    println!("{what}: three.js vs lumel render {same:.2} dB; controls: channel 0 {uv0:.2} dB, no lightmap {none:.2} dB");
+    assert!(same >= MIN_PSNR, "{what}: three.js vs lumel: {same:.2} dB < {MIN_PSNR}");
+    assert!(uv0 <= MAX_CONTROL_PSNR, "{what}: the lightmap on TEXCOORD_0 should be far off: {uv0:.2} dB");
+    assert!(none <= MAX_CONTROL_PSNR, "{what}: no lightmap should be far off: {none:.2} dB");
+}
+
+#[test]
+fn three_js_draws_the_lightmaps_as_lumel_does() {
+    if let Some(why) = unavailable() {
+        eprintln!("skipped: {why}");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("cornell.glb");
+    let settings = ["--texel-size", "0.02", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
+    lumel(&[&["bake", "builtin:cornell", "-o", glb.to_str().unwrap(), "-q"][..], &settings].concat());
+    check("Cornell box", compare(&glb, EXPOSURE));
+}
+
+#[test]
+fn three_js_draws_a_textured_floor_as_lumel_does() {
+    if let Some(why) = unavailable() {
+        eprintln!("skipped: {why}");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let gltf = room::write(dir.path());
+    let glb = dir.path().join("room.glb");
+    let settings = ["--texel-size", "0.05", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
+    lumel(&[&["bake", gltf.to_str().unwrap(), "-o", glb.to_str().unwrap(), "-q"][..], &settings].concat());
+    check("textured room", compare(&glb, room::EXPOSURE));
+}
+
+/// A corner of a room lit by a point light: a floor with a checker base texture (sRGB PNG,
+/// tiled twice, mipmapped) and two plain walls, and a camera.
+mod room {
+    use serde_json::json;
+    use std::path::{Path, PathBuf};
+
+    pub const EXPOSURE: &str = "0.5";
+
+    pub fn write(dir: &Path) -> PathBuf {
+        let quads: [([f32; 3], [f32; 3], [f32; 3]); 3] = [
+            ([-2.0, 0.0, 2.0], [4.0, 0.0, 0.0], [0.0, 0.0, -4.0]), // floor, up
+            ([-2.0, 0.0, -2.0], [4.0, 0.0, 0.0], [0.0, 3.0, 0.0]), // back wall, +z
+            ([-2.0, 0.0, 2.0], [0.0, 0.0, -4.0], [0.0, 3.0, 0.0]), // left wall, +x
+        ];
+        let mut bin: Vec<u8> = Vec::new();
+        let mut views = Vec::new();
+        let mut accessors = Vec::new();
+        let mut push = |bytes: Vec<u8>,
+                        count: usize,
+                        ty: &str,
+                        component: u32,
+                        minmax: Option<([f32; 3], [f32; 3])>| {
+            views.push(json!({ "buffer": 0, "byteOffset": bin.len(), "byteLength": bytes.len() }));
+            bin.extend(bytes);
+            let mut a = json!({ "bufferView": views.len() - 1, "componentType": component, "count": count, "type": ty });
+            if let Some((lo, hi)) = minmax {
+                a["min"] = json!(lo);
+                a["max"] = json!(hi);
+            }
+            accessors.push(a);
+            accessors.len() - 1
+        };
+        let f32s = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+        let mut meshes = Vec::new();
+        for (i, (o, u, v)) in quads.iter().enumerate() {
+            let corner = |a: f32, b: f32| [0, 1, 2].map(|c| o[c] + a * u[c] + b * v[c]);
+            let p = [corner(0.0, 0.0), corner(1.0, 0.0), corner(1.0, 1.0), corner(0.0, 1.0)];
+            let n = {
+                let c = [u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]];
+                let l = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+                c.map(|x| x / l)
+            };
+            let lo = [0, 1, 2].map(|c| p.iter().map(|q| q[c]).fold(f32::INFINITY, f32::min));
+            let hi = [0, 1, 2].map(|c| p.iter().map(|q| q[c]).fold(f32::NEG_INFINITY, f32::max));
+            let pos = push(f32s(p.as_flattened()), 4, "VEC3", 5126, Some((lo, hi)));
+            let nor = push(f32s(&[n; 4].concat()), 4, "VEC3", 5126, None);
+            let uv = push(f32s(&[0.0, 2.0, 2.0, 2.0, 2.0, 0.0, 0.0, 0.0]), 4, "VEC2", 5126, None);
+            let ix = push(
+                [0u16, 1, 2, 0, 2, 3].iter().flat_map(|x| x.to_le_bytes()).collect(),
+                6,
+                "SCALAR",
+                5123,
+                None,
+            );
+            let attributes = json!({ "POSITION": pos, "NORMAL": nor, "TEXCOORD_0": uv });
+            let material = if i == 0 { 0 } else { 1 };
+            meshes.push(
+                json!({ "primitives": [{ "attributes": attributes, "indices": ix, "material": material }] }),
+            );
+        }
+        std::fs::write(dir.join("room.bin"), &bin).unwrap();
+        let checker = image::RgbImage::from_fn(64, 64, |x, y| {
+            if (x / 8 + y / 8) % 2 == 0 {
+                image::Rgb([200, 80, 40])
+            } else {
+                image::Rgb([40, 120, 200])
+            }
+        });
+        checker.save(dir.join("checker.png")).unwrap();
+        let doc = json!({
+            "asset": { "version": "2.0" },
+            "extensionsUsed": ["KHR_lights_punctual"],
+            "extensions": { "KHR_lights_punctual": { "lights": [{ "type": "point", "intensity": 20.0 }] } },
+            "scene": 0,
+            "scenes": [{ "nodes": [0, 1, 2, 3, 4] }],
+            "nodes": [
+                { "mesh": 0 }, { "mesh": 1 }, { "mesh": 2 },
+                { "translation": [0.5, 2.2, 0.5], "extensions": { "KHR_lights_punctual": { "light": 0 } } },
+                // At (0, 2, 5), turned down 20° towards the corner.
+                { "camera": 0, "translation": [0.0, 2.0, 5.0], "rotation": [-0.17364818, 0.0, 0.0, 0.98480775] },
+            ],
+            "cameras": [{ "type": "perspective", "perspective": { "yfov": 0.9, "znear": 0.1, "zfar": 100.0 } }],
+            "meshes": meshes,
+            "materials": [
+                { "name": "checker", "pbrMetallicRoughness": { "baseColorTexture": { "index": 0 }, "metallicFactor": 0.0 } },
+                { "name": "plaster", "pbrMetallicRoughness": { "baseColorFactor": [0.8, 0.75, 0.7, 1.0], "metallicFactor": 0.0 } },
+            ],
+            "textures": [{ "source": 0 }],
+            "images": [{ "uri": "checker.png" }],
+            "accessors": accessors,
+            "bufferViews": views,
+            "buffers": [{ "uri": "room.bin", "byteLength": bin.len() }],
+        });
+        let path = dir.join("room.gltf");
+        std::fs::write(&path, serde_json::to_vec_pretty(&doc).unwrap()).unwrap();
+        path
+    }
 }
