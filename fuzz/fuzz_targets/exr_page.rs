@@ -6,6 +6,7 @@ use libfuzzer_sys::fuzz_target;
 use lumel_scene::hdr;
 
 fuzz_target!(|data: &[u8]| {
+    lumel_fuzz::init();
     let Ok(texels) = hdr::exr_texels(data) else { return };
     // 16 bytes a texel: the larger of the two pages' costs.
     if texels.saturating_mul(16) > lumel_fuzz::MAX_MEMORY {

@@ -9,6 +9,7 @@ use std::sync::OnceLock;
 static FILES: OnceLock<lumel_scene::MemoryFiles> = OnceLock::new();
 
 fuzz_target!(|data: &[u8]| {
+    lumel_fuzz::init();
     let files = FILES.get_or_init(lumel_fuzz::assets).clone();
     let _ = lumel_scene::gltf_import::load_from_memory(
         Path::new("fuzz.gltf"),

@@ -25,6 +25,7 @@ fn scene() -> Scene {
 }
 
 fuzz_target!(|data: &[u8]| {
+    lumel_fuzz::init();
     let Ok(text) = std::str::from_utf8(data) else { return };
     let mut files = FILES.get_or_init(lumel_fuzz::assets).clone();
     files.insert("scene.glb", Vec::new());

@@ -9,6 +9,7 @@ use std::sync::OnceLock;
 static FILES: OnceLock<lumel_scene::MemoryFiles> = OnceLock::new();
 
 fuzz_target!(|data: &[u8]| {
+    lumel_fuzz::init();
     let (obj, mtl) = match data.iter().position(|&b| b == 0) {
         Some(i) => (&data[..i], &data[i + 1..]),
         None => (data, &[][..]),

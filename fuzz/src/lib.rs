@@ -3,6 +3,7 @@
 //! the memory budget every target loads under.
 
 use lumel_scene::MemoryFiles;
+use std::sync::Once;
 
 /// `--max-memory` of every target: small, so a declared size too large for it fails fast
 /// and the fuzzer's RSS limit catches whatever the budget misses.
@@ -23,4 +24,20 @@ pub fn assets() -> MemoryFiles {
         files.insert(name, bytes.to_vec());
     }
     files
+}
+
+/// Call first in every target. libfuzzer-sys's panic hook aborts on any panic; a panic inside a
+/// third-party decoder that lumel guards (`lumel_scene::sandbox::in_guarded_decoder`) is an
+/// error in lumel, not a crash, so it passes silently here and the load fails as it would
+/// outside the fuzzer. Every other panic still aborts.
+pub fn init() {
+    static HOOK: Once = Once::new();
+    HOOK.call_once(|| {
+        let fuzzer_hook = std::panic::take_hook();
+        std::panic::set_hook(Box::new(move |info| {
+            if !lumel_scene::sandbox::in_guarded_decoder() {
+                fuzzer_hook(info);
+            }
+        }));
+    });
 }

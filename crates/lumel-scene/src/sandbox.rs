@@ -258,12 +258,27 @@ impl Sandbox {
     }
 }
 
+thread_local! {
+    /// How many guarded decoders this thread is inside.
+    static GUARDED: Cell<u32> = const { Cell::new(0) };
+}
+
+/// Whether this thread is inside a third-party decoder whose panic lumel turns into an error:
+/// for a panic hook that must tell such a panic from a real one (the fuzz targets' hook, which
+/// otherwise aborts at once, as libFuzzer needs).
+pub fn in_guarded_decoder() -> bool {
+    GUARDED.with(|g| g.get() > 0)
+}
+
 /// Runs a third-party decoder on a file's bytes, a panic inside it turned into an error: a
 /// malformed file must not abort the program. (zune-jpeg multiplies some DC coefficients
 /// unchecked, which panics where overflow checks are on.) The panic's own message still goes
 /// to stderr through the panic hook.
 pub(crate) fn guarded<T>(what: &str, decode: impl FnOnce() -> Result<T, String>) -> Result<T, String> {
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(decode)) {
+    GUARDED.with(|g| g.set(g.get() + 1));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(decode));
+    GUARDED.with(|g| g.set(g.get() - 1));
+    match result {
         Ok(result) => result,
         Err(panic) => {
             let why = panic

@@ -115,3 +115,21 @@ fn a_jpeg_that_breaks_the_decoder_is_an_error_naming_the_gltf() {
         Ok(_) => assert!(!cfg!(debug_assertions), "loaded with overflow checks on"),
     }
 }
+
+#[test]
+fn a_jpeg_that_trips_an_assertion_in_the_decoder_is_refused() {
+    // zune-jpeg's AVX2 upsampler asserts on its scratch space, in release builds too; the
+    // loader turns the panic into an error. (Without AVX2 another path decodes it.)
+    let (_, bytes) = fixture("texture", "jpeg-upsampler-assert.jpg");
+    #[cfg(target_arch = "x86_64")]
+    let avx2 = std::is_x86_feature_detected!("avx2");
+    #[cfg(not(target_arch = "x86_64"))]
+    let avx2 = false;
+    match lumel_scene::sandbox::decode_image(&bytes, MAX_MEMORY) {
+        Err(e) => assert!(
+            e.contains("cannot decode: the image decoder failed on this file (assertion failed"),
+            "{e}"
+        ),
+        Ok(img) => assert!(!avx2, "decoded {}x{} on the AVX2 path", img.width(), img.height()),
+    }
+}
