@@ -69,28 +69,31 @@ pub fn write(
     sweep_temporaries(dir, &stem, &glb_name);
     let previous = previous_sidecars(path, &stem);
 
-    let mut temps: Vec<(PathBuf, PathBuf)> = Vec::new();
+    // (temporary file, target) of what is written but not yet renamed; the .glb comes last.
+    let mut pending: Vec<(PathBuf, PathBuf)> = Vec::new();
     let result = (|| {
         for (name, bytes) in sidecars {
             let target = dir.join(name);
-            temps.push((atomic::write_temp(&target, |f| f.write_all(bytes))?, target));
+            pending.push((atomic::write_temp(&target, |f| f.write_all(bytes))?, target));
         }
-        let glb_temp = atomic::write_temp(path, |f| f.write_all(glb))?;
-        temps.push((glb_temp, path.to_path_buf()));
+        pending.push((atomic::write_temp(path, |f| f.write_all(glb))?, path.to_path_buf()));
         observe(Stage::Written);
-        let (glb_temp, _) = temps.pop().expect("the .glb was pushed last");
-        for (temp, target) in temps.drain(..) {
-            std::fs::rename(&temp, &target)?;
+        while pending.len() > 1 {
+            let (temp, target) = &pending[0];
+            std::fs::rename(temp, target)?;
+            pending.remove(0);
         }
-        temps.push((glb_temp, path.to_path_buf()));
         sync_dir(dir)?;
         observe(Stage::Renamed);
-        let (glb_temp, _) = temps.pop().expect("the .glb's temporary file");
-        std::fs::rename(&glb_temp, path)?;
+        // The commit.
+        if let Some((temp, target)) = pending.first() {
+            std::fs::rename(temp, target)?;
+        }
+        pending.clear();
         sync_dir(dir)
     })();
     if let Err(e) = result {
-        for (temp, _) in temps {
+        for (temp, _) in pending {
             let _ = std::fs::remove_file(temp);
         }
         return Err(e);

@@ -139,3 +139,21 @@ fn the_sweep_keeps_files_that_are_not_the_exports_own() {
     assert!(dir.path().join(".out.glb.notes").is_file());
     assert_eq!(names(dir.path()).len(), 4 + 4 + 2, "{:?}", names(dir.path()));
 }
+
+#[test]
+fn a_failed_export_removes_its_temporary_files_and_keeps_the_previous_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("out.glb");
+    let old = write_glb(&scene(2.0), &path).unwrap();
+    // The .glb's temporary name is taken by a folder: its write fails after the EXR files'.
+    let blocker = dir.path().join(format!(".out.glb.{}.tmp", std::process::id()));
+    std::fs::create_dir(&blocker).unwrap();
+    let e = write_glb(&scene(5.0), &path).unwrap_err().to_string();
+    assert!(e.starts_with(&path.display().to_string()), "{e}");
+    std::fs::remove_dir(&blocker).unwrap();
+    let mut want: Vec<String> =
+        old.files.iter().map(|f| f.file_name().unwrap().to_string_lossy().into_owned()).collect();
+    want.sort();
+    assert_eq!(names(dir.path()), want, "the previous set alone");
+    assert_eq!(texel(&path), 2.0);
+}
