@@ -78,6 +78,10 @@ pub struct GpuMaterial {
     /// The filter the lightmap page asks for.
     pub filter: LightmapFilter,
     pub uniform: wgpu::Buffer,
+    /// What `uniform` holds with every layer on.
+    pub uniform_data: MaterialUniform,
+    /// Bit i set: layer i is written with strength 0 (see [`GpuScene::switch_layers`]).
+    pub layers_off: u8,
     /// One bind group per lightmap filter, so forcing a filter needs no rebuild.
     pub bind_nearest: wgpu::BindGroup,
     pub bind_bilinear: wgpu::BindGroup,
@@ -312,6 +316,8 @@ impl GpuScene {
                 capture_bind: reflective.then(|| bind(samplers.lightmap(filter), true)),
                 probe: probe.filter(|_| reflective),
                 uniform,
+                uniform_data: u,
+                layers_off: 0,
                 probe_uniform: probe_uniform.map(|(b, _, u)| (b, u)),
             });
         }
@@ -403,6 +409,28 @@ impl GpuScene {
                 u.position = position.extend(u.position[3]).to_array();
                 gpu.queue.write_buffer(buffer, 0, bytemuck::bytes_of(u));
             }
+        }
+    }
+
+    /// Writes strength 0 into the layers `off` names ((material, layer) pairs) and the
+    /// material's own strength into the others; only materials whose set changed are written.
+    pub fn switch_layers(&mut self, queue: &wgpu::Queue, off: &[(usize, usize)]) {
+        for (mi, m) in self.materials.iter_mut().enumerate() {
+            let mask = off
+                .iter()
+                .filter(|&&(om, ol)| om == mi && ol < lumel_scene::MAX_LAYERS)
+                .fold(0u8, |mask, &(_, l)| mask | 1 << l);
+            if mask == m.layers_off {
+                continue;
+            }
+            let mut u = m.uniform_data;
+            for (l, layer) in u.layers.iter_mut().enumerate() {
+                if mask & 1 << l != 0 {
+                    layer.band[3] = 0.0;
+                }
+            }
+            queue.write_buffer(&m.uniform, 0, bytemuck::bytes_of(&u));
+            m.layers_off = mask;
         }
     }
 

@@ -8,6 +8,7 @@
 //! L = ρ·E/π (+ emissive). The HDR target holds L; the tone map pass applies exposure,
 //! Khronos PBR Neutral ([`color::pbr_neutral`]) and sRGB encoding.
 
+pub mod atlas_view;
 pub mod billboard;
 pub mod billboard_pass;
 mod capture;

@@ -41,6 +41,9 @@ pub struct RenderOptions {
     pub normal_maps: bool,
     /// What the surfaces show: shaded, or a false-colour view of the atlas.
     pub surface_view: SurfaceView,
+    /// Material layers switched off, as (material, layer) indices: each renders as if its
+    /// strength were 0, i.e. as the stack without it.
+    pub layers_off: Vec<(usize, usize)>,
 }
 
 /// False-colour views of the lightmap atlas; both keep the lightmap's shading.
@@ -93,6 +96,7 @@ impl Default for RenderOptions {
             billboards: true,
             normal_maps: true,
             surface_view: SurfaceView::Shaded,
+            layers_off: Vec::new(),
         }
     }
 }
@@ -260,6 +264,7 @@ impl Renderer {
         }
         let start = Instant::now();
         self.pose(opts.time)?;
+        self.scene.switch_layers(&self.gpu.queue, &opts.layers_off);
         if self.targets.as_ref().is_none_or(|t| (t.width, t.height) != (width, height)) {
             self.targets = Some(FrameTargets::new(&self.gpu.device, width, height));
         }

@@ -182,7 +182,7 @@ impl State {
         &mut self,
         opts: &mut RenderOptions,
         step: Option<f32>,
-        scene_cameras: &[Camera],
+        scene: &Scene,
         capture: bool,
     ) -> Result<()> {
         let now = Instant::now();
@@ -229,13 +229,15 @@ impl State {
             let gpu = self.renderer.gpu();
             let size = [self.config.width, self.config.height];
             let (orbit, camera) = (c.orbit, c.camera);
-            overlay.draw(&self.window, &gpu.device, &gpu.queue, &view, size, |ui| panel(ui, opts, c, stats));
+            overlay.draw(&self.window, &gpu.device, &gpu.queue, &view, size, |ui| {
+                panel(ui, opts, c, stats, scene)
+            });
             let (new_orbit, new_camera) = (c.orbit, c.camera);
             if new_orbit != orbit {
                 self.set_orbit(new_orbit);
             }
             if new_camera != camera {
-                self.jump_to(new_camera, scene_cameras);
+                self.jump_to(new_camera, &scene.cameras);
             }
         }
         self.window.pre_present_notify();
@@ -370,6 +372,7 @@ impl ApplicationHandler for App {
                         let next = (state.controls.camera + 1) % self.scene.cameras.len();
                         state.jump_to(next, &self.scene.cameras);
                     }
+                    KeyCode::KeyG => state.controls.atlas.open ^= true,
                     KeyCode::KeyV => {
                         let density = SurfaceView::TexelDensity { density_ref: state.controls.density_ref };
                         opts.surface_view = match opts.surface_view {
@@ -425,7 +428,7 @@ impl ApplicationHandler for App {
                 let step = self.opts.exit_after_frames.map(|_| 1.0 / 60.0);
                 let last = self.opts.exit_after_frames.is_some_and(|n| state.frames + 1 >= n);
                 let capture = last && self.opts.screenshot_on_exit.is_some();
-                result = state.redraw(opts, step, &self.scene.cameras, capture);
+                result = state.redraw(opts, step, &self.scene, capture);
                 if result.is_ok() && std::mem::take(&mut state.controls.screenshot) {
                     state.screenshots += 1;
                     let name = format!("lumel-{}-{:03}.png", sanitize(&self.scene.name), state.screenshots);

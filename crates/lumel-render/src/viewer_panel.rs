@@ -23,6 +23,16 @@ pub struct Controls {
     pub density_ref: u32,
     /// The exposure the viewer started with; the slider moves in stops about it.
     pub base_exposure: f32,
+    /// The materials with layers: (material index, name, one label per layer).
+    pub layered: Vec<(usize, String, Vec<String>)>,
+    /// The lightmap pages with their charts outlined.
+    pub atlas: crate::atlas_view::AtlasWindow,
+}
+
+/// A layer as the panel lists it: its stage, operation and mask (`lit: modulate × ao`).
+pub fn layer_label(l: &lumel_scene::MaterialLayer) -> String {
+    let invert = if l.mask.invert { "1 − " } else { "" };
+    format!("{}: {} × {invert}{}", l.stage.name(), l.op.name(), l.mask.source.name())
 }
 
 impl Controls {
@@ -43,6 +53,14 @@ impl Controls {
             },
             density_ref: mean_texel_density(scene).map_or(1, |d| d.round().max(1.0) as u32),
             base_exposure: if opts.exposure.is_finite() && opts.exposure > 0.0 { opts.exposure } else { 1.0 },
+            layered: scene
+                .materials
+                .iter()
+                .enumerate()
+                .filter(|(_, m)| !m.layers.is_empty())
+                .map(|(i, m)| (i, m.name.clone(), m.layers.iter().map(layer_label).collect()))
+                .collect(),
+            atlas: Default::default(),
         }
     }
 }
@@ -72,10 +90,17 @@ pub fn mean_texel_density(scene: &Scene) -> Option<f32> {
 }
 
 /// Draws the panel; edits `opts` and `c` in place.
-pub fn panel(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats: &FrameStats) {
+pub fn panel(
+    ui: &mut egui::Ui,
+    opts: &mut RenderOptions,
+    c: &mut Controls,
+    stats: &FrameStats,
+    scene: &Scene,
+) {
     egui::Panel::left("lumel").resizable(false).show(ui, |ui| {
         egui::ScrollArea::vertical().show(ui, |ui| contents(ui, opts, c, stats));
     });
+    c.atlas.show(ui.ctx(), scene, opts.exposure);
 }
 
 fn contents(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats: &FrameStats) {
@@ -113,6 +138,7 @@ fn contents(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats
                 opts.dynamic_lights = if on { c.scene_lights.clone() } else { Vec::new() };
             }
         }
+        layer_switches(ui, opts, c);
         ui.separator();
 
         ui.label("Surfaces (V)");
@@ -123,6 +149,7 @@ fn contents(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats
         if matches!(opts.surface_view, SurfaceView::TexelDensity { .. }) {
             ui.label(format!("green = {} texels/m, red ×4, blue ÷4", c.density_ref));
         }
+        ui.checkbox(&mut c.atlas.open, "Atlas pages, charts outlined (G)");
         ui.separator();
 
         ui.horizontal(|ui| {
@@ -151,6 +178,28 @@ fn contents(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats
         }
         ui.label("Tab hides this panel");
     }
+}
+
+/// One checkbox per material layer (the paper's texture stages), grouped by material.
+fn layer_switches(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &Controls) {
+    if c.layered.is_empty() {
+        return;
+    }
+    egui::CollapsingHeader::new("Material layers").show(ui, |ui| {
+        for (mi, name, labels) in &c.layered {
+            ui.label(name);
+            for (li, label) in labels.iter().enumerate() {
+                let key = (*mi, li);
+                let mut on = !opts.layers_off.contains(&key);
+                if ui.checkbox(&mut on, format!("{}. {label}", li + 1)).changed() {
+                    opts.layers_off.retain(|&k| k != key);
+                    if !on {
+                        opts.layers_off.push(key);
+                    }
+                }
+            }
+        }
+    });
 }
 
 #[cfg(test)]

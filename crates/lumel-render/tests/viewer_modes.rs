@@ -1,11 +1,12 @@
 //! The viewer's pass toggles and atlas views: reflections or billboards switched off render
 //! as the scene without them; the page view gives each lightmap page its own hue; the
-//! density view is green at the reference density, red above and blue below.
+//! density view is green at the reference density, red above and blue below; a material layer
+//! switched off renders as the stack without it.
 
 mod common;
 
 use common::*;
-use glam::{Vec2, Vec3};
+use glam::{Vec2, Vec3, Vec4};
 use lumel_render::{RenderOptions, Renderer, SurfaceView};
 use lumel_scene::*;
 
@@ -126,4 +127,48 @@ fn density_view_is_green_at_the_reference_red_above_blue_below() {
     assert!(green[1] > 200 && green[0] < 40 && green[2] < 40, "at the reference: {green:?}");
     assert!(red[0] > green[0] + 100 && red[2] < 40, "2× the reference: {red:?}");
     assert!(blue[2] > 200 && blue[0] < 40 && blue[1] < 40, "a quarter of it: {blue:?}");
+}
+
+fn layered(layers: &[Vec4]) -> Scene {
+    let mut s = constant_scene(std::f32::consts::PI);
+    s.materials[0].layers = layers
+        .iter()
+        .map(|&factor| MaterialLayer { op: LayerOp::Modulate, factor, ..Default::default() })
+        .collect();
+    s
+}
+
+#[test]
+fn a_layer_switched_off_renders_as_the_stack_without_it() {
+    let (red, warm) = (Vec4::new(1.0, 0.0, 0.0, 1.0), Vec4::new(1.0, 1.0, 0.5, 1.0));
+    let scene = layered(&[red, warm]);
+    let on = render(&scene, &RenderOptions::default());
+    let off = RenderOptions { layers_off: vec![(0, 0)], ..Default::default() };
+    let first_off = render(&scene, &off);
+    let without_first = render(&layered(&[warm]), &RenderOptions::default());
+    let both_off = render(&scene, &RenderOptions { layers_off: vec![(0, 0), (0, 1)], ..Default::default() });
+    let bare = render(&layered(&[]), &RenderOptions::default());
+    let (c_on, c_off) = (rgb(&on, SIZE / 2, SIZE / 2), rgb(&first_off, SIZE / 2, SIZE / 2));
+    eprintln!("both layers {c_on:?}, first off {c_off:?}");
+    assert!(c_on[1] < 60 && c_on[0] > 150, "the red layer is on: {c_on:?}");
+    assert!(c_off[1] > 150 && c_off[2] < c_off[1], "the warm layer alone: {c_off:?}");
+    assert_eq!(max_diff(&first_off, &without_first), 0);
+    assert_eq!(max_diff(&both_off, &bare), 0);
+    // Layers of another material, or past the stack, switch nothing.
+    let elsewhere = render(&scene, &RenderOptions { layers_off: vec![(1, 0), (0, 7)], ..Default::default() });
+    assert_eq!(max_diff(&elsewhere, &on), 0);
+}
+
+#[test]
+fn one_renderer_switches_layers_off_and_back_on() {
+    let scene = layered(&[Vec4::new(0.2, 1.0, 1.0, 1.0)]);
+    let mut r = Renderer::new(&scene).unwrap();
+    let mut shot = |layers_off: Vec<(usize, usize)>| {
+        let opts = RenderOptions { layers_off, ..Default::default() };
+        rgb(&r.render_image(&framing_camera(), SIZE, SIZE, &opts).unwrap().0, SIZE / 2, SIZE / 2)
+    };
+    let (a, b, c) = (shot(vec![]), shot(vec![(0, 0)]), shot(vec![]));
+    eprintln!("on {a:?}, off {b:?}, on again {c:?}");
+    assert!(b[0] > a[0] + 100, "{a:?} → {b:?}");
+    assert_eq!(a, c);
 }
