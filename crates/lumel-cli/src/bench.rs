@@ -152,6 +152,7 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 no_denoise: true,
                 directional: false,
                 paper_bake: false,
+                preset: None,
                 quiet: true,
             };
             println!(

@@ -147,6 +147,11 @@ pub fn load(spec: &str) -> Result<Scene> {
     Ok(lumel_scene::load_with(spec, &load_options())?)
 }
 
+/// Loads a scene as a bake lights it: a manifest as its `--preset` (default: its first).
+pub fn load_lit(spec: &str, opts: &BakeOptions) -> Result<Scene> {
+    Ok(lumel_scene::load_preset(spec, &load_options(), opts.preset.as_deref())?)
+}
+
 /// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.
 pub fn layout(scene: &Scene, opts: &BakeOptions) -> Result<Atlas> {
     let atlas = lumel_atlas::layout(scene, &opts.atlas_settings()?)?;
@@ -200,10 +205,20 @@ fn is_baked(scene: &Scene) -> bool {
     scene.materials.iter().any(|m| m.lightmap.is_some()) && !scene.lightmaps.is_empty()
 }
 
-/// The scene with lightmaps: as loaded when it already has them, else baked now.
+/// The names of a manifest's lighting presets (none for other scenes).
+pub fn preset_names(spec: &str) -> Result<Vec<String>> {
+    if !spec.to_ascii_lowercase().ends_with(".toml") {
+        return Ok(Vec::new());
+    }
+    let m = lumel_scene::manifest::read_manifest_with(spec.as_ref(), &load_options())?;
+    Ok(m.presets.into_iter().map(|p| p.name).collect())
+}
+
+/// The scene with lightmaps: as loaded when it already has them (and no preset relights
+/// it), else baked now.
 fn baked(spec: &str, opts: &BakeOptions) -> Result<Scene> {
-    let scene = load(spec)?;
-    if is_baked(&scene) {
+    let scene = load_lit(spec, opts)?;
+    if is_baked(&scene) && preset_names(spec)?.is_empty() {
         return Ok(scene);
     }
     Ok(bake_scene(&scene, opts)?.0)
@@ -234,7 +249,7 @@ pub fn bake(a: BakeArgs) -> Result<()> {
     check_output(&a.output)?;
     let staging = a.report.as_deref().map(crate::report::Staging::create).transpose()?;
     let mut clock = crate::report::Clock::start();
-    let scene = clock.stage("load", || load(&a.scene))?;
+    let scene = clock.stage("load", || load_lit(&a.scene, &a.bake))?;
     let b = bake_atlas(&scene, &a.bake)?;
     clock.bake(&b);
     if let Some(dir) = &a.dump_atlas {
@@ -400,6 +415,7 @@ pub fn view(a: ViewArgs) -> Result<()> {
     if let Some(n) = a.camera.filter(|&n| n >= scene.cameras.len()) {
         bail!("--camera {n}: the scene has {} camera(s)", scene.cameras.len());
     }
+    let presets = view_presets(&a)?;
     let opts = ViewerOptions {
         render: render_options(&scene, a.exposure, false, a.ao_strength)?,
         width,
@@ -408,9 +424,32 @@ pub fn view(a: ViewArgs) -> Result<()> {
         screenshot_on_exit: a.screenshot,
         overlay: !a.no_overlay,
         camera: a.camera,
+        presets,
         ..Default::default()
     };
     Ok(lumel_render::run_viewer(scene, opts)?)
+}
+
+/// The viewer's presets: each bakes with the view's own flags, lit as that preset.
+fn view_presets(a: &ViewArgs) -> Result<Option<lumel_render::Presets>> {
+    let names = preset_names(&a.scene)?;
+    if names.is_empty() {
+        return Ok(None);
+    }
+    let current = match &a.bake.preset {
+        Some(p) => names.iter().position(|n| n == p).unwrap_or(0),
+        None => 0,
+    };
+    let (spec, bake, exposure, ao) = (a.scene.clone(), a.bake.clone(), a.exposure, a.ao_strength);
+    let baker = move |name: &str| -> Result<(Scene, RenderOptions)> {
+        let opts = BakeOptions { preset: Some(name.to_string()), quiet: true, ..bake.clone() };
+        let scene = baked(&spec, &opts)?;
+        let start = render_options(&scene, exposure, false, ao)?;
+        Ok((scene, start))
+    };
+    let bake: lumel_render::PresetBaker =
+        std::sync::Arc::new(move |name| baker(name).map_err(|e| format!("{e:#}")));
+    Ok(Some(lumel_render::Presets { names, current, bake }))
 }
 
 pub fn demo(a: DemoArgs) -> Result<()> {
@@ -445,7 +484,7 @@ pub fn demo(a: DemoArgs) -> Result<()> {
 }
 
 pub fn info(a: InfoArgs) -> Result<()> {
-    let scene = load(&a.scene)?;
+    let scene = load_lit(&a.scene, &a.bake)?;
     let start = std::time::Instant::now();
     let atlas = layout(&scene, &a.bake)?;
     let layout_seconds = start.elapsed().as_secs_f64();
@@ -477,6 +516,10 @@ pub fn info(a: InfoArgs) -> Result<()> {
     if let (Some(r), Some(map)) = (&atlas.uv2, info.as_object_mut()) {
         map.insert("uv2_check".into(), r.summary().into());
         map.insert("uv2_problems".into(), r.lines().into());
+    }
+    let presets = preset_names(&a.scene)?;
+    if let (false, Some(map)) = (presets.is_empty(), info.as_object_mut()) {
+        map.insert("presets".into(), presets.into());
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&info)?);

@@ -140,6 +140,10 @@ pub struct BakeOptions {
     /// emissive surfaces, bounces or denoising); overrides the sampling flags.
     #[arg(long)]
     pub paper_bake: bool,
+    /// Light a lumel.toml scene as its `[[presets]]` entry of this name (default: the first).
+    #[arg(long)]
+    #[serde(default)]
+    pub preset: Option<String>,
     /// No progress bar.
     #[arg(long, short)]
     #[serde(skip)]

@@ -1,6 +1,6 @@
 //! `lumel bake --shard` and `lumel merge`: one bake as independent scheduler tasks.
 
-use crate::commands::{check_output, dump_atlas, layout, load, summary};
+use crate::commands::{check_output, dump_atlas, layout, load_lit, summary};
 use crate::progress::BakeProgress;
 use crate::BakeOptions;
 use anyhow::{bail, Context, Result};
@@ -116,7 +116,7 @@ pub fn resolve(spec: &str, count: Option<u32>, env: &dyn Fn(&str) -> Option<Stri
 
 /// The scene as bakes see it: loaded, its sky replaced by --sky.
 pub(crate) fn prepared(spec: &str, opts: &BakeOptions) -> Result<Scene> {
-    let mut scene = load(spec)?;
+    let mut scene = load_lit(spec, opts)?;
     if let Some(sky) = &opts.sky {
         scene.sky = lumel_scene::parse_sky(sky, opts.sky_intensity).context("--sky")?;
     }

@@ -36,6 +36,7 @@ pub mod tonemap_pass;
 pub mod view;
 pub mod viewer;
 pub mod viewer_panel;
+pub mod viewer_presets;
 
 pub use context::Gpu;
 pub use error::{RenderError, Result};
@@ -45,3 +46,4 @@ pub use offscreen::{render_offscreen, HdrImage};
 pub use renderer::{RenderOptions, Renderer, SurfaceView};
 pub use stats::FrameStats;
 pub use viewer::{run_viewer, ViewerOptions};
+pub use viewer_presets::{PresetBaker, Presets};

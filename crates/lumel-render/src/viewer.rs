@@ -40,6 +40,8 @@ pub struct ViewerOptions {
     pub overlay: bool,
     /// Start at this scene camera (else the first, else the default view).
     pub camera: Option<usize>,
+    /// Lighting presets to switch between (a manifest's `[[presets]]`).
+    pub presets: Option<crate::Presets>,
 }
 
 impl Default for ViewerOptions {
@@ -53,6 +55,7 @@ impl Default for ViewerOptions {
             screenshot_on_exit: None,
             overlay: true,
             camera: None,
+            presets: None,
         }
     }
 }
@@ -149,6 +152,7 @@ impl App {
         let camera = FlyCamera::from_camera(&start, size_m);
         let overlay = self.opts.overlay.then(|| Overlay::new(&window, &renderer.gpu().device, format));
         let mut controls = Controls::new(&self.scene, &self.opts.render);
+        controls.presets = self.opts.presets.take().map(crate::viewer_presets::PresetSwitch::new);
         controls.camera = pick.min(self.scene.cameras.len().saturating_sub(1));
         let now = Instant::now();
         Ok(State {
@@ -297,6 +301,23 @@ impl State {
         }
     }
 
+    /// Shows `scene`, the same scene lit as another preset: its lightmaps and lights, the
+    /// exposure it starts with (moved by as many stops as the user had moved the last).
+    fn relit(&mut self, scene: &Scene, start: &RenderOptions, opts: &mut RenderOptions) -> Result<()> {
+        self.renderer.set_scene(scene)?;
+        let c = &mut self.controls;
+        let stops = opts.exposure / c.base_exposure;
+        c.base_exposure =
+            if start.exposure.is_finite() && start.exposure > 0.0 { start.exposure } else { 1.0 };
+        opts.exposure = c.base_exposure * stops;
+        opts.clear_color = start.clear_color;
+        c.scene_lights = crate::viewer_panel::punctual_lights(scene);
+        if !opts.dynamic_lights.is_empty() {
+            opts.dynamic_lights = c.scene_lights.clone();
+        }
+        Ok(())
+    }
+
     fn screenshot(&mut self, path: &std::path::Path, opts: &RenderOptions) -> Result<()> {
         let cam = self.view_camera();
         let (img, _) = self.renderer.render_image(&cam, self.config.width, self.config.height, opts)?;
@@ -429,6 +450,11 @@ impl ApplicationHandler for App {
                 let last = self.opts.exit_after_frames.is_some_and(|n| state.frames + 1 >= n);
                 let capture = last && self.opts.screenshot_on_exit.is_some();
                 result = state.redraw(opts, step, &self.scene, capture);
+                if let Some(start) =
+                    state.controls.presets.as_mut().and_then(|p| p.poll(&mut self.scene, opts))
+                {
+                    result = result.and_then(|_| state.relit(&self.scene, &start, opts));
+                }
                 if result.is_ok() && std::mem::take(&mut state.controls.screenshot) {
                     state.screenshots += 1;
                     let name = format!("lumel-{}-{:03}.png", sanitize(&self.scene.name), state.screenshots);

@@ -27,6 +27,14 @@ pub struct Controls {
     pub layered: Vec<(usize, String, Vec<String>)>,
     /// The lightmap pages with their charts outlined.
     pub atlas: crate::atlas_view::AtlasWindow,
+    /// The scene's lighting presets, when it has them.
+    pub presets: Option<crate::viewer_presets::PresetSwitch>,
+}
+
+/// The lights the dynamic-lights switch can shade per fragment: the punctual ones.
+pub fn punctual_lights(scene: &Scene) -> Vec<lumel_scene::Light> {
+    let punctual = |l: &&lumel_scene::Light| crate::view::DynamicLight::new(l).is_some();
+    scene.lights.iter().filter(punctual).cloned().collect()
 }
 
 /// A layer as the panel lists it: its stage, operation and mask (`lit: modulate × ao`).
@@ -46,8 +54,7 @@ impl Controls {
             fps: 0.0,
             page_filter: scene.lightmaps.first().map_or(LightmapFilter::Nearest, |l| l.filter),
             scene_lights: if opts.dynamic_lights.is_empty() {
-                let punctual = |l: &&lumel_scene::Light| crate::view::DynamicLight::new(l).is_some();
-                scene.lights.iter().filter(punctual).cloned().collect()
+                punctual_lights(scene)
             } else {
                 opts.dynamic_lights.clone()
             },
@@ -61,6 +68,7 @@ impl Controls {
                 .map(|(i, m)| (i, m.name.clone(), m.layers.iter().map(layer_label).collect()))
                 .collect(),
             atlas: Default::default(),
+            presets: None,
         }
     }
 }
@@ -117,6 +125,9 @@ fn contents(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats
         ui.label(format!("{} triangles", stats.triangles));
         ui.separator();
 
+        if let Some(p) = c.presets.as_mut() {
+            p.ui(ui);
+        }
         ui.checkbox(&mut opts.lightmap, "Lightmap (L)");
         let mut nearest = opts.force_filter.unwrap_or(c.page_filter) == LightmapFilter::Nearest;
         if ui.checkbox(&mut nearest, "Nearest texels (F)").changed() {

@@ -37,8 +37,22 @@ pub fn load(spec: &str) -> Result<Scene> {
     load_with(spec, &LoadOptions::default())
 }
 
-/// [`load`] with the folders a scene's URIs may reach besides its own and a memory budget.
+/// [`load`] with the folders a scene's URIs may reach besides its own and a memory budget. A
+/// manifest with `[[presets]]` is lit as its first.
 pub fn load_with(spec: &str, opts: &LoadOptions) -> Result<Scene> {
+    load_preset(spec, opts, None)
+}
+
+/// [`load_with`] lit as the manifest's lighting preset `preset` (`None`: its first, if any).
+/// Naming a preset of a scene that is not a manifest is an error.
+pub fn load_preset(spec: &str, opts: &LoadOptions, preset: Option<&str>) -> Result<Scene> {
+    let is_manifest = spec.to_ascii_lowercase().ends_with(".toml");
+    if let (Some(name), false) = (preset, is_manifest) {
+        return Err(SceneError::invalid(
+            Path::new(spec),
+            format!("preset \"{name}\": lighting presets come from a lumel.toml manifest's [[presets]]"),
+        ));
+    }
     if let Some(name) = spec.strip_prefix("builtin:") {
         return builtin::load(name);
     }
@@ -51,6 +65,9 @@ pub fn load_with(spec: &str, opts: &LoadOptions) -> Result<Scene> {
             let m = manifest::read_manifest_with(path, opts)?;
             let mut scene = load_with(&m.scene, opts)?;
             m.apply(&mut scene)?;
+            if let Some(p) = m.preset(preset)? {
+                m.apply_preset(&mut scene, p)?;
+            }
             Ok(scene)
         }
         _ => Err(SceneError::invalid(path, "unsupported scene format (expected .gltf, .glb, .obj or .toml)")),

@@ -19,7 +19,10 @@ use toml::Spanned;
 
 mod emitters;
 mod moving;
+mod presets;
 mod raw;
+
+pub use presets::LightingPreset;
 
 /// Texels per side of `builtin:NAME` textures.
 pub const BUILTIN_TEXTURE_SIZE: u32 = 256;
@@ -43,6 +46,8 @@ pub struct Manifest {
     pub motions: Vec<crate::Motion>,
     /// `[[billboards]]`: emitters, their sheets indexed into [`Manifest::textures`].
     pub billboards: Vec<crate::BillboardSet>,
+    /// `[[presets]]`: lightings of the scene; the first is the default.
+    pub presets: Vec<LightingPreset>,
 }
 
 /// `[bake]`: each set key overrides the bake flag of the same name the command line left out.
@@ -142,7 +147,7 @@ pub fn read_manifest_with(path: &Path, opts: &LoadOptions) -> Result<Manifest> {
             column,
         });
     }
-    let sky = r.sky(&raw)?;
+    let sky = r.sky(&raw.sky, &raw.sky_intensity)?;
     let probes = raw.probes.iter().enumerate().map(|(i, p)| r.probe(i, p)).collect::<Result<Vec<_>>>()?;
     let motions = raw.motions.iter().enumerate().map(|(i, m)| r.motion(i, m)).collect::<Result<Vec<_>>>()?;
     let billboards = raw
@@ -151,6 +156,7 @@ pub fn read_manifest_with(path: &Path, opts: &LoadOptions) -> Result<Manifest> {
         .enumerate()
         .map(|(i, b)| r.billboards(i, b, &mut textures))
         .collect::<Result<Vec<_>>>()?;
+    let presets = r.presets(&raw.presets)?;
     Ok(Manifest {
         path: path.to_path_buf(),
         scene,
@@ -162,6 +168,7 @@ pub fn read_manifest_with(path: &Path, opts: &LoadOptions) -> Result<Manifest> {
         probes,
         motions,
         billboards,
+        presets,
     })
 }
 
@@ -302,15 +309,19 @@ impl Reader<'_> {
         }
     }
 
-    fn sky(&self, raw: &RawManifest) -> Result<Option<Option<Sky>>> {
-        let k = match &raw.sky_intensity {
+    fn sky(
+        &self,
+        sky: &Option<Spanned<toml::Value>>,
+        intensity: &Option<Spanned<f32>>,
+    ) -> Result<Option<Option<Sky>>> {
+        let k = match intensity {
             Some(k) if !(k.get_ref().is_finite() && *k.get_ref() >= 0.0) => {
                 return Err(self.at(k, &format!("sky_intensity {} is not a non-negative number", k.get_ref())))
             }
             Some(k) => *k.get_ref(),
             None => 1.0,
         };
-        let Some(v) = &raw.sky else { return Ok(None) };
+        let Some(v) = sky else { return Ok(None) };
         let sky = match v.get_ref() {
             toml::Value::String(s) if s == "none" => None,
             toml::Value::String(s) => {

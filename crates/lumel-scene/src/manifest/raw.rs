@@ -22,6 +22,23 @@ pub(super) struct RawManifest {
     pub(super) motions: Vec<Spanned<RawMotion>>,
     #[serde(default)]
     pub(super) billboards: Vec<Spanned<RawBillboards>>,
+    #[serde(default)]
+    pub(super) presets: Vec<Spanned<RawPreset>>,
+}
+
+/// One `[[presets]]` table: a lighting of the scene (day, night) baked on demand.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawPreset {
+    pub(super) name: Spanned<String>,
+    pub(super) sky: Option<Spanned<toml::Value>>,
+    pub(super) sky_intensity: Option<Spanned<f32>>,
+    #[serde(default)]
+    pub(super) lights_off: Vec<Spanned<String>>,
+    #[serde(default)]
+    pub(super) lights: Vec<Spanned<RawLight>>,
+    /// Material name → emitted radiance (cd/m²) replacing the material's.
+    pub(super) emissive: Option<Spanned<std::collections::BTreeMap<String, [f32; 3]>>>,
 }
 
 /// One `[[billboards]]` table: an emitter of one sprite sheet.
