@@ -77,9 +77,32 @@ fn camera<'s>(scene: &'s Scene, name: &str) -> Result<&'s Camera> {
 }
 
 /// Writes the gallery of `cloister` (the demo's baked cloister) and of the scenes it bakes
-/// here into `dir`.
+/// here into `dir`: all of it, or on failure nothing (the figures are made in a staging folder
+/// inside `dir` and moved into place, `index.md` last, only once every one is done).
 pub fn write(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create folder", dir.display()))?;
+    let staging = dir.join(format!(".lumel-gallery-{}", std::process::id()));
+    std::fs::create_dir_all(&staging).with_context(|| format!("{}: cannot create folder", staging.display()))?;
+    let result = figures(&staging, size, bake, cloister).and_then(|()| commit(&staging, dir));
+    let _ = std::fs::remove_dir_all(&staging);
+    result
+}
+
+/// Moves every file of `staging` into `dir`, `index.md` last.
+fn commit(staging: &Path, dir: &Path) -> Result<()> {
+    let mut files: Vec<_> = std::fs::read_dir(staging)
+        .with_context(|| format!("{}: cannot list", staging.display()))?
+        .map(|e| e.map(|e| e.file_name()))
+        .collect::<std::io::Result<_>>()?;
+    files.sort_by_key(|f| (f == "index.md", f.clone()));
+    for f in files {
+        let to = dir.join(&f);
+        std::fs::rename(staging.join(&f), &to).with_context(|| format!("{}: cannot write", to.display()))?;
+    }
+    Ok(())
+}
+
+fn figures(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene) -> Result<()> {
     let mut g = Gallery { dir, size, bake, index: Vec::new() };
 
     let stones = look("stonework", Vec3::new(2.6, 1.25, 2.2), Vec3::new(-0.2, 0.7, -0.6));

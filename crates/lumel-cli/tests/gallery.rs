@@ -40,6 +40,9 @@ fn the_gallery_writes_every_figure_with_its_settings() {
         assert!(json["bake"].is_object() && json["scene"].is_string(), "{f}: settings missing");
         assert!(index.contains(&format!("({f}.png)")), "index.md does not show {f}");
     }
+    // Made in a staging folder and moved into place: nothing of it is left.
+    let left: Vec<_> = std::fs::read_dir(&gallery).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert!(left.iter().all(|f| !f.to_string_lossy().starts_with(".lumel-gallery")), "{left:?}");
     for extra in ["fig15-sheet.png", "fig18-mitsuba.png", "fig18-difference.png", "fig18-reference.exr"] {
         assert!(gallery.join(extra).is_file(), "{extra} missing");
     }
