@@ -110,7 +110,9 @@ impl AtlasWindow {
         }
         self.page = self.page.min(pages - 1);
         let mut open = self.open;
-        egui::Window::new("Atlas").open(&mut open).default_width(540.0).show(ctx, |ui| {
+        let top_right = ctx.content_rect().right_top() + egui::vec2(-12.0, 12.0);
+        let window = egui::Window::new("Atlas").open(&mut open).default_width(540.0);
+        window.pivot(egui::Align2::RIGHT_TOP).default_pos(top_right).show(ctx, |ui| {
             ui.horizontal(|ui| {
                 egui::ComboBox::from_label("Page").selected_text(self.page.to_string()).show_ui(ui, |ui| {
                     for p in 0..pages {
