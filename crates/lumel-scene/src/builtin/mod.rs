@@ -1,7 +1,9 @@
 //! Built-in scenes generated in code (nothing is downloaded): `cornell` (the published
-//! Cornell Box) and `cloister` (a stone arcade with procedural textures), by day and by night.
+//! Cornell Box) and `cloister` (a stone arcade with procedural textures), by day and by night;
+//! `city-N` (a procedural city of about N triangles, [`city`]) for scale tests.
 
 pub mod billboards;
+pub mod city;
 pub mod cloister;
 pub mod cornell;
 pub mod flipbooks;
@@ -28,6 +30,12 @@ fn scene(name: &str) -> Result<Scene> {
         "cornell-points" => Ok(cornell::scene(4)),
         "cloister" => Ok(cloister::scene()),
         "cloister-night" => Ok(cloister::night()),
-        _ => Err(SceneError::UnknownBuiltin(name.to_string(), NAMES.join(", "))),
+        "city" => Ok(city::scene(city::DEFAULT_TRIANGLES)),
+        _ => match name.strip_prefix("city-").and_then(city::parse_size) {
+            Some(n) => Ok(city::scene(n)),
+            None => {
+                Err(SceneError::UnknownBuiltin(name.to_string(), format!("{}, city-N", NAMES.join(", "))))
+            }
+        },
     }
 }
