@@ -49,6 +49,12 @@ pub struct BakeSettings {
     /// Bake a directional lightmap too ([`Lightmap::direction`]): per texel the dominant
     /// direction of the incident light and its directionality, for normal-mapped surfaces.
     pub directional: bool,
+    /// Bytes the bake may hold ([`crate::memory`]): pages are baked in groups that fit, and a
+    /// budget too small for one page fails before the bake starts; `None`: no bound.
+    pub max_memory: Option<u64>,
+    /// Bytes the caller holds beside the atlas (the scene it was laid out from), charged to
+    /// `max_memory`.
+    pub held_bytes: u64,
 }
 
 impl Default for BakeSettings {
@@ -66,6 +72,8 @@ impl Default for BakeSettings {
             emissive_lights: true,
             denoise: Some(DenoiseSettings::default()),
             directional: false,
+            max_memory: None,
+            held_bytes: 0,
         }
     }
 }
@@ -118,6 +126,15 @@ pub struct BakeReport {
     pub denoise_seconds: f64,
     /// Wall time of seam stitching (AO pages included).
     pub seam_seconds: f64,
+    /// Page groups baked in turn to fit `--max-memory` (1: all pages at once).
+    pub page_groups: usize,
+    /// The memory model's expected peak of the bake, bytes ([`crate::memory`]).
+    pub model_peak_bytes: u64,
+    /// The smallest `max_memory` the model accepts for this bake (one page in work), bytes.
+    pub model_min_bytes: u64,
+    /// The process's peak resident memory at the end of the command (Linux VmHWM; 0 when
+    /// unknown), filled by the caller.
+    pub peak_rss_bytes: u64,
     /// Wall time of the whole bake (BVH build included).
     pub seconds: f64,
 }
@@ -126,6 +143,8 @@ pub struct BakeReport {
 pub enum BakeError {
     #[error("could not start {0} bake threads: {1}")]
     Threads(usize, String),
+    #[error(transparent)]
+    Memory(#[from] crate::memory::OverBudget),
 }
 
 /// Bakes every page of the atlas. `progress(done, total)` is called as tiles finish.
@@ -134,7 +153,9 @@ pub fn bake(
     settings: &BakeSettings,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<(Vec<Lightmap>, BakeReport), BakeError> {
-    in_pool(settings, || bake_in_pool(atlas, settings, progress))
+    // Before anything is allocated: does one page's work fit the budget?
+    let plan = crate::memory::plan(atlas, settings, settings.max_memory)?;
+    in_pool(settings, || bake_in_pool(atlas, settings, &plan, progress))
 }
 
 /// Runs `f` on a pool of `settings.threads` threads (all cores by default).
@@ -321,6 +342,7 @@ fn tally(results: &[Vec<TexelResult>]) -> (u64, u64) {
 fn bake_in_pool(
     atlas: &Atlas,
     settings: &BakeSettings,
+    plan: &crate::memory::MemoryPlan,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<(Vec<Lightmap>, BakeReport), BakeError> {
     let start = Instant::now();
@@ -331,19 +353,43 @@ fn bake_in_pool(
     let total = work.len() as u64 * (1 + settings.bounces as u64);
     let done = AtomicU64::new(0);
     let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+    // Each pass bakes the plan's page groups in turn, placing a group's results before the next.
+    let groups: Vec<Vec<Tile>> = plan
+        .groups
+        .iter()
+        .map(|g| work.iter().copied().filter(|t| g.contains(&(t.page as usize))).collect())
+        .collect();
+    let run = |pass: u32, previous: Option<&[Lightmap]>| {
+        let mut pages = empty_results(atlas);
+        for group in &groups {
+            for (tile, texels) in group.iter().zip(run_tiles(&integrator, group, pass, previous, &tick)) {
+                place(atlas, &mut pages, tile, texels);
+            }
+        }
+        pages
+    };
     // Pass 0: direct light, AO, points inside geometry.
     let t = Instant::now();
-    let first = assemble(atlas, work.iter().zip(run_tiles(&integrator, &work, 0, None, &tick)));
-    let mut passes = Passes::after_direct(atlas, first);
+    let mut passes = Passes::after_direct(atlas, run(0, None));
     let mut pass_seconds = vec![t.elapsed().as_secs_f64()];
     // Passes 1..: one bounce each over the previous pass's pages.
     for pass in 1..=settings.bounces {
         let t = Instant::now();
-        let gathered = run_tiles(&integrator, &work, pass, Some(&passes.pages), &tick);
-        passes.add_bounce(atlas, assemble(atlas, work.iter().zip(gathered)));
+        // The previous bounce's results are not read again: only its filled pages are.
+        passes.last = None;
+        let gathered = run(pass, Some(&passes.pages));
+        passes.add_bounce(atlas, gathered);
         pass_seconds.push(t.elapsed().as_secs_f64());
     }
-    let mut report = BakeReport { tiles: work.len(), bvh_seconds, pass_seconds, ..Default::default() };
+    let mut report = BakeReport {
+        tiles: work.len(),
+        bvh_seconds,
+        pass_seconds,
+        page_groups: plan.groups.len(),
+        model_peak_bytes: plan.peak,
+        model_min_bytes: plan.min,
+        ..Default::default()
+    };
     let pages = finish(atlas, settings, &geo.shading, passes, &mut report);
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
@@ -359,7 +405,8 @@ pub fn finish(
     report: &mut BakeReport,
 ) -> Vec<Lightmap> {
     let scene = &atlas.scene;
-    let Passes { first, valid, mut pages, last, rays, samples, .. } = passes;
+    let Passes { first, valid, mut pages, last, rays, samples, direct, .. } = passes;
+    drop(direct);
     report.triangles = scene.triangle_count();
     report.degenerate_triangles = scene.degenerate_triangles;
     report.batches = scene.meshes.len();
@@ -377,51 +424,69 @@ pub fn finish(
         })
         .sum();
     report.inside_texels = valid.iter().flatten().filter(|v| !**v).count() as u64;
-    // The AO channel goes through the same filling, denoising and stitching, as grey pages.
+    let last_results = last;
+    let last = last_results.as_ref();
     // Directional pages: Σ luminance · direction of pass 0 and of the last bounce pass (whose
-    // gather holds every bounce), filled like the irradiance, normalised after.
+    // gather holds every bounce), filled like the irradiance, normalised (not denoised or
+    // stitched, so done here, before the per-texel results are let go).
     // Pages whose material asks for a directional lightmap (every page with `directional`).
     let directional: Vec<bool> = atlas
         .pages
         .iter()
         .map(|p| settings.directional || scene.materials[scene.meshes[p.batch].material].directional_lightmap)
         .collect();
-    let direction_pages = directional.iter().any(|d| *d).then(|| {
+    let directions = directional.iter().any(|d| *d).then(|| {
         let sum = |pi: usize, i: usize| {
-            let bounce = last.as_ref().map_or(Vec4::ZERO, |l: &Vec<Vec<TexelResult>>| l[pi][i].direction);
+            let bounce = last.map_or(Vec4::ZERO, |l| l[pi][i].direction);
             first[pi][i].direction + bounce
         };
         let mut vectors = to_pages(atlas, |pi, i| sum(pi, i).truncate().to_array());
         let mut weights = to_pages(atlas, |pi, i| [sum(pi, i).w; 3]);
         fill(atlas, &mut vectors, &valid);
         fill(atlas, &mut weights, &valid);
-        (vectors, weights)
+        let dirs = |pi: usize| {
+            let texels = vectors[pi].texels.iter().zip(&weights[pi].texels);
+            texels
+                .enumerate()
+                .map(|(i, (v, w))| dominant(Vec3::from(*v), w[0], first[pi][i].normal))
+                .collect()
+        };
+        (0..atlas.pages.len()).map(|pi| directional[pi].then(|| dirs(pi))).collect::<Vec<Option<Vec<_>>>>()
     });
+    // The AO channel goes through the same filling, denoising and stitching, as grey pages.
     let mut ao_pages: Option<Vec<Lightmap>> = settings.ao.map(|_| {
         let mut ao = to_grey(atlas, &first, |r| r.ao);
         fill(atlas, &mut ao, &valid);
         ao
     });
-    if let Some(ds) = &settings.denoise {
+    // What denoising weighs by; then the per-texel results go before its points are made.
+    let per_texel = |v: &dyn Fn(usize, usize) -> f32| -> Vec<Vec<f32>> {
+        first.iter().enumerate().map(|(pi, r)| (0..r.len()).map(|i| v(pi, i)).collect()).collect()
+    };
+    let denoising = settings.denoise.is_some();
+    let variance = denoising
+        .then(|| per_texel(&|pi, i| first[pi][i].variance + last.map_or(0.0, |l| l[pi][i].variance)));
+    let ao_variance = (denoising && ao_pages.is_some()).then(|| per_texel(&|pi, i| first[pi][i].ao_variance));
+    drop(first);
+    drop(last_results);
+    if let (Some(ds), Some(variance)) = (&settings.denoise, variance) {
         let t = Instant::now();
         let mut guides = crate::denoise::atlas_guides(atlas, shading);
-        let variance = |g: &mut [Vec<Option<crate::denoise::Guide>>], v: &dyn Fn(usize, usize) -> f32| {
-            for (pi, page) in g.iter_mut().enumerate() {
-                for (i, g) in page.iter_mut().enumerate() {
+        let set_variance = |g: &mut [Vec<Option<crate::denoise::Guide>>], v: &[Vec<f32>]| {
+            for (page, v) in g.iter_mut().zip(v) {
+                for (g, v) in page.iter_mut().zip(v) {
                     if let Some(g) = g {
-                        g.variance = v(pi, i);
+                        g.variance = *v;
                     }
                 }
             }
         };
-        variance(&mut guides, &|pi, i| {
-            let bounce = last.as_ref().map_or(0.0, |l: &Vec<Vec<TexelResult>>| l[pi][i].variance);
-            first[pi][i].variance + bounce
-        });
+        set_variance(&mut guides, &variance);
+        drop(variance);
         let sizes = crate::denoise::texel_sizes(&pages, &guides);
         crate::denoise::denoise(&mut pages, &guides, &sizes, ds);
-        if let Some(ao) = &mut ao_pages {
-            variance(&mut guides, &|pi, i| first[pi][i].ao_variance);
+        if let (Some(ao), Some(v)) = (&mut ao_pages, &ao_variance) {
+            set_variance(&mut guides, v);
             crate::denoise::denoise(ao, &guides, &sizes, ds);
         }
         report.denoise_seconds = t.elapsed().as_secs_f64();
@@ -437,13 +502,8 @@ pub fn finish(
             lm.ao = Some(a.texels.iter().map(|t| t[0].clamp(0.0, 1.0)).collect());
         }
     }
-    if let Some((vectors, weights)) = direction_pages {
-        for (pi, lm) in pages.iter_mut().enumerate().filter(|(pi, _)| directional[*pi]) {
-            let texels = vectors[pi].texels.iter().zip(&weights[pi].texels);
-            let dirs =
-                texels.enumerate().map(|(i, (v, w))| dominant(Vec3::from(*v), w[0], first[pi][i].normal));
-            lm.direction = Some(dirs.collect());
-        }
+    for (lm, dirs) in pages.iter_mut().zip(directions.into_iter().flatten()) {
+        lm.direction = dirs;
     }
     pages
 }

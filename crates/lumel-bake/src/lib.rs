@@ -10,6 +10,7 @@ pub mod denoise;
 pub mod direct;
 pub mod geometry;
 pub mod integrator;
+pub mod memory;
 pub mod pipeline;
 pub mod seams;
 pub mod shading;

@@ -190,8 +190,11 @@ pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
     let atlas = layout(scene, opts)?;
     let layout_seconds = t.elapsed().as_secs_f64();
     let progress = BakeProgress::new(opts.quiet);
-    let result =
-        lumel_bake::bake(&atlas, &opts.bake_settings()?, &|done, total| progress.update(done, total));
+    // One budget bounds the process: the bake gets `--max-memory` less the scene loaded.
+    let mut settings = opts.bake_settings()?;
+    settings.max_memory = Some(load_options().max_memory);
+    settings.held_bytes = lumel_bake::memory::scene_bytes(scene);
+    let result = lumel_bake::bake(&atlas, &settings, &|done, total| progress.update(done, total));
     progress.finish();
     let (pages, mut report) = result?;
     report.vertices_in = atlas.vertices_in;
@@ -262,7 +265,8 @@ pub fn bake(a: BakeArgs) -> Result<()> {
     if let Some(s) = staging {
         crate::report::finish(s, &a, &b, &clock.finish())?;
     }
-    let report = b.report;
+    let mut report = b.report;
+    report.peak_rss_bytes = lumel_bake::memory::peak_rss().unwrap_or(0);
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else if !a.bake.quiet {

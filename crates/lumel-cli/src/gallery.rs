@@ -82,7 +82,8 @@ fn camera<'s>(scene: &'s Scene, name: &str) -> Result<&'s Camera> {
 pub fn write(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create folder", dir.display()))?;
     let staging = dir.join(format!(".lumel-gallery-{}", std::process::id()));
-    std::fs::create_dir_all(&staging).with_context(|| format!("{}: cannot create folder", staging.display()))?;
+    std::fs::create_dir_all(&staging)
+        .with_context(|| format!("{}: cannot create folder", staging.display()))?;
     let result = figures(&staging, size, bake, cloister).and_then(|()| commit(&staging, dir));
     let _ = std::fs::remove_dir_all(&staging);
     result

@@ -393,3 +393,9 @@ pub fn atlas_guides(atlas: &Atlas, shading: &Shading) -> Vec<Vec<Option<Guide>>>
         })
         .collect()
 }
+
+/// Bytes a denoise holds per guided texel at its peak (the points, their sorted copy, the
+/// filtered values, the grid's keys and order), besides the pages and guides.
+pub fn working_bytes_per_texel() -> u64 {
+    (2 * std::mem::size_of::<Point>() + std::mem::size_of::<Filtered>() + 12 + 16 + 16) as u64
+}
