@@ -22,7 +22,7 @@ use std::ops::Range;
 /// Bytes per triangle the BVH and its build add at their peak (the world triangles, the build's
 /// references and bounds, the 8-wide nodes and packs of 4), with the allocator's slack: fitted
 /// to the peak RSS of `builtin:city-10m` (see BENCHMARKS.md, "Memory and scale").
-pub const BVH_BYTES_PER_TRIANGLE: u64 = 280;
+pub const BVH_BYTES_PER_TRIANGLE: u64 = 300;
 /// The process beside its data: code, allocator slack, thread stacks, the loader's buffers.
 pub const RUNTIME_BYTES: u64 = 64 << 20;
 
@@ -142,7 +142,7 @@ pub fn plan(atlas: &Atlas, settings: &BakeSettings, budget: Option<u64>) -> Resu
     let largest = texels.iter().copied().max().unwrap_or(0);
     let needed = fixed + state + work * largest;
     let Some(budget) = budget else {
-        let (peak, groups) = (fixed + state + work * all, vec![0..texels.len()]);
+        let (peak, groups) = (fixed + state + work * all, std::iter::once(0..texels.len()).collect());
         return Ok(MemoryPlan { budget: u64::MAX, fixed, state, groups, peak, min: needed });
     };
     if needed > budget {

@@ -81,7 +81,7 @@ fn block_parts(bx: u32, bz: u32) -> Vec<Part> {
                 origin + Vec3::new(street + px as f32 * PLOT + inset, 0.0, street + pz as f32 * PLOT + inset);
             let hi = lo + Vec3::new(PLOT - 2.0 * inset, height, PLOT - 2.0 * inset);
             let mut boxes = vec![(lo, hi)];
-            if hash(gx, gz, 4) % 2 == 0 {
+            if hash(gx, gz, 4).is_multiple_of(2) {
                 let step = 0.2 * (hi.x - lo.x);
                 let top = hi.y + 4.0 + 20.0 * unit(gx, gz, 5);
                 boxes.push((
@@ -135,13 +135,13 @@ pub fn scene(triangles: u64) -> Scene {
     let cell = cell_for(&blocks, triangles);
     let mut meshes = Vec::new();
     for (i, parts) in blocks.iter().enumerate() {
-        for material in 0..2 + FACADES {
+        for (material, name) in NAMES.iter().enumerate() {
             let mut b = MeshBuilder::default();
             for p in parts.iter().filter(|p| p.material == material) {
                 b.cuboid(p.lo, p.hi, p.faces, cell);
             }
             if b.triangles() > 0 {
-                meshes.push(b.finish(&format!("block{i}_{}", NAMES[material]), material));
+                meshes.push(b.finish(&format!("block{i}_{name}"), material));
             }
         }
     }
