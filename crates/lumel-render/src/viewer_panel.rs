@@ -170,6 +170,7 @@ mod tests {
             filter: LightmapFilter::Bilinear,
             ao: None,
             direction: None,
+            encoded: None,
         });
         let p = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
         scene.meshes.push(lumel_scene::Mesh {

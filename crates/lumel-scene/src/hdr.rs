@@ -46,20 +46,40 @@ fn check_page(path: &Path, lm: &Lightmap) -> Result<()> {
 
 /// Writes the page as an RGB 32-bit float OpenEXR file (ZIP, lossless), atomically.
 pub fn write_exr(path: &Path, lm: &Lightmap) -> Result<()> {
+    write_exr_as(path, lm, false)
+}
+
+/// Writes the page as an RGB OpenEXR file (ZIP), 16-bit half floats when `half` (what the
+/// renderer's Rgba16Float page holds: negatives and NaN 0, clamped at 65504), else 32-bit.
+pub fn write_exr_as(path: &Path, lm: &Lightmap, half: bool) -> Result<()> {
+    let bytes = encode_exr(lm, half).map_err(|e| SceneError::invalid(path, e))?;
+    atomic::write(path, &bytes).map_err(|e| SceneError::io(path, e))
+}
+
+/// [`write_exr_as`]'s bytes.
+pub fn encode_exr(lm: &Lightmap, half: bool) -> std::result::Result<Vec<u8>, String> {
     use exr::prelude::{Encoding, Image, SpecificChannels, Vec2, WritableImage};
-    check_page(path, lm)?;
+    if lm.width == 0 || lm.height == 0 || lm.texels.len() != lm.width as usize * lm.height as usize {
+        return Err(format!("lightmap is {}x{} but holds {} texels", lm.width, lm.height, lm.texels.len()));
+    }
     let w = lm.width as usize;
-    let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
-        let t = lm.texels[y * w + x];
-        (t[0], t[1], t[2])
-    });
-    let image = Image::from_encoded_channels((w, lm.height as usize), Encoding::SMALL_LOSSLESS, channels);
+    let size = (w, lm.height as usize);
     let mut bytes = std::io::Cursor::new(Vec::new());
-    image
-        .write()
-        .to_buffered(&mut bytes)
-        .map_err(|e| SceneError::invalid(path, format!("cannot encode EXR: {e}")))?;
-    atomic::write(path, bytes.get_ref()).map_err(|e| SceneError::io(path, e))
+    let written = if half {
+        let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
+            let t = crate::hdr_psnr::to_f16(lm.texels[y * w + x]).map(half::f16::from_f32);
+            (t[0], t[1], t[2])
+        });
+        Image::from_encoded_channels(size, Encoding::SMALL_LOSSLESS, channels).write().to_buffered(&mut bytes)
+    } else {
+        let channels = SpecificChannels::rgb(|Vec2(x, y): Vec2<usize>| {
+            let t = lm.texels[y * w + x];
+            (t[0], t[1], t[2])
+        });
+        Image::from_encoded_channels(size, Encoding::SMALL_LOSSLESS, channels).write().to_buffered(&mut bytes)
+    };
+    written.map_err(|e| format!("cannot encode EXR: {e}"))?;
+    Ok(bytes.into_inner())
 }
 
 /// Reads the R, G and B channels of the first layer of an OpenEXR file.
@@ -94,6 +114,7 @@ pub(crate) fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> 
                     filter: LightmapFilter::Nearest,
                     ao: None,
                     direction: None,
+                    encoded: None,
                 }
             },
             |lm: &mut Lightmap, pos, (r, g, b): (f32, f32, f32)| {

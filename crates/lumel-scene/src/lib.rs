@@ -3,6 +3,7 @@
 //! Owns: the data every later stage reads. Must not depend on the atlas, baker or renderer.
 
 pub mod atomic;
+pub mod bc6h;
 pub mod billboards;
 pub mod builtin;
 pub mod directional;
@@ -13,10 +14,12 @@ pub mod gltf_import;
 pub mod gltf_layers;
 pub mod gltf_probes;
 pub mod hdr;
+pub mod hdr_psnr;
 pub mod layers;
 pub mod manifest;
 pub mod model;
 pub mod obj_import;
+pub mod rgbm;
 pub mod sandbox;
 pub mod sky;
 pub mod tangents;

@@ -411,12 +411,26 @@ pub struct Lightmap {
     /// Directional lightmap, when baked: per texel xyz = unit world-space dominant direction
     /// towards the light, w = directionality k ∈ [0, 1] (see [`crate::directional_irradiance`]).
     pub direction: Option<Vec<[f32; 4]>>,
+    /// The page as it was stored in a GPU-ready encoding, when it was read from one; `texels`
+    /// then hold its decode, so CPU readers see the same values the renderer samples. `None`
+    /// for baked pages. Whoever changes `texels` must drop it.
+    pub encoded: Option<EncodedPage>,
+}
+
+/// A lightmap page in a compact encoding the renderer can upload as it is.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EncodedPage {
+    /// BC6H unsigned-float blocks (16 bytes per 4×4 texels, rows of blocks top to bottom), from
+    /// a KTX2 page ([`crate::bc6h`]).
+    Bc6h(Vec<u8>),
+    /// RGBM bytes, 4 a texel ([`crate::rgbm`]): E = rgb · a · `range`, rgb and a linear.
+    Rgbm { rgba8: Vec<u8>, range: f32 },
 }
 
 impl Lightmap {
     pub fn new(width: u32, height: u32, filter: LightmapFilter) -> Self {
         let texels = vec![[0.0; 3]; (width * height) as usize];
-        Self { width, height, texels, filter, ao: None, direction: None }
+        Self { width, height, texels, filter, ao: None, direction: None, encoded: None }
     }
 
     pub fn get(&self, x: u32, y: u32) -> [f32; 3] {

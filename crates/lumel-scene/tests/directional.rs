@@ -3,7 +3,7 @@
 mod common;
 
 use glam::{Vec2, Vec3, Vec4};
-use lumel_scene::gltf_export::write_glb;
+use lumel_scene::gltf_export::{write_glb, write_glb_with, ExportOptions, LightmapEncoding};
 use lumel_scene::*;
 
 /// Two pages of different sizes, each with a direction page, for two materials.
@@ -48,7 +48,8 @@ fn direction_pages_round_trip_exactly() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("d.glb");
     let s = scene();
-    let report = write_glb(&s, &path).unwrap();
+    let exact = ExportOptions { lightmap_encoding: LightmapEncoding::Exr };
+    let report = write_glb_with(&s, &path, &exact).unwrap();
     let exr = dir.path().join("d.lightmap0.dir.exr");
     let names: Vec<_> = report.files.iter().map(|f| f.file_name().unwrap().to_str().unwrap()).collect();
     let want = ["d.glb", "d.lightmap0.exr", "d.lightmap1.exr", "d.lightmap0.dir.exr", "d.lightmap1.dir.exr"];

@@ -3,7 +3,7 @@
 mod common;
 
 use glam::{Vec2, Vec3, Vec4};
-use lumel_scene::gltf_export::write_glb;
+use lumel_scene::gltf_export::{write_glb, write_glb_with, ExportOptions, LightmapEncoding};
 use lumel_scene::*;
 
 fn lightmap() -> Lightmap {
@@ -135,6 +135,11 @@ fn scene() -> Scene {
     }
 }
 
+/// The exact f32 EXR pages (the default is BC6H KTX2, tested in `encodings_gltf.rs`).
+fn exr() -> ExportOptions {
+    ExportOptions { lightmap_encoding: LightmapEncoding::Exr }
+}
+
 fn close(a: Vec3, b: Vec3, eps: f32) -> bool {
     (a - b).abs().max_element() <= eps
 }
@@ -149,7 +154,7 @@ fn glb_round_trip_keeps_everything() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("room.glb");
     let original = scene();
-    let report = write_glb(&original, &path).unwrap();
+    let report = write_glb_with(&original, &path, &exr()).unwrap();
     let exr = dir.path().join("room.lightmap0.exr");
     assert_eq!(report.files, vec![path.clone(), exr.clone()]);
     let on_disk: u64 = report.files.iter().map(|f| std::fs::metadata(f).unwrap().len()).sum();
@@ -229,7 +234,7 @@ fn glb_round_trip_keeps_everything() {
 fn glb_json_declares_moz_lightmap_and_nearest_sampler() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("room.glb");
-    write_glb(&scene(), &path).unwrap();
+    write_glb_with(&scene(), &path, &exr()).unwrap();
     let glb = std::fs::read(&path).unwrap();
     assert_eq!(&glb[0..4], b"glTF");
     assert_eq!(u32::from_le_bytes(glb[8..12].try_into().unwrap()) as usize, glb.len());
@@ -249,6 +254,7 @@ fn glb_json_declares_moz_lightmap_and_nearest_sampler() {
     assert_eq!(moz["texCoord"], 1);
     assert_eq!(moz["intensity"].as_f64().unwrap() as f32, 100.0, "page max 50 × multiplier 2");
     assert_eq!(json["materials"][1]["extras"]["lumel_lightmap_hdr"], "room.lightmap0.exr");
+    assert_eq!(json["materials"][1]["extras"]["lumel_lightmap_scale"], 2.0, "the multiplier itself");
     assert_eq!(json["materials"][1]["extras"]["lumel_lightmap_filter"], "nearest");
     let tex = moz["index"].as_u64().unwrap() as usize;
     let sampler = json["textures"][tex]["sampler"].as_u64().unwrap() as usize;
@@ -265,7 +271,7 @@ fn without_the_exr_the_png_gives_8_bit_values() {
     let path = dir.path().join("room.glb");
     let mut original = scene();
     original.lightmaps[0].filter = LightmapFilter::Bilinear;
-    write_glb(&original, &path).unwrap();
+    write_glb_with(&original, &path, &exr()).unwrap();
     std::fs::remove_file(dir.path().join("room.lightmap0.exr")).unwrap();
     // The extras still name the EXR: deleting it must fail loudly, naming it.
     let err = gltf_import::load(&path).unwrap_err().to_string();

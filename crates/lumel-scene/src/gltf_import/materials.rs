@@ -1,9 +1,9 @@
-//! glTF materials, textures and the MOZ_lightmap read-back.
+//! glTF materials and textures; their lightmaps are read in `lightmap.rs`.
 
 use super::buffers::{percent_decode, read_uri, view_bytes};
 use crate::sandbox::Sandbox;
 use crate::{gltf_layers, MaterialLayer, Texture, TextureRef, UvTransform};
-use crate::{hdr, AlphaMode, LightmapFilter, LightmapRef, Material, Result, Scene, SceneError};
+use crate::{hdr, AlphaMode, Material, Result, Scene, SceneError};
 use glam::{Vec2, Vec3, Vec4};
 use serde_json::Value;
 use std::collections::HashMap;
@@ -11,21 +11,25 @@ use std::path::Path;
 
 /// Where a lightmap page came from, so materials sharing one share the page.
 #[derive(PartialEq, Eq, Hash)]
-enum PageKey {
-    Exr(String, bool),
+pub(super) enum PageKey {
+    /// The file beside the .glb (EXR or KTX2), bilinear.
+    Hdr(String, bool),
+    /// An RGBM texture, its range's bits, bilinear.
+    Rgbm(usize, u32, bool),
+    /// The MOZ_lightmap texture, its intensity's bits, bilinear.
     Png(usize, u32, bool),
 }
 
 pub(super) struct MaterialImporter<'a> {
     pub path: &'a Path,
-    sandbox: &'a Sandbox,
+    pub(super) sandbox: &'a Sandbox,
     pub dir: &'a Path,
     pub doc: &'a gltf::Document,
     pub json: &'a Value,
     pub buffers: &'a [Vec<u8>],
     images: HashMap<usize, image::RgbaImage>,
     textures: HashMap<(usize, bool), usize>,
-    pages: HashMap<PageKey, usize>,
+    pub(super) pages: HashMap<PageKey, usize>,
     /// Materials whose MOZ_lightmap reads TEXCOORD_0 instead of TEXCOORD_1.
     pub lightmap_on_uv0: Vec<bool>,
 }
@@ -53,13 +57,13 @@ impl<'a> MaterialImporter<'a> {
         }
     }
 
-    fn bad(&self, m: String) -> SceneError {
+    pub(super) fn bad(&self, m: String) -> SceneError {
         SceneError::invalid(self.path, m)
     }
 
     /// Reads an EXR file a lumel extra names (inside the sandbox) and charges its texels
     /// (`texel` bytes each) to the budget before they are decoded.
-    fn read_exr(&self, uri: &str, what: &str, texel: u64) -> Result<Vec<u8>> {
+    pub(super) fn read_exr(&self, uri: &str, what: &str, texel: u64) -> Result<Vec<u8>> {
         let bytes = self
             .sandbox
             .read(self.dir, uri, &percent_decode(uri))
@@ -214,7 +218,7 @@ impl<'a> MaterialImporter<'a> {
         Ok(i)
     }
 
-    fn image(&mut self, image: &gltf::Image) -> Result<&image::RgbaImage> {
+    pub(super) fn image(&mut self, image: &gltf::Image) -> Result<&image::RgbaImage> {
         let i = image.index();
         if !self.images.contains_key(&i) {
             let (bytes, what) = match image.source() {
@@ -236,104 +240,5 @@ impl<'a> MaterialImporter<'a> {
             self.images.insert(i, decoded.to_rgba8());
         }
         Ok(&self.images[&i])
-    }
-
-    /// MOZ_lightmap of material `index`, with the lumel extras that point at the exact EXR page.
-    fn lightmap(&mut self, scene: &mut Scene, index: usize) -> Result<Option<LightmapRef>> {
-        let raw = &self.json["materials"][index];
-        let ext = &raw["extensions"]["MOZ_lightmap"];
-        if ext.is_null() {
-            self.lightmap_on_uv0.push(false);
-            return Ok(None);
-        }
-        let what = format!("material {index} MOZ_lightmap");
-        let texture =
-            ext["index"].as_u64().ok_or_else(|| self.bad(format!("{what} has no texture \"index\"")))?
-                as usize;
-        let Some(gltf_texture) = self.doc.textures().nth(texture) else {
-            let n = self.doc.textures().len();
-            return Err(self.bad(format!("{what} index {texture} is out of range of {n} textures")));
-        };
-        let tex_coord = ext["texCoord"].as_u64().unwrap_or(1);
-        if tex_coord > 1 {
-            return Err(self.bad(format!("{what} texCoord {tex_coord} is not 0 or 1")));
-        }
-        self.lightmap_on_uv0.push(tex_coord == 0);
-        let intensity = ext["intensity"].as_f64().unwrap_or(1.0) as f32;
-        if !intensity.is_finite() || intensity < 0.0 {
-            return Err(self.bad(format!("{what} intensity {intensity} is not a finite non-negative number")));
-        }
-        let extras = &raw["extras"];
-        let filter = match extras["lumel_lightmap_filter"].as_str() {
-            None | Some("nearest") => LightmapFilter::Nearest,
-            Some("bilinear") => LightmapFilter::Bilinear,
-            Some(other) => {
-                let m = format!("material {index} extras.lumel_lightmap_filter \"{other}\"");
-                return Err(self.bad(format!("{m} is not \"nearest\" or \"bilinear\"")));
-            }
-        };
-        let bilinear = filter == LightmapFilter::Bilinear;
-        if let Some(uri) = extras["lumel_lightmap_hdr"].as_str() {
-            let key = PageKey::Exr(uri.to_string(), bilinear);
-            let page = match self.pages.get(&key) {
-                Some(&p) => p,
-                None => {
-                    let what = format!("material {index} lightmap HDR page");
-                    let bytes = self.read_exr(uri, &what, 12)?;
-                    let mut lm =
-                        hdr::decode_exr(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?;
-                    lm.filter = filter;
-                    scene.lightmaps.push(lm);
-                    self.pages.insert(key, scene.lightmaps.len() - 1);
-                    scene.lightmaps.len() - 1
-                }
-            };
-            self.direction(scene, index, page)?;
-            // The exporter folded the page's PNG scale into `intensity`; undo it.
-            let scale = hdr::page_intensity(&scene.lightmaps[page]);
-            return Ok(Some(LightmapRef { page, intensity: intensity / scale }));
-        }
-        let key = PageKey::Png(texture, intensity.to_bits(), bilinear);
-        let page = match self.pages.get(&key) {
-            Some(&page) => page,
-            None => {
-                let rgba = self.image(&gltf_texture.source())?;
-                let (w, h) = (rgba.width(), rgba.height());
-                let lm = hdr::decode_lightmap_rgba8(w, h, rgba.as_raw(), intensity, filter);
-                scene.lightmaps.push(lm);
-                self.pages.insert(key, scene.lightmaps.len() - 1);
-                scene.lightmaps.len() - 1
-            }
-        };
-        self.direction(scene, index, page)?;
-        Ok(Some(LightmapRef { page, intensity: 1.0 }))
-    }
-
-    /// The directional lightmap of material `index`'s page, from `extras.lumel_lightmap_direction`:
-    /// its EXR (exact) when it names one, else its 8-bit texture.
-    fn direction(&mut self, scene: &mut Scene, index: usize, page: usize) -> Result<()> {
-        let d = &self.json["materials"][index]["extras"]["lumel_lightmap_direction"];
-        if d.is_null() || scene.lightmaps[page].direction.is_some() {
-            return Ok(());
-        }
-        let what = format!("material {index} extras.lumel_lightmap_direction");
-        let (w, h, texels) = if let Some(uri) = d["uri"].as_str() {
-            let bytes = self.read_exr(uri, &what, 16)?;
-            hdr::decode_direction_exr(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?
-        } else if let Some(texture) = d["index"].as_u64() {
-            let Some(t) = self.doc.textures().nth(texture as usize) else {
-                return Err(self.bad(format!("{what}: texture {texture} is out of range")));
-            };
-            let rgba = self.image(&t.source())?;
-            (rgba.width(), rgba.height(), hdr::decode_direction_rgba8(rgba.as_raw()))
-        } else {
-            return Err(self.bad(format!("{what} has neither \"uri\" nor \"index\"")));
-        };
-        let lm = &mut scene.lightmaps[page];
-        if (w, h) != (lm.width, lm.height) {
-            return Err(self.bad(format!("{what} is {w}x{h} but the lightmap is {}x{}", lm.width, lm.height)));
-        }
-        lm.direction = Some(texels);
-        Ok(())
     }
 }

@@ -5,6 +5,7 @@
 
 mod buffers;
 pub(crate) mod geometry;
+mod lightmap;
 mod lights;
 mod materials;
 mod sky;

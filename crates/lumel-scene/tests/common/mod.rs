@@ -171,3 +171,23 @@ pub fn err_text(r: lumel_scene::Result<lumel_scene::Scene>, file: &str) -> Strin
         }
     }
 }
+
+/// 61 × 45 texels (partial BC6H blocks on two edges): a sunlit wall (≈ 30 klx, tinted), a
+/// soft shadow edge down to a shaded part (≈ 300 lx), a dark corner (≈ 3 lx) and a strip of
+/// unused black texels, as a chart atlas page holds.
+pub fn baked_like_page() -> lumel_scene::Lightmap {
+    let (w, h) = (61u32, 45u32);
+    let mut lm = lumel_scene::Lightmap::new(w, h, lumel_scene::LightmapFilter::Bilinear);
+    for y in 0..h {
+        for x in 0..w {
+            let (u, v) = (x as f32 / w as f32, y as f32 / h as f32);
+            let sun = 1.0 / (1.0 + (-(u - 0.5) * 40.0).exp()); // soft shadow edge across u
+            let shade = 300.0 * (1.0 + 0.5 * (6.0 * v).sin());
+            let corner = if u < 0.2 && v > 0.7 { 0.01 } else { 1.0 };
+            let e = (shade + 30000.0 * sun * (0.8 + 0.2 * (3.0 * v).cos())) * corner;
+            let t = [e * (1.0 + 0.1 * u), e * 0.95, e * (0.8 + 0.15 * v)];
+            lm.texels[(y * w + x) as usize] = if x >= 57 { [0.0; 3] } else { t };
+        }
+    }
+    lm
+}

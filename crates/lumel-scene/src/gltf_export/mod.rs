@@ -2,8 +2,9 @@
 //! MOZ_lightmap.
 //!
 //! Each lightmap page travels twice: as an 8-bit PNG + intensity inside the .glb (what any
-//! MOZ_lightmap viewer shows) and as an exact float EXR beside it, named in the material's
-//! extras so [`crate::gltf_import`] reads the HDR values back unchanged. A directional page
+//! MOZ_lightmap viewer shows) and in the HDR encoding of [`ExportOptions`] ([`lightmaps`]):
+//! BC6H KTX2 or EXR beside it, named in the material's extras so [`crate::gltf_import`]
+//! reads the HDR values back, or RGBM inside it. A directional page
 //! ([`crate::Lightmap::direction`]) travels the same way: an RGBA f32 EXR (RGB the unit
 //! direction, A the directionality k) and an RGBA8 PNG (RGB = d·½ + ½, A = k), both named in
 //! the material's `extras.lumel_lightmap_direction` = `{uri, index, texCoord: 1}`.
@@ -16,6 +17,9 @@ use glam::{Mat3, Quat, Vec2, Vec3};
 use image::{ExtendedColorType, ImageEncoder};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
+
+mod lightmaps;
+pub use lightmaps::{ExportOptions, LightmapEncoding, RGBM_EXTENSION};
 
 const ARRAY_BUFFER: u32 = 34962;
 const ELEMENT_ARRAY_BUFFER: u32 = 34963;
@@ -31,15 +35,22 @@ const GENERATOR: &str = concat!("lumel-scene ", env!("CARGO_PKG_VERSION"));
 pub struct ExportReport {
     /// Bytes written over all files.
     pub bytes: u64,
-    /// The .glb first, then the EXR files (lightmap pages, their direction pages, then the sky
-    /// map if any).
+    /// The .glb first, then the files beside it (lightmap pages, their direction pages, then
+    /// the sky map if any).
     pub files: Vec<PathBuf>,
 }
 
-/// Writes `scene` as one .glb plus one `<stem>.lightmap<i>.exr` per lightmap page beside it (a
-/// `<stem>.lightmap<i>.dir.exr` for a page with a directional lightmap, and `<stem>.sky.exr` for
-/// an environment-map sky). The EXR files are written before the .glb, so a .glb on disk never names missing pages.
+/// [`write_glb_with`] in the default encoding (BC6H KTX2 pages).
 pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
+    write_glb_with(scene, path, &ExportOptions::default())
+}
+
+/// Writes `scene` as one .glb plus, per lightmap page, its HDR file beside it in the encoding
+/// `opts` asks for (`<stem>.lightmap<i>.ktx2` or `.exr`; none for RGBM, inside the .glb, or
+/// PNG), a `<stem>.lightmap<i>.dir.exr` for a page with a directional lightmap and
+/// `<stem>.sky.exr` for an environment-map sky. The files beside it are written before the
+/// .glb, so a .glb on disk never names missing pages.
+pub fn write_glb_with(scene: &Scene, path: &Path, opts: &ExportOptions) -> Result<ExportReport> {
     validate(scene, path)?;
     let stem = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "scene".into());
     let dir = path.parent().unwrap_or(Path::new(""));
@@ -58,6 +69,7 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
     let mut page_ao = Vec::new();
     let mut page_intensity = Vec::new();
     let mut page_direction = Vec::new();
+    let mut page_hdr = Vec::new();
     let mut direction_files = Vec::new();
     let mut exr_files = Vec::new();
     for (i, lm) in scene.lightmaps.iter().enumerate() {
@@ -78,9 +90,9 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         };
         page_ao.push(ao);
         page_intensity.push(intensity);
-        let name = format!("{stem}.lightmap{i}.exr");
-        hdr::write_exr(&dir.join(&name), lm)?;
-        exr_files.push(name);
+        let page = lightmaps::write_page(opts.lightmap_encoding, lm, i, (path, &stem, dir), &mut b, sampler)?;
+        exr_files.extend(page.file.clone());
+        page_hdr.push(page);
         // The directional lightmap: exact RGBA EXR beside the .glb, RGBA8 PNG inside it.
         let direction = match hdr::direction_rgba8(lm) {
             Some(rgba) => {
@@ -97,7 +109,6 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
         };
         page_direction.push(direction);
     }
-    // After the pages, so `exr_files[page]` is the page's EXR.
     exr_files.extend(direction_files);
 
     let mut materials = Vec::new();
@@ -156,10 +167,17 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
                 mat["occlusionTexture"] = json!({ "index": ao, "texCoord": 1 });
             }
             let filter = if lm.filter == LightmapFilter::Nearest { "nearest" } else { "bilinear" };
-            mat["extras"] = json!({
-                "lumel_lightmap_hdr": uri_encode(&exr_files[lr.page]),
-                "lumel_lightmap_filter": filter,
-            });
+            mat["extras"] = json!({ "lumel_lightmap_filter": filter });
+            let page = &page_hdr[lr.page];
+            if let Some(file) = &page.file {
+                mat["extras"]["lumel_lightmap_hdr"] = json!(uri_encode(file));
+                mat["extras"]["lumel_lightmap_scale"] = json!(lr.intensity);
+            }
+            if let Some((texture, range)) = page.rgbm {
+                let ext = json!({ "index": texture, "texCoord": 1, "range": range * lr.intensity });
+                extensions.insert(RGBM_EXTENSION.into(), ext);
+                add_used(&mut used, RGBM_EXTENSION);
+            }
             if let Some(d) = &page_direction[lr.page] {
                 mat["extras"]["lumel_lightmap_direction"] = d.clone();
             }
