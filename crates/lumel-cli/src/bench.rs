@@ -80,6 +80,24 @@ pub enum BenchCommand {
         #[arg(long, default_value_t = 480)]
         height: u32,
     },
+    /// Size and PSNR of every lightmap encoding (f32 and f16 EXR, sRGB PNG + intensity, RGBM and
+    /// RGBD PNG, BC6H KTX2 with and without Zstandard) against the f16 pages the renderer holds.
+    Encodings {
+        /// Scene (builtin:NAME or a file); baked first unless lumel baked it already.
+        #[arg(default_value = "builtin:cloister")]
+        scene: String,
+        /// The table as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Size of the camera views rendered from each encoding (WxH).
+        #[arg(long, default_value = "480x270")]
+        view_size: String,
+        /// Do not render the views (no GPU adapter needed).
+        #[arg(long)]
+        no_views: bool,
+        #[command(flatten)]
+        bake: crate::BakeOptions,
+    },
     /// Frame time against billboard count (alpha-blended smoke, sorted every frame) as a
     /// ratio to the frame without billboards, in one run.
     Billboards {
@@ -99,6 +117,10 @@ pub enum BenchCommand {
 
 pub fn run(which: BenchCommand) -> Result<()> {
     match which {
+        BenchCommand::Encodings { scene, json, view_size, no_views, bake } => {
+            let view = if no_views { None } else { Some(commands::parse_size(&view_size)?) };
+            crate::bench_encodings::run(&scene, &bake, view, json)
+        }
         BenchCommand::Billboards { scene, counts, frames, width, height } => {
             crate::bench_billboards::run(&scene, &counts, frames, (width, height))
         }

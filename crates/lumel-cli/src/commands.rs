@@ -201,7 +201,7 @@ fn is_baked(scene: &Scene) -> bool {
 }
 
 /// The scene with lightmaps: as loaded when it already has them, else baked now.
-fn baked(spec: &str, opts: &BakeOptions) -> Result<Scene> {
+pub(crate) fn baked(spec: &str, opts: &BakeOptions) -> Result<Scene> {
     let scene = load(spec)?;
     if is_baked(&scene) {
         return Ok(scene);
@@ -229,7 +229,7 @@ pub fn bake(a: BakeArgs) -> Result<()> {
         if a.dump_atlas.is_some() || a.report.is_some() {
             bail!("--dump-atlas and --report do not go with --resume yet: bake without it for them");
         }
-        return crate::resume::bake(&a.scene, &a.bake, &a.output, a.json);
+        return crate::resume::bake(&a.scene, &a.bake, (&a.output, &a.encoding.export()), a.json);
     }
     check_output(&a.output)?;
     let staging = a.report.as_deref().map(crate::report::Staging::create).transpose()?;
@@ -243,7 +243,7 @@ pub fn bake(a: BakeArgs) -> Result<()> {
     if let Some(s) = &staging {
         clock.stage("report images", || crate::report::write_images(s, &b))?;
     }
-    clock.stage("export", || gltf_export::write_glb(&b.scene, &a.output))?;
+    clock.stage("export", || gltf_export::write_glb_with(&b.scene, &a.output, &a.encoding.export()))?;
     if let Some(s) = staging {
         crate::report::finish(s, &a, &b, &clock.finish())?;
     }

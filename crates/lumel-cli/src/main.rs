@@ -2,6 +2,7 @@
 
 mod bench;
 mod bench_billboards;
+mod bench_encodings;
 mod bench_probes;
 mod commands;
 mod gallery;
@@ -180,6 +181,8 @@ pub struct BakeArgs {
     /// Print the bake report as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub encoding: EncodingArgs,
     /// Checkpoint the bake into OUT.resume/ beside the output (each pass as 8 parts, the
     /// sharded bake's files) and continue from the parts already there, so a bake killed
     /// midway and run again with --resume loses at most the parts it was baking; the result
@@ -190,6 +193,32 @@ pub struct BakeArgs {
     pub shard: shard::ShardArgs,
     #[command(flatten)]
     pub bake: BakeOptions,
+}
+
+/// How the lightmap pages are written.
+#[derive(Args, Clone, Copy)]
+pub struct EncodingArgs {
+    /// The HDR form of each lightmap page, besides the 8-bit sRGB PNG + intensity that every
+    /// MOZ_lightmap viewer reads inside the .glb: `ktx2` (BC6H, Zstandard-supercompressed, beside
+    /// the .glb: 1 byte a texel on the GPU), `exr` (exact f32, beside it), `exr-half` (f16, what
+    /// the renderer holds), `rgbm` (an 8-bit RGBM PNG inside the .glb, LUMEL_lightmap_rgbm, for
+    /// WebGL viewers) or `png` (nothing more). BENCHMARKS.md has each one's size and PSNR.
+    #[arg(long, value_name = "ENCODING", default_value = "ktx2", value_parser = parse_encoding)]
+    pub lightmap_encoding: lumel_scene::gltf_export::LightmapEncoding,
+}
+
+impl EncodingArgs {
+    pub fn export(&self) -> lumel_scene::gltf_export::ExportOptions {
+        lumel_scene::gltf_export::ExportOptions { lightmap_encoding: self.lightmap_encoding }
+    }
+}
+
+fn parse_encoding(s: &str) -> Result<lumel_scene::gltf_export::LightmapEncoding, String> {
+    use lumel_scene::gltf_export::LightmapEncoding;
+    LightmapEncoding::parse(s).ok_or_else(|| {
+        let names: Vec<&str> = LightmapEncoding::ALL.iter().map(|e| e.name()).collect();
+        format!("\"{s}\" is not one of {}", names.join(", "))
+    })
 }
 
 #[derive(Args)]

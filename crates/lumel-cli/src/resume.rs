@@ -52,7 +52,12 @@ fn reusable(
 }
 
 /// `lumel bake <scene> -o out.glb --resume`.
-pub fn bake(scene_spec: &str, opts: &BakeOptions, out: &Path, json: bool) -> Result<()> {
+pub fn bake(
+    scene_spec: &str,
+    opts: &BakeOptions,
+    (out, export): (&Path, &gltf_export::ExportOptions),
+    json: bool,
+) -> Result<()> {
     let start = Instant::now();
     check_output(out)?;
     let settings = opts.bake_settings()?;
@@ -107,7 +112,7 @@ pub fn bake(scene_spec: &str, opts: &BakeOptions, out: &Path, json: bool) -> Res
             report.vertices_out = atlas.vertices_out;
             let mut scene = lumel_bake::baked_scene(&atlas, pages);
             lumel_bake::light_billboards(&mut scene);
-            gltf_export::write_glb(&scene, out)?;
+            gltf_export::write_glb_with(&scene, out, export)?;
             std::fs::remove_dir_all(&dir).with_context(|| format!("{}: cannot remove", dir.display()))?;
             report.seconds = start.elapsed().as_secs_f64();
             if json {

@@ -57,6 +57,8 @@ pub struct MergeArgs {
     /// Print the merge's report as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub encoding: crate::EncodingArgs,
     /// Threads for denoising and seams (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -294,7 +296,7 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     if let Some(dir) = &a.dump_atlas {
         dump_atlas(&baked, dir)?;
     }
-    gltf_export::write_glb(&baked, &a.output)?;
+    gltf_export::write_glb_with(&baked, &a.output, &a.encoding.export())?;
     report.seconds = start.elapsed().as_secs_f64();
     if a.json {
         let mut v = serde_json::to_value(&report)?;

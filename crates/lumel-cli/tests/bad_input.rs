@@ -29,9 +29,10 @@ fn assert_bake_fails_with(dir: &Path, input: &Path, extra: &[&str], expect: &[&s
     let left: Vec<_> = std::fs::read_dir(dir).unwrap().flatten().map(|e| e.file_name()).collect();
     assert!(!out.exists(), "no output file may be left: {left:?}");
     assert!(
-        !left
-            .iter()
-            .any(|n| n.to_string_lossy().contains("out.glb") || n.to_string_lossy().ends_with(".exr")),
+        !left.iter().any(|n| {
+            let n = n.to_string_lossy();
+            n.contains("out.glb") || n.ends_with(".exr") || n.ends_with(".ktx2")
+        }),
         "no partial output may be left: {left:?}"
     );
 }

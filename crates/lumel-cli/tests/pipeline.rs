@@ -22,7 +22,8 @@ fn gltf_round_trip_keeps_triangles_uv2_and_texels() {
     let baked = bake_paper();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cornell.glb");
-    gltf_export::write_glb(&baked, &path).unwrap();
+    let exact = gltf_export::ExportOptions { lightmap_encoding: gltf_export::LightmapEncoding::Exr };
+    gltf_export::write_glb_with(&baked, &path, &exact).unwrap();
     let back = lumel_scene::load(path.to_str().unwrap()).unwrap();
     assert_eq!(back.triangle_count(), baked.triangle_count());
     assert_eq!(back.meshes.len(), baked.meshes.len());

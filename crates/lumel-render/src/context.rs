@@ -14,6 +14,10 @@ pub struct Gpu {
     pub info: wgpu::AdapterInfo,
     /// `TIMESTAMP_QUERY` was available and is enabled: frames report GPU time.
     pub timestamps: bool,
+    /// `TEXTURE_COMPRESSION_BC` was available and is enabled: BC6H lightmap pages are uploaded
+    /// as they are stored (lavapipe and desktop GPUs have it). Off, they are uploaded as their
+    /// CPU decode in half floats; a caller may turn it off to get that path.
+    pub bc_textures: bool,
 }
 
 impl Gpu {
@@ -43,9 +47,10 @@ impl Gpu {
             info.driver_info
         );
 
-        let timestamps = adapter.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        let required_features =
-            if timestamps { wgpu::Features::TIMESTAMP_QUERY } else { wgpu::Features::empty() };
+        let wanted = wgpu::Features::TIMESTAMP_QUERY | wgpu::Features::TEXTURE_COMPRESSION_BC;
+        let required_features = adapter.features() & wanted;
+        let timestamps = required_features.contains(wgpu::Features::TIMESTAMP_QUERY);
+        let bc_textures = required_features.contains(wgpu::Features::TEXTURE_COMPRESSION_BC);
         // Downlevel defaults keep old GL/mobile adapters usable; the adapter's own texture
         // size limits let big lightmap pages through.
         let required_limits = wgpu::Limits::downlevel_defaults().using_resolution(adapter.limits());
@@ -59,7 +64,7 @@ impl Gpu {
         }))
         .map_err(|source| RenderError::RequestDevice { adapter: info.name.clone(), source })?;
 
-        Ok(Self { instance, adapter, device, queue, info, timestamps })
+        Ok(Self { instance, adapter, device, queue, info, timestamps, bc_textures })
     }
 
     /// The adapter a headless renderer would use (for `lumel info`-style reports).

@@ -7,7 +7,7 @@ use crate::error::{RenderError, Result};
 pub use crate::material_pipelines::MaterialKey;
 use crate::material_pipelines::MaterialPipelines;
 use crate::material_shader::{
-    self, LayerUniform, ProbeUniform, TextureSlot, FIRST_LAYER_BINDING, PROBE_BINDING,
+    self, LayerUniform, LightmapFetch, ProbeUniform, TextureSlot, FIRST_LAYER_BINDING, PROBE_BINDING,
 };
 use crate::probe::{GpuProbe, ReflectionProbe};
 use crate::probe_filter::ProbeKit;
@@ -67,7 +67,19 @@ pub struct MaterialUniform {
     pub normal_uv: [[f32; 4]; 3],
     /// xy, zw: UV velocities of an animated normal map's two reads.
     pub normal_scroll: [f32; 4],
+    /// xy: UV1 scale onto the lightmap texture (`LightmapTexture::uv_scale`).
+    pub lightmap_uv: [f32; 4],
     pub layers: [LayerUniform; lumel_scene::MAX_LAYERS],
+}
+
+/// A lightmap page's views and how its material reads them.
+struct PageViews {
+    view: wgpu::TextureView,
+    ao: Option<wgpu::TextureView>,
+    fetch: LightmapFetch,
+    uv_scale: [f32; 2],
+    /// Factor on the material's multiplier (an RGBM page's range).
+    scale: f32,
 }
 
 pub struct GpuMaterial {
@@ -135,13 +147,19 @@ impl GpuScene {
             .iter()
             .map(|t| Ok(texture::upload_base_texture(gpu, t)?.create_view(&Default::default())))
             .collect::<Result<_>>()?;
-        let lightmap_views: Vec<wgpu::TextureView> = scene
+        let pages: Vec<PageViews> = scene
             .lightmaps
             .iter()
             .enumerate()
             .map(|(i, lm)| {
-                Ok(texture::upload_lightmap(gpu, &format!("lightmap page {i}"), lm)?
-                    .create_view(&Default::default()))
+                let t = crate::lightmap_upload::upload_page(gpu, &format!("lightmap page {i}"), lm)?;
+                Ok(PageViews {
+                    view: t.texture.create_view(&Default::default()),
+                    ao: t.ao.map(|a| a.create_view(&Default::default())),
+                    fetch: t.fetch,
+                    uv_scale: t.uv_scale,
+                    scale: crate::lightmap_upload::page_scale(lm, t.fetch),
+                })
             })
             .collect::<Result<_>>()?;
         let direction_views: Vec<Option<wgpu::TextureView>> = scene
@@ -187,18 +205,20 @@ impl GpuScene {
                 )),
                 None => None,
             };
-            let (lightmap, intensity, filter) = match &m.lightmap {
+            let (page, intensity, filter) = match &m.lightmap {
                 Some(r) => {
-                    let view = lightmap_views
+                    let page = pages
                         .get(r.page)
                         .ok_or_else(|| bad(format!("lightmap page {} does not exist", r.page)))?;
-                    (view, r.intensity, scene.lightmaps[r.page].filter)
+                    (Some(page), r.intensity * page.scale, scene.lightmaps[r.page].filter)
                 }
-                None => (&unlit, 1.0, LightmapFilter::Nearest),
+                None => (None, 1.0, LightmapFilter::Nearest),
             };
+            let lightmap = page.map_or(&unlit, |p| &p.view);
+            let fetch = page.map_or(LightmapFetch::Float, |p| p.fetch);
             let direction = m.lightmap.and_then(|r| direction_views.get(r.page)).and_then(Option::as_ref);
             let probe = (m.reflectivity > 0.0).then(|| nearest_probe(scene, mi, &probes)).flatten();
-            let program = material_shader::compile(m, direction.is_some(), probe.is_some())
+            let program = material_shader::compile_with(m, direction.is_some(), probe.is_some(), fetch)
                 .map_err(|e| bad(format!("layers: {e}")))?;
             let layer_views: Vec<&wgpu::TextureView> = program
                 .textures
@@ -208,6 +228,9 @@ impl GpuScene {
                         base_views.get(t).ok_or_else(|| bad(format!("texture {t} does not exist")))
                     }
                     TextureSlot::LightmapDirection => Ok(direction.expect("compiled only with one")),
+                    TextureSlot::LightmapAo => page
+                        .and_then(|p| p.ao.as_ref())
+                        .ok_or_else(|| bad("lightmap AO texture missing".into())),
                 })
                 .collect::<Result<_>>()?;
             let uv = base.map(|(_, r)| r.transform.matrix()).unwrap_or([
@@ -232,6 +255,10 @@ impl GpuScene {
                     .map_or(UvTransform::default().matrix(), |t| t.transform.matrix())
                     .map(|c| [c[0], c[1], c[2], 0.0]),
                 normal_scroll: m.normal_scroll.map_or([0.0; 4], |[a, b]| [a.x, a.y, b.x, b.y]),
+                lightmap_uv: {
+                    let [x, y] = page.map_or([1.0, 1.0], |p| p.uv_scale);
+                    [x, y, 0.0, 0.0]
+                },
                 layers: program.uniforms,
             };
             let uniform = dev.create_buffer_init(&wgpu::util::BufferInitDescriptor {

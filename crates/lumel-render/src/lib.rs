@@ -21,6 +21,7 @@ pub mod frame;
 pub mod frame_timing;
 pub mod gpu_scene;
 pub mod lightmap_pass;
+pub mod lightmap_upload;
 pub mod material_pipelines;
 pub mod material_shader;
 pub mod offscreen;

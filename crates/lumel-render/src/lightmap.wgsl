@@ -63,6 +63,8 @@ struct Material {
     normal_uv_t: vec4<f32>,
     // xy, zw: UV velocities of an animated normal map's two reads.
     normal_scroll: vec4<f32>,
+    // xy: UV1 scale onto the lightmap texture (a BC6H page is padded to whole blocks).
+    lightmap_uv: vec4<f32>,
     layers: array<Layer, 8>,
 };
 
@@ -155,7 +157,7 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     let uv_in = select(in.uv0, in.uv1, material.base_uv_set == 1u);
     let base = textureSample(base_tex, base_sampler, transform_uv(material.uv_x, material.uv_y, material.uv_t, uv_in))
         * material.base_factor;
-    let lm = textureSample(lightmap_tex, lightmap_sampler, in.uv1);
+    //@LIGHTMAP
     // The shading frame: geometric normal, tangent, bitangent, tangent-space normal.
     let ng = normalize(in.normal);
     var t = vec3<f32>(0.0);
@@ -200,7 +202,7 @@ fn page_hue(page: f32) -> vec3<f32> {
 
 // Lightmap texels per metre of surface here.
 fn texel_density(uv1: vec2<f32>, world: vec3<f32>) -> f32 {
-    let texels = uv1 * vec2<f32>(textureDimensions(lightmap_tex));
+    let texels = uv1 * material.lightmap_uv.xy * vec2<f32>(textureDimensions(lightmap_tex));
     let du = length(dpdx(texels)) + length(dpdy(texels));
     let dw = length(dpdx(world)) + length(dpdy(world));
     return du / max(dw, 1e-9);

@@ -75,6 +75,45 @@ pub enum TextureSlot {
     Scene(usize),
     /// The lightmap page's dominant-direction page.
     LightmapDirection,
+    /// The lightmap page's AO channel, when the page texture has no alpha for it.
+    LightmapAo,
+}
+
+/// How the shader reads the lightmap page (`lightmap_upload.rs`): `lm` is E in rgb (before
+/// the material's multiplier) and AO in alpha whatever the texture.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LightmapFetch {
+    /// Rgba16Float, AO in alpha.
+    #[default]
+    Float,
+    /// BC6H (no alpha): UV1 scaled onto the padded texture; AO from its own texture if `ao`.
+    Bc6h { ao: bool },
+    /// RGBM, sampled as sRGB: E = rgb · a (the range is in the multiplier).
+    Rgbm { ao: bool },
+}
+
+/// The `//@LIGHTMAP` stage: `let lm = …`.
+fn lightmap_code(fetch: LightmapFetch, textures: &mut Vec<TextureSlot>) -> Result<String, String> {
+    let ao = |on: bool, textures: &mut Vec<TextureSlot>| -> Result<String, String> {
+        Ok(match on {
+            true => format!(
+                "textureSample(layer_tex_{}, lightmap_sampler, in.uv1).r",
+                slot(TextureSlot::LightmapAo, textures)?
+            ),
+            false => "1.0".into(),
+        })
+    };
+    Ok(match fetch {
+        LightmapFetch::Float => "    let lm = textureSample(lightmap_tex, lightmap_sampler, in.uv1);\n".into(),
+        LightmapFetch::Bc6h { ao: on } => format!(
+            "    let lm = vec4<f32>(textureSample(lightmap_tex, lightmap_sampler, in.uv1 * material.lightmap_uv.xy).rgb, {});\n",
+            ao(on, textures)?
+        ),
+        LightmapFetch::Rgbm { ao: on } => format!(
+            "    let lm_rgbm = textureSample(lightmap_tex, lightmap_sampler, in.uv1);\n    let lm = vec4<f32>(lm_rgbm.rgb * lm_rgbm.a, {});\n",
+            ao(on, textures)?
+        ),
+    })
 }
 
 /// A material's stages as the shader needs them.
@@ -97,11 +136,22 @@ fn columns(t: &TextureRef) -> [[f32; 4]; 3] {
 /// page's directional data when `directional`, its layer stack, its reflection when it has
 /// reflectivity and `probe` (one is bound). Fails on more stages or textures than it holds.
 pub fn compile(material: &Material, directional: bool, probe: bool) -> Result<LayerProgram, String> {
+    compile_with(material, directional, probe, LightmapFetch::Float)
+}
+
+/// [`compile`] for a lightmap page read as `fetch` says.
+pub fn compile_with(
+    material: &Material,
+    directional: bool,
+    probe: bool,
+    fetch: LightmapFetch,
+) -> Result<LayerProgram, String> {
     let layers = &material.layers;
     if layers.len() > MAX_LAYERS {
         return Err(format!("{} layers, at most {MAX_LAYERS}", layers.len()));
     }
     let mut program = LayerProgram::default();
+    let lightmap = lightmap_code(fetch, &mut program.textures)?;
     let mut normal = String::new();
     if let Some(t) = &material.normal_texture {
         let k = slot(TextureSlot::Scene(t.texture), &mut program.textures)?;
@@ -202,6 +252,7 @@ pub fn compile(material: &Material, directional: bool, probe: bool) -> Result<La
     };
     program.source = TEMPLATE
         .replace("//@LAYER_BINDINGS\n", &bindings)
+        .replace("    //@LIGHTMAP\n", &lightmap)
         .replace("    //@NORMAL_MAP\n", &normal)
         .replace("    //@DIRECTIONAL\n", &direction)
         .replace("    //@SURFACE_LAYERS\n", &surface)

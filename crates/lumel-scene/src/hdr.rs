@@ -98,7 +98,7 @@ pub(crate) fn exr_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
 }
 
 /// Decodes EXR bytes; the error is a message without the file name.
-pub(crate) fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
+pub fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
     use exr::prelude::{read, ReadChannels, ReadLayers};
     let image = read()
         .no_deep_data()

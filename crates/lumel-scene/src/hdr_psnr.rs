@@ -26,9 +26,12 @@ pub struct Psnr {
     pub texels: usize,
 }
 
+/// A page's texels: (source, decoded).
+pub type PagePair<'a> = (&'a [[f32; 3]], &'a [[f32; 3]]);
+
 /// [`Psnr`] of `decoded` against `source`, page by page (same lengths within a pair), the peak
 /// taken over all source pages.
-pub fn hdr_psnr(pairs: &[(&[[f32; 3]], &[[f32; 3]])]) -> Psnr {
+pub fn hdr_psnr(pairs: &[PagePair]) -> Psnr {
     let peak = pairs
         .iter()
         .flat_map(|(s, _)| s.iter().flatten())
