@@ -1,4 +1,5 @@
-//! Texture upload: mipmapped base textures, HDR lightmap pages, and the samplers for both.
+//! Texture upload: mipmapped base textures, Rgba16Float lightmap textures (pages go through
+//! `lightmap_upload.rs`), and the samplers for both.
 
 use crate::color::{linear_to_srgb, srgb_to_linear};
 use crate::error::{RenderError, Result};
@@ -103,21 +104,6 @@ pub fn solid_texture(gpu: &Gpu, label: &str, rgba: [u8; 4]) -> wgpu::Texture {
         wgpu::util::TextureDataOrder::LayerMajor,
         &rgba,
     )
-}
-
-/// Uploads a lightmap page as Rgba16Float, one level (no mips: the G.L grid must not blur).
-pub fn upload_lightmap(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<wgpu::Texture> {
-    if lm.width == 0 || lm.height == 0 || lm.texels.len() != (lm.width * lm.height) as usize {
-        return Err(RenderError::InvalidScene(format!(
-            "lightmap {label} is {}×{} but holds {} texels",
-            lm.width,
-            lm.height,
-            lm.texels.len()
-        )));
-    }
-    check_size(gpu, label, lm.width, lm.height)?;
-    let ao = lm.ao.as_deref().filter(|a| a.len() == lm.texels.len());
-    Ok(lightmap_texture(gpu, label, lm.width, lm.height, &lm.texels, ao))
 }
 
 /// Rgba16Float texture from linear RGB texels, rows top to bottom; alpha holds the AO channel
