@@ -17,6 +17,7 @@ pub fn assets() -> MemoryFiles {
         ("t.png", include_bytes!("../assets/t.png")),
         ("t.jpg", include_bytes!("../assets/t.jpg")),
         ("l.exr", include_bytes!("../assets/l.exr")),
+        ("l.ktx2", include_bytes!("../assets/l.ktx2")),
         ("d.exr", include_bytes!("../assets/d.exr")),
         ("s.exr", include_bytes!("../assets/s.exr")),
         ("s.hdr", include_bytes!("../assets/s.hdr")),

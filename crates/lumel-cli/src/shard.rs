@@ -1,6 +1,6 @@
 //! `lumel bake --shard` and `lumel merge`: one bake as independent scheduler tasks.
 
-use crate::commands::{check_output, dump_atlas, layout, load, summary};
+use crate::commands::{check_output, dump_atlas, layout, load_lit, summary};
 use crate::progress::BakeProgress;
 use crate::BakeOptions;
 use anyhow::{bail, Context, Result};
@@ -57,6 +57,8 @@ pub struct MergeArgs {
     /// Print the merge's report as JSON on stdout.
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub encoding: crate::EncodingArgs,
     /// Threads for denoising and seams (default: all cores).
     #[arg(long)]
     pub threads: Option<usize>,
@@ -116,7 +118,7 @@ pub fn resolve(spec: &str, count: Option<u32>, env: &dyn Fn(&str) -> Option<Stri
 
 /// The scene as bakes see it: loaded, its sky replaced by --sky.
 pub(crate) fn prepared(spec: &str, opts: &BakeOptions) -> Result<Scene> {
-    let mut scene = load(spec)?;
+    let mut scene = load_lit(spec, opts)?;
     if let Some(sky) = &opts.sky {
         scene.sky = lumel_scene::parse_sky(sky, opts.sky_intensity).context("--sky")?;
     }
@@ -294,7 +296,7 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     if let Some(dir) = &a.dump_atlas {
         dump_atlas(&baked, dir)?;
     }
-    crate::stall::write_glb(&baked, &a.output)?;
+    crate::stall::write_glb(&baked, &a.output, &a.encoding.export())?;
     report.seconds = start.elapsed().as_secs_f64();
     if a.json {
         let mut v = serde_json::to_value(&report)?;

@@ -26,9 +26,13 @@ pub fn at(point: &str) {
     }
 }
 
-/// [`gltf_export::write_glb`] with the hook's export points.
-pub fn write_glb(scene: &Scene, path: &Path) -> lumel_scene::Result<gltf_export::ExportReport> {
-    gltf_export::write_glb_observed(scene, path, &mut |stage| {
+/// [`gltf_export::write_glb_with`] with the hook's export points.
+pub fn write_glb(
+    scene: &Scene,
+    path: &Path,
+    opts: &gltf_export::ExportOptions,
+) -> lumel_scene::Result<gltf_export::ExportReport> {
+    gltf_export::write_glb_observed(scene, path, opts, &mut |stage| {
         at(match stage {
             Stage::Written => "written",
             Stage::Renamed => "renamed",

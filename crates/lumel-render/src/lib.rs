@@ -8,6 +8,7 @@
 //! L = ρ·E/π (+ emissive). The HDR target holds L; the tone map pass applies exposure,
 //! Khronos PBR Neutral ([`color::pbr_neutral`]) and sRGB encoding.
 
+pub mod atlas_view;
 pub mod billboard;
 pub mod billboard_pass;
 mod capture;
@@ -21,6 +22,7 @@ pub mod frame;
 pub mod frame_timing;
 pub mod gpu_scene;
 pub mod lightmap_pass;
+pub mod lightmap_upload;
 pub mod material_pipelines;
 pub mod material_shader;
 pub mod offscreen;
@@ -35,6 +37,7 @@ pub mod tonemap_pass;
 pub mod view;
 pub mod viewer;
 pub mod viewer_panel;
+pub mod viewer_presets;
 
 pub use context::Gpu;
 pub use error::{RenderError, Result};
@@ -44,3 +47,4 @@ pub use offscreen::{render_offscreen, HdrImage};
 pub use renderer::{RenderOptions, Renderer, SurfaceView};
 pub use stats::FrameStats;
 pub use viewer::{run_viewer, ViewerOptions};
+pub use viewer_presets::{PresetBaker, Presets};

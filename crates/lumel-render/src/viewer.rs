@@ -40,6 +40,8 @@ pub struct ViewerOptions {
     pub overlay: bool,
     /// Start at this scene camera (else the first, else the default view).
     pub camera: Option<usize>,
+    /// Lighting presets to switch between (a manifest's `[[presets]]`).
+    pub presets: Option<crate::Presets>,
 }
 
 impl Default for ViewerOptions {
@@ -53,6 +55,7 @@ impl Default for ViewerOptions {
             screenshot_on_exit: None,
             overlay: true,
             camera: None,
+            presets: None,
         }
     }
 }
@@ -149,6 +152,7 @@ impl App {
         let camera = FlyCamera::from_camera(&start, size_m);
         let overlay = self.opts.overlay.then(|| Overlay::new(&window, &renderer.gpu().device, format));
         let mut controls = Controls::new(&self.scene, &self.opts.render);
+        controls.presets = self.opts.presets.take().map(crate::viewer_presets::PresetSwitch::new);
         controls.camera = pick.min(self.scene.cameras.len().saturating_sub(1));
         let now = Instant::now();
         Ok(State {
@@ -182,7 +186,7 @@ impl State {
         &mut self,
         opts: &mut RenderOptions,
         step: Option<f32>,
-        scene_cameras: &[Camera],
+        scene: &Scene,
         capture: bool,
     ) -> Result<()> {
         let now = Instant::now();
@@ -229,13 +233,15 @@ impl State {
             let gpu = self.renderer.gpu();
             let size = [self.config.width, self.config.height];
             let (orbit, camera) = (c.orbit, c.camera);
-            overlay.draw(&self.window, &gpu.device, &gpu.queue, &view, size, |ui| panel(ui, opts, c, stats));
+            overlay.draw(&self.window, &gpu.device, &gpu.queue, &view, size, |ui| {
+                panel(ui, opts, c, stats, scene)
+            });
             let (new_orbit, new_camera) = (c.orbit, c.camera);
             if new_orbit != orbit {
                 self.set_orbit(new_orbit);
             }
             if new_camera != camera {
-                self.jump_to(new_camera, scene_cameras);
+                self.jump_to(new_camera, &scene.cameras);
             }
         }
         self.window.pre_present_notify();
@@ -293,6 +299,23 @@ impl State {
         if self.controls.orbit {
             self.orbit = OrbitCamera::from_fly(&self.camera, self.size_m * 0.3);
         }
+    }
+
+    /// Shows `scene`, the same scene lit as another preset: its lightmaps and lights, the
+    /// exposure it starts with (moved by as many stops as the user had moved the last).
+    fn relit(&mut self, scene: &Scene, start: &RenderOptions, opts: &mut RenderOptions) -> Result<()> {
+        self.renderer.set_scene(scene)?;
+        let c = &mut self.controls;
+        let stops = opts.exposure / c.base_exposure;
+        c.base_exposure =
+            if start.exposure.is_finite() && start.exposure > 0.0 { start.exposure } else { 1.0 };
+        opts.exposure = c.base_exposure * stops;
+        opts.clear_color = start.clear_color;
+        c.scene_lights = crate::viewer_panel::punctual_lights(scene);
+        if !opts.dynamic_lights.is_empty() {
+            opts.dynamic_lights = c.scene_lights.clone();
+        }
+        Ok(())
     }
 
     fn screenshot(&mut self, path: &std::path::Path, opts: &RenderOptions) -> Result<()> {
@@ -370,6 +393,7 @@ impl ApplicationHandler for App {
                         let next = (state.controls.camera + 1) % self.scene.cameras.len();
                         state.jump_to(next, &self.scene.cameras);
                     }
+                    KeyCode::KeyG => state.controls.atlas.open ^= true,
                     KeyCode::KeyV => {
                         let density = SurfaceView::TexelDensity { density_ref: state.controls.density_ref };
                         opts.surface_view = match opts.surface_view {
@@ -425,7 +449,12 @@ impl ApplicationHandler for App {
                 let step = self.opts.exit_after_frames.map(|_| 1.0 / 60.0);
                 let last = self.opts.exit_after_frames.is_some_and(|n| state.frames + 1 >= n);
                 let capture = last && self.opts.screenshot_on_exit.is_some();
-                result = state.redraw(opts, step, &self.scene.cameras, capture);
+                result = state.redraw(opts, step, &self.scene, capture);
+                if let Some(start) =
+                    state.controls.presets.as_mut().and_then(|p| p.poll(&mut self.scene, opts))
+                {
+                    result = result.and_then(|_| state.relit(&self.scene, &start, opts));
+                }
                 if result.is_ok() && std::mem::take(&mut state.controls.screenshot) {
                     state.screenshots += 1;
                     let name = format!("lumel-{}-{:03}.png", sanitize(&self.scene.name), state.screenshots);

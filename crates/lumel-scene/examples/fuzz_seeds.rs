@@ -2,7 +2,7 @@
 //! `cargo run -p lumel-scene --example fuzz_seeds -- fuzz`.
 //!
 //! `fuzz/assets/` holds the files the in-memory loaders may name (`a.bin`, `t.png`, `t.jpg`,
-//! `l.exr`, `d.exr`, `s.exr`, `s.hdr`); `fuzz/seeds/<target>/` a few valid inputs each: a
+//! `l.exr`, `l.ktx2`, `d.exr`, `s.exr`, `s.hdr`); `fuzz/seeds/<target>/` a few valid inputs each: a
 //! .glb as `write_glb` writes it (its sidecars renamed to the assets), the same as .gltf JSON
 //! with external and data URIs, OBJ + MTL, a manifest using every table, the images.
 
@@ -27,17 +27,18 @@ fn main() {
     let page = page();
     let png = encode(&[255, 0, 0, 255, 0, 255, 0, 128, 0, 0, 255, 255, 255, 255, 255, 0], 2, 2);
     let jpg = jpeg();
-    let lexr = hdr::encode_exr(Path::new("l.exr"), &page).unwrap();
+    let lexr = hdr::encode_exr(&page, false).unwrap();
+    let lktx2 = bc6h::encode_ktx2(&page, true).unwrap();
     let dexr = hdr::encode_direction_exr(Path::new("d.exr"), &page).unwrap();
     let sky = sky_map();
     let sexr = hdr::encode_exr(
-        Path::new("s.exr"),
         &Lightmap {
             width: 4,
             height: 2,
             texels: sky.texels.clone(),
             ..Lightmap::new(1, 1, LightmapFilter::Nearest)
         },
+        false,
     )
     .unwrap();
     let shdr = radiance(&sky);
@@ -57,6 +58,7 @@ fn main() {
         ("t.png", &png),
         ("t.jpg", &jpg),
         ("l.exr", &lexr),
+        ("l.ktx2", &lktx2),
         ("d.exr", &dexr),
         ("s.exr", &sexr),
         ("s.hdr", &shdr),
@@ -66,6 +68,10 @@ fn main() {
 
     let gltf = corpus("gltf");
     write(&gltf, "scene.glb", &glb);
+    // The same naming the default BC6H KTX2 page.
+    let mut ktx2 = doc.clone();
+    ktx2["materials"][0]["extras"]["lumel_lightmap_hdr"] = json!("l.ktx2");
+    write(&gltf, "ktx2.glb", &join_glb(&ktx2, &bin));
     // The same as JSON: the buffer in a.bin, the base texture in t.png, the sky in s.hdr.
     let mut external = doc.clone();
     external["buffers"][0]["uri"] = json!("a.bin");
@@ -102,6 +108,9 @@ fn main() {
     let exr_page = corpus("exr_page");
     write(&exr_page, "l.exr", &lexr);
     write(&exr_page, "d.exr", &dexr);
+    let ktx2_page = corpus("ktx2_page");
+    write(&ktx2_page, "l.ktx2", &lktx2);
+    write(&ktx2_page, "raw.ktx2", &bc6h::encode_ktx2(&page, false).unwrap());
     println!("wrote {} and {}", assets.display(), root.join("seeds").display());
 }
 

@@ -3,6 +3,7 @@
 //! Owns: the data every later stage reads. Must not depend on the atlas, baker or renderer.
 
 pub mod atomic;
+pub mod bc6h;
 pub mod billboards;
 pub mod builtin;
 pub mod directional;
@@ -13,11 +14,13 @@ pub mod gltf_import;
 pub mod gltf_layers;
 pub mod gltf_probes;
 pub mod hdr;
+pub mod hdr_psnr;
 pub mod layers;
 pub mod manifest;
 pub mod model;
 pub mod obj_import;
 pub mod output_set;
+pub mod rgbm;
 pub mod sandbox;
 pub mod sky;
 pub mod tangents;
@@ -38,8 +41,22 @@ pub fn load(spec: &str) -> Result<Scene> {
     load_with(spec, &LoadOptions::default())
 }
 
-/// [`load`] with the folders a scene's URIs may reach besides its own and a memory budget.
+/// [`load`] with the folders a scene's URIs may reach besides its own and a memory budget. A
+/// manifest with `[[presets]]` is lit as its first.
 pub fn load_with(spec: &str, opts: &LoadOptions) -> Result<Scene> {
+    load_preset(spec, opts, None)
+}
+
+/// [`load_with`] lit as the manifest's lighting preset `preset` (`None`: its first, if any).
+/// Naming a preset of a scene that is not a manifest is an error.
+pub fn load_preset(spec: &str, opts: &LoadOptions, preset: Option<&str>) -> Result<Scene> {
+    let is_manifest = spec.to_ascii_lowercase().ends_with(".toml");
+    if let (Some(name), false) = (preset, is_manifest) {
+        return Err(SceneError::invalid(
+            Path::new(spec),
+            format!("preset \"{name}\": lighting presets come from a lumel.toml manifest's [[presets]]"),
+        ));
+    }
     if let Some(name) = spec.strip_prefix("builtin:") {
         return builtin::load(name);
     }
@@ -52,6 +69,9 @@ pub fn load_with(spec: &str, opts: &LoadOptions) -> Result<Scene> {
             let m = manifest::read_manifest_with(path, opts)?;
             let mut scene = load_with(&m.scene, opts)?;
             m.apply(&mut scene)?;
+            if let Some(p) = m.preset(preset)? {
+                m.apply_preset(&mut scene, p)?;
+            }
             Ok(scene)
         }
         _ => Err(SceneError::invalid(path, "unsupported scene format (expected .gltf, .glb, .obj or .toml)")),

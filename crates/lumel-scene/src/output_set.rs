@@ -2,7 +2,7 @@
 //! killed at any point leaves either the previous set or the new one, whole.
 //!
 //! Why this order: the .glb's rename is the only commit point. Sidecars are named by their
-//! content (`out.lightmap0.<hash>.exr`), so writing the new ones never touches a file the
+//! content (`out.lightmap0.<hash>.ktx2`), so writing the new ones never touches a file the
 //! previous .glb names; they are written under hidden temporary names, synced, then renamed
 //! in, and only then is the new .glb renamed over the old. Before that rename the old .glb
 //! and its files are untouched; after it, the new .glb names only files already in place.
@@ -31,11 +31,14 @@ pub enum Stage {
 /// Hex digits of the content hash in a sidecar's name.
 const HASH_DIGITS: usize = 16;
 
-/// `<stem>.<kind>.<hash>.exr`: the name of a sidecar of `<stem>.glb` with these bytes.
-pub fn sidecar_name(stem: &str, kind: &str, bytes: &[u8]) -> String {
+/// Extensions of the files a .glb's set holds beside it.
+const EXTENSIONS: [&str; 2] = ["exr", "ktx2"];
+
+/// `<stem>.<kind>.<hash>.<ext>`: the name of a sidecar of `<stem>.glb` with these bytes.
+pub fn sidecar_name(stem: &str, kind: &str, ext: &str, bytes: &[u8]) -> String {
     let digest = Sha256::digest(bytes);
     let hash: String = digest.iter().take(HASH_DIGITS / 2).map(|b| format!("{b:02x}")).collect();
-    format!("{stem}.{kind}.{hash}.exr")
+    format!("{stem}.{kind}.{hash}.{ext}")
 }
 
 /// Whether `name` is a sidecar name [`sidecar_name`] gives for `stem` (kinds `lightmapN`,
@@ -44,7 +47,8 @@ fn is_sidecar(stem: &str, name: &str) -> bool {
     let Some(rest) = name.strip_prefix(stem).and_then(|r| r.strip_prefix('.')) else {
         return false;
     };
-    let Some((kind, hash)) = rest.strip_suffix(".exr").and_then(|r| r.rsplit_once('.')) else {
+    let Some((body, ext)) = rest.rsplit_once('.') else { return false };
+    let Some((kind, hash)) = body.rsplit_once('.').filter(|_| EXTENSIONS.contains(&ext)) else {
         return false;
     };
     let hex = hash.len() == HASH_DIGITS && hash.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'));
@@ -130,7 +134,8 @@ fn sweep_temporaries(dir: &Path, stem: &str, glb_name: &str) {
 }
 
 /// The sidecars beside it that the .glb now at `path` names (its EXR pages and sky), if it is
-/// one lumel wrote: names in the same folder that start with `<stem>.` and end in `.exr`.
+/// one lumel wrote: names in the same folder that start with `<stem>.` and end in `.exr` or
+/// `.ktx2`.
 fn previous_sidecars(path: &Path, stem: &str) -> Vec<String> {
     let Ok(bytes) = std::fs::read(path) else { return Vec::new() };
     let Some(json) = glb_json(&bytes) else { return Vec::new() };
@@ -146,7 +151,11 @@ fn previous_sidecars(path: &Path, stem: &str) -> Vec<String> {
     let mut names: Vec<String> = uris
         .into_iter()
         .map(crate::gltf_import::percent_decode)
-        .filter(|n| n.starts_with(&prefix) && n.ends_with(".exr") && !n.contains(['/', '\\']))
+        .filter(|n| {
+            n.starts_with(&prefix)
+                && n.rsplit_once('.').is_some_and(|(_, e)| EXTENSIONS.contains(&e))
+                && !n.contains(['/', '\\'])
+        })
         .collect();
     names.sort();
     names.dedup();
@@ -189,11 +198,15 @@ mod tests {
 
     #[test]
     fn sidecar_names() {
-        let n = sidecar_name("out", "lightmap3.dir", b"abc");
+        let n = sidecar_name("out", "lightmap3.dir", "exr", b"abc");
         assert_eq!(n, "out.lightmap3.dir.ba7816bf8f01cfea.exr");
         assert!(is_sidecar("out", &n));
-        assert!(is_sidecar("out", &sidecar_name("out", "sky", b"x")));
-        assert!(is_sidecar("out", &sidecar_name("out", "lightmap12", b"x")));
+        assert!(is_sidecar("out", &sidecar_name("out", "sky", "exr", b"x")));
+        assert!(is_sidecar("out", &sidecar_name("out", "lightmap12", "exr", b"x")));
+        let ktx2 = sidecar_name("out", "lightmap0", "ktx2", b"abc");
+        assert_eq!(ktx2, "out.lightmap0.ba7816bf8f01cfea.ktx2");
+        assert!(is_sidecar("out", &ktx2));
+        assert!(!is_sidecar("out", "out.lightmap0.ba7816bf8f01cfea.png"), "only the set's formats");
         assert!(!is_sidecar("out2", &n));
         assert!(!is_sidecar("out", "out.lightmap0.exr"), "a name without a hash is the user's");
         assert!(!is_sidecar("out", "out.lightmapx.ba7816bf8f01cfea.exr"));

@@ -3,7 +3,7 @@
 mod common;
 
 use glam::{Vec2, Vec3, Vec4};
-use lumel_scene::gltf_export::write_glb;
+use lumel_scene::gltf_export::{write_glb, write_glb_with, ExportOptions, LightmapEncoding};
 use lumel_scene::*;
 
 /// Two pages of different sizes, each with a direction page, for two materials.
@@ -48,14 +48,15 @@ fn direction_pages_round_trip_exactly() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("d.glb");
     let s = scene();
-    let report = write_glb(&s, &path).unwrap();
+    let exact = ExportOptions { lightmap_encoding: LightmapEncoding::Exr };
+    let report = write_glb_with(&s, &path, &exact).unwrap();
     // Each EXR is named by its kind and its content's hash.
     let names: Vec<_> = report.files.iter().map(|f| f.file_name().unwrap().to_str().unwrap()).collect();
     assert_eq!(names[0], "d.glb");
     for (f, kind) in
         report.files[1..].iter().zip(["lightmap0", "lightmap1", "lightmap0.dir", "lightmap1.dir"])
     {
-        let want = lumel_scene::output_set::sidecar_name("d", kind, &std::fs::read(f).unwrap());
+        let want = lumel_scene::output_set::sidecar_name("d", kind, "exr", &std::fs::read(f).unwrap());
         assert_eq!(f, &dir.path().join(want));
     }
     let exr = report.files[3].clone();

@@ -3,7 +3,7 @@
 mod common;
 
 use glam::{Vec2, Vec3, Vec4};
-use lumel_scene::gltf_export::write_glb;
+use lumel_scene::gltf_export::{write_glb, write_glb_with, ExportOptions, LightmapEncoding};
 use lumel_scene::*;
 
 fn lightmap() -> Lightmap {
@@ -135,6 +135,11 @@ fn scene() -> Scene {
     }
 }
 
+/// The exact f32 EXR pages (the default is BC6H KTX2, tested in `encodings_gltf.rs`).
+fn exr() -> ExportOptions {
+    ExportOptions { lightmap_encoding: LightmapEncoding::Exr }
+}
+
 fn close(a: Vec3, b: Vec3, eps: f32) -> bool {
     (a - b).abs().max_element() <= eps
 }
@@ -149,10 +154,10 @@ fn glb_round_trip_keeps_everything() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("room.glb");
     let original = scene();
-    let report = write_glb(&original, &path).unwrap();
+    let report = write_glb_with(&original, &path, &exr()).unwrap();
     // The page's EXR is named by its content.
     let exr = report.files[1].clone();
-    let name = output_set::sidecar_name("room", "lightmap0", &std::fs::read(&exr).unwrap());
+    let name = output_set::sidecar_name("room", "lightmap0", "exr", &std::fs::read(&exr).unwrap());
     assert_eq!(report.files, vec![path.clone(), dir.path().join(name)]);
     let on_disk: u64 = report.files.iter().map(|f| std::fs::metadata(f).unwrap().len()).sum();
     assert_eq!(report.bytes, on_disk);
@@ -231,7 +236,7 @@ fn glb_round_trip_keeps_everything() {
 fn glb_json_declares_moz_lightmap_and_nearest_sampler() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("room.glb");
-    write_glb(&scene(), &path).unwrap();
+    write_glb_with(&scene(), &path, &exr()).unwrap();
     let glb = std::fs::read(&path).unwrap();
     assert_eq!(&glb[0..4], b"glTF");
     assert_eq!(u32::from_le_bytes(glb[8..12].try_into().unwrap()) as usize, glb.len());
@@ -253,6 +258,7 @@ fn glb_json_declares_moz_lightmap_and_nearest_sampler() {
     let hdr = json["materials"][1]["extras"]["lumel_lightmap_hdr"].as_str().unwrap();
     assert!(hdr.starts_with("room.lightmap0.") && hdr.ends_with(".exr"), "{hdr}");
     assert!(dir.path().join(hdr).is_file(), "{hdr}");
+    assert_eq!(json["materials"][1]["extras"]["lumel_lightmap_scale"], 2.0, "the multiplier itself");
     assert_eq!(json["materials"][1]["extras"]["lumel_lightmap_filter"], "nearest");
     let tex = moz["index"].as_u64().unwrap() as usize;
     let sampler = json["textures"][tex]["sampler"].as_u64().unwrap() as usize;
@@ -269,7 +275,7 @@ fn without_the_exr_the_png_gives_8_bit_values() {
     let path = dir.path().join("room.glb");
     let mut original = scene();
     original.lightmaps[0].filter = LightmapFilter::Bilinear;
-    let report = write_glb(&original, &path).unwrap();
+    let report = write_glb_with(&original, &path, &exr()).unwrap();
     std::fs::remove_file(&report.files[1]).unwrap();
     // The extras still name the EXR: deleting it must fail loudly, naming it.
     let err = gltf_import::load(&path).unwrap_err().to_string();

@@ -1,9 +1,9 @@
-//! A .glb and its EXR sidecars are written as one set: an export stopped dead at any stage
+//! A .glb and its sidecars (KTX2 pages, EXR direction pages and sky) are written as one set: an export stopped dead at any stage
 //! (a panic inside it stands for a kill: nothing after it runs, no clean-up) leaves the
 //! previous set or the new one, whole; the next export sweeps what the stopped one left.
 
 use glam::{Vec2, Vec3};
-use lumel_scene::gltf_export::{write_glb, write_glb_observed};
+use lumel_scene::gltf_export::{write_glb, write_glb_observed, ExportOptions};
 use lumel_scene::output_set::Stage;
 use lumel_scene::*;
 use std::path::Path;
@@ -45,15 +45,16 @@ fn names(dir: &Path) -> Vec<String> {
     v
 }
 
-/// The value of the first texel of the .glb's page as it loads.
+/// The value of the first texel of the .glb's page as it loads, to 0.1 (the default page is
+/// BC6H, within 1% on a flat page; every test value is a whole number).
 fn texel(path: &Path) -> f32 {
-    gltf_import::load(path).unwrap().lightmaps[0].texels[0][0]
+    (gltf_import::load(path).unwrap().lightmaps[0].texels[0][0] * 10.0).round() / 10.0
 }
 
 /// Runs an export of `scene(e)` that stops dead at `stage`.
 fn stopped_at(path: &Path, e: f32, stage: Stage) {
     let r = std::panic::catch_unwind(|| {
-        let _ = write_glb_observed(&scene(e), path, &mut |s| {
+        let _ = write_glb_observed(&scene(e), path, &ExportOptions::default(), &mut |s| {
             if s == stage {
                 panic!("stopped at {s:?}");
             }
@@ -131,13 +132,15 @@ fn the_sweep_keeps_files_that_are_not_the_exports_own() {
     write_glb(&scene(1.0), &other).unwrap();
     // A file the user named like a lightmap, but without a content hash.
     std::fs::write(dir.path().join("out.lightmap0.exr"), b"mine").unwrap();
+    std::fs::write(dir.path().join("out.lightmap0.ktx2"), b"mine").unwrap();
     std::fs::write(dir.path().join(".out.glb.notes"), b"mine").unwrap();
     write_glb(&scene(2.0), &path).unwrap();
     write_glb(&scene(3.0), &path).unwrap();
     assert_eq!(texel(&other), 1.0, "another .glb's set is untouched");
     assert_eq!(std::fs::read(dir.path().join("out.lightmap0.exr")).unwrap(), b"mine");
     assert!(dir.path().join(".out.glb.notes").is_file());
-    assert_eq!(names(dir.path()).len(), 4 + 4 + 2, "{:?}", names(dir.path()));
+    assert_eq!(std::fs::read(dir.path().join("out.lightmap0.ktx2")).unwrap(), b"mine");
+    assert_eq!(names(dir.path()).len(), 4 + 4 + 3, "{:?}", names(dir.path()));
 }
 
 #[test]
@@ -145,7 +148,7 @@ fn a_failed_export_removes_its_temporary_files_and_keeps_the_previous_set() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("out.glb");
     let old = write_glb(&scene(2.0), &path).unwrap();
-    // The .glb's temporary name is taken by a folder: its write fails after the EXR files'.
+    // The .glb's temporary name is taken by a folder: its write fails after the sidecars'.
     let blocker = dir.path().join(format!(".out.glb.{}.tmp", std::process::id()));
     std::fs::create_dir(&blocker).unwrap();
     let e = write_glb(&scene(5.0), &path).unwrap_err().to_string();

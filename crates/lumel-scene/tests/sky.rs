@@ -101,7 +101,8 @@ fn the_sky_survives_a_gltf_round_trip() {
         assert_eq!(back.sky, Some(sky.clone()));
         if matches!(sky, Sky::Map(_)) {
             let sky = report.files.last().unwrap();
-            let name = lumel_scene::output_set::sidecar_name("out", "sky", &std::fs::read(sky).unwrap());
+            let name =
+                lumel_scene::output_set::sidecar_name("out", "sky", "exr", &std::fs::read(sky).unwrap());
             assert_eq!(sky, &dir.path().join(name), "{:?}", report.files);
         }
     }

@@ -2,8 +2,9 @@
 //! MOZ_lightmap.
 //!
 //! Each lightmap page travels twice: as an 8-bit PNG + intensity inside the .glb (what any
-//! MOZ_lightmap viewer shows) and as an exact float EXR beside it, named in the material's
-//! extras so [`crate::gltf_import`] reads the HDR values back unchanged. A directional page
+//! MOZ_lightmap viewer shows) and in the HDR encoding of [`ExportOptions`] ([`lightmaps`]):
+//! BC6H KTX2 or EXR beside it, named in the material's extras so [`crate::gltf_import`]
+//! reads the HDR values back, or RGBM inside it. A directional page
 //! ([`crate::Lightmap::direction`]) travels the same way: an RGBA f32 EXR (RGB the unit
 //! direction, A the directionality k) and an RGBA8 PNG (RGB = d·½ + ½, A = k), both named in
 //! the material's `extras.lumel_lightmap_direction` = `{uri, index, texCoord: 1}`.
@@ -20,6 +21,9 @@ use validate::validate;
 
 mod validate;
 
+mod lightmaps;
+pub use lightmaps::{ExportOptions, LightmapEncoding, RGBM_EXTENSION};
+
 const ARRAY_BUFFER: u32 = 34962;
 const ELEMENT_ARRAY_BUFFER: u32 = 34963;
 const NEAREST: u32 = 9728;
@@ -34,23 +38,31 @@ const GENERATOR: &str = concat!("lumel-scene ", env!("CARGO_PKG_VERSION"));
 pub struct ExportReport {
     /// Bytes written over all files.
     pub bytes: u64,
-    /// The .glb first, then the EXR files (lightmap pages, their direction pages, then the sky
-    /// map if any).
+    /// The .glb first, then the files beside it (lightmap pages, their direction pages, then
+    /// the sky map if any).
     pub files: Vec<PathBuf>,
 }
 
-/// Writes `scene` as one .glb plus one `<stem>.lightmap<i>.<hash>.exr` per lightmap page beside
-/// it (a `<stem>.lightmap<i>.dir.<hash>.exr` for a page with a directional lightmap, and
-/// `<stem>.sky.<hash>.exr` for an environment-map sky; `<hash>` is the file's content hash), as
-/// one set ([`output_set`]): an interrupted export leaves the previous set or the new one, whole.
+/// [`write_glb_with`] in the default encoding (BC6H KTX2 pages).
 pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
-    write_glb_observed(scene, path, &mut |_| {})
+    write_glb_with(scene, path, &ExportOptions::default())
 }
 
-/// [`write_glb`], calling `observe` at each stage of writing the set.
+/// Writes `scene` as one .glb plus, per lightmap page, its HDR file beside it in the encoding
+/// `opts` asks for (`<stem>.lightmap<i>.<hash>.ktx2` or `.exr`; none for RGBM, inside the
+/// .glb, or PNG), a `<stem>.lightmap<i>.dir.<hash>.exr` for a page with a directional
+/// lightmap and `<stem>.sky.<hash>.exr` for an environment-map sky (`<hash>` is the file's
+/// content hash), as one set ([`output_set`]): an interrupted export leaves the previous set
+/// or the new one, whole.
+pub fn write_glb_with(scene: &Scene, path: &Path, opts: &ExportOptions) -> Result<ExportReport> {
+    write_glb_observed(scene, path, opts, &mut |_| {})
+}
+
+/// [`write_glb_with`], calling `observe` at each stage of writing the set.
 pub fn write_glb_observed(
     scene: &Scene,
     path: &Path,
+    opts: &ExportOptions,
     observe: &mut dyn FnMut(output_set::Stage),
 ) -> Result<ExportReport> {
     validate(scene, path)?;
@@ -71,6 +83,7 @@ pub fn write_glb_observed(
     let mut page_ao = Vec::new();
     let mut page_intensity = Vec::new();
     let mut page_direction = Vec::new();
+    let mut page_hdr = Vec::new();
     let mut direction_files = Vec::new();
     let mut exr_files = Vec::new();
     // (name, bytes) of every sidecar, written with the .glb as one set.
@@ -93,10 +106,13 @@ pub fn write_glb_observed(
         };
         page_ao.push(ao);
         page_intensity.push(intensity);
-        let exr = hdr::encode_exr(path, lm)?;
-        let name = output_set::sidecar_name(&stem, &format!("lightmap{i}"), &exr);
-        exr_files.push(name.clone());
-        sidecars.push((name, exr));
+        let (page, sidecar) =
+            lightmaps::encode_page(opts.lightmap_encoding, lm, i, (path, &stem), &mut b, sampler)?;
+        if let Some((name, bytes)) = sidecar {
+            exr_files.push(name.clone());
+            sidecars.push((name, bytes));
+        }
+        page_hdr.push(page);
         // The directional lightmap: exact RGBA EXR beside the .glb, RGBA8 PNG inside it.
         let direction = match hdr::direction_rgba8(lm) {
             Some(rgba) => {
@@ -105,7 +121,7 @@ pub fn write_glb_observed(
                 })?;
                 let texture = b.push_texture(&png, &format!("lightmap{i}.dir"), sampler);
                 let exr = hdr::encode_direction_exr(path, lm)?;
-                let name = output_set::sidecar_name(&stem, &format!("lightmap{i}.dir"), &exr);
+                let name = output_set::sidecar_name(&stem, &format!("lightmap{i}.dir"), "exr", &exr);
                 direction_files.push(name.clone());
                 sidecars.push((name.clone(), exr));
                 Some(json!({ "uri": uri_encode(&name), "index": texture, "texCoord": 1 }))
@@ -114,7 +130,6 @@ pub fn write_glb_observed(
         };
         page_direction.push(direction);
     }
-    // After the pages, so `exr_files[page]` is the page's EXR.
     exr_files.extend(direction_files);
 
     let mut materials = Vec::new();
@@ -173,10 +188,17 @@ pub fn write_glb_observed(
                 mat["occlusionTexture"] = json!({ "index": ao, "texCoord": 1 });
             }
             let filter = if lm.filter == LightmapFilter::Nearest { "nearest" } else { "bilinear" };
-            mat["extras"] = json!({
-                "lumel_lightmap_hdr": uri_encode(&exr_files[lr.page]),
-                "lumel_lightmap_filter": filter,
-            });
+            mat["extras"] = json!({ "lumel_lightmap_filter": filter });
+            let page = &page_hdr[lr.page];
+            if let Some(file) = &page.file {
+                mat["extras"]["lumel_lightmap_hdr"] = json!(uri_encode(file));
+                mat["extras"]["lumel_lightmap_scale"] = json!(lr.intensity);
+            }
+            if let Some((texture, range)) = page.rgbm {
+                let ext = json!({ "index": texture, "texCoord": 1, "range": range * lr.intensity });
+                extensions.insert(RGBM_EXTENSION.into(), ext);
+                add_used(&mut used, RGBM_EXTENSION);
+            }
             if let Some(d) = &page_direction[lr.page] {
                 mat["extras"]["lumel_lightmap_direction"] = d.clone();
             }
@@ -300,8 +322,9 @@ pub fn write_glb_observed(
                 texels: map.texels.clone(),
                 ..Lightmap::new(1, 1, LightmapFilter::Bilinear)
             };
-            let exr = hdr::encode_exr(path, &page)?;
-            let name = output_set::sidecar_name(&stem, "sky", &exr);
+            let exr =
+                hdr::encode_exr(&page, false).map_err(|e| SceneError::invalid(path, format!("sky: {e}")))?;
+            let name = output_set::sidecar_name(&stem, "sky", "exr", &exr);
             gltf_scene["extras"] =
                 json!({ "lumel_sky": { "uri": uri_encode(&name), "intensity": map.intensity } });
             exr_files.push(name.clone());
