@@ -31,6 +31,9 @@ pub enum Stage {
 /// Hex digits of the content hash in a sidecar's name.
 const HASH_DIGITS: usize = 16;
 
+/// A file of the set beside the .glb: its name and bytes.
+pub type Sidecar = (String, Vec<u8>);
+
 /// Extensions of the files a .glb's set holds beside it.
 const EXTENSIONS: [&str; 2] = ["exr", "ktx2"];
 
@@ -63,7 +66,7 @@ fn is_sidecar(stem: &str, name: &str) -> bool {
 pub fn write(
     path: &Path,
     glb: &[u8],
-    sidecars: &[(String, Vec<u8>)],
+    sidecars: &[Sidecar],
     observe: &mut dyn FnMut(Stage),
 ) -> std::io::Result<()> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));

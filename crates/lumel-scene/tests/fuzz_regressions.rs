@@ -93,12 +93,10 @@ fn a_jpeg_whose_dc_coefficient_overflows_is_refused() {
             ),
             "{e}"
         ),
-        Ok(img) => assert!(
-            !cfg!(debug_assertions),
-            "decoded {}x{} with overflow checks on",
-            img.width(),
-            img.height()
-        ),
+        Ok(img) if cfg!(debug_assertions) => {
+            panic!("decoded {}x{} with overflow checks on", img.width(), img.height())
+        }
+        Ok(_) => {}
     }
 }
 
@@ -112,7 +110,8 @@ fn a_jpeg_that_breaks_the_decoder_is_an_error_naming_the_gltf() {
         "materials":[{"pbrMetallicRoughness":{"baseColorTexture":{"index":0}}}]}"#;
     match gltf_import::load_from_memory(Path::new("scene.gltf"), json.as_bytes(), files, MAX_MEMORY) {
         Err(e) => assert!(e.to_string().contains("scene.gltf: image 0 (\"bad.jpg\"): cannot decode"), "{e}"),
-        Ok(_) => assert!(!cfg!(debug_assertions), "loaded with overflow checks on"),
+        Ok(_) if cfg!(debug_assertions) => panic!("loaded with overflow checks on"),
+        Ok(_) => {}
     }
 }
 

@@ -84,7 +84,7 @@ pub(super) fn encode_page(
     (glb, stem): (&Path, &str),
     b: &mut Builder,
     sampler: usize,
-) -> Result<(PageHdr, Option<(String, Vec<u8>)>)> {
+) -> Result<(PageHdr, Option<output_set::Sidecar>)> {
     let bytes = match encoding {
         LightmapEncoding::Exr => Some(hdr::encode_exr(lm, false)),
         LightmapEncoding::ExrHalf => Some(hdr::encode_exr(lm, true)),

@@ -87,7 +87,7 @@ pub fn write_glb_observed(
     let mut direction_files = Vec::new();
     let mut exr_files = Vec::new();
     // (name, bytes) of every sidecar, written with the .glb as one set.
-    let mut sidecars: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut sidecars: Vec<output_set::Sidecar> = Vec::new();
     for (i, lm) in scene.lightmaps.iter().enumerate() {
         let (png, intensity) = hdr::encode_lightmap_png(lm);
         let f = if lm.filter == LightmapFilter::Nearest { NEAREST } else { LINEAR };
