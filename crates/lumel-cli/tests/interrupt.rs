@@ -63,7 +63,7 @@ fn names(dir: &Path) -> (Vec<String>, Vec<String>) {
     all.into_iter().partition(|n| !n.starts_with('.'))
 }
 
-/// The sidecar files a .glb names (its EXR pages).
+/// The sidecar files a .glb names (its KTX2 pages and EXR direction pages).
 fn referenced(glb: &Path) -> Vec<String> {
     let b = std::fs::read(glb).unwrap();
     let len = u32::from_le_bytes(b[12..16].try_into().unwrap()) as usize;
@@ -174,7 +174,9 @@ fn a_first_bake_killed_mid_write_leaves_no_glb() {
         // Unreferenced pages at most (after the renames), named by content, never a .glb.
         let want = if point == "written" { 0 } else { visible.len() };
         assert_eq!(visible.len(), want, "{point}: {visible:?}");
-        assert!(visible.iter().all(|n| n.starts_with("out.lightmap") && n.ends_with(".exr")), "{visible:?}");
+        let page =
+            |n: &String| n.starts_with("out.lightmap") && (n.ends_with(".ktx2") || n.ends_with(".exr"));
+        assert!(visible.iter().all(page), "{visible:?}");
         assert!(!hidden.is_empty());
         bake(&dir.join("out.glb"), "1");
         let (visible, hidden) = names(&dir);

@@ -41,6 +41,11 @@ fn unavailable() -> Option<String> {
     }
 }
 
+/// lumel renders from the exact f32 page, so the comparison measures the three.js recipe
+/// alone; three.js draws the 8-bit MOZ_lightmap PNG, the same in every encoding. (With the
+/// default BC6H page lumel's own render differs from the f32 one by the encoding's error too.)
+const EXACT: [&str; 2] = ["--lightmap-encoding", "exr"];
+
 fn lumel(args: &[&str]) {
     let o = Command::new(env!("CARGO_BIN_EXE_lumel")).args(args).output().unwrap();
     assert!(o.status.success(), "lumel {args:?}: {}", String::from_utf8_lossy(&o.stderr));
@@ -99,7 +104,7 @@ fn three_js_draws_the_lightmaps_as_lumel_does() {
     let dir = tempfile::tempdir().unwrap();
     let glb = dir.path().join("cornell.glb");
     let settings = ["--texel-size", "0.02", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
-    lumel(&[&["bake", "builtin:cornell", "-o", glb.to_str().unwrap(), "-q"][..], &settings].concat());
+    lumel(&[&["bake", "builtin:cornell", "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT].concat());
     check("Cornell box", compare(&glb, EXPOSURE));
 }
 
@@ -113,7 +118,10 @@ fn three_js_draws_a_textured_floor_as_lumel_does() {
     let gltf = room::write(dir.path());
     let glb = dir.path().join("room.glb");
     let settings = ["--texel-size", "0.05", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
-    lumel(&[&["bake", gltf.to_str().unwrap(), "-o", glb.to_str().unwrap(), "-q"][..], &settings].concat());
+    lumel(
+        &[&["bake", gltf.to_str().unwrap(), "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT]
+            .concat(),
+    );
     check("textured room", compare(&glb, room::EXPOSURE));
 }
 

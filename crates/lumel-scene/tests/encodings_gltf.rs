@@ -7,7 +7,7 @@ use common::baked_like_page;
 use glam::{Vec2, Vec3};
 use lumel_scene::gltf_export::{write_glb_with, ExportOptions, LightmapEncoding, RGBM_EXTENSION};
 use lumel_scene::hdr_psnr::{hdr_psnr, to_f16};
-use lumel_scene::{gltf_import, EncodedPage, LightmapRef, Material, Mesh, Scene};
+use lumel_scene::{gltf_import, output_set, EncodedPage, LightmapRef, Material, Mesh, Scene};
 use std::path::Path;
 
 /// A quad whose two halves have materials on one page, multipliers 1 and 2.
@@ -51,20 +51,26 @@ fn json_of(path: &Path) -> serde_json::Value {
 fn every_encoding_round_trips_within_its_stated_psnr() {
     let original = scene();
     let source: Vec<[f32; 3]> = original.lightmaps[0].texels.iter().map(|&t| to_f16(t)).collect();
-    // (encoding, file beside the .glb, least mPSNR in dB against the f16 source)
+    // (encoding, extension of the file beside the .glb, least mPSNR in dB against the f16 source)
     let cases = [
-        (LightmapEncoding::Exr, Some("e.lightmap0.exr"), f64::INFINITY),
-        (LightmapEncoding::ExrHalf, Some("e.lightmap0.exr"), f64::INFINITY),
-        (LightmapEncoding::Ktx2, Some("e.lightmap0.ktx2"), 45.0),
+        (LightmapEncoding::Exr, Some("exr"), f64::INFINITY),
+        (LightmapEncoding::ExrHalf, Some("exr"), f64::INFINITY),
+        (LightmapEncoding::Ktx2, Some("ktx2"), 45.0),
         (LightmapEncoding::Rgbm, None, 45.0),
         (LightmapEncoding::Png, None, 20.0),
     ];
-    for (encoding, file, least) in cases {
+    for (encoding, ext, least) in cases {
         let dir = tempfile::tempdir().unwrap();
         let path = dir.path().join("e.glb");
         let files = write(&original, &path, encoding);
-        let want: Vec<String> = ["e.glb"].into_iter().chain(file).map(String::from).collect();
+        // The page's file is named by its content: `e.lightmap0.<hash>.<ext>`.
+        let file = ext.map(|ext| {
+            let bytes = std::fs::read(dir.path().join(&files[1])).unwrap();
+            output_set::sidecar_name("e", "lightmap0", ext, &bytes)
+        });
+        let want: Vec<String> = ["e.glb".to_string()].into_iter().chain(file.clone()).collect();
         assert_eq!(files, want, "{encoding:?}");
+        let file = file.as_deref();
         let json = json_of(&path);
         let m = &json["materials"][1];
         // Every encoding keeps what MOZ_lightmap viewers read: the sRGB PNG, page max × 2.
@@ -112,21 +118,25 @@ fn every_encoding_round_trips_within_its_stated_psnr() {
 #[test]
 fn a_loaded_compressed_page_is_written_again_without_further_loss() {
     let dir = tempfile::tempdir().unwrap();
-    for (encoding, file) in [(LightmapEncoding::Ktx2, "lightmap0.ktx2"), (LightmapEncoding::Rgbm, "")] {
+    for encoding in [LightmapEncoding::Ktx2, LightmapEncoding::Rgbm] {
         let first = dir.path().join("first.glb");
-        write(&scene(), &first, encoding);
+        let first_files = write(&scene(), &first, encoding);
         let back = gltf_import::load(&first).unwrap();
         let second = dir.path().join("second.glb");
-        write(&back, &second, encoding);
+        let second_files = write(&back, &second, encoding);
         let again = gltf_import::load(&second).unwrap();
         for (a, b) in back.lightmaps.iter().zip(&again.lightmaps) {
             assert_eq!(a.texels, b.texels, "{encoding:?}");
             assert_eq!(a.encoded, b.encoded, "{encoding:?}");
         }
-        if !file.is_empty() {
-            let (a, b) =
-                (dir.path().join(format!("first.{file}")), dir.path().join(format!("second.{file}")));
-            assert_eq!(std::fs::read(a).unwrap(), std::fs::read(b).unwrap());
+        // The KTX2 page is written again byte for byte, so its name keeps its content hash.
+        assert_eq!(first_files.len(), second_files.len(), "{encoding:?}");
+        for (a, b) in first_files[1..].iter().zip(&second_files[1..]) {
+            assert_eq!(a.strip_prefix("first."), b.strip_prefix("second."));
+            assert_eq!(
+                std::fs::read(dir.path().join(a)).unwrap(),
+                std::fs::read(dir.path().join(b)).unwrap()
+            );
         }
     }
 }
@@ -135,15 +145,16 @@ fn a_loaded_compressed_page_is_written_again_without_further_loss() {
 fn broken_pages_are_errors_naming_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("k.glb");
-    write(&scene(), &path, LightmapEncoding::Ktx2);
-    let ktx2 = dir.path().join("k.lightmap0.ktx2");
+    let name = write(&scene(), &path, LightmapEncoding::Ktx2).remove(1);
+    assert!(name.starts_with("k.lightmap0.") && name.ends_with(".ktx2"), "{name}");
+    let ktx2 = dir.path().join(&name);
     let bytes = std::fs::read(&ktx2).unwrap();
     std::fs::write(&ktx2, &bytes[..bytes.len() / 2]).unwrap();
     let e = common::err_text(gltf_import::load(&path), "k.glb");
-    assert!(e.contains("k.lightmap0.ktx2") && e.contains("not a valid KTX2 file"), "{e}");
+    assert!(e.contains(&name) && e.contains("not a valid KTX2 file"), "{e}");
     std::fs::remove_file(&ktx2).unwrap();
     let e = common::err_text(gltf_import::load(&path), "k.glb");
-    assert!(e.contains("k.lightmap0.ktx2"), "{e}");
+    assert!(e.contains(&name), "{e}");
 
     // An RGBM extension without its range.
     let path = dir.path().join("r.glb");
