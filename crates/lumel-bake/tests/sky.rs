@@ -168,3 +168,36 @@ fn a_moving_occluder_casts_no_baked_shadow_and_gets_no_page() {
     let mover = baked.meshes.iter().find(|m| m.name == "mover").expect("put back after the bake");
     assert!(mover.uv1.is_none());
 }
+
+#[test]
+fn adaptive_sampling_does_not_stop_on_a_run_of_blocked_sky_rays() {
+    // A street between two 4 m walls 4 m apart, under a uniform sky: the floor sees 40–50 % of
+    // it. Four cosine rays all blocked (9 % of texels) once read as converged at 0 and left black
+    // texels; a texel whose samples are all zero now samples on to the maximum.
+    let walls = [
+        common::cuboid(Vec3::new(-3.0, 0.0, -4.0), Vec3::new(-2.0, 4.0, 4.0), 0),
+        common::cuboid(Vec3::new(2.0, 0.0, -4.0), Vec3::new(3.0, 4.0, 4.0), 0),
+    ];
+    let mut scene = scene_with(Sky::Uniform(Vec3::ONE), false);
+    scene.meshes[0] = plane(4.0, 8, 0.0, 0);
+    scene.meshes.extend(walls);
+    let atlas =
+        layout(&scene, &AtlasSettings::Charts(ChartSettings { texel_size: Some(0.1), ..Default::default() }))
+            .unwrap();
+    let settings = BakeSettings { bounces: 0, denoise: None, seam_sweeps: 0, ..Default::default() };
+    let (pages, _) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+    let street: Vec<f32> = ground(&atlas, &pages)
+        .into_iter()
+        .filter(|(p, _)| p.x.abs() < 1.5 && p.z.abs() < 2.0)
+        .map(|(_, e)| e.x / PI)
+        .collect();
+    assert!(street.len() > 1000, "{} texels", street.len());
+    let black = street.iter().filter(|&&f| f == 0.0).count();
+    let dark = street.iter().filter(|&&f| f < 0.2).count();
+    let mean = street.iter().sum::<f32>() / street.len() as f32;
+    // The view factor of the sky: ½(sin φ₁ + sin φ₂), φ the angles to the wall tops; 0.39 at
+    // the street's sides, 0.45 in its middle (infinite walls; the open ends add a little).
+    assert!((0.39..0.52).contains(&mean), "mean sky fraction {mean}");
+    assert_eq!(black, 0, "{black} black texels of {}", street.len());
+    assert!(dark * 100 <= street.len(), "{dark} texels below 0.2 of {}", street.len());
+}

@@ -129,9 +129,12 @@ impl Accumulator {
         ((self.sum_lum2 / n - m * m).max(0.0) / (n - 1.0)) as f32
     }
 
+    /// Whether the relative standard error of the mean is within `s.target`. A run of zero
+    /// samples is never converged before `s.max`: its sample variance says nothing (a texel that
+    /// sees a third of the sky has all of four rays blocked one time in five).
     fn converged(&self, s: &Samples) -> bool {
         let m = luminance(self.mean());
-        self.n >= s.max || s.target <= 0.0 || self.variance().sqrt() <= s.target * m.max(1e-6)
+        self.n >= s.max || s.target <= 0.0 || (m > 0.0 && self.variance().sqrt() <= s.target * m)
     }
 }
 
@@ -170,7 +173,11 @@ impl<'a> Integrator<'a> {
         let s = TexelSampler::new(pi as u32, x, y, 0);
         let mut probes = 0;
         let valid = self.outside(&centre, &s, &mut probes);
-        let mut out = TexelResult { valid, rays: probes, ..Default::default() };
+        let mut out = TexelResult { valid, rays: probes, normal: centre.normal, ..Default::default() };
+        if !valid {
+            // Inside geometry: its neighbours' values fill it after the pass; its own are unread.
+            return Some(out);
+        }
         let mut acc = Accumulator::default();
         let n = self.direct_samples.min.max(1);
         let mut i = 0;
@@ -202,7 +209,6 @@ impl<'a> Integrator<'a> {
         out.irradiance = acc.mean();
         out.variance = acc.variance();
         out.direction = acc.mean_directions();
-        out.normal = centre.normal;
         out.samples = acc.n;
         Some(out)
     }
