@@ -7,9 +7,9 @@ use lumel_scene::hdr;
 
 fuzz_target!(|data: &[u8]| {
     lumel_fuzz::init();
-    let Ok(texels) = hdr::exr_texels(data) else { return };
+    let Ok(cost) = hdr::exr_cost(data) else { return };
     // 16 bytes a texel: the larger of the two pages' costs.
-    if texels.saturating_mul(16) > lumel_fuzz::MAX_MEMORY {
+    if cost.bytes(16) > lumel_fuzz::MAX_MEMORY {
         return;
     }
     let _ = hdr::decode_exr(data);

@@ -93,16 +93,45 @@ pub fn read_exr(path: &Path) -> Result<Lightmap> {
     decode_exr(&bytes).map_err(|message| SceneError::invalid(path, message))
 }
 
-/// The texel count an EXR file's first layer declares, read from its header alone.
-pub fn exr_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
-    crate::sandbox::guarded("EXR decoder", || exr_header_texels(bytes))
+/// What decoding an EXR file costs, declared by its headers alone ([`exr_cost`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct ExrCost {
+    /// Texels of its largest layer.
+    pub texels: u64,
+    /// Bytes of the largest block the decoder holds at once: every channel of a tile or of a
+    /// run of scan lines as wide as the layer (256 lines for DWAB and HTJ2K).
+    pub block_bytes: u64,
 }
 
-fn exr_header_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
+impl ExrCost {
+    /// The bytes to charge when each texel decodes to `per_texel` bytes.
+    pub fn bytes(&self, per_texel: u64) -> u64 {
+        self.texels.saturating_mul(per_texel).saturating_add(self.block_bytes)
+    }
+}
+
+/// The decoding cost an EXR file declares, from its headers alone, over every layer (the
+/// decoder reads the first layer with RGB channels, not necessarily the first).
+pub fn exr_cost(bytes: &[u8]) -> std::result::Result<ExrCost, String> {
+    crate::sandbox::guarded("EXR decoder", || exr_header_cost(bytes))
+}
+
+fn exr_header_cost(bytes: &[u8]) -> std::result::Result<ExrCost, String> {
     let meta = exr::meta::MetaData::read_from_buffered(std::io::Cursor::new(bytes), false)
         .map_err(|e| format!("cannot decode EXR: {e}"))?;
-    let h = meta.headers.first().ok_or("cannot decode EXR: it has no layer")?;
-    Ok(h.layer_size.width() as u64 * h.layer_size.height() as u64)
+    if meta.headers.is_empty() {
+        return Err("cannot decode EXR: it has no layer".into());
+    }
+    let mut cost = ExrCost { texels: 0, block_bytes: 0 };
+    for h in &meta.headers {
+        let texels = h.layer_size.width() as u64 * h.layer_size.height() as u64;
+        let block = h.max_block_pixel_size();
+        let block_bytes =
+            (block.width() as u64 * block.height() as u64).saturating_mul(h.channels.bytes_per_pixel as u64);
+        cost.texels = cost.texels.max(texels);
+        cost.block_bytes = cost.block_bytes.max(block_bytes);
+    }
+    Ok(cost)
 }
 
 /// Decodes EXR bytes; the error is a message without the file name.

@@ -47,8 +47,9 @@ impl EnvironmentMap {
         let ext = name.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         let (width, height, texels) = match ext.as_deref() {
             Some("exr") => {
-                let n = hdr::exr_texels(bytes)?;
-                sandbox.charge(n.saturating_mul(12), &format!("an EXR environment map of {n} texels"))?;
+                let cost = hdr::exr_cost(bytes)?;
+                let what = format!("an EXR environment map of {} texels", cost.texels);
+                sandbox.charge(cost.bytes(12), &what)?;
                 let lm = hdr::decode_exr(bytes)?;
                 (lm.width, lm.height, lm.texels)
             }

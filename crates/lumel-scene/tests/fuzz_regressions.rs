@@ -132,3 +132,17 @@ fn a_jpeg_that_trips_an_assertion_in_the_decoder_is_refused() {
         Ok(img) => assert!(!avx2, "decoded {}x{} on the AVX2 path", img.width(), img.height()),
     }
 }
+
+#[test]
+fn an_exr_whose_decoder_block_exceeds_the_budget_is_refused_before_decoding() {
+    // 840 bytes: a layer 2,424,830 × 2 texels (58 MB as f32 RGB, within the budget) in HTJ2K
+    // blocks of 256 scan lines, for which the EXR decoder allocated 1.8 GB before failing.
+    // The largest block (every channel of 256 lines as wide as the layer) is charged too.
+    let (_, bytes) = fixture("environment", "htj2k-wide-block.exr");
+    let cost = lumel_scene::hdr::exr_cost(&bytes).unwrap();
+    assert_eq!(cost.texels, 2_424_830 * 2);
+    assert_eq!(cost.block_bytes, 2_424_830 * 256 * 12);
+    let e =
+        lumel_scene::EnvironmentMap::from_memory(&bytes, Path::new("sky.exr"), 1.0, MAX_MEMORY).unwrap_err();
+    assert!(e.contains("environment map of 4849660 texels") && e.contains("max-memory"), "{e}");
+}

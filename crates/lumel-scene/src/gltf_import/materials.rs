@@ -62,15 +62,16 @@ impl<'a> MaterialImporter<'a> {
     }
 
     /// Reads an EXR file a lumel extra names (inside the sandbox) and charges its texels
-    /// (`texel` bytes each) to the budget before they are decoded.
+    /// (`texel` bytes each) and the decoder's largest block to the budget before they are
+    /// decoded.
     pub(super) fn read_exr(&self, uri: &str, what: &str, texel: u64) -> Result<Vec<u8>> {
         let bytes = self
             .sandbox
             .read(self.dir, uri, &percent_decode(uri))
             .map_err(|e| self.bad(format!("{what}: {e}")))?;
-        let n = hdr::exr_texels(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?;
-        let page = format!("{what} \"{uri}\" ({n} texels)");
-        self.sandbox.charge(n.saturating_mul(texel), &page).map_err(|e| self.bad(e))?;
+        let cost = hdr::exr_cost(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?;
+        let page = format!("{what} \"{uri}\" ({} texels)", cost.texels);
+        self.sandbox.charge(cost.bytes(texel), &page).map_err(|e| self.bad(e))?;
         Ok(bytes)
     }
 
