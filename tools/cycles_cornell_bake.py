@@ -84,6 +84,8 @@ def lumel_bake(args, out_dir, direct, gather, denoise):
         args.lumel, "bake", args.scene, "-o", glb, "--texel-size", str(args.texel_size),
         "--threads", str(args.threads), "--bounces", str(args.bounces),
         "--samples", str(direct), "--indirect-samples", str(gather), "--json", "-q",
+        # Exact f32 EXR pages, which Blender reads (the default BC6H KTX2 it does not).
+        "--lightmap-encoding", "exr",
     ]
     if not denoise:
         cmd.append("--no-denoise")
