@@ -376,9 +376,9 @@ impl GpuScene {
         if !this.probes.is_empty() {
             let mut encoder =
                 dev.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("probes") });
-            let flags = crate::RenderOptions::default().view_flags();
+            let opts = crate::RenderOptions::default();
             for i in 0..this.probes.len() {
-                this.capture_probe(gpu, i, &[0, 1, 2, 3, 4, 5], flags, &[], &mut encoder, None);
+                this.capture_probe(gpu, i, &[0, 1, 2, 3, 4, 5], &opts, &mut encoder, None);
             }
             gpu.queue.submit([encoder.finish()]);
         }
@@ -390,15 +390,7 @@ impl GpuScene {
     pub fn recapture_probe(&self, gpu: &Gpu, i: usize, opts: &crate::RenderOptions) {
         let mut encoder =
             gpu.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("probe") });
-        self.capture_probe(
-            gpu,
-            i,
-            &[0, 1, 2, 3, 4, 5],
-            opts.view_flags(),
-            &opts.dynamic_lights,
-            &mut encoder,
-            None,
-        );
+        self.capture_probe(gpu, i, &[0, 1, 2, 3, 4, 5], opts, &mut encoder, None);
         gpu.queue.submit([encoder.finish()]);
     }
 

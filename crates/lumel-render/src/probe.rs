@@ -188,17 +188,46 @@ impl GpuProbe {
     }
 }
 
+/// The view's switches that change what a probe captures: lightmap, AO strength, dynamic
+/// lights, normal maps, billboards and material layers. Reflections need none (reflective
+/// materials show a black cube inside captures), nor the false-colour surface views (probes
+/// show the shaded scene).
+#[derive(Clone, Debug, PartialEq)]
+pub struct CaptureSwitches {
+    lightmap: bool,
+    ao_strength: f32,
+    dynamic_lights: Vec<Light>,
+    normal_maps: bool,
+    billboards: bool,
+    layers_off: Vec<(usize, usize)>,
+}
+
+impl CaptureSwitches {
+    pub fn of(opts: &crate::RenderOptions) -> Self {
+        let mut layers_off = opts.layers_off.clone();
+        layers_off.sort_unstable();
+        layers_off.dedup();
+        Self {
+            lightmap: opts.lightmap,
+            ao_strength: opts.ao_strength,
+            dynamic_lights: opts.dynamic_lights.clone(),
+            normal_maps: opts.normal_maps,
+            billboards: opts.billboards,
+            layers_off,
+        }
+    }
+}
+
 impl GpuScene {
-    /// Records the capture of `faces` of probe `i` and their filtering; view `flags` and
-    /// `lights` as [`ViewUniform::new`] takes them.
-    #[allow(clippy::too_many_arguments)]
+    /// Records the capture of `faces` of probe `i` and their filtering, with the view switches
+    /// of `opts` that [`CaptureSwitches`] names (material layers as last written by
+    /// [`GpuScene::switch_layers`]) and its time.
     pub fn capture_probe(
         &self,
         gpu: &Gpu,
         i: usize,
         faces: &[u32],
-        flags: [f32; 4],
-        lights: &[Light],
+        opts: &crate::RenderOptions,
         encoder: &mut wgpu::CommandEncoder,
         mut timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
     ) {
@@ -207,7 +236,8 @@ impl GpuScene {
         let l = self.sky_radiance.as_dvec3();
         let sky = wgpu::Color { r: l.x, g: l.y, b: l.z, a: 1.0 };
         for &face in faces.iter().filter(|&&f| f < 6) {
-            let mut u = ViewUniform::new(&dummy, 1.0, flags, lights);
+            let mut u = ViewUniform::new(&dummy, 1.0, opts.view_flags(), &opts.dynamic_lights);
+            u.modes[3] = if opts.normal_maps { 1.0 } else { 0.0 };
             u.view_proj = face_view_proj(face, p.probe.position).to_cols_array_2d();
             let view = &p.faces[face as usize];
             view.update(&gpu.queue, &u);
@@ -248,8 +278,8 @@ impl GpuScene {
                 rp.draw_indexed(0..batch.index_count, 0, 0..1);
             }
             drop(rp);
-            // Billboards, in the order the last frame sorted them (sets from the probe).
-            if let Some(kit) = &self.billboard_kit {
+            // Billboards, sorted back to front from the probe.
+            if let Some(kit) = self.billboard_kit.as_ref().filter(|_| opts.billboards) {
                 let depth = kit.depth_bind(&gpu.device, &p.depth, &p.clip);
                 let order = crate::billboard_pass::sets_back_to_front(self, p.probe.position);
                 let target = p.cubes.capture_target(face);
@@ -309,8 +339,7 @@ impl Pass for ProbePass {
                 }
             };
             let ts = ctx.timestamp_writes();
-            let flags = ctx.opts.view_flags();
-            scene.capture_probe(ctx.gpu, i, &faces, flags, &ctx.opts.dynamic_lights, encoder, ts);
+            scene.capture_probe(ctx.gpu, i, &faces, ctx.opts, encoder, ts);
             ctx.stats.draw_calls += (faces.len() * scene.batches.len()) as u32;
         }
         Ok(())

@@ -5,7 +5,7 @@ use crate::error::{RenderError, Result};
 use crate::frame::{Frame, FrameTargets, OutputTarget};
 use crate::gpu_scene::GpuScene;
 use crate::lightmap_pass::LightmapPass;
-use crate::probe::{ProbeMode, ProbePass};
+use crate::probe::{CaptureSwitches, ProbeMode, ProbePass};
 use crate::stats::{FrameStats, GpuTimer};
 use crate::texture::Samplers;
 use crate::tonemap_pass::TonemapPass;
@@ -35,7 +35,7 @@ pub struct RenderOptions {
     pub time: f32,
     /// `false`: reflective materials show no probe reflection (as with reflectivity 0).
     pub reflections: bool,
-    /// `false`: the billboard pass draws nothing (probes keep what they captured).
+    /// `false`: the billboard pass draws nothing, and probes capture none.
     pub billboards: bool,
     /// `false`: normal maps are read but not applied (the geometric normal everywhere).
     pub normal_maps: bool,
@@ -117,6 +117,8 @@ pub struct Renderer {
     posed_at: f32,
     /// Probe positions at t = 0.
     probes_at_rest: Vec<glam::Vec3>,
+    /// The switches static probes were last captured with (at upload: the defaults).
+    static_switches: CaptureSwitches,
 }
 
 /// The scene's moving meshes by batch (batches are the meshes with triangles, in order).
@@ -158,6 +160,7 @@ impl Renderer {
             motions,
             posed_at: 0.0,
             probes_at_rest: scene.probes.iter().map(|p| p.probe.position).collect(),
+            static_switches: CaptureSwitches::of(&RenderOptions::default()),
             scene,
             view,
             frame,
@@ -194,6 +197,25 @@ impl Renderer {
         self.motions = moving_batches(scene);
         self.posed_at = 0.0;
         self.probes_at_rest = self.scene.probes.iter().map(|p| p.probe.position).collect();
+        self.static_switches = CaptureSwitches::of(&RenderOptions::default());
+        Ok(())
+    }
+
+    /// Captures the static probes again when a switch they see changed (at time 0, as at
+    /// upload), so a switch reads the same in a reflection as in the view.
+    fn follow_switches(&mut self, opts: &RenderOptions) -> Result<()> {
+        let switches = CaptureSwitches::of(opts);
+        if switches == self.static_switches {
+            return Ok(());
+        }
+        let at_rest = RenderOptions { time: 0.0, ..opts.clone() };
+        for i in 0..self.scene.probes.len() {
+            if self.scene.probes[i].probe.mode == ProbeMode::Static {
+                let (gpu, scene) = (&self.gpu, &self.scene);
+                gpu.checked("probe capture", || scene.recapture_probe(gpu, i, &at_rest))?;
+            }
+        }
+        self.static_switches = switches;
         Ok(())
     }
 
@@ -265,6 +287,7 @@ impl Renderer {
         let start = Instant::now();
         self.pose(opts.time)?;
         self.scene.switch_layers(&self.gpu.queue, &opts.layers_off);
+        self.follow_switches(opts)?;
         if self.targets.as_ref().is_none_or(|t| (t.width, t.height) != (width, height)) {
             self.targets = Some(FrameTargets::new(&self.gpu.device, width, height));
         }

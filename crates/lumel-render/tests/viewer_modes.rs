@@ -172,3 +172,43 @@ fn one_renderer_switches_layers_off_and_back_on() {
     assert!(b[0] > a[0] + 100, "{a:?} → {b:?}");
     assert_eq!(a, c);
 }
+
+/// The mirror scene with a blue billboard behind the camera, in front of the red wall its
+/// static probe sees, and a darkening layer on the wall.
+fn mirror_with(billboard: bool, wall_layer: bool) -> Scene {
+    let mut s = mirror_scene(1.0);
+    let sheet = with_billboard(billboard);
+    s.textures.extend(sheet.textures);
+    s.billboards = sheet.billboards;
+    for set in &mut s.billboards {
+        set.instances[0].position = Vec3::new(0.0, 0.0, 2.5);
+        set.instances[0].size = Vec2::splat(1.5);
+    }
+    if wall_layer {
+        let factor = Vec4::new(0.2, 1.0, 1.0, 1.0);
+        s.materials[1].layers = vec![MaterialLayer { op: LayerOp::Modulate, factor, ..Default::default() }];
+    }
+    s
+}
+
+#[test]
+fn static_probes_follow_the_billboard_and_layer_switches() {
+    let mut r = Renderer::new(&mirror_with(true, true)).unwrap();
+    let mut shot = |opts: RenderOptions| r.render_image(&framing_camera(), SIZE, SIZE, &opts).unwrap().0;
+    let on = shot(RenderOptions::default());
+    let no_billboards = shot(RenderOptions { billboards: false, ..Default::default() });
+    let no_layer = shot(RenderOptions { billboards: false, layers_off: vec![(1, 0)], ..Default::default() });
+    let on_again = shot(RenderOptions::default());
+    let c = |img: &image::RgbaImage| rgb(img, SIZE / 2, SIZE / 2);
+    eprintln!(
+        "mirror: on {:?}, billboards off {:?}, layer off too {:?}",
+        c(&on),
+        c(&no_billboards),
+        c(&no_layer)
+    );
+    assert!(c(&on)[2] > 150 && c(&on)[0] < 60, "the mirror shows the billboard: {:?}", c(&on));
+    assert!(c(&no_layer)[0] > 150 && c(&no_layer)[2] < 60, "the bare red wall: {:?}", c(&no_layer));
+    assert_eq!(max_diff(&no_billboards, &render(&mirror_with(false, true), &RenderOptions::default())), 0);
+    assert_eq!(max_diff(&no_layer, &render(&mirror_with(false, false), &RenderOptions::default())), 0);
+    assert_eq!(max_diff(&on_again, &on), 0, "switched back on, the probe captures them again");
+}
