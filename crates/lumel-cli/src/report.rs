@@ -135,6 +135,9 @@ impl Clock {
 fn page_image(i: usize) -> String {
     format!("page-{i}.png")
 }
+fn outlines_image(i: usize) -> String {
+    format!("page-{i}-outlines.png")
+}
 fn charts_image(i: usize) -> String {
     format!("page-{i}-charts.png")
 }
@@ -142,10 +145,11 @@ fn density_image(i: usize) -> String {
     format!("page-{i}-density.png")
 }
 
-/// Writes each page's three images into the staging folder.
+/// Writes each page's four images into the staging folder.
 pub fn write_images(s: &Staging, b: &Baked) -> Result<()> {
     for (i, (page, lm)) in b.atlas.pages.iter().zip(&b.scene.lightmaps).enumerate() {
         s.write(&page_image(i), &lumel_scene::hdr::tonemap_png(lm))?;
+        s.write(&outlines_image(i), &report_images::outlines_png(&b.scene, i)?)?;
         s.write(&charts_image(i), &report_images::charts_png(page)?)?;
         let density = Density::of(&b.atlas, i);
         s.write(&density_image(i), &report_images::density_png(page, &density)?)?;
@@ -196,7 +200,8 @@ pub fn finish(s: Staging, a: &BakeArgs, b: &Baked, t: &Timings) -> Result<()> {
         .map(|(i, (p, d))| {
             json!({
                 "width": p.width, "height": p.height, "batch": p.batch,
-                "image": page_image(i), "charts_image": charts_image(i), "density_image": density_image(i),
+                "image": page_image(i), "outlines_image": outlines_image(i),
+                "charts_image": charts_image(i), "density_image": density_image(i),
                 "charts": report_images::chart_count(p),
                 "density": d.stats().map(|(min, median, max)| json!({
                     "against": d.against(), "min": min, "median": median, "max": max })),
@@ -316,14 +321,15 @@ fn html(
             }
             None => "no triangle with area".to_string(),
         };
-        for (file, caption) in [
-            (page_image(i), "as baked (tone-mapped)".to_string()),
-            (charts_image(i), "charts, one colour each".to_string()),
-            (density_image(i), stats),
+        let plain = format!(" (<a href=\"{}\">without outlines</a>)", page_image(i));
+        for (file, caption, more) in [
+            (outlines_image(i), "as baked (tone-mapped), charts outlined".to_string(), plain.as_str()),
+            (charts_image(i), "charts, one colour each".to_string(), ""),
+            (density_image(i), stats, ""),
         ] {
             let _ = writeln!(
                 h,
-                "<figure><img class=\"px\" src=\"{file}\" width=\"{width}\" alt=\"{}\"><figcaption>{}</figcaption></figure>",
+                "<figure><img class=\"px\" src=\"{file}\" width=\"{width}\" alt=\"{}\"><figcaption>{}{more}</figcaption></figure>",
                 esc(&caption),
                 esc(&caption)
             );

@@ -1,4 +1,5 @@
-//! The bake report's per-page images: charts in false colour and the texel-density heat map.
+//! The bake report's per-page images: the page with its chart outlines, charts in false colour
+//! and the texel-density heat map.
 
 use anyhow::{Context, Result};
 use lumel_atlas::{Atlas, Page};
@@ -37,6 +38,22 @@ fn png(width: u32, height: u32, pixel: impl Fn(u32, u32) -> [u8; 3]) -> Result<V
     let mut out = Vec::new();
     img.write_to(&mut std::io::Cursor::new(&mut out), image::ImageFormat::Png).context("PNG encoding")?;
     Ok(out)
+}
+
+/// Longest side the outlined page is drawn at: smaller pages are scaled up by a whole factor
+/// to about it, so outlines stay thin beside small charts.
+const OUTLINED_SIDE: u32 = 1024;
+
+/// Page `page` as `lumel bake` previews it ([`lumel_scene::hdr::tonemap_png`]), scaled up by a
+/// whole factor to about [`OUTLINED_SIDE`], with its charts outlined in yellow
+/// ([`lumel_scene::chart_outline`]).
+pub fn outlines_png(scene: &lumel_scene::Scene, page: usize) -> Result<Vec<u8>> {
+    use lumel_scene::chart_outline::{chart_outlines, outlined};
+    let lm = scene.lightmaps.get(page).context("no such page")?;
+    let texels = lumel_scene::hdr::tonemap_rgb8(lm).context("a page without texels")?;
+    let scale = (OUTLINED_SIDE / lm.width.max(lm.height).max(1)).max(1);
+    let img = outlined(&texels, scale, &chart_outlines(scene, page));
+    png(img.width(), img.height(), |x, y| img.get_pixel(x, y).0)
 }
 
 /// Each texel in the colour of its owner triangle's chart; black where no triangle owns it.

@@ -61,9 +61,11 @@ fn report_of_a_chart_bake() {
         assert!(report.join(n).is_file(), "{n} is named but missing");
     }
     for p in pages {
-        for k in ["image", "charts_image", "density_image"] {
+        for k in ["outlines_image", "charts_image", "density_image"] {
             assert!(named.contains(&p[k].as_str().unwrap().to_string()), "{k} of {p} not in the page");
         }
+        let plain = p["image"].as_str().unwrap();
+        assert!(html.contains(&format!("href=\"{plain}\"")) && report.join(plain).is_file(), "{plain}");
     }
     // Every flag is listed, with its value.
     for flag in ["--texel-size", "--bounces", "--samples", "--atlas", "--max-page-size", "--threads", "--sky"]
@@ -102,6 +104,7 @@ fn report_of_a_chart_bake() {
         assert_eq!(colour_of.len(), ids.len(), "page {i}: every chart owns texels");
         assert_eq!(p["charts"].as_u64().unwrap() as usize, ids.len());
         charts_total += ids.len();
+        assert_outlines_follow_the_charts(page, &report.join(p["outlines_image"].as_str().unwrap()), true);
     }
     assert_eq!(charts_total, atlas.charts);
 
@@ -134,6 +137,45 @@ fn report_of_a_chart_bake() {
     assert!(doc["bake"]["rays"].as_u64().unwrap() > 0);
 }
 
+/// The outlined page is the page scaled up by a whole factor, every chart is outlined, and
+/// every yellow pixel lies near a chart's texels. With `at_boundaries`, where charts meet or
+/// end: its texel's 5×5 neighbourhood has two owners, charts or none (a chart owns the texels
+/// its edges touch, one beyond the outline). Not so on a grid page, whose cells' texels all
+/// belong to the cell's triangle.
+fn assert_outlines_follow_the_charts(page: &lumel_atlas::Page, path: &Path, at_boundaries: bool) {
+    let img = image::open(path).unwrap().to_rgb8();
+    let scale = (1024 / page.width.max(page.height)).max(1);
+    assert_eq!(img.dimensions(), (page.width * scale, page.height * scale), "{}", path.display());
+    let chart = |x: i64, y: i64| {
+        let inside = x >= 0 && y >= 0 && x < page.width as i64 && y < page.height as i64;
+        inside.then(|| page.owner(x as u32, y as u32).map(|t| page.chart(t))).flatten()
+    };
+    let mut outlined = BTreeSet::new();
+    let mut yellow = 0;
+    for (x, y, px) in img.enumerate_pixels() {
+        if px.0 != lumel_scene::chart_outline::OUTLINE {
+            continue;
+        }
+        yellow += 1;
+        let (tx, ty) = ((x / scale) as i64, (y / scale) as i64);
+        let near: BTreeSet<Option<u32>> = (-2..=2)
+            .flat_map(|dy| (-2..=2).map(move |dx| (dx, dy)))
+            .map(|(dx, dy)| chart(tx + dx, ty + dy))
+            .collect();
+        let ok = if at_boundaries { near.len() >= 2 } else { near.iter().any(Option::is_some) };
+        assert!(ok, "{}: outline pixel {x},{y} inside one chart or none", path.display());
+        outlined.extend(near.into_iter().flatten());
+    }
+    let ids: BTreeSet<u32> = (0..page.footprints.len() as u32).map(|t| page.chart(t)).collect();
+    assert!(
+        yellow > 0 && outlined == ids,
+        "{}: {} of {} charts outlined",
+        path.display(),
+        outlined.len(),
+        ids.len()
+    );
+}
+
 #[test]
 fn report_into_an_existing_folder_of_a_grid_bake() {
     let dir = tempfile::tempdir().unwrap();
@@ -152,6 +194,7 @@ fn report_into_an_existing_folder_of_a_grid_bake() {
         let img = image::open(report.join(p["charts_image"].as_str().unwrap())).unwrap().to_rgb8();
         let colours: BTreeSet<[u8; 3]> = img.pixels().map(|c| c.0).filter(|c| *c != [0, 0, 0]).collect();
         assert_eq!(colours.len(), page.footprints.len());
+        assert_outlines_follow_the_charts(page, &report.join(p["outlines_image"].as_str().unwrap()), false);
     }
     let names: Vec<&str> =
         doc["stages"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();

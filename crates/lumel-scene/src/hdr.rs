@@ -195,7 +195,7 @@ pub fn page_intensity(lm: &Lightmap) -> f32 {
 /// A malformed page (texel count not `width * height`) encodes as an empty PNG buffer.
 pub fn encode_lightmap_png(lm: &Lightmap) -> (Vec<u8>, f32) {
     let intensity = page_intensity(lm);
-    let png = rgb8_png(lm, |c| c / intensity);
+    let png = srgb8(lm, |c| c / intensity).map_or(Vec::new(), |img| rgb8_png(&img));
     (png, intensity)
 }
 
@@ -225,6 +225,11 @@ pub fn decode_lightmap_rgba8(
 /// white and clamps above it: a few hot texels (light sources seen in the map) would
 /// otherwise darken the whole preview; no tone curve, so mid-tones stay proportional.
 pub fn tonemap_png(lm: &Lightmap) -> Vec<u8> {
+    tonemap_rgb8(lm).map_or(Vec::new(), |img| rgb8_png(&img))
+}
+
+/// The pixels of [`tonemap_png`]; `None` for a page without texels.
+pub fn tonemap_rgb8(lm: &Lightmap) -> Option<image::RgbImage> {
     let mut peaks: Vec<f32> =
         lm.texels.iter().map(|t| t[0].max(t[1]).max(t[2])).filter(|c| c.is_finite()).collect();
     let white = if peaks.is_empty() {
@@ -238,14 +243,14 @@ pub fn tonemap_png(lm: &Lightmap) -> Vec<u8> {
             1.0
         }
     };
-    rgb8_png(lm, |c| c / white)
+    srgb8(lm, |c| c / white)
 }
 
-/// Encodes `scale(c)` per channel through the sRGB curve into an RGB8 PNG.
-fn rgb8_png(lm: &Lightmap, scale: impl Fn(f32) -> f32) -> Vec<u8> {
+/// `scale(c)` per channel through the sRGB curve; `None` for a page without texels.
+fn srgb8(lm: &Lightmap, scale: impl Fn(f32) -> f32) -> Option<image::RgbImage> {
     let expected = lm.width as usize * lm.height as usize;
     if lm.width == 0 || lm.height == 0 || lm.texels.len() != expected {
-        return Vec::new();
+        return None;
     }
     let rgb: Vec<u8> = lm
         .texels
@@ -256,9 +261,14 @@ fn rgb8_png(lm: &Lightmap, scale: impl Fn(f32) -> f32) -> Vec<u8> {
             (linear_to_srgb(v) * 255.0).round() as u8
         })
         .collect();
+    image::RgbImage::from_raw(lm.width, lm.height, rgb)
+}
+
+/// An RGB8 image as PNG bytes (empty if the encoder fails).
+fn rgb8_png(img: &image::RgbImage) -> Vec<u8> {
     let mut png = Vec::new();
     let encoder = image::codecs::png::PngEncoder::new(&mut png);
-    match encoder.write_image(&rgb, lm.width, lm.height, ExtendedColorType::Rgb8) {
+    match encoder.write_image(img.as_raw(), img.width(), img.height(), ExtendedColorType::Rgb8) {
         Ok(()) => png,
         Err(_) => Vec::new(),
     }

@@ -6,6 +6,7 @@ pub mod atomic;
 pub mod bc6h;
 pub mod billboards;
 pub mod builtin;
+pub mod chart_outline;
 pub mod directional;
 pub mod error;
 pub mod gltf_export;
