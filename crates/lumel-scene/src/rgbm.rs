@@ -17,36 +17,46 @@ use image::{ExtendedColorType, ImageEncoder};
 
 /// The page as RGBM bytes and the range that scales them back to lux.
 pub fn encode_rgbm(lm: &Lightmap) -> (Vec<u8>, f32) {
-    let range = page_intensity(lm);
-    let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
-    let rgba = lm
-        .texels
-        .iter()
-        .flat_map(|t| {
-            let v = t.map(|c| if c.is_finite() { (c / range).clamp(0.0, 1.0) } else { 0.0 });
-            let m = (v[0].max(v[1]).max(v[2]) * 255.0).ceil().clamp(1.0, 255.0);
-            let a = m / 255.0;
-            [
-                byte(linear_to_srgb(v[0] / a)),
-                byte(linear_to_srgb(v[1] / a)),
-                byte(linear_to_srgb(v[2] / a)),
-                m as u8,
-            ]
-        })
-        .collect();
-    (rgba, range)
+    encode_with(lm, |v| {
+        let m = (v[0].max(v[1]).max(v[2]) * 255.0).ceil().clamp(1.0, 255.0);
+        let a = m / 255.0;
+        let s = |c: f32| byte(linear_to_srgb(c / a));
+        [s(v[0]), s(v[1]), s(v[2]), m as u8]
+    })
 }
 
 /// Texels of RGBM bytes: `srgb_to_linear(rgb / 255) · (a / 255) · range`.
 pub fn decode_rgbm(rgba8: &[u8], range: f32) -> Vec<[f32; 3]> {
+    decode_with(rgba8, |a| a as f32 / 255.0 * range)
+}
+
+/// Per texel, `texel(v)` of v = E / range ∈ [0, 1]³ (non-finite channels 0), with range the
+/// page's largest value; and that range.
+fn encode_with(lm: &Lightmap, texel: impl Fn([f32; 3]) -> [u8; 4]) -> (Vec<u8>, f32) {
+    let range = page_intensity(lm);
+    let rgba = lm
+        .texels
+        .iter()
+        .flat_map(|t| texel(t.map(|c| if c.is_finite() { (c / range).clamp(0.0, 1.0) } else { 0.0 })))
+        .collect();
+    (rgba, range)
+}
+
+/// Per texel, `srgb_to_linear(rgb / 255) · scale(a)`.
+fn decode_with(rgba8: &[u8], scale: impl Fn(u8) -> f32) -> Vec<[f32; 3]> {
     let lut: Vec<f32> = (0..=255u8).map(|b| srgb_to_linear(b as f32 / 255.0)).collect();
     rgba8
         .chunks_exact(4)
         .map(|p| {
-            let s = p[3] as f32 / 255.0 * range;
+            let s = scale(p[3]);
             [lut[p[0] as usize] * s, lut[p[1] as usize] * s, lut[p[2] as usize] * s]
         })
         .collect()
+}
+
+/// A value in [0, 1] as the nearest byte.
+fn byte(v: f32) -> u8 {
+    (v.clamp(0.0, 1.0) * 255.0).round() as u8
 }
 
 /// A page from RGBM bytes, keeping them as [`EncodedPage::Rgbm`] for the renderer.
@@ -78,30 +88,15 @@ pub fn rgbm_png(width: u32, height: u32, rgba8: &[u8]) -> Option<Vec<u8>> {
 /// The page as RGBD bytes (d = ⌊255 / max(v)⌋ clamped to 1..=255, a = d / 255, rgb = sRGB(v · d))
 /// and its range; decoded by [`decode_rgbd`].
 pub fn encode_rgbd(lm: &Lightmap) -> (Vec<u8>, f32) {
-    let range = page_intensity(lm);
-    let byte = |v: f32| (v.clamp(0.0, 1.0) * 255.0).round() as u8;
-    let rgba = lm
-        .texels
-        .iter()
-        .flat_map(|t| {
-            let v = t.map(|c| if c.is_finite() { (c / range).clamp(0.0, 1.0) } else { 0.0 });
-            let max = v[0].max(v[1]).max(v[2]).max(1e-9);
-            let d = (1.0 / max).floor().clamp(1.0, 255.0);
-            let s = |c: f32| byte(linear_to_srgb(c * d));
-            [s(v[0]), s(v[1]), s(v[2]), (d.round() as u8)]
-        })
-        .collect();
-    (rgba, range)
+    encode_with(lm, |v| {
+        let max = v[0].max(v[1]).max(v[2]).max(1e-9);
+        let d = (1.0 / max).floor().clamp(1.0, 255.0);
+        let s = |c: f32| byte(linear_to_srgb(c * d));
+        [s(v[0]), s(v[1]), s(v[2]), d.round() as u8]
+    })
 }
 
 /// Texels of RGBD bytes: `srgb_to_linear(rgb / 255) / a · range` with a the byte itself.
 pub fn decode_rgbd(rgba8: &[u8], range: f32) -> Vec<[f32; 3]> {
-    let lut: Vec<f32> = (0..=255u8).map(|b| srgb_to_linear(b as f32 / 255.0)).collect();
-    rgba8
-        .chunks_exact(4)
-        .map(|p| {
-            let s = range / p[3].max(1) as f32;
-            [lut[p[0] as usize] * s, lut[p[1] as usize] * s, lut[p[2] as usize] * s]
-        })
-        .collect()
+    decode_with(rgba8, |a| range / a.max(1) as f32)
 }
