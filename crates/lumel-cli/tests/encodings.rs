@@ -1,7 +1,9 @@
 //! `lumel bake --lightmap-encoding` writes each encoding's files and reads them back as the
 //! same scene; `lumel bench encodings` reports every encoding; a wrong name is refused.
 
-use std::path::Path;
+mod common;
+
+use common::names;
 use std::process::{Command, Output};
 
 fn lumel(args: &[&str]) -> Output {
@@ -10,16 +12,6 @@ fn lumel(args: &[&str]) -> Output {
 
 const QUICK: [&str; 9] =
     ["--texel-size", "0.05", "--samples", "1", "--indirect-samples", "1", "--bounces", "1", "-q"];
-
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
-}
 
 #[test]
 fn each_encoding_writes_its_files_and_info_reads_them_back() {

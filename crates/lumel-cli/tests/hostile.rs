@@ -1,23 +1,15 @@
 //! Hostile scenes through the `lumel` binary: URIs out of the scene's folder (`--allow-dir`),
 //! the memory budget (`--max-memory`), degenerate OBJ geometry.
 
-use std::path::Path;
+mod common;
+
+use common::names;
 use std::process::Command;
 
 fn lumel(args: &[&str]) -> (bool, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_lumel")).args(args).output().unwrap();
     let text = String::from_utf8_lossy(&out.stderr).into_owned() + &String::from_utf8_lossy(&out.stdout);
     (out.status.success(), text)
-}
-
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 const TRIANGLE: &str = "v 0 0 0\nv 1 0 0\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 3/3 2/2\n";

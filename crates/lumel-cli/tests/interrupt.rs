@@ -3,6 +3,9 @@
 //! one, whole: a .glb that loads and names only files that are there, nothing half-written
 //! under a visible name. `LUMEL_TEST_STALL` holds the run at a point so the kill lands there.
 
+mod common;
+
+use common::visible_and_hidden;
 use std::io::{BufRead, BufReader};
 use std::os::unix::process::ExitStatusExt;
 use std::path::Path;
@@ -50,17 +53,6 @@ fn interrupted(out: &Path, point: &str, signal: i32) {
     assert!(kill.success());
     let status = child.wait().unwrap();
     assert_eq!(status.signal(), Some(signal), "{point}: {status:?}");
-}
-
-/// (visible, hidden) file names of a folder, sorted.
-fn names(dir: &Path) -> (Vec<String>, Vec<String>) {
-    let mut all: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    all.sort();
-    all.into_iter().partition(|n| !n.starts_with('.'))
 }
 
 /// The sidecar files a .glb names (its KTX2 pages and EXR direction pages).
@@ -112,8 +104,8 @@ fn a_killed_bake_leaves_the_previous_set_or_the_new_one() {
     let old_refs = whole(&old);
     let new_refs = whole(&new);
     assert!(old_refs.iter().all(|r| !new_refs.contains(r)), "the two bakes differ on every page");
-    let (old_names, _) = names(&old);
-    let (new_names, _) = names(&new);
+    let (old_names, _) = visible_and_hidden(&old);
+    let (new_names, _) = visible_and_hidden(&new);
 
     for (point, signal) in
         [("bake", 9), ("written", 9), ("renamed", 9), ("committed", 9), ("bake", 2), ("written", 2)]
@@ -121,7 +113,7 @@ fn a_killed_bake_leaves_the_previous_set_or_the_new_one() {
         let dir = root.path().join(format!("{point}-{signal}"));
         copy(&old, &dir);
         interrupted(&dir.join("out.glb"), point, signal);
-        let (visible, hidden) = names(&dir);
+        let (visible, hidden) = visible_and_hidden(&dir);
         let refs = whole(&dir);
         match point {
             // Nothing of the new set is visible: the old set, byte for byte.
@@ -158,7 +150,11 @@ fn a_killed_bake_leaves_the_previous_set_or_the_new_one() {
         }
         // Run again, the bake completes and sweeps what the interrupted one left.
         bake(&dir.join("out.glb"), "1");
-        assert_eq!(names(&dir), (new_names.clone(), Vec::new()), "{point}/{signal} then a full bake");
+        assert_eq!(
+            visible_and_hidden(&dir),
+            (new_names.clone(), Vec::new()),
+            "{point}/{signal} then a full bake"
+        );
     }
 }
 
@@ -169,7 +165,7 @@ fn a_first_bake_killed_mid_write_leaves_no_glb() {
         let dir = root.path().join(point);
         std::fs::create_dir_all(&dir).unwrap();
         interrupted(&dir.join("out.glb"), point, 9);
-        let (visible, hidden) = names(&dir);
+        let (visible, hidden) = visible_and_hidden(&dir);
         assert!(!visible.contains(&"out.glb".to_string()), "{point}: {visible:?}");
         // Unreferenced pages at most (after the renames), named by content, never a .glb.
         let want = if point == "written" { 0 } else { visible.len() };
@@ -179,7 +175,7 @@ fn a_first_bake_killed_mid_write_leaves_no_glb() {
         assert!(visible.iter().all(page), "{visible:?}");
         assert!(!hidden.is_empty());
         bake(&dir.join("out.glb"), "1");
-        let (visible, hidden) = names(&dir);
+        let (visible, hidden) = visible_and_hidden(&dir);
         let mut want = whole(&dir);
         want.push("out.glb".into());
         want.sort();

@@ -2,6 +2,9 @@
 //! (a panic inside it stands for a kill: nothing after it runs, no clean-up) leaves the
 //! previous set or the new one, whole; the next export sweeps what the stopped one left.
 
+mod common;
+
+use common::names;
 use glam::{Vec2, Vec3};
 use lumel_scene::gltf_export::{write_glb, write_glb_observed, ExportOptions};
 use lumel_scene::output_set::Stage;
@@ -32,17 +35,6 @@ fn scene(e: f32) -> Scene {
         sky: Some(Sky::Map(sky)),
         ..Default::default()
     }
-}
-
-/// Names in the folder, sorted.
-fn names(dir: &Path) -> Vec<String> {
-    let mut v: Vec<String> = std::fs::read_dir(dir)
-        .unwrap()
-        .flatten()
-        .map(|e| e.file_name().to_string_lossy().into_owned())
-        .collect();
-    v.sort();
-    v
 }
 
 /// The value of the first texel of the .glb's page as it loads, to 0.1 (the default page is
