@@ -4,10 +4,9 @@
 
 use crate::error::{RenderError, Result};
 use crate::material_shader::LightmapFetch;
-use crate::texture::{extent, lightmap_texture};
+use crate::texture::{check_size, extent, lightmap_texture, sampled_texture};
 use crate::Gpu;
 use lumel_scene::{bc6h, EncodedPage, Lightmap};
-use wgpu::util::DeviceExt;
 
 /// A page's textures and how the shader reads them.
 pub struct LightmapTexture {
@@ -30,26 +29,10 @@ pub fn upload_page(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<LightmapText
             lm.texels.len()
         )));
     }
-    check_size(gpu, label, w.next_multiple_of(4), h.next_multiple_of(4))?;
+    check_size(gpu, &format!("lightmap {label}"), w.next_multiple_of(4), h.next_multiple_of(4))?;
     let ao = lm.ao.as_deref().filter(|a| a.len() == lm.texels.len());
     let ao_texture = || ao.map(|a| ao_page(gpu, label, w, h, a));
-    let texture = |size, format, data: &[u8]| {
-        gpu.device.create_texture_with_data(
-            &gpu.queue,
-            &wgpu::TextureDescriptor {
-                label: Some(label),
-                size,
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-                view_formats: &[],
-            },
-            wgpu::util::TextureDataOrder::LayerMajor,
-            data,
-        )
-    };
+    let texture = |size, format, data: &[u8]| sampled_texture(gpu, label, size, 1, format, data);
     match &lm.encoded {
         Some(EncodedPage::Bc6h(blocks)) if gpu.bc_textures && blocks.len() == bc6h::blocks_len(w, h) => {
             let (pw, ph) = (w.next_multiple_of(4), h.next_multiple_of(4));
@@ -86,29 +69,6 @@ pub fn page_scale(lm: &Lightmap, fetch: LightmapFetch) -> f32 {
 
 fn ao_page(gpu: &Gpu, label: &str, w: u32, h: u32, ao: &[f32]) -> wgpu::Texture {
     let data: Vec<u8> = ao.iter().map(|a| (a.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
-    gpu.device.create_texture_with_data(
-        &gpu.queue,
-        &wgpu::TextureDescriptor {
-            label: Some(&format!("{label} AO")),
-            size: extent(w, h),
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::R8Unorm,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        },
-        wgpu::util::TextureDataOrder::LayerMajor,
-        &data,
-    )
-}
-
-fn check_size(gpu: &Gpu, name: &str, w: u32, h: u32) -> Result<()> {
-    let max = gpu.device.limits().max_texture_dimension_2d;
-    if w > max || h > max {
-        return Err(RenderError::InvalidScene(format!(
-            "lightmap {name} is {w}×{h}, over this adapter's limit of {max}"
-        )));
-    }
-    Ok(())
+    let label = format!("{label} AO");
+    sampled_texture(gpu, &label, extent(w, h), 1, wgpu::TextureFormat::R8Unorm, &data)
 }

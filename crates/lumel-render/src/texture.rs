@@ -67,42 +67,42 @@ pub fn upload_base_texture(gpu: &Gpu, tex: &Texture) -> Result<wgpu::Texture> {
             tex.rgba8.len()
         )));
     }
-    check_size(gpu, &tex.name, tex.width, tex.height)?;
+    check_size(gpu, &format!("texture '{}'", tex.name), tex.width, tex.height)?;
     let levels = mip_chain(tex.width, tex.height, &tex.rgba8, tex.srgb);
     let data: Vec<u8> = levels.iter().flat_map(|(_, _, d)| d.iter().copied()).collect();
-    Ok(gpu.device.create_texture_with_data(
-        &gpu.queue,
-        &wgpu::TextureDescriptor {
-            label: Some(&tex.name),
-            size: extent(tex.width, tex.height),
-            mip_level_count: levels.len() as u32,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: base_format(tex.srgb),
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        },
-        wgpu::util::TextureDataOrder::LayerMajor,
-        &data,
-    ))
+    let (size, mips) = (extent(tex.width, tex.height), levels.len() as u32);
+    Ok(sampled_texture(gpu, &tex.name, size, mips, base_format(tex.srgb), &data))
 }
 
 /// A 1×1 RGBA8 texture, for materials without a base texture.
 pub fn solid_texture(gpu: &Gpu, label: &str, rgba: [u8; 4]) -> wgpu::Texture {
+    sampled_texture(gpu, label, extent(1, 1), 1, wgpu::TextureFormat::Rgba8UnormSrgb, &rgba)
+}
+
+/// A 2D texture for sampling, filled with `data`: `mips` levels in order, each layer-major
+/// with rows top to bottom.
+pub fn sampled_texture(
+    gpu: &Gpu,
+    label: &str,
+    size: wgpu::Extent3d,
+    mips: u32,
+    format: wgpu::TextureFormat,
+    data: &[u8],
+) -> wgpu::Texture {
     gpu.device.create_texture_with_data(
         &gpu.queue,
         &wgpu::TextureDescriptor {
             label: Some(label),
-            size: extent(1, 1),
-            mip_level_count: 1,
+            size,
+            mip_level_count: mips,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            format,
             usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
             view_formats: &[],
         },
         wgpu::util::TextureDataOrder::LayerMajor,
-        &rgba,
+        data,
     )
 }
 
@@ -126,21 +126,8 @@ pub fn lightmap_texture(
             [to_half(t[0]), to_half(t[1]), to_half(t[2]), to_half(a)]
         })
         .collect();
-    gpu.device.create_texture_with_data(
-        &gpu.queue,
-        &wgpu::TextureDescriptor {
-            label: Some(label),
-            size: extent(w, h),
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba16Float,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        },
-        wgpu::util::TextureDataOrder::LayerMajor,
-        bytemuck::cast_slice(&data),
-    )
+    let format = wgpu::TextureFormat::Rgba16Float;
+    sampled_texture(gpu, label, extent(w, h), 1, format, bytemuck::cast_slice(&data))
 }
 
 /// Uploads a page's directional data (xyz dominant direction, w directionality) as
@@ -156,21 +143,8 @@ pub fn upload_direction(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<Option<
     }
     let snorm = |v: f32| (if v.is_finite() { v.clamp(-1.0, 1.0) } else { 0.0 } * 127.0).round() as i8 as u8;
     let data: Vec<u8> = dir.iter().flat_map(|d| d.map(snorm)).collect();
-    Ok(Some(gpu.device.create_texture_with_data(
-        &gpu.queue,
-        &wgpu::TextureDescriptor {
-            label: Some(label),
-            size: extent(lm.width, lm.height),
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: wgpu::TextureFormat::Rgba8Snorm,
-            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
-            view_formats: &[],
-        },
-        wgpu::util::TextureDataOrder::LayerMajor,
-        &data,
-    )))
+    let size = extent(lm.width, lm.height);
+    Ok(Some(sampled_texture(gpu, label, size, 1, wgpu::TextureFormat::Rgba8Snorm, &data)))
 }
 
 /// Samplers shared by all materials.
@@ -226,11 +200,12 @@ pub fn extent(width: u32, height: u32) -> wgpu::Extent3d {
     wgpu::Extent3d { width, height, depth_or_array_layers: 1 }
 }
 
-fn check_size(gpu: &Gpu, name: &str, w: u32, h: u32) -> Result<()> {
+/// Refuses a `w` × `h` texture over the adapter's limit; `what` names it ("texture 'wood'").
+pub fn check_size(gpu: &Gpu, what: &str, w: u32, h: u32) -> Result<()> {
     let max = gpu.device.limits().max_texture_dimension_2d;
     if w > max || h > max {
         return Err(RenderError::InvalidScene(format!(
-            "texture '{name}' is {w}×{h}, over this adapter's limit of {max}"
+            "{what} is {w}×{h}, over this adapter's limit of {max}"
         )));
     }
     Ok(())
