@@ -250,7 +250,8 @@ pub struct RenderArgs {
     /// Image size WxH.
     #[arg(long, default_value = "1280x720")]
     pub size: String,
-    /// Output PNG.
+    /// Output image: .png (tone-mapped sRGB) or .exr (linear radiance in cd/m², RGB 32-bit
+    /// float, before --exposure and the tone map; black where nothing is drawn).
     #[arg(short, long)]
     pub output: PathBuf,
     /// Linear exposure multiplier (default: automatic from the lightmaps).

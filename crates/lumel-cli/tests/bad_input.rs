@@ -154,6 +154,11 @@ fn unknown_builtin_and_bad_flags() {
     let (ok, err) = lumel(&args);
     assert!(!ok && err.contains("size"), "{err}");
     assert!(!out.exists());
+    // An image format render does not write is refused before the bake, naming the file.
+    let jpg = dir.path().join("x.jpg");
+    let (ok, err) = lumel(&["render", "builtin:cornell", "-o", jpg.to_str().unwrap()]);
+    assert!(!ok && err.contains("x.jpg") && err.contains(".exr"), "{err}");
+    assert!(!jpg.exists());
 }
 
 #[test]

@@ -104,3 +104,43 @@ fn cornell_box_in_chart_mode_matches_its_reference() {
     let (img, _) = render_offscreen(&baked, &camera, 256, 256, &opts).expect("a wgpu adapter (lavapipe)");
     check_cornell(&img, "cornell-charts.png");
 }
+
+/// `lumel render -o view.exr` writes the linear radiance that `-o view.png` tone-maps: where
+/// the box is drawn, the EXR tone-mapped on the CPU at the PNG's exposure matches the PNG
+/// within 2/255 (GPU and CPU tone curves round apart); elsewhere it is black, the PNG the
+/// background colour.
+#[test]
+fn render_writes_linear_radiance_to_exr() {
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("cornell.glb");
+    let lumel = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_lumel")).args(args).output().unwrap();
+        assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    };
+    let quick = ["--texel-size", "0.03", "--samples", "1", "--indirect-samples", "1", "-q"];
+    lumel(&[&["bake", "builtin:cornell", "-o", glb.to_str().unwrap()][..], &quick].concat());
+    let (png, exr) = (dir.path().join("view.png"), dir.path().join("view.exr"));
+    for out in [&png, &exr] {
+        let view = ["render", glb.to_str().unwrap(), "--size", "96x64", "--exposure", "0.003"];
+        lumel(&[&view[..], &["-o", out.to_str().unwrap()]].concat());
+    }
+    let radiance = lumel_scene::hdr::read_exr(&exr).unwrap();
+    assert_eq!((radiance.width, radiance.height), (96, 64));
+    let hdr = lumel_render::HdrImage::from_rgb(96, 64, &radiance.texels);
+    let shown = image::open(&png).unwrap().to_rgba8();
+    // The box's walls reach well over the exposure's white: radiance, not display values.
+    let peak = radiance.texels.iter().flatten().fold(0.0f32, |m, &v| m.max(v));
+    assert!(peak * 0.003 > 1.0, "peak radiance {peak} cd/m²");
+    let mapped = hdr.tonemap(0.003);
+    let (mut drawn, mut worst) = (0, 0);
+    for (i, (a, b)) in mapped.pixels().zip(shown.pixels()).enumerate() {
+        if radiance.texels[i] == [0.0; 3] {
+            continue;
+        }
+        drawn += 1;
+        worst = worst.max((0..3).map(|c| a.0[c].abs_diff(b.0[c])).max().unwrap());
+    }
+    eprintln!("EXR tone-mapped vs PNG over {drawn} drawn pixels: {worst}/255 at most; peak {peak:.0} cd/m²");
+    assert!(drawn > 96 * 64 / 2, "{drawn} pixels drawn");
+    assert!(worst <= 2, "{worst}/255");
+}

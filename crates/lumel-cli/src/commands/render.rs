@@ -96,8 +96,32 @@ pub(crate) fn render_to_png(
     Ok(())
 }
 
+/// What `lumel render -o FILE` writes, from the file's extension.
+enum RenderOutput {
+    /// Tone-mapped sRGB.
+    Png,
+    /// Linear radiance (cd/m², RGB f32): before exposure and the tone map, black where nothing
+    /// is drawn.
+    Exr,
+}
+
+impl RenderOutput {
+    fn of(path: &Path) -> Result<Self> {
+        let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+        match ext.as_deref() {
+            Some("png") => Ok(Self::Png),
+            Some("exr") => Ok(Self::Exr),
+            _ => bail!(
+                "{}: expected a .png (tone-mapped sRGB) or .exr (linear radiance) file name",
+                path.display()
+            ),
+        }
+    }
+}
+
 pub fn render(a: RenderArgs) -> Result<()> {
     check_output(&a.output)?;
+    let output = RenderOutput::of(&a.output)?;
     let size = parse_size(&a.size)?;
     check_ao_strength(a.ao_strength)?;
     let scene = if a.unlit { load(&a.scene)? } else { baked(&a.scene, &a.bake)? };
@@ -106,7 +130,19 @@ pub fn render(a: RenderArgs) -> Result<()> {
         bail!("--time {}: not a number of seconds", a.time);
     }
     let opts = RenderOptions { time: a.time, ..render_options(&scene, a.exposure, a.unlit, a.ao_strength)? };
-    render_to_png(&scene, &camera, size, &opts, &a.output)
+    match output {
+        RenderOutput::Png => render_to_png(&scene, &camera, size, &opts, &a.output),
+        RenderOutput::Exr => {
+            let opts = RenderOptions { exposure: 1.0, clear_color: [0.0, 0.0, 0.0, 1.0], ..opts };
+            let (image, _, stats) = Renderer::new(&scene)?.render_hdr(&camera, size.0, size.1, &opts)?;
+            write_hdr_image(&a.output, &image)?;
+            eprintln!(
+                "rendered {}x{} linear radiance: {} draw calls, {} texture binds, {} triangles",
+                size.0, size.1, stats.draw_calls, stats.texture_binds, stats.triangles
+            );
+            Ok(())
+        }
+    }
 }
 
 pub fn view(a: ViewArgs) -> Result<()> {
