@@ -202,7 +202,8 @@ impl Renderer {
     }
 
     /// Captures the static probes again when a switch they see changed (at time 0, as at
-    /// upload), so a switch reads the same in a reflection as in the view.
+    /// upload), so a switch reads the same in a reflection as in the view. Dynamic lights are
+    /// such a switch: moving one every frame captures the static probes every frame.
     fn follow_switches(&mut self, opts: &RenderOptions) -> Result<()> {
         let switches = CaptureSwitches::of(opts);
         if switches == self.static_switches {
