@@ -52,5 +52,6 @@ fn the_gallery_writes_every_figure_with_its_settings() {
     let psnr = fig18["psnr_db"].as_f64().unwrap();
     assert!(psnr >= 40.0, "lumel vs Mitsuba: {psnr} dB");
     let ratio = fig18["mean_ratio_surfaces"].as_f64().unwrap();
+    eprintln!("fig. 18, lumel vs Mitsuba 3: PSNR {psnr:.2} dB, mean radiance ratio {ratio:.4}");
     assert!((ratio - 1.0).abs() < 0.02, "mean radiance ratio {ratio}");
 }
