@@ -154,11 +154,27 @@ fn unknown_builtin_and_bad_flags() {
     let (ok, err) = lumel(&args);
     assert!(!ok && err.contains("size"), "{err}");
     assert!(!out.exists());
-    // An image format render does not write is refused before the bake, naming the file.
-    let jpg = dir.path().join("x.jpg");
-    let (ok, err) = lumel(&["render", "builtin:cornell", "-o", jpg.to_str().unwrap()]);
-    assert!(!ok && err.contains("x.jpg") && err.contains(".exr"), "{err}");
-    assert!(!jpg.exists());
+}
+
+/// A file name whose format a command does not write is refused before any work, naming the
+/// file and the formats it takes, and nothing is written.
+#[test]
+fn output_names_must_say_the_format_written() {
+    let dir = tempfile::tempdir().unwrap();
+    let at = |name: &str| dir.path().join(name).to_str().unwrap().to_string();
+    let cases: [(&[&str], &str, &str); 6] = [
+        (&["render", "builtin:cornell", "-o"], "x.jpg", ".png or .exr"),
+        (&["bake", "builtin:cornell", "-q", "-o"], "x.gltf", ".glb"),
+        (&["bake", "builtin:cornell", "-q", "--resume", "-o"], "y.gltf", ".glb"),
+        (&["view", "builtin:cornell", "--frames", "1", "--screenshot"], "shot.exr", ".png"),
+        (&["compare", "builtin:cornell", "--reference", "ref.exr", "--diff"], "diff.jpg", ".png"),
+        (&["compare", "builtin:cornell", "--reference", "ref.exr", "--hdr-output"], "l.png", ".exr"),
+    ];
+    for (args, name, want) in cases {
+        let (ok, err) = lumel(&[args, &[at(name).as_str()]].concat());
+        assert!(!ok && err.contains(name) && err.contains(want), "{args:?} {name}: {err}");
+        assert!(std::fs::read_dir(dir.path()).unwrap().next().is_none(), "{args:?} {name}: wrote something");
+    }
 }
 
 #[test]

@@ -237,6 +237,21 @@ pub fn check_output(path: &Path) -> Result<()> {
     Ok(())
 }
 
+/// As [`check_output`], and fails unless `path`'s extension is one of `exts` (lower case, no
+/// dot): lumel writes a file in the format its name says, `what` saying which that is.
+pub fn check_output_file(path: &Path, exts: &[&str], what: &str) -> Result<()> {
+    check_output(path)?;
+    let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
+    if ext.as_deref().is_some_and(|e| exts.contains(&e)) {
+        return Ok(());
+    }
+    let names: Vec<String> = exts.iter().map(|e| format!(".{e}")).collect();
+    bail!("{}: expected a {} file name ({what})", path.display(), names.join(" or "))
+}
+
+/// What `lumel bake -o` writes.
+pub const GLB_OUTPUT: (&[&str], &str) = (&["glb"], "lumel writes binary glTF");
+
 pub fn bake(a: BakeArgs) -> Result<()> {
     if a.shard.shard.is_some() {
         if a.dump_atlas.is_some() || a.report.is_some() {
@@ -250,7 +265,7 @@ pub fn bake(a: BakeArgs) -> Result<()> {
         }
         return crate::resume::bake(&a.scene, &a.bake, (&a.output, &a.encoding.export()), a.json);
     }
-    check_output(&a.output)?;
+    check_output_file(&a.output, GLB_OUTPUT.0, GLB_OUTPUT.1)?;
     let staging = a.report.as_deref().map(crate::report::Staging::create).transpose()?;
     let mut clock = crate::report::Clock::start();
     let scene = clock.stage("load", || load_lit(&a.scene, &a.bake))?;

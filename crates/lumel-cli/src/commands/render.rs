@@ -1,7 +1,7 @@
 //! The commands that draw baked scenes: `render`, `view` and `compare`, and what they share
 //! with `demo` and the gallery (cameras, render options, PNG and HDR files).
 
-use super::{baked, check_output, load, preset_names};
+use super::{baked, check_output_file, load, preset_names};
 use crate::{BakeOptions, CameraArgs, CompareArgs, RenderArgs, ViewArgs};
 use anyhow::{bail, Context, Result};
 use glam::Vec3;
@@ -106,21 +106,18 @@ enum RenderOutput {
 }
 
 impl RenderOutput {
+    /// From `path`'s extension, after checking it is one of those.
     fn of(path: &Path) -> Result<Self> {
-        let ext = path.extension().map(|e| e.to_string_lossy().to_ascii_lowercase());
-        match ext.as_deref() {
-            Some("png") => Ok(Self::Png),
-            Some("exr") => Ok(Self::Exr),
-            _ => bail!(
-                "{}: expected a .png (tone-mapped sRGB) or .exr (linear radiance) file name",
-                path.display()
-            ),
-        }
+        check_output_file(path, &["png", "exr"], "tone-mapped sRGB or linear radiance")?;
+        Ok(if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("exr")) {
+            Self::Exr
+        } else {
+            Self::Png
+        })
     }
 }
 
 pub fn render(a: RenderArgs) -> Result<()> {
-    check_output(&a.output)?;
     let output = RenderOutput::of(&a.output)?;
     let size = parse_size(&a.size)?;
     check_ao_strength(a.ao_strength)?;
@@ -147,6 +144,9 @@ pub fn render(a: RenderArgs) -> Result<()> {
 
 pub fn view(a: ViewArgs) -> Result<()> {
     check_ao_strength(a.ao_strength)?;
+    if let Some(shot) = &a.screenshot {
+        check_output_file(shot, &["png"], "the screenshot, sRGB")?;
+    }
     let scene = baked(&a.scene, &a.bake)?;
     let (width, height) = parse_size(&a.size)?;
     if let Some(n) = a.camera.filter(|&n| n >= scene.cameras.len()) {
@@ -240,8 +240,11 @@ pub fn emitter_threshold(scene: &Scene) -> f32 {
 }
 
 pub fn compare(a: CompareArgs) -> Result<()> {
-    for out in [&a.output, &a.reference_png, &a.diff, &a.hdr_output].into_iter().flatten() {
-        check_output(out)?;
+    for out in [&a.output, &a.reference_png, &a.diff].into_iter().flatten() {
+        check_output_file(out, &["png"], "tone-mapped sRGB")?;
+    }
+    if let Some(out) = &a.hdr_output {
+        check_output_file(out, &["exr"], "linear radiance")?;
     }
     if !(1..=16).contains(&a.supersample) {
         bail!("--supersample {}: expected 1..16", a.supersample);
