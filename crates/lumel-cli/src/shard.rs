@@ -243,6 +243,13 @@ pub fn merge(a: MergeArgs) -> Result<()> {
             h.pass
         );
     }
+    if last && !glb {
+        bail!(
+            "{}: pass {} is the last: merge writes the baked scene as binary glTF (name it e.g. out.glb)",
+            a.output.display(),
+            h.pass
+        );
+    }
     let mut opts: BakeOptions = serde_json::from_value(h.bake.settings.clone())
         .map_err(|e| anyhow::anyhow!("{}: settings this lumel cannot read: {e}", first_path.display()))?;
     if settings_json(&opts)? != h.bake.settings {

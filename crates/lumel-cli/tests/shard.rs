@@ -207,6 +207,10 @@ fn merge_refuses_missing_repeated_and_foreign_parts() {
     let err = merge(&["p0.lumelpart", "junk.lumelpart", "p2.lumelpart"]);
     assert_clean_failure(dir, &err, "junk.lumelpart", &["not a lumel part file"]);
 
+    // The last pass's merge writes the .glb, under a .glb name only.
+    let err = fails(dir, &["merge", "p2.lumelpart", "p0.lumelpart", "p1.lumelpart", "-o", "out/out.gltf"]);
+    assert_clean_failure(dir, &err, "out.gltf", &["is the last", ".glb"]);
+
     // The whole set merges.
     ok(dir, &["merge", "p2.lumelpart", "p0.lumelpart", "p1.lumelpart", "-o", "out/out.glb"]);
     assert!(dir.join("out/out.glb").is_file());
