@@ -148,8 +148,12 @@ fn density_image(i: usize) -> String {
 /// Writes each page's four images into the staging folder.
 pub fn write_images(s: &Staging, b: &Baked) -> Result<()> {
     for (i, (page, lm)) in b.atlas.pages.iter().zip(&b.scene.lightmaps).enumerate() {
-        s.write(&page_image(i), &lumel_scene::hdr::tonemap_png(lm))?;
-        s.write(&outlines_image(i), &report_images::outlines_png(&b.scene, i)?)?;
+        let preview = lumel_scene::hdr::tonemap_rgb8(lm).context("a page without texels")?;
+        s.write(
+            &page_image(i),
+            &report_images::png(preview.width(), preview.height(), |x, y| preview.get_pixel(x, y).0)?,
+        )?;
+        s.write(&outlines_image(i), &report_images::outlines_png(&b.scene, i, &preview)?)?;
         s.write(&charts_image(i), &report_images::charts_png(page)?)?;
         let density = Density::of(&b.atlas, i);
         s.write(&density_image(i), &report_images::density_png(page, &density)?)?;

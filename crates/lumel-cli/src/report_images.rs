@@ -33,7 +33,8 @@ pub fn chart_count(page: &Page) -> usize {
     ids.len()
 }
 
-fn png(width: u32, height: u32, pixel: impl Fn(u32, u32) -> [u8; 3]) -> Result<Vec<u8>> {
+/// An RGB8 image of `pixel(x, y)` as PNG bytes.
+pub fn png(width: u32, height: u32, pixel: impl Fn(u32, u32) -> [u8; 3]) -> Result<Vec<u8>> {
     let img = image::RgbImage::from_fn(width, height, |x, y| image::Rgb(pixel(x, y)));
     let mut out = Vec::new();
     img.write_to(&mut std::io::Cursor::new(&mut out), image::ImageFormat::Png).context("PNG encoding")?;
@@ -44,15 +45,13 @@ fn png(width: u32, height: u32, pixel: impl Fn(u32, u32) -> [u8; 3]) -> Result<V
 /// to about it, so outlines stay thin beside small charts.
 const OUTLINED_SIDE: u32 = 1024;
 
-/// Page `page` as `lumel bake` previews it ([`lumel_scene::hdr::tonemap_png`]), scaled up by a
-/// whole factor to about [`OUTLINED_SIDE`], with its charts outlined in yellow
+/// `preview`, page `page` as `lumel bake` previews it ([`lumel_scene::hdr::tonemap_rgb8`]),
+/// scaled up by a whole factor to about [`OUTLINED_SIDE`], with its charts outlined in yellow
 /// ([`lumel_scene::chart_outline`]).
-pub fn outlines_png(scene: &lumel_scene::Scene, page: usize) -> Result<Vec<u8>> {
+pub fn outlines_png(scene: &lumel_scene::Scene, page: usize, preview: &image::RgbImage) -> Result<Vec<u8>> {
     use lumel_scene::chart_outline::{chart_outlines, outlined};
-    let lm = scene.lightmaps.get(page).context("no such page")?;
-    let texels = lumel_scene::hdr::tonemap_rgb8(lm).context("a page without texels")?;
-    let scale = (OUTLINED_SIDE / lm.width.max(lm.height).max(1)).max(1);
-    let img = outlined(&texels, scale, &chart_outlines(scene, page));
+    let scale = (OUTLINED_SIDE / preview.width().max(preview.height()).max(1)).max(1);
+    let img = outlined(preview, scale, &chart_outlines(scene, page));
     png(img.width(), img.height(), |x, y| img.get_pixel(x, y).0)
 }
 

@@ -5,7 +5,7 @@
 //! folder that belongs to this bake is reused. Sharded bakes give the bytes of an unsharded
 //! one, so a resumed bake does too. The folder is removed once the .glb is written.
 
-use crate::commands::{check_output_file, layout, summary, GLB_OUTPUT};
+use crate::commands::{check_glb_output, layout, summary};
 use crate::progress::BakeProgress;
 use crate::shard::{prepared, settings_json};
 use crate::BakeOptions;
@@ -59,7 +59,7 @@ pub fn bake(
     json: bool,
 ) -> Result<()> {
     let start = Instant::now();
-    check_output_file(out, GLB_OUTPUT.0, GLB_OUTPUT.1)?;
+    check_glb_output(out)?;
     let settings = opts.bake_settings()?;
     let scene = prepared(scene_spec, opts)?;
     let hash = shard::scene_hash(&scene);

@@ -19,6 +19,13 @@ fn has_xvfb() -> bool {
     has("xvfb-run Xvfb")
 }
 
+/// `command` run on a fresh X server (640×480), never on Wayland.
+fn xvfb_run(command: &[&str]) -> Command {
+    let mut c = Command::new("xvfb-run");
+    c.args(["-a", "-s", "-screen 0 640x480x24"]).args(command).env_remove("WAYLAND_DISPLAY");
+    c
+}
+
 fn read(p: &Path) -> image::RgbaImage {
     image::open(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())).to_rgba8()
 }
@@ -34,10 +41,8 @@ fn viewer_screenshot_under_xvfb_matches_the_headless_render() {
     let glb = path("cornell.glb");
     lumel(&["bake", "builtin:cornell", "-o", &glb, "--samples", "1", "--bounces", "0", "-q"]);
     let (shot, reference) = (path("view.png"), path("render.png"));
-    let view = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 640x480x24", env!("CARGO_BIN_EXE_lumel"), "view", &glb])
+    let view = xvfb_run(&[env!("CARGO_BIN_EXE_lumel"), "view", &glb])
         .args(["--size", "160x120", "--frames", "5", "--screenshot", &shot, "--camera", "0"])
-        .env_remove("WAYLAND_DISPLAY")
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&view.stderr);
@@ -87,11 +92,9 @@ fn keys_typed_into_the_viewer_switch_the_lightmap_off_and_save_a_screenshot() {
     let path = |name: &str| dir.path().join(name).to_str().unwrap().to_owned();
     let glb = path("cornell.glb");
     lumel(&["bake", "builtin:cornell", "-o", &glb, "--samples", "1", "--bounces", "0", "-q"]);
-    let run = Command::new("xvfb-run")
-        .args(["-a", "-s", "-screen 0 640x480x24", "sh", "-c", KEYS])
+    let run = xvfb_run(&["sh", "-c", KEYS])
         .env("LUMEL", env!("CARGO_BIN_EXE_lumel"))
         .env("GLB", &glb)
-        .env_remove("WAYLAND_DISPLAY")
         .current_dir(dir.path())
         .output()
         .unwrap();

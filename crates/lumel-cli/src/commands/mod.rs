@@ -249,8 +249,10 @@ pub fn check_output_file(path: &Path, exts: &[&str], what: &str) -> Result<()> {
     bail!("{}: expected a {} file name ({what})", path.display(), names.join(" or "))
 }
 
-/// What `lumel bake -o` writes.
-pub const GLB_OUTPUT: (&[&str], &str) = (&["glb"], "lumel writes binary glTF");
+/// [`check_output_file`] for what `lumel bake -o` writes.
+pub fn check_glb_output(path: &Path) -> Result<()> {
+    check_output_file(path, &["glb"], "lumel writes binary glTF")
+}
 
 pub fn bake(a: BakeArgs) -> Result<()> {
     if a.shard.shard.is_some() {
@@ -265,7 +267,7 @@ pub fn bake(a: BakeArgs) -> Result<()> {
         }
         return crate::resume::bake(&a.scene, &a.bake, (&a.output, &a.encoding.export()), a.json);
     }
-    check_output_file(&a.output, GLB_OUTPUT.0, GLB_OUTPUT.1)?;
+    check_glb_output(&a.output)?;
     let staging = a.report.as_deref().map(crate::report::Staging::create).transpose()?;
     let mut clock = crate::report::Clock::start();
     let scene = clock.stage("load", || load_lit(&a.scene, &a.bake))?;

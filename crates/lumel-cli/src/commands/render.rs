@@ -86,9 +86,7 @@ pub(crate) fn render_to_png(
     out: &Path,
 ) -> Result<()> {
     let (image, stats) = lumel_render::render_offscreen(scene, camera, size.0, size.1, opts)?;
-    let mut png = Vec::new();
-    image.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png).context("PNG encoding")?;
-    atomic::write(out, &png).with_context(|| format!("{}: cannot write", out.display()))?;
+    write_png(&image, out)?;
     eprintln!(
         "rendered {}x{}: {} draw calls, {} texture binds, {} triangles, exposure {:.4}",
         size.0, size.1, stats.draw_calls, stats.texture_binds, stats.triangles, opts.exposure
@@ -130,8 +128,8 @@ pub fn render(a: RenderArgs) -> Result<()> {
     match output {
         RenderOutput::Png => render_to_png(&scene, &camera, size, &opts, &a.output),
         RenderOutput::Exr => {
-            let opts = RenderOptions { exposure: 1.0, clear_color: [0.0, 0.0, 0.0, 1.0], ..opts };
-            let (image, _, stats) = Renderer::new(&scene)?.render_hdr(&camera, size.0, size.1, &opts)?;
+            let (image, _, stats) =
+                Renderer::new(&scene)?.render_hdr(&camera, size.0, size.1, &linear(opts))?;
             write_hdr_image(&a.output, &image)?;
             eprintln!(
                 "rendered {}x{} linear radiance: {} draw calls, {} texture binds, {} triangles",
@@ -208,6 +206,11 @@ pub fn write_hdr_image(path: &Path, image: &HdrImage) -> Result<()> {
     Ok(hdr::write_exr(path, &lm)?)
 }
 
+/// `opts` for reading back linear radiance: exposure 1, black where nothing is drawn.
+fn linear(opts: RenderOptions) -> RenderOptions {
+    RenderOptions { exposure: 1.0, clear_color: [0.0, 0.0, 0.0, 1.0], ..opts }
+}
+
 /// Lumel's view of `scene` in linear HDR at `size`, box-filtered from `supersample`² samples a
 /// pixel (fewer when the device's largest texture is smaller): the image and the factor used.
 pub fn render_linear(
@@ -219,8 +222,8 @@ pub fn render_linear(
     let mut renderer = Renderer::new(scene)?;
     let max = renderer.gpu().device.limits().max_texture_dimension_2d;
     let n = supersample.min(max / size.0.max(size.1)).max(1);
-    let opts = RenderOptions { exposure: 1.0, clear_color: [0.0, 0.0, 0.0, 1.0], ..Default::default() };
-    let (hdr, _, _) = renderer.render_hdr(camera, size.0 * n, size.1 * n, &opts)?;
+    let (hdr, _, _) =
+        renderer.render_hdr(camera, size.0 * n, size.1 * n, &linear(RenderOptions::default()))?;
     Ok((hdr.downsample(n), n))
 }
 
