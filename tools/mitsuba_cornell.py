@@ -4,7 +4,7 @@
 The scene comes from lumel itself, exactly as lumel loads it (vertices, normals,
 reflectances, emission, lights, camera), through the `dump_scene` example:
 
-    cargo run --release -p lumel-scene --example dump_scene -- builtin:cornell cornell.json
+    cargo run --release -p lumel-io --example dump_scene -- builtin:cornell cornell.json
 
 This script builds the same scene in Mitsuba 3 (`scalar_rgb`) and writes linear radiance
 (cd/m², the units of lumel's HDR target) as an RGB OpenEXR:

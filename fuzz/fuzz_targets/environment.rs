@@ -10,5 +10,5 @@ fuzz_target!(|data: &[u8]| {
     lumel_fuzz::init();
     let Some((&kind, bytes)) = data.split_first() else { return };
     let name = Path::new(if kind == b'e' { "sky.exr" } else { "sky.hdr" });
-    let _ = EnvironmentMap::from_memory(bytes, name, 1.0, lumel_fuzz::MAX_MEMORY);
+    let _ = lumel_io::sky::environment_from_memory(bytes, name, 1.0, lumel_fuzz::MAX_MEMORY);
 });

@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use lumel_scene::hdr;
+use lumel_io::codec::hdr;
 
 fuzz_target!(|data: &[u8]| {
     lumel_fuzz::init();

@@ -6,12 +6,12 @@ use libfuzzer_sys::fuzz_target;
 use std::path::Path;
 use std::sync::OnceLock;
 
-static FILES: OnceLock<lumel_scene::MemoryFiles> = OnceLock::new();
+static FILES: OnceLock<lumel_io::MemoryFiles> = OnceLock::new();
 
 fuzz_target!(|data: &[u8]| {
     lumel_fuzz::init();
     let files = FILES.get_or_init(lumel_fuzz::assets).clone();
-    let _ = lumel_scene::gltf_import::load_from_memory(
+    let _ = lumel_io::gltf::import::load_from_memory(
         Path::new("fuzz.gltf"),
         data,
         files,

@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use lumel_scene::bc6h;
+use lumel_io::codec::bc6h;
 
 fuzz_target!(|data: &[u8]| {
     lumel_fuzz::init();

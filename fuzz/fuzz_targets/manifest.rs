@@ -8,7 +8,7 @@ use lumel_scene::{Material, Mesh, Scene};
 use std::path::Path;
 use std::sync::OnceLock;
 
-static FILES: OnceLock<lumel_scene::MemoryFiles> = OnceLock::new();
+static FILES: OnceLock<lumel_io::MemoryFiles> = OnceLock::new();
 static SCENE: OnceLock<Scene> = OnceLock::new();
 
 fn scene() -> Scene {
@@ -30,7 +30,7 @@ fuzz_target!(|data: &[u8]| {
     let mut files = FILES.get_or_init(lumel_fuzz::assets).clone();
     files.insert("scene.glb", Vec::new());
     let path = Path::new("lumel.toml");
-    if let Ok(m) = lumel_scene::manifest::read_manifest_from_memory(path, text, files, lumel_fuzz::MAX_MEMORY)
+    if let Ok(m) = lumel_io::manifest::read_manifest_from_memory(path, text, files, lumel_fuzz::MAX_MEMORY)
     {
         let mut s = SCENE.get_or_init(scene).clone();
         let _ = m.apply(&mut s);

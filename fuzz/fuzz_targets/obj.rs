@@ -6,7 +6,7 @@ use libfuzzer_sys::fuzz_target;
 use std::path::Path;
 use std::sync::OnceLock;
 
-static FILES: OnceLock<lumel_scene::MemoryFiles> = OnceLock::new();
+static FILES: OnceLock<lumel_io::MemoryFiles> = OnceLock::new();
 
 fuzz_target!(|data: &[u8]| {
     lumel_fuzz::init();
@@ -17,5 +17,5 @@ fuzz_target!(|data: &[u8]| {
     let mut files = FILES.get_or_init(lumel_fuzz::assets).clone();
     files.insert("m.mtl", mtl.to_vec());
     let _ =
-        lumel_scene::obj_import::load_from_memory(Path::new("fuzz.obj"), obj, files, lumel_fuzz::MAX_MEMORY);
+        lumel_io::obj::load_from_memory(Path::new("fuzz.obj"), obj, files, lumel_fuzz::MAX_MEMORY);
 });

@@ -6,7 +6,7 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     lumel_fuzz::init();
-    if let Ok(img) = lumel_scene::sandbox::decode_image(data, lumel_fuzz::MAX_MEMORY) {
+    if let Ok(img) = lumel_io::fs::sandbox::decode_image(data, lumel_fuzz::MAX_MEMORY) {
         // What the importers do next.
         let _ = img.to_rgba8();
     }

@@ -1,8 +1,8 @@
 //! What the fuzz targets share: the virtual folder a scene loaded from memory may name files
-//! in (`fuzz/assets/`, written by `cargo run -p lumel-scene --example fuzz_seeds -- fuzz`) and
+//! in (`fuzz/assets/`, written by `cargo run -p lumel-io --example fuzz_seeds -- fuzz`) and
 //! the memory budget every target loads under.
 
-use lumel_scene::MemoryFiles;
+use lumel_io::MemoryFiles;
 use std::sync::Once;
 
 /// `--max-memory` of every target: small, so a declared size too large for it fails fast
@@ -28,7 +28,7 @@ pub fn assets() -> MemoryFiles {
 }
 
 /// Call first in every target. libfuzzer-sys's panic hook aborts on any panic; a panic inside a
-/// third-party decoder that lumel guards (`lumel_scene::sandbox::in_guarded_decoder`) is an
+/// third-party decoder that lumel guards (`lumel_io::fs::sandbox::in_guarded_decoder`) is an
 /// error in lumel, not a crash, so it passes silently here and the load fails as it would
 /// outside the fuzzer. Every other panic still aborts.
 pub fn init() {
@@ -36,7 +36,7 @@ pub fn init() {
     HOOK.call_once(|| {
         let fuzzer_hook = std::panic::take_hook();
         std::panic::set_hook(Box::new(move |info| {
-            if !lumel_scene::sandbox::in_guarded_decoder() {
+            if !lumel_io::fs::sandbox::in_guarded_decoder() {
                 fuzzer_hook(info);
             }
         }));

@@ -5,6 +5,7 @@
 //! Depends on the scene model only; never on the baker or the renderer.
 
 mod cards;
+pub mod chart_outline;
 pub mod charts;
 pub mod from_file;
 pub mod grid;

@@ -355,7 +355,7 @@ fn chart_layouts_denoise_to_the_same_bytes_on_one_and_two_threads() {
 #[test]
 #[ignore]
 fn cloister_cost() {
-    let scene = lumel_scene::builtin::load("cloister").unwrap();
+    let scene = lumel_builtin::load("cloister").unwrap();
     let atlas = layout(&scene, &AtlasSettings::default()).unwrap();
     let t = std::time::Instant::now();
     let mut guides = atlas_guides(&atlas, &Shading::new(&atlas.scene));

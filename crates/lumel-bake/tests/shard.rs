@@ -7,7 +7,7 @@ use lumel_bake::{bake, BakeSettings, Samples};
 use std::path::PathBuf;
 
 fn cornell(texel: f32) -> Atlas {
-    let scene = lumel_scene::builtin::load("cornell").unwrap();
+    let scene = lumel_builtin::load("cornell").unwrap();
     layout(&scene, &AtlasSettings::Charts(ChartSettings { texel_size: Some(texel), ..Default::default() }))
         .unwrap()
 }

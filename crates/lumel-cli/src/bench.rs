@@ -8,7 +8,8 @@ use glam::{Vec2, Vec3};
 use lumel_atlas::layout::Ownership;
 use lumel_atlas::{Atlas, AtlasSettings, ChartSettings};
 use lumel_bake::bench as rays;
-use lumel_scene::{atomic, Material, Mesh, Scene};
+use lumel_io::fs::atomic;
+use lumel_scene::{Material, Mesh, Scene};
 use std::collections::HashMap;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -149,7 +150,7 @@ pub fn run(which: BenchCommand) -> Result<()> {
         }
         BenchCommand::Bake { threads, scenes } => {
             let scenes = if scenes.is_empty() {
-                lumel_scene::builtin::NAMES.iter().map(|n| format!("builtin:{n}")).collect()
+                lumel_builtin::NAMES.iter().map(|n| format!("builtin:{n}")).collect()
             } else {
                 scenes
             };
@@ -209,7 +210,7 @@ pub fn run(which: BenchCommand) -> Result<()> {
             json,
         } => {
             let mut inputs = if scenes.is_empty() {
-                lumel_scene::builtin::NAMES.iter().map(|n| format!("builtin:{n}")).collect()
+                lumel_builtin::NAMES.iter().map(|n| format!("builtin:{n}")).collect()
             } else {
                 scenes
             };

@@ -5,9 +5,9 @@
 use crate::commands;
 use anyhow::{bail, Context, Result};
 use glam::{Vec2, Vec3};
+use lumel_builtin::flipbooks::{smoke, SMOKE_GRID};
 use lumel_render::frame_timing::frame_times;
 use lumel_render::{RenderOptions, Renderer};
-use lumel_scene::builtin::flipbooks::{smoke, SMOKE_GRID};
 use lumel_scene::{BillboardInstance, BillboardSet, Scene};
 
 fn with_puffs(base: &Scene, n: usize) -> Scene {
@@ -19,7 +19,7 @@ fn with_puffs(base: &Scene, n: usize) -> Scene {
     let (lo, hi) = base.bounds().unwrap_or((Vec3::ZERO, Vec3::ONE));
     let size = (hi - lo).length() * 0.04;
     // A deterministic scatter through the middle of the scene's box.
-    let r = |k: usize, c: i32| lumel_scene::builtin::procedural::rand(k as i32, c, 3);
+    let r = |k: usize, c: i32| lumel_builtin::procedural::rand(k as i32, c, 3);
     let instances = (0..n)
         .map(|k| BillboardInstance {
             position: lo

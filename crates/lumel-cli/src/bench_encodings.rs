@@ -1,13 +1,14 @@
 //! `lumel bench encodings`: every lightmap encoding of a baked scene's pages, its bytes on disk
 //! and on the GPU, its mPSNR and peak PSNR against the f16 pages the renderer holds
-//! (`lumel_scene::hdr_psnr`), and the PSNR of the scene's camera views rendered from it against
+//! (`lumel_io::codec::psnr`), and the PSNR of the scene's camera views rendered from it against
 //! the views rendered from the f16 pages (8-bit, auto exposure, as `lumel render`). Each encoding
 //! is decoded the way the importer decodes it; BC6H and RGBM pages go to the GPU as stored.
 
 use crate::commands;
 use anyhow::{anyhow, Result};
-use lumel_scene::hdr_psnr::{hdr_psnr, to_f16, Psnr};
-use lumel_scene::{bc6h, hdr, rgbm, EncodedPage, Lightmap, LightmapFilter, Scene};
+use lumel_io::codec::psnr::{hdr_psnr, to_f16, Psnr};
+use lumel_io::{codec::bc6h, codec::hdr, codec::rgbm};
+use lumel_scene::{EncodedPage, Lightmap, LightmapFilter, Scene};
 use std::time::Instant;
 
 /// One encoding's figures over all pages.
@@ -100,7 +101,7 @@ pub fn measure(scene: &Scene, view: Option<(u32, u32)>) -> Result<Vec<Row>> {
             gpu_pages.push(Lightmap { texels, encoded, ..lm.clone() });
         }
         let seconds = t.elapsed().as_secs_f64();
-        let pairs: Vec<lumel_scene::hdr_psnr::PagePair> =
+        let pairs: Vec<lumel_io::codec::psnr::PagePair> =
             source.iter().zip(&decoded).map(|(s, d)| (s.as_slice(), d.as_slice())).collect();
         let view_psnr = match &mut views {
             Some(v) => Some(v.psnr(&Scene { lightmaps: gpu_pages, ..scene.clone() })?),

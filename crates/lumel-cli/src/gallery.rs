@@ -15,8 +15,9 @@ use crate::commands::{self, bake_scene, render_options, render_to_png, write_png
 use crate::BakeOptions;
 use anyhow::{Context, Result};
 use glam::Vec3;
+use lumel_io::fs::atomic;
 use lumel_render::RenderOptions;
-use lumel_scene::{atomic, Camera, Scene};
+use lumel_scene::{Camera, Scene};
 use serde_json::{json, Value};
 use std::path::Path;
 

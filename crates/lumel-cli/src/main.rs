@@ -209,17 +209,17 @@ pub struct EncodingArgs {
     /// the renderer holds), `rgbm` (an 8-bit RGBM PNG inside the .glb, LUMEL_lightmap_rgbm, for
     /// WebGL viewers) or `png` (nothing more). BENCHMARKS.md has each one's size and PSNR.
     #[arg(long, value_name = "ENCODING", default_value = "ktx2", value_parser = parse_encoding)]
-    pub lightmap_encoding: lumel_scene::gltf_export::LightmapEncoding,
+    pub lightmap_encoding: lumel_io::gltf::export::LightmapEncoding,
 }
 
 impl EncodingArgs {
-    pub fn export(&self) -> lumel_scene::gltf_export::ExportOptions {
-        lumel_scene::gltf_export::ExportOptions { lightmap_encoding: self.lightmap_encoding }
+    pub fn export(&self) -> lumel_io::gltf::export::ExportOptions {
+        lumel_io::gltf::export::ExportOptions { lightmap_encoding: self.lightmap_encoding }
     }
 }
 
-fn parse_encoding(s: &str) -> Result<lumel_scene::gltf_export::LightmapEncoding, String> {
-    use lumel_scene::gltf_export::LightmapEncoding;
+fn parse_encoding(s: &str) -> Result<lumel_io::gltf::export::LightmapEncoding, String> {
+    use lumel_io::gltf::export::LightmapEncoding;
     LightmapEncoding::parse(s).ok_or_else(|| {
         let names: Vec<&str> = LightmapEncoding::ALL.iter().map(|e| e.name()).collect();
         format!("\"{s}\" is not one of {}", names.join(", "))

@@ -148,7 +148,7 @@ fn density_image(i: usize) -> String {
 /// Writes each page's four images into the staging folder.
 pub fn write_images(s: &Staging, b: &Baked) -> Result<()> {
     for (i, (page, lm)) in b.atlas.pages.iter().zip(&b.scene.lightmaps).enumerate() {
-        let preview = lumel_scene::hdr::tonemap_rgb8(lm).context("a page without texels")?;
+        let preview = lumel_io::codec::hdr::tonemap_rgb8(lm).context("a page without texels")?;
         s.write(
             &page_image(i),
             &report_images::png(preview.width(), preview.height(), |x, y| preview.get_pixel(x, y).0)?,

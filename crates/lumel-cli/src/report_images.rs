@@ -45,11 +45,11 @@ pub fn png(width: u32, height: u32, pixel: impl Fn(u32, u32) -> [u8; 3]) -> Resu
 /// to about it, so outlines stay thin beside small charts.
 const OUTLINED_SIDE: u32 = 1024;
 
-/// `preview`, page `page` as `lumel bake` previews it ([`lumel_scene::hdr::tonemap_rgb8`]),
+/// `preview`, page `page` as `lumel bake` previews it ([`lumel_io::codec::hdr::tonemap_rgb8`]),
 /// scaled up by a whole factor to about [`OUTLINED_SIDE`], with its charts outlined in yellow
-/// ([`lumel_scene::chart_outline`]).
+/// ([`lumel_atlas::chart_outline`]).
 pub fn outlines_png(scene: &lumel_scene::Scene, page: usize, preview: &image::RgbImage) -> Result<Vec<u8>> {
-    use lumel_scene::chart_outline::{chart_outlines, outlined};
+    use lumel_atlas::chart_outline::{chart_outlines, outlined};
     let scale = (OUTLINED_SIDE / preview.width().max(preview.height()).max(1)).max(1);
     let img = outlined(preview, scale, &chart_outlines(scene, page));
     png(img.width(), img.height(), |x, y| img.get_pixel(x, y).0)

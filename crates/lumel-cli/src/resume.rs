@@ -11,7 +11,7 @@ use crate::shard::{prepared, settings_json};
 use crate::BakeOptions;
 use anyhow::{Context, Result};
 use lumel_bake::shard::{self, BakeId, PartHeader, ShardId};
-use lumel_scene::gltf_export;
+use lumel_io::gltf::export as gltf_export;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 

@@ -120,7 +120,7 @@ pub fn resolve(spec: &str, count: Option<u32>, env: &dyn Fn(&str) -> Option<Stri
 pub(crate) fn prepared(spec: &str, opts: &BakeOptions) -> Result<Scene> {
     let mut scene = load_lit(spec, opts)?;
     if let Some(sky) = &opts.sky {
-        scene.sky = lumel_scene::parse_sky(sky, opts.sky_intensity).context("--sky")?;
+        scene.sky = lumel_io::parse_sky(sky, opts.sky_intensity).context("--sky")?;
     }
     Ok(scene)
 }

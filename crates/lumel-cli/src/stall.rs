@@ -1,10 +1,11 @@
 //! A test hook: `LUMEL_TEST_STALL=POINT` holds the run at POINT until it is killed, so a test
 //! can kill it exactly there (`tests/interrupt.rs`). Points: `bake` (the first tile baked),
 //! `written`, `renamed` and `committed` (the stages of writing the .glb set,
-//! `lumel_scene::output_set::Stage`).
+//! `lumel_io::fs::output_set::Stage`).
 
-use lumel_scene::output_set::Stage;
-use lumel_scene::{gltf_export, Scene};
+use lumel_io::fs::output_set::Stage;
+use lumel_io::gltf::export as gltf_export;
+use lumel_scene::Scene;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::OnceLock;
@@ -31,7 +32,7 @@ pub fn write_glb(
     scene: &Scene,
     path: &Path,
     opts: &gltf_export::ExportOptions,
-) -> lumel_scene::Result<gltf_export::ExportReport> {
+) -> lumel_io::Result<gltf_export::ExportReport> {
     gltf_export::write_glb_observed(scene, path, opts, &mut |stage| {
         at(match stage {
             Stage::Written => "written",

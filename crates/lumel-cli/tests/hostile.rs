@@ -95,7 +95,7 @@ f 11 12 13\nf 11 12 14\nf 12 11 15\n";
     let (o, s) = (out.to_str().unwrap(), obj.to_str().unwrap());
     let (ok, report) = lumel(&["bake", s, "-o", o, "--samples", "1", "--bounces", "1", "--json"]);
     assert!(ok && !report.contains("panicked"), "{report}");
-    let back = lumel_scene::load(o).unwrap();
+    let back = lumel_io::load(o).unwrap();
     let triangles: usize = back.meshes.iter().map(|m| m.indices.len() / 3).sum();
     // The collinear and the two-corners-at-one-place triangles are dropped; 7 remain.
     assert_eq!(triangles, 7);

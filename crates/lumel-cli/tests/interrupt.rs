@@ -79,7 +79,7 @@ fn whole(dir: &Path) -> Vec<String> {
     for r in &refs {
         assert!(dir.join(r).is_file(), "out.glb names {r}, which is missing");
     }
-    let scene = lumel_scene::gltf_import::load(&glb).unwrap();
+    let scene = lumel_io::gltf::import::load(&glb).unwrap();
     assert!(!scene.lightmaps.is_empty() && scene.lightmaps.iter().all(|p| p.direction.is_some()));
     refs
 }

@@ -2,7 +2,8 @@
 //! `[bake]` keys stand in for the flags the command line leaves out.
 
 use glam::{Vec2, Vec3};
-use lumel_scene::{gltf_export, Material, Mesh, Scene};
+use lumel_io::gltf::export as gltf_export;
+use lumel_scene::{Material, Mesh, Scene};
 use std::path::Path;
 use std::process::Command;
 
@@ -37,7 +38,7 @@ fn bake(dir: &Path, extra: &[&str]) -> (u64, Scene) {
     let run = Command::new(env!("CARGO_BIN_EXE_lumel")).args(&args).output().unwrap();
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let report: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-    (report["vertices_out"].as_u64().unwrap(), lumel_scene::load(out.to_str().unwrap()).unwrap())
+    (report["vertices_out"].as_u64().unwrap(), lumel_io::load(out.to_str().unwrap()).unwrap())
 }
 
 #[test]

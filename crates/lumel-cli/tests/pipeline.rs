@@ -2,13 +2,14 @@
 
 use lumel_atlas::{AtlasSettings, ChartSettings, GridSettings};
 use lumel_bake::BakeSettings;
+use lumel_io::gltf::export as gltf_export;
 use lumel_render::{compare, render_offscreen, RenderOptions};
-use lumel_scene::{gltf_export, Scene};
+use lumel_scene::Scene;
 use std::path::Path;
 
 /// The paper's bake: the Cornell box lit by its 4×4 point grid, G.L grid, direct light only.
 fn bake_paper() -> Scene {
-    let scene = lumel_scene::builtin::cornell::scene(4);
+    let scene = lumel_builtin::cornell::scene(4);
     let grid = AtlasSettings::Grid(GridSettings::default());
     let (baked, report) =
         lumel_bake::bake_scene(&scene, &grid, &BakeSettings::direct_only(), &|_, _| {}).unwrap();
@@ -24,7 +25,7 @@ fn gltf_round_trip_keeps_triangles_uv2_and_texels() {
     let path = dir.path().join("cornell.glb");
     let exact = gltf_export::ExportOptions { lightmap_encoding: gltf_export::LightmapEncoding::Exr };
     gltf_export::write_glb_with(&baked, &path, &exact).unwrap();
-    let back = lumel_scene::load(path.to_str().unwrap()).unwrap();
+    let back = lumel_io::load(path.to_str().unwrap()).unwrap();
     assert_eq!(back.triangle_count(), baked.triangle_count());
     assert_eq!(back.meshes.len(), baked.meshes.len());
     assert_eq!(back.lightmaps.len(), baked.lightmaps.len());
@@ -92,7 +93,7 @@ fn cornell_box_matches_reference_render() {
 /// two diffuse bounces) at 5 mm texels, against its own committed reference (PSNR ≥ 40 dB).
 #[test]
 fn cornell_box_in_chart_mode_matches_its_reference() {
-    let scene = lumel_scene::load("builtin:cornell").unwrap();
+    let scene = lumel_io::load("builtin:cornell").unwrap();
     let charts = AtlasSettings::Charts(ChartSettings { texel_size: Some(0.005), ..Default::default() });
     let (baked, report) =
         lumel_bake::bake_scene(&scene, &charts, &BakeSettings::default(), &|_, _| {}).unwrap();
@@ -124,7 +125,7 @@ fn render_writes_linear_radiance_to_exr() {
         let view = ["render", glb.to_str().unwrap(), "--size", "96x64", "--exposure", "0.003"];
         lumel(&[&view[..], &["-o", out.to_str().unwrap()]].concat());
     }
-    let radiance = lumel_scene::hdr::read_exr(&exr).unwrap();
+    let radiance = lumel_io::codec::hdr::read_exr(&exr).unwrap();
     assert_eq!((radiance.width, radiance.height), (96, 64));
     let hdr = lumel_render::HdrImage::from_rgb(96, 64, &radiance.texels);
     let shown = image::open(&png).unwrap().to_rgba8();

@@ -77,7 +77,7 @@ fn report_of_a_chart_bake() {
     assert_eq!(doc["settings"]["--bounces"], "1");
 
     // The same layout as the CLI's: the chart image's colours are the atlas's charts.
-    let scene = lumel_scene::load("builtin:cornell").unwrap();
+    let scene = lumel_io::load("builtin:cornell").unwrap();
     let settings = ChartSettings { texel_size: Some(TEXEL.parse().unwrap()), ..Default::default() };
     let atlas = lumel_atlas::layout(&scene, &AtlasSettings::Charts(settings)).unwrap();
     assert_eq!(atlas.pages.len(), pages.len());
@@ -153,7 +153,7 @@ fn assert_outlines_follow_the_charts(page: &lumel_atlas::Page, path: &Path, at_b
     let mut outlined = BTreeSet::new();
     let mut yellow = 0;
     for (x, y, px) in img.enumerate_pixels() {
-        if px.0 != lumel_scene::chart_outline::OUTLINE {
+        if px.0 != lumel_atlas::chart_outline::OUTLINE {
             continue;
         }
         yellow += 1;
@@ -185,7 +185,7 @@ fn report_into_an_existing_folder_of_a_grid_bake() {
     let doc = bake_with_report(dir.path(), &report, &["--atlas", "grid", "--bounces", "0", "--no-denoise"]);
     assert_no_staging_left(&[dir.path(), &report]);
     assert_eq!(std::fs::read_to_string(report.join("notes.txt")).unwrap(), "mine", "other files kept");
-    let scene = lumel_scene::load("builtin:cornell").unwrap();
+    let scene = lumel_io::load("builtin:cornell").unwrap();
     let atlas = lumel_atlas::layout(&scene, &AtlasSettings::Grid(Default::default())).unwrap();
     for (page, p) in atlas.pages.iter().zip(doc["pages"].as_array().unwrap()) {
         // G.L: one chart per triangle, and no target texel size.

@@ -12,8 +12,8 @@
 use glam::{Vec3, Vec4};
 use lumel_atlas::{AtlasSettings, ChartSettings, GridSettings};
 use lumel_bake::BakeSettings;
+use lumel_builtin::shapes::MeshBuilder;
 use lumel_render::{RenderOptions, Renderer};
-use lumel_scene::builtin::shapes::MeshBuilder;
 use lumel_scene::{Camera, Light, LightKind, Material, Mesh, Scene};
 
 const SIZE: u32 = 256;

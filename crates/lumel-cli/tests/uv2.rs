@@ -21,10 +21,8 @@ fn a_baked_glb_rebakes_on_its_own_texcoord_1() {
         lumel(&["bake", first.to_str().unwrap(), "--uv2", "from-file", "-q", "-o", second.to_str().unwrap()]);
     assert!(ok, "{err}");
     assert!(!err.contains("warning"), "a lumel UV2 passes the check cleanly: {err}");
-    let (a, b) = (
-        lumel_scene::load(first.to_str().unwrap()).unwrap(),
-        lumel_scene::load(second.to_str().unwrap()).unwrap(),
-    );
+    let (a, b) =
+        (lumel_io::load(first.to_str().unwrap()).unwrap(), lumel_io::load(second.to_str().unwrap()).unwrap());
     assert_eq!(a.meshes.len(), b.meshes.len());
     for (x, y) in a.meshes.iter().zip(&b.meshes) {
         assert_eq!((&x.name, &x.indices, &x.uv1), (&y.name, &y.indices, &y.uv1), "mesh and UV2 kept");
@@ -52,15 +50,15 @@ fn a_baked_glb_rebakes_on_its_own_texcoord_1() {
 fn a_rebaked_cornell_box_renders_like_the_first_bake() {
     use lumel_atlas::{AtlasSettings, ChartSettings, FromFileSettings};
     use lumel_bake::BakeSettings;
-    let scene = lumel_scene::load("builtin:cornell").unwrap();
+    let scene = lumel_io::load("builtin:cornell").unwrap();
     let none = |_, _| {};
     let settings = BakeSettings { bounces: 0, ..Default::default() };
     let charts = AtlasSettings::Charts(ChartSettings { texel_size: Some(0.005), ..Default::default() });
     let (baked, _) = lumel_bake::bake_scene(&scene, &charts, &settings, &none).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cornell.glb");
-    lumel_scene::gltf_export::write_glb(&baked, &path).unwrap();
-    let back = lumel_scene::load(path.to_str().unwrap()).unwrap();
+    lumel_io::gltf::export::write_glb(&baked, &path).unwrap();
+    let back = lumel_io::load(path.to_str().unwrap()).unwrap();
     let from_file = AtlasSettings::FromFile(FromFileSettings::default());
     let (again, report) = lumel_bake::bake_scene(&back, &from_file, &settings, &none).unwrap();
     assert_eq!(report.vertices_in, report.vertices_out, "no vertex is split");

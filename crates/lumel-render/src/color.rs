@@ -6,15 +6,10 @@
 
 use std::f32::consts::PI;
 
-/// Rec.709 relative luminance weights.
-pub const LUMA: [f32; 3] = [0.2126, 0.7152, 0.0722];
+pub use lumel_scene::color::{linear_to_srgb, luminance, srgb_to_linear, LUMA};
 
 /// Linear value that [`auto_exposure`](crate::auto_exposure) maps the median texel to.
 pub const MIDDLE_GREY: f32 = 0.18;
-
-pub fn luminance(c: [f32; 3]) -> f32 {
-    LUMA[0] * c[0] + LUMA[1] * c[1] + LUMA[2] * c[2]
-}
 
 /// Khronos PBR Neutral tone map (Khronos 3D Commerce, 2024). Chosen because it keeps base
 /// colours true under "neutral" lighting — up to ~0.76 it is the identity minus a small toe —
@@ -35,25 +30,6 @@ pub fn pbr_neutral(c: [f32; 3]) -> [f32; 3] {
     c = c.map(|v| v * new_peak / peak);
     let g = 1.0 - 1.0 / (DESAT * (peak - new_peak) + 1.0);
     c.map(|v| v * (1.0 - g) + new_peak * g)
-}
-
-/// sRGB transfer function (IEC 61966-2-1), linear → encoded, input clamped to [0, 1].
-pub fn linear_to_srgb(v: f32) -> f32 {
-    let v = v.clamp(0.0, 1.0);
-    if v <= 0.003_130_8 {
-        12.92 * v
-    } else {
-        1.055 * v.powf(1.0 / 2.4) - 0.055
-    }
-}
-
-/// sRGB encoded → linear.
-pub fn srgb_to_linear(v: f32) -> f32 {
-    if v <= 0.040_45 {
-        v / 12.92
-    } else {
-        ((v + 0.055) / 1.055).powf(2.4)
-    }
 }
 
 /// Display value (linear, before sRGB encoding) of scene radiance `l` at `exposure`.

@@ -6,7 +6,8 @@ use crate::error::{RenderError, Result};
 use crate::material_shader::LightmapFetch;
 use crate::texture::{check_size, extent, lightmap_texture, sampled_texture};
 use crate::Gpu;
-use lumel_scene::{bc6h, EncodedPage, Lightmap};
+use lumel_io::codec::bc6h;
+use lumel_scene::{EncodedPage, Lightmap};
 
 /// A page's textures and how the shader reads them.
 pub struct LightmapTexture {

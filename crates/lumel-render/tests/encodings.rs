@@ -6,9 +6,10 @@
 mod common;
 
 use common::*;
+use lumel_io::codec::psnr::{hdr_psnr, to_f16};
+use lumel_io::{codec::bc6h, codec::rgbm};
 use lumel_render::{Gpu, RenderOptions, Renderer};
-use lumel_scene::hdr_psnr::{hdr_psnr, to_f16};
-use lumel_scene::{bc6h, rgbm, EncodedPage, Lightmap, LightmapFilter, Scene};
+use lumel_scene::{EncodedPage, Lightmap, LightmapFilter, Scene};
 use std::f32::consts::PI;
 
 /// A square page of `n`² texels: a smooth HDR field over 14 stops with a hard shadow edge and
@@ -118,7 +119,7 @@ fn rgbm_png_decodes_on_the_gpu_as_on_the_cpu() {
     let flat: Vec<[f32; 3]> = cpu
         .iter()
         .zip(bytes.chunks(4))
-        .map(|(_, p)| [0, 1, 2].map(|k| lumel_scene::hdr::srgb_to_linear(p[k] as f32 / 255.0) * range))
+        .map(|(_, p)| [0, 1, 2].map(|k| lumel_io::codec::hdr::srgb_to_linear(p[k] as f32 / 255.0) * range))
         .collect();
     let source16: Vec<[f32; 3]> = source.texels.iter().map(|&t| to_f16(t)).collect();
     let good = hdr_psnr(&[(&source16, &on_gpu)]);

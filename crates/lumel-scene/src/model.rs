@@ -328,6 +328,39 @@ pub struct EnvironmentMap {
     pub intensity: f32,
 }
 
+/// Largest environment map accepted (16k × 8k).
+pub const MAX_ENVIRONMENT_TEXELS: u64 = 1 << 27;
+
+impl EnvironmentMap {
+    /// Fails unless the map is non-empty, not too large, and every radiance is finite and
+    /// non-negative.
+    pub fn check(&self) -> std::result::Result<(), String> {
+        let n = self.width as u64 * self.height as u64;
+        if n == 0 || n > MAX_ENVIRONMENT_TEXELS || self.texels.len() as u64 != n {
+            return Err(format!(
+                "environment map is {}x{} with {} texels (at most {MAX_ENVIRONMENT_TEXELS} texels)",
+                self.width,
+                self.height,
+                self.texels.len()
+            ));
+        }
+        if !self.intensity.is_finite() || self.intensity < 0.0 {
+            return Err(format!(
+                "environment intensity {} is not a finite non-negative number",
+                self.intensity
+            ));
+        }
+        if let Some(i) = self.texels.iter().position(|t| t.iter().any(|c| !c.is_finite() || *c < 0.0)) {
+            let (x, y) = (i as u32 % self.width, i as u32 / self.width);
+            return Err(format!(
+                "environment texel ({x}, {y}) is {:?}: not finite and non-negative",
+                self.texels[i]
+            ));
+        }
+        Ok(())
+    }
+}
+
 impl EnvironmentMap {
     /// The unit direction at texel-space point (u, v) ∈ [0,1]²: v = 0 straight up (+Y); u = 0
     /// towards −X, turning through −Z (u = ¼), +X (the centre, u = ½) and +Z (u = ¾), as

@@ -82,9 +82,9 @@ pub struct Integrator<'a> {
     pub leak_probes: u32,
 }
 
-/// Luminance weights (Rec. 709).
+/// Rec.709 luminance.
 fn luminance(c: Vec3) -> f32 {
-    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+    lumel_scene::color::luminance(c.to_array())
 }
 
 /// Running mean and variance of a texel's samples.

@@ -11,6 +11,7 @@
 //! alone (zero variance on open ground), and sky samples go only where the map peaks.
 
 use glam::{Vec2, Vec3};
+use lumel_scene::color::luminance;
 use lumel_scene::EnvironmentMap;
 use std::f32::consts::PI;
 
@@ -23,10 +24,6 @@ pub struct SkyDistribution {
     conditional: Vec<f32>,
     /// Probability of each texel.
     pmf: Vec<f32>,
-}
-
-fn luminance(c: [f32; 3]) -> f32 {
-    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
 }
 
 /// Normalises `v` into a CDF in place; returns its total.

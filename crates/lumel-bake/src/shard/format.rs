@@ -124,7 +124,7 @@ pub fn write(path: &Path, magic: &[u8; 8], header: &[u8], sections: &[&[u8]]) ->
     id.update(header);
     let hashes: Vec<[u8; 32]> = sections.iter().map(|s| Sha256::digest(s).into()).collect();
     hashes.iter().for_each(|h| id.update(h));
-    lumel_scene::atomic::write_with(path, |w| {
+    lumel_io::fs::atomic::write_with(path, |w| {
         w.write_all(magic)?;
         w.write_all(&(header.len() as u32).to_le_bytes())?;
         w.write_all(header)?;

@@ -6,8 +6,9 @@ use crate::{BakeArgs, BakeOptions, CameraArgs, DemoArgs, InfoArgs, Uv2Invalid, U
 use anyhow::{bail, Context, Result};
 use lumel_atlas::{Atlas, AtlasSettings, ChartSettings, FromFileSettings, GridSettings, OnInvalid};
 use lumel_bake::{AoSettings, BakeReport, BakeSettings, Samples};
+use lumel_io::{codec::hdr, fs::atomic, gltf::export as gltf_export, LoadOptions};
 use lumel_render::RenderOptions;
-use lumel_scene::{atomic, gltf_export, hdr, LoadOptions, Scene};
+use lumel_scene::Scene;
 use std::path::{Path, PathBuf};
 
 mod render;
@@ -21,7 +22,7 @@ impl BakeOptions {
         if !scene.to_ascii_lowercase().ends_with(".toml") {
             return Ok(());
         }
-        let b = lumel_scene::manifest::read_manifest_with(scene.as_ref(), &load_options())?.bake;
+        let b = lumel_io::manifest::read_manifest_with(scene.as_ref(), &load_options())?.bake;
         let unset = |id: &str| !given(id);
         if let Some(v) = b.texel_size.filter(|_| unset("texel_size")) {
             self.texel_size = Some(v);
@@ -131,7 +132,7 @@ impl BakeOptions {
 static LOAD_OPTIONS: std::sync::OnceLock<LoadOptions> = std::sync::OnceLock::new();
 
 pub fn set_load_options(allow_dirs: &[PathBuf], max_memory: &str) -> Result<()> {
-    let max_memory = lumel_scene::parse_size(max_memory).map_err(|e| anyhow::anyhow!("--max-memory {e}"))?;
+    let max_memory = lumel_io::parse_size(max_memory).map_err(|e| anyhow::anyhow!("--max-memory {e}"))?;
     if let Some(d) = allow_dirs.iter().find(|d| !d.is_dir()) {
         bail!("--allow-dir {}: no such folder", d.display());
     }
@@ -145,12 +146,12 @@ pub fn load_options() -> LoadOptions {
 
 /// Loads a scene file or built-in scene.
 pub fn load(spec: &str) -> Result<Scene> {
-    Ok(lumel_scene::load_with(spec, &load_options())?)
+    Ok(lumel_io::load_with(spec, &load_options())?)
 }
 
 /// Loads a scene as a bake lights it: a manifest as its `--preset` (default: its first).
 pub fn load_lit(spec: &str, opts: &BakeOptions) -> Result<Scene> {
-    Ok(lumel_scene::load_preset(spec, &load_options(), opts.preset.as_deref())?)
+    Ok(lumel_io::load_preset(spec, &load_options(), opts.preset.as_deref())?)
 }
 
 /// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.
@@ -181,7 +182,7 @@ pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
     let with_sky;
     let scene = match &opts.sky {
         Some(spec) => {
-            let sky = lumel_scene::parse_sky(spec, opts.sky_intensity).context("--sky")?;
+            let sky = lumel_io::parse_sky(spec, opts.sky_intensity).context("--sky")?;
             with_sky = Scene { sky, ..scene.clone() };
             &with_sky
         }
@@ -214,7 +215,7 @@ pub fn preset_names(spec: &str) -> Result<Vec<String>> {
     if !spec.to_ascii_lowercase().ends_with(".toml") {
         return Ok(Vec::new());
     }
-    let m = lumel_scene::manifest::read_manifest_with(spec.as_ref(), &load_options())?;
+    let m = lumel_io::manifest::read_manifest_with(spec.as_ref(), &load_options())?;
     Ok(m.presets.into_iter().map(|p| p.name).collect())
 }
 

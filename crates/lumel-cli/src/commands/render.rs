@@ -5,8 +5,10 @@ use super::{baked, check_output_file, load, preset_names};
 use crate::{BakeOptions, CameraArgs, CompareArgs, RenderArgs, ViewArgs};
 use anyhow::{bail, Context, Result};
 use glam::Vec3;
-use lumel_render::{compare::HdrComparison, HdrImage, RenderOptions, Renderer, ViewerOptions};
-use lumel_scene::{atomic, hdr, Camera, Lightmap, LightmapFilter, Scene};
+use lumel_io::{codec::hdr, fs::atomic};
+use lumel_render::{compare::HdrComparison, HdrImage, RenderOptions, Renderer};
+use lumel_scene::{Camera, Lightmap, LightmapFilter, Scene};
+use lumel_viewer::ViewerOptions;
 use std::path::Path;
 
 fn parse_vec3(s: &str, what: &str) -> Result<Vec3> {
@@ -162,11 +164,11 @@ pub fn view(a: ViewArgs) -> Result<()> {
         presets,
         ..Default::default()
     };
-    Ok(lumel_render::run_viewer(scene, opts)?)
+    Ok(lumel_viewer::run_viewer(scene, opts)?)
 }
 
 /// The viewer's presets: each bakes with the view's own flags, lit as that preset.
-fn view_presets(a: &ViewArgs) -> Result<Option<lumel_render::Presets>> {
+fn view_presets(a: &ViewArgs) -> Result<Option<lumel_viewer::Presets>> {
     let names = preset_names(&a.scene)?;
     if names.is_empty() {
         return Ok(None);
@@ -182,9 +184,9 @@ fn view_presets(a: &ViewArgs) -> Result<Option<lumel_render::Presets>> {
         let start = render_options(&scene, exposure, false, ao)?;
         Ok((scene, start))
     };
-    let bake: lumel_render::PresetBaker =
+    let bake: lumel_viewer::PresetBaker =
         std::sync::Arc::new(move |name| baker(name).map_err(|e| format!("{e:#}")));
-    Ok(Some(lumel_render::Presets { names, current, bake }))
+    Ok(Some(lumel_viewer::Presets { names, current, bake }))
 }
 
 pub(crate) fn write_png(image: &image::RgbaImage, out: &Path) -> Result<()> {

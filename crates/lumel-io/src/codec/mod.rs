@@ -1,0 +1,8 @@
+//! Lightmap page codecs: EXR and Radiance HDR ([`hdr`]), BC6H in KTX2 ([`bc6h`]; writing
+//! it needs the `bc6h-encoder` feature), RGBM/RGBD in 8-bit PNG ([`rgbm`]), and the PSNR figures that compare them
+//! ([`psnr`]).
+
+pub mod bc6h;
+pub mod hdr;
+pub mod psnr;
+pub mod rgbm;

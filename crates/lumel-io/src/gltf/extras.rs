@@ -1,0 +1,272 @@
+//! lumel's glTF `extras`: on materials `lumel_directional_lightmap` (bool),
+//! `lumel_reflectivity` (Schlick F0, 0..=1) and `lumel_normal_scroll` ([[u, v], [u, v]], UV
+//! units a second); on the scene `lumel_motions` ([{ "mesh", "pivot", "axis", "period" }]) and
+//! `lumel_billboards` (docs/billboards.md).
+//! Readers name the material or scene and the key of a bad value.
+
+use glam::{Vec2, Vec3, Vec4};
+use lumel_scene::{BillboardBlend, BillboardInstance, BillboardSet, Orientation, PlayMode};
+use lumel_scene::{Material, Motion};
+use serde_json::{json, Map, Value};
+
+/// The material extras lumel reads.
+#[derive(Debug, Default)]
+pub struct MaterialExtras {
+    pub directional_lightmap: bool,
+    pub reflectivity: f32,
+    pub normal_scroll: Option<[Vec2; 2]>,
+}
+
+/// The extras of `m` worth writing (empty when all are defaults).
+pub fn material(m: &Material) -> Map<String, Value> {
+    let mut o = Map::new();
+    if m.directional_lightmap {
+        o.insert("lumel_directional_lightmap".into(), json!(true));
+    }
+    if m.reflectivity > 0.0 {
+        o.insert("lumel_reflectivity".into(), json!(m.reflectivity));
+    }
+    if let Some([a, b]) = m.normal_scroll {
+        o.insert("lumel_normal_scroll".into(), json!([a.to_array(), b.to_array()]));
+    }
+    o
+}
+
+fn numbers<const N: usize>(v: &Value) -> Option<[f32; N]> {
+    let a = v.as_array().filter(|a| a.len() == N)?;
+    let mut out = [0.0; N];
+    for (o, x) in out.iter_mut().zip(a) {
+        *o = x.as_f64().filter(|x| x.is_finite())? as f32;
+    }
+    Some(out)
+}
+
+/// Material `index`'s extras from the document's JSON.
+pub fn read_material(json: &Value, index: usize) -> Result<MaterialExtras, String> {
+    let e = &json["materials"][index]["extras"];
+    let what = |key: &str| format!("material {index} extras.{key}");
+    let mut out = MaterialExtras::default();
+    match &e["lumel_directional_lightmap"] {
+        Value::Null => {}
+        Value::Bool(b) => out.directional_lightmap = *b,
+        v => return Err(format!("{} {v} is not true or false", what("lumel_directional_lightmap"))),
+    }
+    match &e["lumel_reflectivity"] {
+        Value::Null => {}
+        v => {
+            out.reflectivity = v
+                .as_f64()
+                .filter(|r| (0.0..=1.0).contains(r))
+                .ok_or_else(|| format!("{} {v} is not a number in 0..=1", what("lumel_reflectivity")))?
+                as f32
+        }
+    }
+    match &e["lumel_normal_scroll"] {
+        Value::Null => {}
+        v => {
+            let pair = v
+                .as_array()
+                .filter(|a| a.len() == 2)
+                .and_then(|a| Some([numbers::<2>(&a[0])?, numbers(&a[1])?]));
+            let [a, b] = pair
+                .ok_or_else(|| format!("{} {v} is not two [u, v] velocities", what("lumel_normal_scroll")))?;
+            out.normal_scroll = Some([Vec2::from(a), Vec2::from(b)]);
+        }
+    }
+    Ok(out)
+}
+
+/// The scene extras value for `motions` (`None` when there are none).
+pub fn motions(motions: &[Motion]) -> Option<Value> {
+    (!motions.is_empty()).then(|| {
+        Value::Array(
+            motions
+                .iter()
+                .map(|m| {
+                    json!({ "mesh": m.mesh, "pivot": m.pivot.to_array(), "axis": m.axis.to_array(), "period": m.period })
+                })
+                .collect(),
+        )
+    })
+}
+
+/// Scene `index`'s `lumel_motions`.
+pub fn read_motions(json: &Value, index: usize) -> Result<Vec<Motion>, String> {
+    let v = &json["scenes"][index]["extras"]["lumel_motions"];
+    if v.is_null() {
+        return Ok(Vec::new());
+    }
+    let what = format!("scene {index} extras.lumel_motions");
+    let list = v.as_array().ok_or_else(|| format!("{what} is not a list"))?;
+    list.iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let bad = |key: &str, want: &str| format!("{what}[{i}].{key} {} is not {want}", m[key]);
+            let mesh = m["mesh"].as_str().ok_or_else(|| bad("mesh", "a mesh name"))?.to_string();
+            let pivot = numbers::<3>(&m["pivot"]).ok_or_else(|| bad("pivot", "three numbers"))?;
+            let axis = numbers::<3>(&m["axis"])
+                .map(Vec3::from)
+                .filter(|a| a.length() > 1e-6)
+                .ok_or_else(|| bad("axis", "a non-zero direction"))?;
+            let period = m["period"]
+                .as_f64()
+                .filter(|p| p.is_finite() && *p != 0.0)
+                .ok_or_else(|| bad("period", "a non-zero number of seconds"))?;
+            Ok(Motion { mesh, pivot: Vec3::from(pivot), axis: axis.normalize(), period: period as f32 })
+        })
+        .collect()
+}
+
+fn blend_json(b: BillboardBlend) -> Value {
+    match b {
+        BillboardBlend::AlphaTest(c) => json!({ "mode": "alpha-test", "cutoff": c }),
+        other => json!({ "mode": other.name() }),
+    }
+}
+
+/// The scene extras value for `sets` (`None` when there are none). The sheet is a glTF
+/// texture index: scene textures are written as textures 0..n in order.
+pub fn billboards(sets: &[BillboardSet]) -> Option<Value> {
+    (!sets.is_empty()).then(|| {
+        Value::Array(
+            sets.iter()
+                .map(|s| {
+                    let orientation = match s.orientation {
+                        Orientation::Spherical => json!("spherical"),
+                        Orientation::Cylindrical(a) => json!({ "cylindrical": a.to_array() }),
+                    };
+                    let instances: Vec<Value> = s
+                        .instances
+                        .iter()
+                        .map(|b| {
+                            let mut v = json!([
+                                b.position.x,
+                                b.position.y,
+                                b.position.z,
+                                b.size.x,
+                                b.size.y,
+                                b.rotation,
+                                b.start
+                            ]);
+                            if let (Some(l), Value::Array(a)) = (b.light, &mut v) {
+                                a.extend(l.to_array().map(|c| json!(c)));
+                            }
+                            v
+                        })
+                        .collect();
+                    json!({
+                        "name": s.name, "sheet": s.sheet, "cols": s.cols, "rows": s.rows, "frames": s.frames,
+                        "fps": s.fps, "play": s.play.name(), "blend_frames": s.blend_frames,
+                        "orientation": orientation, "blend": blend_json(s.blend), "tint": s.tint.to_array(),
+                        "lit": s.lit, "intensity": s.intensity, "soft_distance": s.soft_distance,
+                        "cast_shadows": s.cast_shadows, "instances": instances,
+                    })
+                })
+                .collect(),
+        )
+    })
+}
+
+/// Scene `index`'s `lumel_billboards`: sets whose instances are
+/// `[x, y, z, width, height, rotation, start]` plus the baked light `[r, g, b]` when baked.
+/// `sheet` is left as the glTF texture index (the importer maps and checks it).
+pub fn read_billboards(json: &Value, index: usize) -> Result<Vec<BillboardSet>, String> {
+    let v = &json["scenes"][index]["extras"]["lumel_billboards"];
+    if v.is_null() {
+        return Ok(Vec::new());
+    }
+    let what = format!("scene {index} extras.lumel_billboards");
+    let list = v.as_array().ok_or_else(|| format!("{what} is not a list"))?;
+    list.iter().enumerate().map(|(i, s)| read_set(s, &format!("{what}[{i}]"))).collect()
+}
+
+fn read_set(s: &Value, what: &str) -> Result<BillboardSet, String> {
+    let bad = |key: &str, want: &str| format!("{what}.{key} {} is not {want}", s[key]);
+    let uint = |key: &str, default: u32| match &s[key] {
+        Value::Null => Ok(default),
+        v => v
+            .as_u64()
+            .filter(|n| *n <= u32::MAX as u64)
+            .map(|n| n as u32)
+            .ok_or_else(|| bad(key, "an integer")),
+    };
+    let num = |key: &str, default: f32| match &s[key] {
+        Value::Null => Ok(default),
+        v => v.as_f64().filter(|x| x.is_finite()).map(|x| x as f32).ok_or_else(|| bad(key, "a number")),
+    };
+    let flag = |key: &str, default: bool| match &s[key] {
+        Value::Null => Ok(default),
+        v => v.as_bool().ok_or_else(|| bad(key, "true or false")),
+    };
+    let orientation = match &s["orientation"] {
+        Value::Null => Orientation::Spherical,
+        Value::String(o) if o == "spherical" => Orientation::Spherical,
+        v => Orientation::Cylindrical(
+            numbers::<3>(&v["cylindrical"])
+                .map(Vec3::from)
+                .filter(|a| a.length() > 1e-6)
+                .ok_or_else(|| bad("orientation", "\"spherical\" or {\"cylindrical\": [x, y, z]}"))?,
+        ),
+    };
+    let blend = match s["blend"]["mode"].as_str() {
+        None if s["blend"].is_null() => BillboardBlend::Alpha,
+        Some("alpha-test") => BillboardBlend::AlphaTest(s["blend"]["cutoff"].as_f64().unwrap_or(0.5) as f32),
+        Some("alpha") => BillboardBlend::Alpha,
+        Some("additive") => BillboardBlend::Additive,
+        Some("premultiplied") => BillboardBlend::Premultiplied,
+        _ => return Err(bad("blend", "{\"mode\": alpha-test | alpha | additive | premultiplied}")),
+    };
+    let play = match &s["play"] {
+        Value::Null => PlayMode::Loop,
+        v => {
+            v.as_str().and_then(PlayMode::from_name).ok_or_else(|| bad("play", "loop, once or ping-pong"))?
+        }
+    };
+    let tint = match &s["tint"] {
+        Value::Null => Vec4::ONE,
+        v => Vec4::from(numbers::<4>(v).ok_or_else(|| bad("tint", "four numbers"))?),
+    };
+    let list = s["instances"].as_array().ok_or_else(|| bad("instances", "a list"))?;
+    let instances = list
+        .iter()
+        .enumerate()
+        .map(|(k, b)| {
+            let a = b.as_array().filter(|a| a.len() == 7 || a.len() == 10);
+            let n: Option<Vec<f32>> = a.and_then(|a| {
+                a.iter().map(|x| x.as_f64().filter(|x| x.is_finite()).map(|x| x as f32)).collect()
+            });
+            let n = n.ok_or_else(|| {
+                format!(
+                    "{what}.instances[{k}] is not [x, y, z, width, height, rotation, start] (+ [r, g, b])"
+                )
+            })?;
+            Ok(BillboardInstance {
+                position: Vec3::new(n[0], n[1], n[2]),
+                size: Vec2::new(n[3], n[4]),
+                rotation: n[5],
+                start: n[6],
+                light: (n.len() == 10).then(|| Vec3::new(n[7], n[8], n[9])),
+            })
+        })
+        .collect::<Result<Vec<_>, String>>()?;
+    let set = BillboardSet {
+        name: s["name"].as_str().unwrap_or("billboards").to_string(),
+        sheet: s["sheet"].as_u64().ok_or_else(|| bad("sheet", "a texture index"))? as usize,
+        cols: uint("cols", 1)?,
+        rows: uint("rows", 1)?,
+        frames: uint("frames", 1)?,
+        fps: num("fps", 0.0)?,
+        play,
+        blend_frames: flag("blend_frames", false)?,
+        orientation,
+        blend,
+        tint,
+        lit: flag("lit", true)?,
+        intensity: num("intensity", 1.0)?,
+        soft_distance: num("soft_distance", 0.0)?,
+        cast_shadows: flag("cast_shadows", false)?,
+        instances,
+    };
+    set.validate(set.sheet + 1).map_err(|e| format!("{what}: {e}"))?;
+    Ok(set)
+}

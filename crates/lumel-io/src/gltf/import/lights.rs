@@ -1,0 +1,60 @@
+//! Lights beyond KHR_lights_punctual, from lumel's extras: a punctual light's
+//! `extras.lumel_radius` (soft shadows) and a node's `extras.lumel_area_light`
+//! (`{"type": "rect", "width", "height"}` or `{"type": "disk", "radius"}`, with `color` and
+//! `luminance` in cd/m²), emitting along the node's −Z, a rectangle's width along its +X.
+
+use glam::{Mat4, Vec3};
+use lumel_scene::{Light, LightKind};
+use serde_json::Value;
+
+/// `extras.lumel_radius` of KHR light `index`: metres, or radians for a directional light.
+pub fn punctual_radius(json: &Value, index: usize) -> Result<f32, String> {
+    let v = &json["extensions"]["KHR_lights_punctual"]["lights"][index]["extras"]["lumel_radius"];
+    if v.is_null() {
+        return Ok(0.0);
+    }
+    positive(v).ok_or_else(|| format!("light {index} extras.lumel_radius {v} is not a non-negative number"))
+}
+
+/// The area light of node `index`, if its extras declare one.
+pub fn area_light(json: &Value, index: usize, name: &str, world: Mat4) -> Result<Option<Light>, String> {
+    let a = &json["nodes"][index]["extras"]["lumel_area_light"];
+    if a.is_null() {
+        return Ok(None);
+    }
+    let what = format!("node {index} extras.lumel_area_light");
+    let num = |key: &str| {
+        positive(&a[key]).ok_or_else(|| format!("{what}.{key} {} is not a non-negative number", a[key]))
+    };
+    let x = world.transform_vector3(Vec3::X);
+    let y = world.transform_vector3(Vec3::Y);
+    let kind = match a["type"].as_str() {
+        Some("rect") => LightKind::Rect {
+            width: num("width")? * x.length(),
+            height: num("height")? * y.length(),
+            right: x.normalize_or(Vec3::X),
+        },
+        Some("disk") => LightKind::Disk { radius: num("radius")? * x.length() },
+        other => return Err(format!("{what}.type {other:?} is not \"rect\" or \"disk\"")),
+    };
+    let color = match a["color"].as_array() {
+        None => Vec3::ONE,
+        Some(c) if c.len() == 3 && c.iter().all(|v| positive(v).is_some()) => {
+            Vec3::from_array([0, 1, 2].map(|i| positive(&c[i]).unwrap_or(0.0)))
+        }
+        Some(_) => return Err(format!("{what}.color is not three non-negative numbers")),
+    };
+    Ok(Some(Light {
+        name: name.to_string(),
+        kind,
+        color,
+        intensity: num("luminance")?,
+        position: world.w_axis.truncate(),
+        direction: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
+        ..Default::default()
+    }))
+}
+
+fn positive(v: &Value) -> Option<f32> {
+    v.as_f64().filter(|x| x.is_finite() && *x >= 0.0).map(|x| x as f32)
+}

@@ -1,0 +1,134 @@
+//! lumel's material and scene extras: reflectivity, animated normal maps and motions survive a
+//! .glb round trip; bad values are errors naming the key.
+
+use glam::{Vec2, Vec3};
+use lumel_io::gltf::export::write_glb;
+use lumel_io::gltf::extras::{read_material, read_motions};
+use lumel_io::gltf::import as gltf_import;
+use lumel_scene::{
+    BillboardBlend, BillboardInstance, BillboardSet, Material, Mesh, Motion, Orientation, PlayMode, Scene,
+};
+use serde_json::json;
+
+fn scene() -> Scene {
+    let tri = |name: &str| Mesh {
+        name: name.into(),
+        positions: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+        normals: vec![Vec3::Z; 3],
+        uv0: vec![Vec2::ZERO; 3],
+        indices: vec![0, 1, 2],
+        ..Default::default()
+    };
+    let water = Material {
+        name: "water".into(),
+        reflectivity: 0.02,
+        roughness: 0.05,
+        normal_scroll: Some([Vec2::new(0.03, 0.01), Vec2::new(-0.02, 0.025)]),
+        ..Default::default()
+    };
+    Scene {
+        name: "extras".into(),
+        meshes: vec![tri("pond"), tri("ball")],
+        materials: vec![water],
+        motions: vec![Motion {
+            mesh: "ball".into(),
+            pivot: Vec3::new(1.0, 0.0, 2.0),
+            axis: Vec3::Y,
+            period: -8.0,
+        }],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn extras_round_trip_through_glb() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("extras.glb");
+    let original = scene();
+    write_glb(&original, &path).unwrap();
+    let back = gltf_import::load(&path).unwrap();
+    let m = &back.materials[0];
+    assert_eq!((m.reflectivity, m.normal_scroll), (0.02, original.materials[0].normal_scroll));
+    assert_eq!(back.motions, original.motions);
+}
+
+#[test]
+fn bad_extras_name_their_key() {
+    let material = |e: serde_json::Value| json!({ "materials": [{ "extras": e }] });
+    for (bad, key) in [
+        (json!({ "lumel_reflectivity": 1.5 }), "lumel_reflectivity"),
+        (json!({ "lumel_reflectivity": "shiny" }), "lumel_reflectivity"),
+        (json!({ "lumel_normal_scroll": [[0, 1]] }), "lumel_normal_scroll"),
+        (json!({ "lumel_normal_scroll": [[0, 1], [0, "x"]] }), "lumel_normal_scroll"),
+        (json!({ "lumel_directional_lightmap": 1 }), "lumel_directional_lightmap"),
+    ] {
+        let e = read_material(&material(bad.clone()), 0).unwrap_err();
+        assert!(e.contains(key) && e.contains("material 0"), "{bad}: {e}");
+    }
+    let motions = |m: serde_json::Value| json!({ "scenes": [{ "extras": { "lumel_motions": m } }] });
+    let good = json!([{ "mesh": "a", "pivot": [0, 0, 0], "axis": [0, 2, 0], "period": 3 }]);
+    assert_eq!(read_motions(&motions(good), 0).unwrap()[0].axis, Vec3::Y);
+    for (bad, key) in [
+        (json!({}), "not a list"),
+        (json!([{ "pivot": [0, 0, 0], "axis": [0, 1, 0], "period": 3 }]), "mesh"),
+        (json!([{ "mesh": "a", "pivot": [0, 0], "axis": [0, 1, 0], "period": 3 }]), "pivot"),
+        (json!([{ "mesh": "a", "pivot": [0, 0, 0], "axis": [0, 0, 0], "period": 3 }]), "axis"),
+        (json!([{ "mesh": "a", "pivot": [0, 0, 0], "axis": [0, 1, 0], "period": 0 }]), "period"),
+    ] {
+        let e = read_motions(&motions(bad.clone()), 0).unwrap_err();
+        assert!(e.contains(key), "{bad}: {e}");
+    }
+}
+
+#[test]
+fn a_motion_of_a_missing_mesh_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("orphan.glb");
+    let mut s = scene();
+    s.motions[0].mesh = "nothing".into();
+    write_glb(&s, &path).unwrap();
+    let e = gltf_import::load(&path).unwrap_err().to_string();
+    assert!(e.contains("orphan.glb") && e.contains("nothing"), "{e}");
+}
+
+#[test]
+fn billboards_round_trip_through_glb_with_their_sheet() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("smoke.glb");
+    let mut s = scene();
+    s.textures.push(lumel_builtin::flipbooks::smoke(8));
+    let b = BillboardInstance {
+        position: Vec3::new(1.0, 2.0, 3.0),
+        size: Vec2::new(0.5, 0.7),
+        rotation: 0.3,
+        start: -1.5,
+        light: None,
+    };
+    s.billboards.push(BillboardSet {
+        name: "smoke".into(),
+        sheet: 0,
+        cols: 8,
+        rows: 8,
+        frames: 60,
+        fps: 12.0,
+        play: PlayMode::PingPong,
+        blend_frames: true,
+        orientation: Orientation::Cylindrical(Vec3::Y),
+        blend: BillboardBlend::AlphaTest(0.4),
+        tint: glam::Vec4::new(1.0, 0.9, 0.8, 0.7),
+        lit: true,
+        intensity: 3.0,
+        soft_distance: 0.25,
+        cast_shadows: true,
+        instances: vec![b, BillboardInstance { light: Some(Vec3::new(10.0, 20.0, 30.0)), ..b }],
+    });
+    write_glb(&s, &path).unwrap();
+    let back = gltf_import::load(&path).unwrap();
+    assert_eq!(back.billboards, s.billboards);
+    let sheet = &back.textures[back.billboards[0].sheet];
+    assert_eq!((sheet.width, sheet.height, &sheet.rgba8), (64, 64, &s.textures[0].rgba8));
+    // A bad set is an error naming the file and the key.
+    let e = lumel_io::gltf::extras::read_billboards(&json!({ "scenes": [{ "extras": { "lumel_billboards": [{ "sheet": 0, "instances": [[0, 0, 0]] }] } }] }), 0)
+        .unwrap_err();
+    assert!(e.contains("instances[0]"), "{e}");
+}
