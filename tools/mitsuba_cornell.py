@@ -52,7 +52,7 @@ REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
 def dump_scene(spec, path):
-    cmd = ["cargo", "run", "--release", "-q", "-p", "lumel-scene", "--example", "dump_scene", "--", spec, path]
+    cmd = ["cargo", "run", "--release", "-q", "-p", "lumel-io", "--example", "dump_scene", "--", spec, path]
     subprocess.run(cmd, check=True, cwd=REPO)
 
 
