@@ -12,7 +12,7 @@
 use std::time::Instant;
 
 use lumel_bake::bench::{bench_rays, build_bvh, read_obj_triangles, read_rays, sci};
-use lumel_bake::bvh::{Kernel, Ray};
+use lumel_bake::bench::{Kernel, Ray};
 use rayon::prelude::*;
 
 fn main() -> std::io::Result<()> {
@@ -139,7 +139,7 @@ mod peers {
     use std::time::Instant;
 
     use glam::Vec3;
-    use lumel_bake::bvh::Ray;
+    use lumel_bake::bench::Ray;
 
     use super::time_queries;
 

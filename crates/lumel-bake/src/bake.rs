@@ -6,13 +6,12 @@
 //! position and pass) and the previous pass, so the bytes are identical whatever the thread
 //! count or tile order.
 
-use crate::denoise::DenoiseSettings;
 use crate::geometry::SceneGeometry;
 use crate::integrator::lights::DirectLight;
 use crate::integrator::{fill_invalid, Integrator, TexelResult};
-pub use crate::integrator::{AoSettings, Samples};
 use crate::shading::Shading;
 use crate::tiles::{tiles, Tile};
+use crate::{BakeError, BakeReport, BakeSettings, Resources};
 use glam::{Vec3, Vec4};
 use lumel_atlas::Atlas;
 use lumel_scene::{Lightmap, Scene};
@@ -20,155 +19,40 @@ use rayon::prelude::*;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-#[derive(Clone, Debug)]
-pub struct BakeSettings {
-    /// Worker threads; `None` uses every core.
-    pub threads: Option<usize>,
-    /// Tile side in texels.
-    pub tile_size: u32,
-    /// Ray offset as a fraction of the scene's bounding-box diagonal.
-    pub relative_eps: f32,
-    /// Relaxation sweeps of seam stitching after the bake (chart atlases, `seams/`);
-    /// 0 leaves chart borders as baked.
-    pub seam_sweeps: u32,
-    /// Points per texel at which direct light is sampled (one sample of every light each).
-    pub direct_samples: Samples,
-    /// Diffuse bounces after direct light (0: direct only).
-    pub bounces: u32,
-    /// Gather rays per texel for each bounce.
-    pub indirect_samples: Samples,
-    /// Bake the AO channel.
-    pub ao: Option<AoSettings>,
-    /// Probe rays per texel deciding whether its point lies inside geometry (0: no test).
-    pub leak_probes: u32,
-    /// Emissive surfaces light the scene (sampled as area lights).
-    pub emissive_lights: bool,
-    /// Filter the Monte Carlo noise of the final pages (world-space, guided by position,
-    /// normal, albedo and each texel's variance); `None` keeps them as estimated.
-    pub denoise: Option<DenoiseSettings>,
-    /// Bake a directional lightmap too ([`Lightmap::direction`]): per texel the dominant
-    /// direction of the incident light and its directionality, for normal-mapped surfaces.
-    pub directional: bool,
-    /// Bytes the bake may hold ([`crate::memory`]): pages are baked in groups that fit, and a
-    /// budget too small for one page fails before the bake starts; `None`: no bound.
-    pub max_memory: Option<u64>,
-    /// Bytes the caller holds beside the atlas (the scene it was laid out from), charged to
-    /// `max_memory`.
-    pub held_bytes: u64,
-}
-
-impl Default for BakeSettings {
-    fn default() -> Self {
-        Self {
-            threads: None,
-            tile_size: 64,
-            relative_eps: 1e-4,
-            seam_sweeps: 8,
-            direct_samples: Samples { min: 4, max: 16, target: 0.05 },
-            bounces: 2,
-            indirect_samples: Samples { min: 8, max: 32, target: 0.15 },
-            ao: None,
-            leak_probes: 4,
-            emissive_lights: true,
-            denoise: Some(DenoiseSettings::default()),
-            directional: false,
-            max_memory: None,
-            held_bytes: 0,
-        }
-    }
-}
-
-impl BakeSettings {
-    /// The paper's bake: one point per texel, direct light from the scene's lights only.
-    pub fn direct_only() -> Self {
-        Self {
-            direct_samples: Samples { min: 1, max: 1, target: 0.0 },
-            bounces: 0,
-            leak_probes: 0,
-            emissive_lights: false,
-            denoise: None,
-            ..Default::default()
-        }
-    }
-}
-
-/// Figures of one bake, printed by `lumel bake --json`.
-#[derive(Clone, Debug, Default, serde::Serialize)]
-pub struct BakeReport {
-    pub triangles: usize,
-    pub degenerate_triangles: usize,
-    pub batches: usize,
-    pub pages: usize,
-    /// Texels of all pages.
-    pub texels: u64,
-    /// Texels owned by a triangle (inside a footprint or filled).
-    pub baked_texels: u64,
-    pub rays: u64,
-    /// Samples taken over all texels and passes (points for direct light, rays for bounces).
-    pub samples: u64,
-    /// Diffuse bounces baked.
-    pub bounces: u32,
-    /// Texels whose point lies inside geometry, filled from their neighbours.
-    pub inside_texels: u64,
-    /// Vertices before and after the atlas cloned shared ones.
-    pub vertices_in: usize,
-    pub vertices_out: usize,
-    pub tiles: usize,
-    pub threads: usize,
-    /// Smooth chart-border edges stitched after the bake (chart atlases), within and across
-    /// pages; 0 when stitching is off.
-    pub seam_edges: usize,
-    pub bvh_seconds: f64,
-    /// Wall time of each pass: direct light (with AO and the inside-geometry probes), then one
-    /// per bounce, each with the filling of its pages; empty for a merged sharded bake.
-    pub pass_seconds: Vec<f64>,
-    /// Wall time of denoising (0 when off).
-    pub denoise_seconds: f64,
-    /// Wall time of seam stitching (AO pages included).
-    pub seam_seconds: f64,
-    /// Page groups baked in turn to fit `--max-memory` (1: all pages at once).
-    pub page_groups: usize,
-    /// The memory model's expected peak of the bake, bytes ([`crate::memory`]).
-    pub model_peak_bytes: u64,
-    /// The smallest `max_memory` the model accepts for this bake (one page in work), bytes.
-    pub model_min_bytes: u64,
-    /// The process's peak resident memory at the end of the command (Linux VmHWM; 0 when
-    /// unknown), filled by the caller.
-    pub peak_rss_bytes: u64,
-    /// Wall time of the whole bake (BVH build included).
-    pub seconds: f64,
-}
-
-#[derive(Debug, thiserror::Error)]
-pub enum BakeError {
-    #[error("could not start {0} bake threads: {1}")]
-    Threads(usize, String),
-    #[error(transparent)]
-    Memory(#[from] crate::memory::OverBudget),
-}
-
-/// Bakes every page of the atlas. `progress(done, total)` is called as tiles finish.
+/// Bakes every page of the atlas on every core, with no memory bound: the pages and the
+/// bake's figures. `progress(done, total)` is called as tiles finish. [`Baker`](crate::Baker)
+/// is the whole bake of a scene, with [`Resources`].
 pub fn bake(
     atlas: &Atlas,
     settings: &BakeSettings,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<(Vec<Lightmap>, BakeReport), BakeError> {
-    // Before anything is allocated: does one page's work fit the budget?
-    let plan = crate::memory::plan(atlas, settings, settings.max_memory)?;
-    in_pool(settings, || bake_in_pool(atlas, settings, &plan, progress))
+    bake_with(atlas, settings, &Resources::default(), progress)
 }
 
-/// Runs `f` on a pool of `settings.threads` threads (all cores by default).
-pub(crate) fn in_pool<T: Send>(
+/// [`bake`] within `resources`.
+pub fn bake_with(
+    atlas: &Atlas,
     settings: &BakeSettings,
+    resources: &Resources,
+    progress: &(dyn Fn(u64, u64) + Sync),
+) -> Result<(Vec<Lightmap>, BakeReport), BakeError> {
+    // Before anything is allocated: does one page's work fit the budget?
+    let plan = crate::memory::plan(atlas, settings, resources)?;
+    in_pool(resources, || bake_in_pool(atlas, settings, &plan, progress))
+}
+
+/// Runs `f` on a pool of `resources.threads` threads (all cores by default).
+pub(crate) fn in_pool<T: Send>(
+    resources: &Resources,
     f: impl FnOnce() -> Result<T, BakeError> + Send,
 ) -> Result<T, BakeError> {
     let mut builder = rayon::ThreadPoolBuilder::new();
-    if let Some(n) = settings.threads {
+    if let Some(n) = resources.threads {
         builder = builder.num_threads(n);
     }
-    let pool =
-        builder.build().map_err(|e| BakeError::Threads(settings.threads.unwrap_or(0), e.to_string()))?;
+    let threads = resources.threads.unwrap_or(0);
+    let pool = builder.build().map_err(|e| BakeError::Threads { threads, message: e.to_string() })?;
     pool.install(f)
 }
 
@@ -219,18 +103,6 @@ pub(crate) fn run_tiles(
             out
         })
         .collect()
-}
-
-/// Tiles' results (as [`run_tiles`] gives them) placed into whole pages.
-pub fn assemble<'t>(
-    atlas: &Atlas,
-    tiles: impl IntoIterator<Item = (&'t Tile, Vec<Option<TexelResult>>)>,
-) -> PassResults {
-    let mut pages = empty_results(atlas);
-    for (tile, texels) in tiles {
-        place(atlas, &mut pages, tile, texels);
-    }
-    pages
 }
 
 /// Default results for every texel of every page.
@@ -352,7 +224,11 @@ fn bake_in_pool(
     let work = tiles(&atlas.pages, settings.tile_size);
     let total = work.len() as u64 * (1 + settings.bounces as u64);
     let done = AtomicU64::new(0);
-    let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
+    let tick = || {
+        #[cfg(feature = "test-hooks")]
+        lumel_io::fs::test_hooks::stall_at("bake");
+        progress(done.fetch_add(1, Ordering::Relaxed) + 1, total)
+    };
     // Each pass bakes the plan's page groups in turn, placing a group's results before the next.
     let groups: Vec<Vec<Tile>> = plan
         .groups

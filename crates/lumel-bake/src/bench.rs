@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use glam::Vec3;
 
-use crate::bvh::{Bvh, Ray};
+pub use crate::bvh::{Bvh, Kernel, Ray};
 
 /// Bytes per ray in a ray file: little-endian f32 x 7 (origin, direction, tmax).
 pub const RAY_BYTES: usize = 28;

@@ -37,6 +37,7 @@ pub enum BlendShadows {
     Opaque,
     /// T = 1 − α: the uncovered fraction passes, the covered one is opaque (glTF's "over"
     /// as a shadow; right for foliage exported as BLEND).
+    #[cfg_attr(not(test), allow(dead_code))]
     Coverage,
     /// T = (1 − α) + α·c: the uncovered fraction passes untouched, the covered one is filtered
     /// by the colour like stained glass (coloured shadows; α = 1 passes c).
@@ -181,6 +182,7 @@ impl<'a> SceneGeometry<'a> {
     }
 
     /// Whether some material is MASK or BLEND (the filtered queries are in use).
+    #[cfg(test)]
     pub fn has_alpha(&self) -> bool {
         self.any_mask || self.any_blend
     }

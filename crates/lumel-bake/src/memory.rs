@@ -11,8 +11,8 @@
 //! fit what the budget leaves. A budget that cannot hold the fixed and per-texel state plus one
 //! page in work fails before anything is allocated.
 
-use crate::bake::BakeSettings;
 use crate::integrator::TexelResult;
+use crate::{BakeSettings, Resources};
 use lumel_atlas::layout::Ownership;
 use lumel_atlas::Atlas;
 use lumel_scene::{Mesh, Scene};
@@ -97,9 +97,9 @@ pub struct MemoryPlan {
 
 #[derive(Debug, thiserror::Error)]
 #[error(
-    "--max-memory {budget}: this bake needs at least {needed} ({fixed} for the scene, atlas and BVH \
+    "memory budget {budget}: this bake needs at least {needed} ({fixed} for the scene, atlas and BVH \
      of {triangles} triangles, {state} for the per-texel state of {texels} texels, {page} for baking \
-     its largest page of {page_texels} texels); raise --max-memory or use a larger --texel-size",
+     its largest page of {page_texels} texels); raise the budget or use a larger texel size",
     budget = bytes(*.budget), needed = bytes(*.needed), fixed = bytes(*.fixed), state = bytes(*.state),
     page = bytes(*.page)
 )]
@@ -131,10 +131,11 @@ pub fn bytes(n: u64) -> String {
 
 /// Groups of consecutive pages whose work fits `budget` beside the fixed and per-texel state;
 /// an error when even the largest page alone does not. `budget: None` bakes every page at once.
-pub fn plan(atlas: &Atlas, settings: &BakeSettings, budget: Option<u64>) -> Result<MemoryPlan, OverBudget> {
+pub fn plan(atlas: &Atlas, settings: &BakeSettings, resources: &Resources) -> Result<MemoryPlan, OverBudget> {
+    let budget = resources.max_memory;
     let triangles = atlas.scene.triangle_count();
     let bvh = BVH_BYTES_PER_TRIANGLE * triangles as u64;
-    let fixed = RUNTIME_BYTES + settings.held_bytes + atlas_bytes(atlas) + bvh;
+    let fixed = RUNTIME_BYTES + resources.held_bytes + atlas_bytes(atlas) + bvh;
     let texels: Vec<u64> = atlas.pages.iter().map(|p| p.texel_count() as u64).collect();
     let all: u64 = texels.iter().sum();
     let state = state_bytes_per_texel(settings) * all;

@@ -52,6 +52,7 @@ impl<'a> MipTexture<'a> {
     }
 
     /// Number of levels, level 0 included.
+    #[cfg(test)]
     pub fn levels(&self) -> usize {
         self.coarse.len() + 1
     }

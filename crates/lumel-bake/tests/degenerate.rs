@@ -5,7 +5,7 @@
 
 use glam::{Vec2, Vec3};
 use lumel_atlas::{AtlasSettings, GridSettings};
-use lumel_bake::{bake, BakeSettings};
+use lumel_bake::{BakeSettings, Resources};
 use lumel_scene::{Light, LightKind, Lightmap, Material, Mesh, Scene};
 
 mod common;
@@ -43,8 +43,10 @@ fn mesh(name: &str, positions: &[[f32; 3]], indices: &[u32]) -> Mesh {
 
 fn bake_with(s: &Scene, atlas: &AtlasSettings) -> Result<Vec<Lightmap>, String> {
     let atlas = lumel_atlas::layout(s, atlas).map_err(|e| e.to_string())?;
-    let settings = BakeSettings { threads: Some(2), ..BakeSettings::direct_only() };
-    bake(&atlas, &settings, &|_, _| {}).map(|(pages, _)| pages).map_err(|e| e.to_string())
+    let resources = Resources { threads: Some(2), ..Default::default() };
+    lumel_bake::bake_with(&atlas, &BakeSettings::direct_only(), &resources, &|_, _| {})
+        .map(|(pages, _)| pages)
+        .map_err(|e| e.to_string())
 }
 
 /// Bakes with the chart and grid layouts; every texel must be finite and the floor's brightest

@@ -2,7 +2,7 @@
 
 use glam::Vec3;
 use lumel_atlas::{grid, Atlas, GridSettings};
-use lumel_bake::{bake, BakeSettings};
+use lumel_bake::{bake_with, BakeSettings, Resources};
 use lumel_scene::{Light, LightKind, Lightmap, Material, Mesh, Scene};
 
 mod common;
@@ -31,8 +31,8 @@ type Texel = (Vec3, [f32; 3], bool);
 
 /// Bakes and yields every owned texel of page 0, and the pages.
 fn baked_texels(atlas: &Atlas, threads: usize) -> (Vec<Texel>, Vec<Lightmap>) {
-    let settings = BakeSettings { threads: Some(threads), ..BakeSettings::direct_only() };
-    let (pages, report) = bake(atlas, &settings, &|_, _| {}).unwrap();
+    let resources = Resources { threads: Some(threads), ..Default::default() };
+    let (pages, report) = bake_with(atlas, &BakeSettings::direct_only(), &resources, &|_, _| {}).unwrap();
     assert_eq!(report.pages, atlas.pages.len());
     let page = &atlas.pages[0];
     let mesh = &atlas.scene.meshes[page.batch];

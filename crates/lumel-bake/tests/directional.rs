@@ -4,7 +4,7 @@
 use glam::{Vec3, Vec4};
 use lumel_atlas::{layout, Atlas, AtlasSettings, ChartSettings};
 use lumel_bake::surface::SurfacePoint;
-use lumel_bake::{bake, BakeSettings, Samples};
+use lumel_bake::{bake, bake_with, BakeSettings, Resources, Samples};
 use lumel_scene::{directional_irradiance, Light, LightKind, Lightmap, Material, Scene, Sky};
 
 mod common;
@@ -159,8 +159,10 @@ fn directional_bakes_are_identical_with_one_and_two_threads() {
         layout(&scene, &AtlasSettings::Charts(ChartSettings { texel_size: Some(0.1), ..Default::default() }))
             .unwrap();
     let run = |threads| {
-        let s = BakeSettings { threads: Some(threads), directional: true, ..Default::default() };
-        bake(&atlas, &s, &|_, _| {}).unwrap().0
+        let s = BakeSettings { directional: true, ..Default::default() };
+        bake_with(&atlas, &s, &Resources { threads: Some(threads), ..Default::default() }, &|_, _| {})
+            .unwrap()
+            .0
     };
     let (a, b) = (run(1), run(2));
     for (p, q) in a.iter().zip(&b) {

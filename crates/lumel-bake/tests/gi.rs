@@ -5,7 +5,7 @@ use glam::{Vec3, Vec4};
 use lumel_atlas::{layout, Atlas, AtlasSettings, ChartSettings};
 use lumel_bake::denoise::DenoiseSettings;
 use lumel_bake::surface::SurfacePoint;
-use lumel_bake::{bake, AoSettings, BakeSettings, Samples};
+use lumel_bake::{bake, bake_with, AoSettings, BakeSettings, Resources, Samples};
 use lumel_scene::{Light, LightKind, Lightmap, Material, Mesh, Scene};
 use std::f32::consts::PI;
 
@@ -238,9 +238,10 @@ fn bakes_are_identical_with_one_and_two_threads() {
     let scene = two_rooms();
     let atlas = charts(&scene, 0.1);
     let run = |threads| {
-        let s =
-            BakeSettings { threads: Some(threads), ao: Some(AoSettings::default()), ..Default::default() };
-        bake(&atlas, &s, &|_, _| {}).unwrap().0
+        let s = BakeSettings { ao: Some(AoSettings::default()), ..Default::default() };
+        bake_with(&atlas, &s, &Resources { threads: Some(threads), ..Default::default() }, &|_, _| {})
+            .unwrap()
+            .0
     };
     let (a, b) = (run(1), run(2));
     for (p, q) in a.iter().zip(&b) {

@@ -3,7 +3,7 @@
 
 use lumel_atlas::{layout, Atlas, AtlasSettings, ChartSettings};
 use lumel_bake::shard::{self, BakeId, Plan, ShardId};
-use lumel_bake::{bake, BakeSettings, Samples};
+use lumel_bake::{bake_with, BakeSettings, Resources, Samples};
 use std::path::PathBuf;
 
 fn cornell(texel: f32) -> Atlas {
@@ -47,14 +47,14 @@ fn the_plan_deals_every_tile_once_and_balances_the_cost() {
 fn parts_merged_through_a_state_give_the_unsharded_pages() {
     let atlas = cornell(0.03);
     let settings = BakeSettings {
-        threads: Some(1),
         tile_size: 8,
         bounces: 1,
         direct_samples: Samples { min: 2, max: 8, target: 0.05 },
         indirect_samples: Samples { min: 2, max: 8, target: 0.15 },
         ..Default::default()
     };
-    let (want, report) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+    let resources = Resources { threads: Some(1), ..Default::default() };
+    let (want, report) = bake_with(&atlas, &settings, &resources, &|_, _| {}).unwrap();
     let dir = tempfile::tempdir().unwrap();
     let id =
         BakeId::new("builtin:cornell", shard::scene_hash(&atlas.scene), serde_json::json!({"test": 1}), 1);
@@ -63,17 +63,9 @@ fn parts_merged_through_a_state_give_the_unsharded_pages() {
         let mut parts = Vec::new();
         for index in 0..n {
             let path = dir.path().join(format!("pass{pass}-{index}"));
-            let r = shard::bake_shard(
-                &atlas,
-                &settings,
-                &id,
-                ShardId { index, count: n },
-                pass,
-                previous,
-                &path,
-                &|_, _| {},
-            )
-            .unwrap();
+            let job = shard::Job { atlas: &atlas, settings: &settings, resources: &resources, bake: &id };
+            let r = shard::bake_shard(&job, ShardId { index, count: n }, pass, previous, &path, &|_, _| {})
+                .unwrap();
             assert_eq!((r.shard, r.pass), (index, pass));
             parts.push((path.clone(), shard::read_part_header(&path).unwrap()));
         }
@@ -90,7 +82,7 @@ fn parts_merged_through_a_state_give_the_unsharded_pages() {
     let full = shard::read_state(&state_path, &atlas, true).unwrap();
     assert_eq!(full.id, state.id, "the id does not depend on which sections were read");
     let passes = shard::merge(&atlas, &settings, &parts1, Some((&state_path, full))).unwrap();
-    let (got, merged) = shard::finish(&atlas, &settings, passes).unwrap();
+    let (got, merged) = shard::finish(&atlas, &settings, &resources, passes).unwrap();
     assert_eq!((merged.rays, merged.samples), (report.rays, report.samples));
     for (a, b) in want.iter().zip(&got) {
         let bits = |t: &[[f32; 3]]| t.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();

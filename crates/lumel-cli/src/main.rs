@@ -11,7 +11,6 @@ mod report;
 mod report_images;
 mod resume;
 mod shard;
-mod stall;
 
 use clap::parser::ValueSource;
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};

@@ -17,9 +17,6 @@ impl BakeProgress {
 
     /// Called by the baker as tiles finish.
     pub fn update(&self, done: u64, total: u64) {
-        if done > 0 {
-            crate::stall::at("bake");
-        }
         if self.quiet || self.start.elapsed() < Duration::from_secs(1) {
             return;
         }

@@ -3,10 +3,10 @@
 //! beside it. Everything is written into a staging folder first and moved into place at the
 //! end, so a failed bake leaves no report behind.
 
-use crate::commands::Baked;
 use crate::report_images::{self, Density};
 use crate::BakeArgs;
 use anyhow::{bail, Context, Result};
+use lumel_bake::Baked;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

@@ -179,8 +179,8 @@ pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, 
     let progress = BakeProgress::new(opts.quiet);
     let prev = previous.as_ref().map(|(p, s)| (*p, s));
     let cpu = cpu_seconds();
-    let report =
-        shard::bake_shard(&atlas, &settings, &bake, id, pass, prev, out, &|d, t| progress.update(d, t));
+    let job = shard::Job { atlas: &atlas, settings: &settings, resources: &opts.resources(), bake: &bake };
+    let report = shard::bake_shard(&job, id, pass, prev, out, &|d, t| progress.update(d, t));
     progress.finish();
     let report = report?;
     let bake_cpu = cpu_seconds().zip(cpu).map(|(b, a)| b - a);
@@ -295,15 +295,12 @@ pub fn merge(a: MergeArgs) -> Result<()> {
         }
         return Ok(());
     }
-    let (pages, mut report) = shard::finish(&atlas, &settings, passes)?;
-    report.vertices_in = atlas.vertices_in;
-    report.vertices_out = atlas.vertices_out;
-    let mut baked = lumel_bake::baked_scene(&atlas, pages);
-    lumel_bake::light_billboards(&mut baked);
+    let (pages, report) = shard::finish(&atlas, &settings, &opts.resources(), passes)?;
+    let (baked, mut report) = lumel_bake::finish_scene(&atlas, pages, report);
     if let Some(dir) = &a.dump_atlas {
         dump_atlas(&baked, dir)?;
     }
-    crate::stall::write_glb(&baked, &a.output, &a.encoding.export())?;
+    lumel_io::gltf::export::write_glb_with(&baked, &a.output, &a.encoding.export())?;
     report.seconds = start.elapsed().as_secs_f64();
     if a.json {
         let mut v = serde_json::to_value(&report)?;

@@ -11,8 +11,11 @@ use std::path::Path;
 fn bake_paper() -> Scene {
     let scene = lumel_builtin::cornell::scene(4);
     let grid = AtlasSettings::Grid(GridSettings::default());
-    let (baked, report) =
-        lumel_bake::bake_scene(&scene, &grid, &BakeSettings::direct_only(), &|_, _| {}).unwrap();
+    let (baked, report) = lumel_bake::Baker::new(BakeSettings::direct_only())
+        .with_atlas(grid.clone())
+        .bake(&scene)
+        .map(|b| (b.scene, b.report))
+        .unwrap();
     assert_eq!(report.triangles, scene.triangle_count());
     assert_eq!(report.vertices_out, 3 * report.triangles, "grid mode clones every vertex");
     baked
@@ -95,8 +98,11 @@ fn cornell_box_matches_reference_render() {
 fn cornell_box_in_chart_mode_matches_its_reference() {
     let scene = lumel_io::load("builtin:cornell").unwrap();
     let charts = AtlasSettings::Charts(ChartSettings { texel_size: Some(0.005), ..Default::default() });
-    let (baked, report) =
-        lumel_bake::bake_scene(&scene, &charts, &BakeSettings::default(), &|_, _| {}).unwrap();
+    let (baked, report) = lumel_bake::Baker::new(BakeSettings::default())
+        .with_atlas(charts.clone())
+        .bake(&scene)
+        .map(|b| (b.scene, b.report))
+        .unwrap();
     assert_eq!(report.bounces, 2);
     assert!(report.vertices_out < 3 * report.triangles, "charts share vertices inside a chart");
     assert!(baked.lightmaps.iter().all(|l| l.filter == lumel_scene::LightmapFilter::Bilinear));

@@ -86,7 +86,11 @@ fn charts() -> AtlasSettings {
 fn bake(scene: &Scene, atlas: &AtlasSettings, sweeps: u32) -> (Scene, usize, usize, usize) {
     let laid = lumel_atlas::layout(scene, atlas).unwrap();
     let settings = BakeSettings { seam_sweeps: sweeps, ..BakeSettings::direct_only() };
-    let (baked, report) = lumel_bake::bake_scene(scene, atlas, &settings, &|_, _| {}).unwrap();
+    let (baked, report) = lumel_bake::Baker::new(settings.clone())
+        .with_atlas(atlas.clone())
+        .bake(scene)
+        .map(|b| (b.scene, b.report))
+        .unwrap();
     (baked, laid.charts, laid.pages.len(), report.seam_edges)
 }
 

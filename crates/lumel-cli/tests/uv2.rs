@@ -51,16 +51,23 @@ fn a_rebaked_cornell_box_renders_like_the_first_bake() {
     use lumel_atlas::{AtlasSettings, ChartSettings, FromFileSettings};
     use lumel_bake::BakeSettings;
     let scene = lumel_io::load("builtin:cornell").unwrap();
-    let none = |_, _| {};
     let settings = BakeSettings { bounces: 0, ..Default::default() };
     let charts = AtlasSettings::Charts(ChartSettings { texel_size: Some(0.005), ..Default::default() });
-    let (baked, _) = lumel_bake::bake_scene(&scene, &charts, &settings, &none).unwrap();
+    let (baked, _) = lumel_bake::Baker::new(settings.clone())
+        .with_atlas(charts.clone())
+        .bake(&scene)
+        .map(|b| (b.scene, b.report))
+        .unwrap();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cornell.glb");
     lumel_io::gltf::export::write_glb(&baked, &path).unwrap();
     let back = lumel_io::load(path.to_str().unwrap()).unwrap();
     let from_file = AtlasSettings::FromFile(FromFileSettings::default());
-    let (again, report) = lumel_bake::bake_scene(&back, &from_file, &settings, &none).unwrap();
+    let (again, report) = lumel_bake::Baker::new(settings.clone())
+        .with_atlas(from_file.clone())
+        .bake(&back)
+        .map(|b| (b.scene, b.report))
+        .unwrap();
     assert_eq!(report.vertices_in, report.vertices_out, "no vertex is split");
     let render = |s: &lumel_scene::Scene| {
         let opts = lumel_render::RenderOptions {

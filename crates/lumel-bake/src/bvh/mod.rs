@@ -5,6 +5,8 @@
 //! A binned-SAH build fills 8-wide nodes with SoA child boxes; leaves hold triangles in SoA
 //! packs of 4, stored in leaf order and tested with a watertight ray/triangle test.
 //! Queries run an AVX2 kernel when the CPU has it and a scalar one on the same data otherwise.
+// The stream queries, kernel choice and statistics serve the ray benchmark (`bench`).
+#![cfg_attr(not(feature = "bench"), allow(dead_code))]
 
 mod build;
 #[cfg(test)]

@@ -14,10 +14,10 @@
 //! passes), so a merge refuses parts of another scene or settings, and a missing or repeated
 //! shard.
 
-pub mod format;
-pub mod hash;
-pub mod part;
-pub mod state;
+mod format;
+mod hash;
+mod part;
+mod state;
 
 use crate::tiles::{tiles, Tile};
 use crate::BakeError;
@@ -49,6 +49,20 @@ impl ShardError {
     pub fn file(path: &Path, message: impl Into<String>) -> Self {
         Self::File { path: path.display().to_string(), message: message.into() }
     }
+}
+
+/// What every shard of one bake shares: the layout, the settings, the resources of this
+/// process and the bake's identity.
+#[derive(Clone, Copy)]
+pub struct Job<'a> {
+    /// The scene's layout, the same in every shard.
+    pub atlas: &'a Atlas,
+    /// What the bake computes.
+    pub settings: &'a crate::BakeSettings,
+    /// What this process may use.
+    pub resources: &'a crate::Resources,
+    /// The bake the parts belong to.
+    pub bake: &'a BakeId,
 }
 
 /// Shard `index` of `count` (0-based).

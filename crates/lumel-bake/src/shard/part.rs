@@ -5,10 +5,10 @@
 //! follows) and the [`TexelResult`] record.
 
 use super::format::{self, Cursor, Reader, PART_MAGIC, RECORD};
-use super::{check_set, BakeId, Plan, ShardError, ShardId, State, FORMAT};
+use super::{check_set, BakeId, Job, Plan, ShardError, ShardId, State, FORMAT};
 use crate::bake::{empty_results, in_pool, integrator, place, run_tiles, Passes};
 use crate::geometry::SceneGeometry;
-use crate::BakeSettings;
+use crate::{BakeSettings, Resources};
 use lumel_atlas::Atlas;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -66,17 +66,15 @@ pub struct ShardReport {
 
 /// Bakes pass `pass` of `shard`'s tiles and writes them to `out` (atomically). Pass k ≥ 1
 /// needs the merged state of pass k − 1 (`previous`: its file as named, and the state).
-#[allow(clippy::too_many_arguments)]
 pub fn bake_shard(
-    atlas: &Atlas,
-    settings: &BakeSettings,
-    bake: &BakeId,
+    job: &Job,
     shard: ShardId,
     pass: u32,
     previous: Option<(&Path, &State)>,
     out: &Path,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<ShardReport, ShardError> {
+    let Job { atlas, settings, resources, bake } = *job;
     if shard.count == 0 || shard.index >= shard.count || shard.count > super::MAX_SHARDS {
         return Err(ShardError::Set(format!(
             "shard {shard}: the index must be below the count, the count at most {}",
@@ -119,7 +117,7 @@ pub fn bake_shard(
         cost_share: plan.cost_of(shard.index) as f64 / plan.total_cost().max(1) as f64,
         ..Default::default()
     };
-    let results = in_pool(settings, || {
+    let results = in_pool(resources, || {
         let t = Instant::now();
         let geo = SceneGeometry::new(&atlas.scene, settings.relative_eps);
         report.bvh_seconds = t.elapsed().as_secs_f64();
@@ -286,15 +284,16 @@ fn read_tiles(
 }
 
 /// After the last pass's merge, what a bake does after its integrator (AO and directional
-/// pages, denoising, seams), on `settings.threads` threads: the pages and the bake's report.
+/// pages, denoising, seams), on `resources.threads` threads: the pages and the bake's report.
 pub fn finish(
     atlas: &Atlas,
     settings: &BakeSettings,
+    resources: &Resources,
     passes: Passes,
 ) -> Result<(Vec<lumel_scene::Lightmap>, crate::BakeReport), ShardError> {
     let start = Instant::now();
     let tiles = crate::tiles::tiles(&atlas.pages, settings.tile_size).len();
-    let (pages, mut report) = in_pool(settings, || {
+    let (pages, mut report) = in_pool(resources, || {
         let mut report = crate::BakeReport { tiles, ..Default::default() };
         let shading = crate::shading::Shading::new(&atlas.scene);
         let pages = crate::bake::finish(atlas, settings, &shading, passes, &mut report);

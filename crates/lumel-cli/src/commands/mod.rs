@@ -5,7 +5,7 @@ use crate::progress::BakeProgress;
 use crate::{BakeArgs, BakeOptions, CameraArgs, DemoArgs, InfoArgs, Uv2Invalid, Uv2Source};
 use anyhow::{bail, Context, Result};
 use lumel_atlas::{Atlas, AtlasSettings, ChartSettings, FromFileSettings, GridSettings, OnInvalid};
-use lumel_bake::{AoSettings, BakeReport, BakeSettings, Samples};
+use lumel_bake::{AoSettings, BakeError, BakeReport, BakeSettings, Baked, Baker, Resources, Samples};
 use lumel_io::{codec::hdr, fs::atomic, gltf::export as gltf_export, LoadOptions};
 use lumel_render::RenderOptions;
 use lumel_scene::Scene;
@@ -103,8 +103,8 @@ impl BakeOptions {
         }
         let tile_size = self.tile_size;
         if self.paper_bake {
-            let (threads, directional) = (self.threads, self.directional);
-            return Ok(BakeSettings { threads, directional, tile_size, ..BakeSettings::direct_only() });
+            let directional = self.directional;
+            return Ok(BakeSettings { directional, tile_size, ..BakeSettings::direct_only() });
         }
         let d = BakeSettings::default();
         if self.samples == 0 || self.indirect_samples == 0 {
@@ -115,7 +115,6 @@ impl BakeOptions {
         }
         let samples = |n: u32, s: Samples| Samples { min: n, max: if n == 1 { 1 } else { 4 * n }, ..s };
         Ok(BakeSettings {
-            threads: self.threads,
             bounces: self.bounces,
             direct_samples: samples(self.samples, d.direct_samples),
             indirect_samples: samples(self.indirect_samples, d.indirect_samples),
@@ -125,6 +124,17 @@ impl BakeOptions {
             tile_size,
             ..d
         })
+    }
+
+    /// What the bake may use: `--threads`, and `--max-memory` for the whole process.
+    pub fn resources(&self) -> Resources {
+        Resources { threads: self.threads, max_memory: Some(load_options().max_memory), held_bytes: 0 }
+    }
+
+    /// The [`Baker`] these options describe, reporting progress to `progress`.
+    pub fn baker<'p>(&self, progress: &'p (dyn Fn(u64, u64) + Sync)) -> Result<Baker<'p>> {
+        let baker = Baker::new(self.bake_settings()?).with_atlas(self.atlas_settings()?);
+        Ok(baker.with_resources(self.resources()).with_progress(progress))
     }
 }
 
@@ -169,15 +179,8 @@ pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeRepor
     Ok((b.scene, b.report))
 }
 
-/// A bake with its atlas, for the report.
-pub struct Baked {
-    pub scene: Scene,
-    pub report: BakeReport,
-    pub atlas: Atlas,
-    pub layout_seconds: f64,
-}
-
-/// [`bake_scene`], keeping the atlas and the layout's wall time.
+/// [`bake_scene`], keeping the atlas and the layout's wall time. `--sky` replaces the
+/// scene's sky first.
 pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
     let with_sky;
     let scene = match &opts.sky {
@@ -192,18 +195,25 @@ pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
     let atlas = layout(scene, opts)?;
     let layout_seconds = t.elapsed().as_secs_f64();
     let progress = BakeProgress::new(opts.quiet);
+    let tick = |done, total| progress.update(done, total);
     // One budget bounds the process: the bake gets `--max-memory` less the scene loaded.
-    let mut settings = opts.bake_settings()?;
-    settings.max_memory = Some(load_options().max_memory);
-    settings.held_bytes = lumel_bake::memory::scene_bytes(scene);
-    let result = lumel_bake::bake(&atlas, &settings, &|done, total| progress.update(done, total));
+    let resources = Resources { held_bytes: lumel_bake::memory::scene_bytes(scene), ..opts.resources() };
+    let result = opts.baker(&tick)?.with_resources(resources).bake_atlas(atlas);
     progress.finish();
-    let (pages, mut report) = result?;
-    report.vertices_in = atlas.vertices_in;
-    report.vertices_out = atlas.vertices_out;
-    let mut baked = lumel_bake::baked_scene(&atlas, pages);
-    lumel_bake::light_billboards(&mut baked);
-    Ok(Baked { scene: baked, report, atlas, layout_seconds })
+    Ok(Baked { layout_seconds, ..result.map_err(flag_error)? })
+}
+
+/// A bake's error as the command line says it: the memory budget is `--max-memory`.
+pub fn flag_error(e: BakeError) -> anyhow::Error {
+    match e {
+        BakeError::Memory(m) => {
+            let text = m.to_string();
+            let text = text.trim_start_matches("memory budget ");
+            let text = text.replace("; raise the budget or use a larger texel size", "");
+            anyhow::anyhow!("--max-memory {text}; raise --max-memory or use a larger --texel-size")
+        }
+        other => other.into(),
+    }
 }
 
 fn is_baked(scene: &Scene) -> bool {
@@ -280,12 +290,11 @@ pub fn bake(a: BakeArgs) -> Result<()> {
     if let Some(s) = &staging {
         clock.stage("report images", || crate::report::write_images(s, &b))?;
     }
-    clock.stage("export", || crate::stall::write_glb(&b.scene, &a.output, &a.encoding.export()))?;
+    clock.stage("export", || gltf_export::write_glb_with(&b.scene, &a.output, &a.encoding.export()))?;
     if let Some(s) = staging {
         crate::report::finish(s, &a, &b, &clock.finish())?;
     }
-    let mut report = b.report;
-    report.peak_rss_bytes = lumel_bake::memory::peak_rss().unwrap_or(0);
+    let report = b.report;
     if a.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else if !a.bake.quiet {

@@ -5,3 +5,5 @@
 pub mod atomic;
 pub mod output_set;
 pub mod sandbox;
+#[cfg(feature = "test-hooks")]
+pub mod test_hooks;

@@ -85,6 +85,8 @@ pub fn write(
         }
         pending.push((atomic::write_temp(path, |f| f.write_all(glb))?, path.to_path_buf()));
         observe(Stage::Written);
+        #[cfg(feature = "test-hooks")]
+        super::test_hooks::stall_at("written");
         while pending.len() > 1 {
             let (temp, target) = &pending[0];
             std::fs::rename(temp, target)?;
@@ -92,6 +94,8 @@ pub fn write(
         }
         sync_dir(dir)?;
         observe(Stage::Renamed);
+        #[cfg(feature = "test-hooks")]
+        super::test_hooks::stall_at("renamed");
         // The commit.
         if let Some((temp, target)) = pending.first() {
             std::fs::rename(temp, target)?;
@@ -106,6 +110,8 @@ pub fn write(
         return Err(e);
     }
     observe(Stage::Committed);
+    #[cfg(feature = "test-hooks")]
+    super::test_hooks::stall_at("committed");
 
     let keep: HashSet<&str> = sidecars.iter().map(|(n, _)| n.as_str()).collect();
     let mut stale: Vec<String> = previous.into_iter().filter(|n| !keep.contains(n.as_str())).collect();

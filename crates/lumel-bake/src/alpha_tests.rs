@@ -2,9 +2,9 @@
 //! cards colour the light they pass, bounce rays pass through cut-outs, and base-colour
 //! textures average over a ray's footprint.
 
+use crate::bvh::{Bvh, Kernel, Ray};
+use crate::geometry::{blend_transmittance, BlendShadows, SceneGeometry};
 use glam::{Vec2, Vec3, Vec4};
-use lumel_bake::bvh::{Bvh, Kernel, Ray};
-use lumel_bake::geometry::{blend_transmittance, BlendShadows, SceneGeometry};
 use lumel_scene::{AlphaMode, Light, LightKind, Material, Mesh, Scene, Texture, TextureRef, UvTransform};
 
 /// Texels per side of the silhouette texture.
