@@ -155,6 +155,7 @@ pub struct Passes {
     pub done: u32,
     /// Rays and samples of every pass so far.
     pub rays: u64,
+    /// Samples of every pass so far.
     pub samples: u64,
 }
 

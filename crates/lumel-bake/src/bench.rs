@@ -96,16 +96,23 @@ pub fn parse_obj_triangles(text: &[u8]) -> Result<Vec<[Vec3; 3]>, String> {
 /// Throughput and checksum of one `bench_rays` run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RayBenchReport {
+    /// Rays traced.
     pub rays: usize,
+    /// Worker threads.
     pub threads: usize,
+    /// Wall time of the closest-hit queries, seconds.
     pub closest_wall_s: f64,
+    /// Closest-hit throughput, million rays a second.
     pub closest_mrays_s: f64,
     /// Rays with a closest hit.
     pub hits_closest: u64,
     /// Sum of the closest-hit distances, in ray order (f64).
     pub sum_t: f64,
+    /// Wall time of the occlusion queries, seconds.
     pub occluded_wall_s: f64,
+    /// Occlusion throughput, million rays a second.
     pub occluded_mrays_s: f64,
+    /// Rays found occluded.
     pub hits_occluded: u64,
     /// Set by the caller when it timed the build (see [`build_bvh`]).
     pub build_s: Option<f64>,

@@ -1,3 +1,4 @@
+#![warn(missing_docs)]
 //! lumel-bake: the lightmap baker. A scene laid out in lightmap pages (`lumel-atlas`) is baked
 //! texel by texel on the CPU: direct light from every light, the sky and emissive surfaces,
 //! diffuse bounces, an AO channel and a directional channel, then denoised and stitched across

@@ -82,6 +82,7 @@ pub fn work_bytes_per_texel() -> u64 {
 /// How a bake fits its budget.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MemoryPlan {
+    /// The budget planned for, bytes (`u64::MAX` without one).
     pub budget: u64,
     /// The caller's scene, the atlas and the BVH (and the runtime).
     pub fixed: u64,
@@ -95,6 +96,7 @@ pub struct MemoryPlan {
     pub min: u64,
 }
 
+/// A bake that does not fit its memory budget, with the model's figures, bytes.
 #[derive(Debug, thiserror::Error)]
 #[error(
     "memory budget {budget}: this bake needs at least {needed} ({fixed} for the scene, atlas and BVH \
@@ -104,13 +106,21 @@ pub struct MemoryPlan {
     page = bytes(*.page)
 )]
 pub struct OverBudget {
+    /// The budget.
     pub budget: u64,
+    /// The least the bake needs: one page in work at a time.
     pub needed: u64,
+    /// The caller's scene, the atlas, the BVH and the runtime.
     pub fixed: u64,
+    /// Per-texel state of all pages.
     pub state: u64,
+    /// Working set of the largest page.
     pub page: u64,
+    /// Triangles of the atlas's scene.
     pub triangles: usize,
+    /// Texels of all pages.
     pub texels: u64,
+    /// Texels of the largest page.
     pub page_texels: u64,
 }
 

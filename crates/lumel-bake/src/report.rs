@@ -3,14 +3,19 @@
 /// Figures of one bake, printed by `lumel bake --json`.
 #[derive(Clone, Debug, Default, serde::Serialize)]
 pub struct BakeReport {
+    /// Triangles baked.
     pub triangles: usize,
+    /// Zero-area triangles skipped at import.
     pub degenerate_triangles: usize,
+    /// Draw batches (one per material and page).
     pub batches: usize,
+    /// Lightmap pages.
     pub pages: usize,
     /// Texels of all pages.
     pub texels: u64,
     /// Texels owned by a triangle (inside a footprint or filled).
     pub baked_texels: u64,
+    /// Rays cast over all passes.
     pub rays: u64,
     /// Samples taken over all texels and passes (points for direct light, rays for bounces).
     pub samples: u64,
@@ -20,12 +25,16 @@ pub struct BakeReport {
     pub inside_texels: u64,
     /// Vertices before and after the atlas cloned shared ones.
     pub vertices_in: usize,
+    /// Vertices after (see `vertices_in`).
     pub vertices_out: usize,
+    /// Tiles the pages were cut into.
     pub tiles: usize,
+    /// Worker threads.
     pub threads: usize,
     /// Smooth chart-border edges stitched after the bake (chart atlases), within and across
     /// pages; 0 when stitching is off.
     pub seam_edges: usize,
+    /// Wall time of the BVH build, seconds.
     pub bvh_seconds: f64,
     /// Wall time of each pass: direct light (with AO and the inside-geometry probes), then one
     /// per bounce, each with the filling of its pages; empty for a merged sharded bake.

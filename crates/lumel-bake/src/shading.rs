@@ -21,6 +21,7 @@ pub struct Shading<'a> {
 }
 
 impl<'a> Shading<'a> {
+    /// The shading of `scene`'s materials, their textures' mip pyramids built.
     pub fn new(scene: &'a Scene) -> Self {
         Self { scene, textures: scene.textures.iter().map(MipTexture::new).collect() }
     }

@@ -7,8 +7,11 @@ use lumel_scene::Mesh;
 /// A point on a triangle with its shading and geometric normals (both unit, same hemisphere).
 #[derive(Clone, Copy, Debug)]
 pub struct SurfacePoint {
+    /// World position, metres.
     pub position: Vec3,
+    /// Unit shading normal (interpolated).
     pub normal: Vec3,
+    /// Unit normal of the triangle's plane, on the shading normal's side.
     pub geometric_normal: Vec3,
 }
 

@@ -140,7 +140,7 @@ fn figures(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene) -
     )?;
     g.figure("fig20-reflections", "figure 20", "Water under an animated normal map and a glossy car reflecting static cube maps; a chrome ball with a dynamic one", cloister, camera(cloister, "fountain")?, 0.0)?;
 
-    let lights = bake_scene(&commands::load("builtin:cornell-points")?, bake)?.0;
+    let lights = bake_scene(&commands::load("builtin:cornell-points", &bake.load)?, bake)?.0;
     g.figure(
         "fig16-lights",
         "figure 16",
@@ -150,7 +150,7 @@ fn figures(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene) -
         0.0,
     )?;
 
-    let night = bake_scene(&commands::load("builtin:cloister-night")?, bake)?.0;
+    let night = bake_scene(&commands::load("builtin:cloister-night", &bake.load)?, bake)?.0;
     g.figure(
         "fig19-night",
         "figure 19",
@@ -172,7 +172,7 @@ fn compare_figure(g: &mut Gallery) -> Result<()> {
         .with_context(|| format!("{}: cannot write", reference_path.display()))?;
     let reference = commands::read_hdr_image(&reference_path)?;
     let opts = BakeOptions { paper_bake: true, ..g.bake.clone() };
-    let scene = bake_scene(&commands::load("builtin:cornell-points")?, &opts)?.0;
+    let scene = bake_scene(&commands::load("builtin:cornell-points", &opts.load)?, &opts)?.0;
     let (render, supersample) =
         commands::render_linear(&scene, &scene.cameras[0], (reference.width, reference.height), 4)?;
     let exposure = lumel_render::exposure::image_exposure(&reference);

@@ -1,14 +1,10 @@
 //! `lumel`: bake lightmaps and render pre-computed textures.
 
 mod bench;
-mod bench_billboards;
-mod bench_encodings;
-mod bench_probes;
 mod commands;
 mod gallery;
 mod progress;
 mod report;
-mod report_images;
 mod resume;
 mod shard;
 
@@ -149,6 +145,10 @@ pub struct BakeOptions {
     #[arg(long, short)]
     #[serde(skip)]
     pub quiet: bool,
+    /// What the scene's files may reach: the global `--allow-dir` and `--max-memory`.
+    #[arg(skip)]
+    #[serde(skip)]
+    pub load: lumel_io::LoadOptions,
 }
 
 /// Where the lightmap UV comes from.
@@ -363,29 +363,51 @@ pub struct CompareArgs {
     pub bake: BakeOptions,
 }
 
+impl Command {
+    /// The bake options of a command that takes them.
+    fn bake_options(&mut self) -> Option<&mut BakeOptions> {
+        match self {
+            Command::Bake(a) => Some(&mut a.bake),
+            Command::Render(a) => Some(&mut a.bake),
+            Command::View(a) => Some(&mut a.bake),
+            Command::Demo(a) => Some(&mut a.bake),
+            Command::Info(a) => Some(&mut a.bake),
+            Command::Compare(a) => Some(&mut a.bake),
+            Command::Merge(_) | Command::Bench { .. } => None,
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let matches = Cli::command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
-    if let Err(e) = commands::set_load_options(&cli.allow_dir, &cli.max_memory) {
-        eprintln!("error: {e:#}");
-        return ExitCode::FAILURE;
-    }
+    let load = match commands::load_options(&cli.allow_dir, &cli.max_memory) {
+        Ok(load) => load,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            return ExitCode::FAILURE;
+        }
+    };
     // A lumel.toml scene's [bake] settings stand in for the flags the command line left out.
     let given = |id: &str| {
         let sub = matches.subcommand().map(|(_, m)| m);
         sub.and_then(|m| m.value_source(id)).is_some_and(|s| s == ValueSource::CommandLine)
     };
-    let result = match cli.command {
+    let mut command = cli.command;
+    if let Some(opts) = command.bake_options() {
+        opts.load = load.clone();
+    }
+    let result = match command {
         Command::Bake(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::bake(a)),
         Command::Render(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::render(a)),
         Command::View(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::view(a)),
         Command::Demo(a) => commands::demo(a),
-        Command::Merge(a) => shard::merge(a),
+        Command::Merge(a) => shard::merge(a, &load),
         Command::Info(mut a) => a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::info(a)),
         Command::Compare(mut a) => {
             a.bake.apply_manifest(&a.scene, &given).and_then(|()| commands::compare(a))
         }
-        Command::Bench { which } => bench::run(which),
+        Command::Bench { which } => bench::run(which, &load),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -215,7 +215,7 @@ pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, 
 }
 
 /// `lumel merge PARTS… -o OUT`.
-pub fn merge(a: MergeArgs) -> Result<()> {
+pub fn merge(a: MergeArgs, load: &lumel_io::LoadOptions) -> Result<()> {
     let start = Instant::now();
     check_output(&a.output)?;
     let mut parts = Vec::with_capacity(a.parts.len());
@@ -255,7 +255,7 @@ pub fn merge(a: MergeArgs) -> Result<()> {
     if settings_json(&opts)? != h.bake.settings {
         bail!("{}: settings this lumel does not read back the same", first_path.display());
     }
-    (opts.threads, opts.quiet) = (a.threads, a.quiet);
+    (opts.threads, opts.quiet, opts.load) = (a.threads, a.quiet, load.clone());
     let settings = opts.bake_settings().with_context(|| format!("{}: settings", first_path.display()))?;
     let scene_spec = a.scene.as_deref().unwrap_or(&h.bake.scene);
     let scene = prepared(scene_spec, &opts)

@@ -54,6 +54,7 @@ pub struct DenoiseSettings {
     /// Radius of the first pass in texels of the texel's page (world radius = radius × the
     /// page's texel size); each further pass doubles it.
     pub radius: f32,
+    /// Passes of the filter, each at twice the radius of the one before.
     pub passes: u32,
     /// Value term: larger lets neighbours whose values differ by more than the noise count.
     pub strength: f32,
@@ -91,11 +92,13 @@ impl Default for DenoiseSettings {
 pub struct DenoiseReport {
     /// Texels filtered (with a guide, on a page with a texel size).
     pub texels: u64,
+    /// Passes run.
     pub passes: u32,
     /// Mean number of neighbours with weight, per texel and pass (the texel itself excluded).
     pub mean_neighbours: f64,
     /// Share of the neighbours' weight that came from another page.
     pub cross_page_share: f64,
+    /// Wall time, seconds.
     pub seconds: f64,
 }
 

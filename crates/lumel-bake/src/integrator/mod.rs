@@ -32,6 +32,7 @@ pub struct AoSettings {
     pub distance: f32,
     /// 1 is the physical value; 0 turns occlusion off; in between blends towards open.
     pub strength: f32,
+    /// Rays per texel.
     pub samples: u32,
 }
 
@@ -45,7 +46,9 @@ impl Default for AoSettings {
 /// the texel's mean is over `target` of the mean, up to `max`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Samples {
+    /// Samples of each round (at least 1).
     pub min: u32,
+    /// Most samples a texel takes.
     pub max: u32,
     /// Relative standard error to reach (0 stops after the first round).
     pub target: f32,
@@ -54,9 +57,11 @@ pub struct Samples {
 /// What one pass produced for one texel.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct TexelResult {
+    /// Irradiance E in lux, linear RGB.
     pub irradiance: Vec3,
     /// Variance of the irradiance estimate (luminance).
     pub variance: f32,
+    /// Ambient occlusion: the unoccluded share of the cosine-weighted hemisphere, in [0, 1].
     pub ao: f32,
     /// Variance of the AO estimate.
     pub ao_variance: f32,
@@ -67,7 +72,9 @@ pub struct TexelResult {
     pub direction: Vec4,
     /// The texel centre's shading normal (a direction for texels no light reaches).
     pub normal: Vec3,
+    /// Rays cast for the texel in this pass.
     pub rays: u32,
+    /// Samples taken (points for direct light, rays for a bounce).
     pub samples: u32,
 }
 

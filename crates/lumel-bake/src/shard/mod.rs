@@ -35,17 +35,26 @@ pub use state::{read_state, write_state, State, StateHeader};
 pub const FORMAT: u32 = 1;
 
 #[derive(Debug, thiserror::Error)]
+/// Why a sharded or checkpointed bake failed.
 pub enum ShardError {
+    /// A part or state file that cannot be read or written, or does not belong.
     #[error("{path}: {message}")]
-    File { path: String, message: String },
+    File {
+        /// The file.
+        path: String,
+        /// What is wrong with it.
+        message: String,
+    },
     /// A problem with the set of parts as a whole (a missing shard).
     #[error("{0}")]
     Set(String),
+    /// The bake itself failed.
     #[error(transparent)]
     Bake(#[from] BakeError),
 }
 
 impl ShardError {
+    /// A [`ShardError::File`] about `path`.
     pub fn file(path: &Path, message: impl Into<String>) -> Self {
         Self::File { path: path.display().to_string(), message: message.into() }
     }
@@ -68,7 +77,9 @@ pub struct Job<'a> {
 /// Shard `index` of `count` (0-based).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct ShardId {
+    /// This shard, below `count`.
     pub index: u32,
+    /// Shards of the pass.
     pub count: u32,
 }
 
@@ -94,6 +105,7 @@ pub struct BakeId {
 }
 
 impl BakeId {
+    /// The bake of `scene` (as named, with content hash `scene_hash`) with `settings` (as the caller records them) and `bounces + 1` passes.
     pub fn new(scene: &str, scene_hash: String, settings: serde_json::Value, bounces: u32) -> Self {
         let lumel = env!("CARGO_PKG_VERSION").to_string();
         Self { lumel, scene: scene.to_string(), scene_hash, settings, passes: bounces + 1 }
@@ -157,11 +169,13 @@ fn settings_difference(ours: &serde_json::Value, theirs: &serde_json::Value) -> 
 /// work and a mix of every page. Every process computes the same plan from the same atlas.
 #[derive(Clone, Debug)]
 pub struct Plan {
+    /// Every tile of the bake, in page order.
     pub tiles: Vec<Tile>,
     /// Estimated cost of each tile.
     pub cost: Vec<u64>,
     /// The shard of each tile.
     pub shard_of: Vec<u32>,
+    /// Shards dealt to.
     pub count: u32,
 }
 
@@ -179,6 +193,7 @@ pub fn tile_cost(atlas: &Atlas, tile: &Tile) -> u64 {
 }
 
 impl Plan {
+    /// Deals the tiles of `atlas` (of `tile_size` texels) to `count` shards.
     pub fn new(atlas: &Atlas, tile_size: u32, count: u32) -> Self {
         let count = count.max(1);
         let tiles = tiles(&atlas.pages, tile_size);
@@ -201,10 +216,12 @@ impl Plan {
         (0..self.tiles.len()).filter(|&i| self.shard_of[i] == shard).collect()
     }
 
+    /// Estimated cost of `shard`'s tiles.
     pub fn cost_of(&self, shard: u32) -> u64 {
         self.tiles_of(shard).iter().map(|&i| self.cost[i]).sum()
     }
 
+    /// Estimated cost of every tile.
     pub fn total_cost(&self) -> u64 {
         self.cost.iter().sum()
     }

@@ -27,40 +27,57 @@ pub struct Previous {
 /// The readable head of a part file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct PartHeader {
+    /// Layout version ([`super::FORMAT`]).
     pub format: u32,
     #[serde(flatten)]
+    /// The bake the part belongs to.
     pub bake: BakeId,
     /// 0 direct light, k ≥ 1 bounce k.
     pub pass: u32,
+    /// This shard's index.
     pub shard: u32,
+    /// Shards of the pass.
     pub shards: u32,
+    /// The state the pass was baked over (passes ≥ 1).
     pub previous: Option<Previous>,
     /// Tiles in this part, of all the bake's.
     pub tiles: usize,
+    /// Tiles of the bake.
     pub total_tiles: usize,
     /// Estimated cost of this part's tiles, of all ([`super::tile_cost`]).
     pub cost: u64,
+    /// Estimated cost of every tile.
     pub total_cost: u64,
 }
 
 /// Figures of one shard's run, printed by `lumel bake --shard … --json`.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct ShardReport {
+    /// This shard's index.
     pub shard: u32,
+    /// Shards of the pass.
     pub shards: u32,
+    /// The pass baked.
     pub pass: u32,
+    /// Passes of the bake.
     pub passes: u32,
+    /// Tiles this shard baked.
     pub tiles: usize,
+    /// Tiles of the bake.
     pub total_tiles: usize,
     /// Texels a triangle owns in this shard's tiles (its estimated cost).
     pub texels: u64,
     /// This shard's share of the estimated cost.
     pub cost_share: f64,
+    /// Rays cast.
     pub rays: u64,
+    /// Worker threads.
     pub threads: usize,
+    /// Wall time of the BVH build, seconds.
     pub bvh_seconds: f64,
     /// The integrator over this shard's tiles.
     pub bake_seconds: f64,
+    /// Wall time of writing the part, seconds.
     pub write_seconds: f64,
 }
 

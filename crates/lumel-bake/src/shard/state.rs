@@ -15,13 +15,16 @@ use std::path::Path;
 /// The readable head of a state file.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct StateHeader {
+    /// Layout version ([`super::FORMAT`]).
     pub format: u32,
     #[serde(flatten)]
+    /// The bake the state belongs to.
     pub bake: BakeId,
     /// Passes merged so far: the pages are pass `done − 1`'s, the next pass is `done`.
     pub done: u32,
     /// Rays and samples of the passes so far.
     pub rays: u64,
+    /// Samples of the passes so far.
     pub samples: u64,
     /// Width and height of each page.
     pub pages: Vec<[u32; 2]>,
@@ -29,6 +32,7 @@ pub struct StateHeader {
 
 /// A state file as read.
 pub struct State {
+    /// What the file says of itself.
     pub header: StateHeader,
     /// The file's id (what parts baked over it record).
     pub id: String,

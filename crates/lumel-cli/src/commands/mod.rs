@@ -22,7 +22,7 @@ impl BakeOptions {
         if !scene.to_ascii_lowercase().ends_with(".toml") {
             return Ok(());
         }
-        let b = lumel_io::manifest::read_manifest_with(scene.as_ref(), &load_options())?.bake;
+        let b = lumel_io::manifest::read_manifest_with(scene.as_ref(), &self.load)?.bake;
         let unset = |id: &str| !given(id);
         if let Some(v) = b.texel_size.filter(|_| unset("texel_size")) {
             self.texel_size = Some(v);
@@ -128,7 +128,7 @@ impl BakeOptions {
 
     /// What the bake may use: `--threads`, and `--max-memory` for the whole process.
     pub fn resources(&self) -> Resources {
-        Resources { threads: self.threads, max_memory: Some(load_options().max_memory), held_bytes: 0 }
+        Resources { threads: self.threads, max_memory: Some(self.load.max_memory), held_bytes: 0 }
     }
 
     /// The [`Baker`] these options describe, reporting progress to `progress`.
@@ -138,30 +138,23 @@ impl BakeOptions {
     }
 }
 
-/// What scene files may reach (`--allow-dir`, `--max-memory`), set once from the command line.
-static LOAD_OPTIONS: std::sync::OnceLock<LoadOptions> = std::sync::OnceLock::new();
-
-pub fn set_load_options(allow_dirs: &[PathBuf], max_memory: &str) -> Result<()> {
+/// What scene files may reach, from `--allow-dir` and `--max-memory`.
+pub fn load_options(allow_dirs: &[PathBuf], max_memory: &str) -> Result<LoadOptions> {
     let max_memory = lumel_io::parse_size(max_memory).map_err(|e| anyhow::anyhow!("--max-memory {e}"))?;
     if let Some(d) = allow_dirs.iter().find(|d| !d.is_dir()) {
         bail!("--allow-dir {}: no such folder", d.display());
     }
-    let opts = LoadOptions { allow_dirs: allow_dirs.to_vec(), max_memory };
-    LOAD_OPTIONS.set(opts).map_err(|_| anyhow::anyhow!("load options set twice"))
-}
-
-pub fn load_options() -> LoadOptions {
-    LOAD_OPTIONS.get().cloned().unwrap_or_default()
+    Ok(LoadOptions { allow_dirs: allow_dirs.to_vec(), max_memory })
 }
 
 /// Loads a scene file or built-in scene.
-pub fn load(spec: &str) -> Result<Scene> {
-    Ok(lumel_io::load_with(spec, &load_options())?)
+pub fn load(spec: &str, load: &LoadOptions) -> Result<Scene> {
+    Ok(lumel_io::load_with(spec, load)?)
 }
 
 /// Loads a scene as a bake lights it: a manifest as its `--preset` (default: its first).
 pub fn load_lit(spec: &str, opts: &BakeOptions) -> Result<Scene> {
-    Ok(lumel_io::load_preset(spec, &load_options(), opts.preset.as_deref())?)
+    Ok(lumel_io::load_preset(spec, &opts.load, opts.preset.as_deref())?)
 }
 
 /// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.
@@ -221,11 +214,11 @@ fn is_baked(scene: &Scene) -> bool {
 }
 
 /// The names of a manifest's lighting presets (none for other scenes).
-pub fn preset_names(spec: &str) -> Result<Vec<String>> {
+pub fn preset_names(spec: &str, load: &LoadOptions) -> Result<Vec<String>> {
     if !spec.to_ascii_lowercase().ends_with(".toml") {
         return Ok(Vec::new());
     }
-    let m = lumel_io::manifest::read_manifest_with(spec.as_ref(), &load_options())?;
+    let m = lumel_io::manifest::read_manifest_with(spec.as_ref(), load)?;
     Ok(m.presets.into_iter().map(|p| p.name).collect())
 }
 
@@ -233,7 +226,7 @@ pub fn preset_names(spec: &str) -> Result<Vec<String>> {
 /// it), else baked now.
 pub(crate) fn baked(spec: &str, opts: &BakeOptions) -> Result<Scene> {
     let scene = load_lit(spec, opts)?;
-    if is_baked(&scene) && preset_names(spec)?.is_empty() {
+    if is_baked(&scene) && preset_names(spec, &opts.load)?.is_empty() {
         return Ok(scene);
     }
     Ok(bake_scene(&scene, opts)?.0)
@@ -343,7 +336,7 @@ pub fn summary(r: &BakeReport) -> String {
 pub fn demo(a: DemoArgs) -> Result<()> {
     let size = parse_size(&a.size)?;
     std::fs::create_dir_all(&a.out).with_context(|| format!("{}: cannot create folder", a.out.display()))?;
-    let scene = load("builtin:cloister")?;
+    let scene = load("builtin:cloister", &a.bake.load)?;
     let (baked, report) = bake_scene(&scene, &a.bake)?;
     gltf_export::write_glb(&baked, &a.out.join("demo.glb"))?;
     dump_atlas(&baked, &a.out)?;
@@ -405,7 +398,7 @@ pub fn info(a: InfoArgs) -> Result<()> {
         map.insert("uv2_check".into(), r.summary().into());
         map.insert("uv2_problems".into(), r.lines().into());
     }
-    let presets = preset_names(&a.scene)?;
+    let presets = preset_names(&a.scene, &a.bake.load)?;
     if let (false, Some(map)) = (presets.is_empty(), info.as_object_mut()) {
         map.insert("presets".into(), presets.into());
     }

@@ -121,7 +121,7 @@ pub fn render(a: RenderArgs) -> Result<()> {
     let output = RenderOutput::of(&a.output)?;
     let size = parse_size(&a.size)?;
     check_ao_strength(a.ao_strength)?;
-    let scene = if a.unlit { load(&a.scene)? } else { baked(&a.scene, &a.bake)? };
+    let scene = if a.unlit { load(&a.scene, &a.bake.load)? } else { baked(&a.scene, &a.bake)? };
     let camera = pick_camera(&scene, &a.camera)?;
     if !a.time.is_finite() {
         bail!("--time {}: not a number of seconds", a.time);
@@ -169,7 +169,7 @@ pub fn view(a: ViewArgs) -> Result<()> {
 
 /// The viewer's presets: each bakes with the view's own flags, lit as that preset.
 fn view_presets(a: &ViewArgs) -> Result<Option<lumel_viewer::Presets>> {
-    let names = preset_names(&a.scene)?;
+    let names = preset_names(&a.scene, &a.bake.load)?;
     if names.is_empty() {
         return Ok(None);
     }

@@ -107,11 +107,11 @@ fn median_ms(base: &Scene, b: &ProbeBench, setup: Setup) -> Result<f64> {
     Ok(ms[ms.len() / 2])
 }
 
-pub fn run(b: &ProbeBench) -> Result<()> {
+pub fn run(b: &ProbeBench, load: &lumel_io::LoadOptions) -> Result<()> {
     if b.frames == 0 || b.width == 0 || b.height == 0 {
         bail!("--frames, --width and --height must be at least 1");
     }
-    let base = commands::load(&b.scene)?;
+    let base = commands::load(&b.scene, load)?;
     println!(
         "{} ({}), {}×{}, median of {} frames after 5 warm-up",
         b.scene, b.object, b.width, b.height, b.frames

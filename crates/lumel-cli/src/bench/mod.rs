@@ -1,6 +1,10 @@
 //! `lumel bench`: ray-query throughput on the shared workload, bake throughput, and chart
 //! layout (utilisation and wall time, with exports for the xatlas comparison), probe frame cost.
 
+mod billboards;
+mod encodings;
+mod probes;
+
 use crate::commands;
 use anyhow::{bail, Context, Result};
 use clap::Subcommand;
@@ -9,6 +13,7 @@ use lumel_atlas::layout::Ownership;
 use lumel_atlas::{Atlas, AtlasSettings, ChartSettings};
 use lumel_bake::bench as rays;
 use lumel_io::fs::atomic;
+use lumel_io::LoadOptions;
 use lumel_scene::{Material, Mesh, Scene};
 use std::collections::HashMap;
 use std::io::Write;
@@ -116,23 +121,17 @@ pub enum BenchCommand {
     },
 }
 
-pub fn run(which: BenchCommand) -> Result<()> {
+pub fn run(which: BenchCommand, load: &LoadOptions) -> Result<()> {
     match which {
         BenchCommand::Encodings { scene, json, view_size, no_views, bake } => {
             let view = if no_views { None } else { Some(commands::parse_size(&view_size)?) };
-            crate::bench_encodings::run(&scene, &bake, view, json)
+            encodings::run(&scene, &crate::BakeOptions { load: load.clone(), ..bake }, view, json)
         }
         BenchCommand::Billboards { scene, counts, frames, width, height } => {
-            crate::bench_billboards::run(&scene, &counts, frames, (width, height))
+            billboards::run(&scene, load, &counts, frames, (width, height))
         }
         BenchCommand::Probes { scene, object, frames, width, height } => {
-            crate::bench_probes::run(&crate::bench_probes::ProbeBench {
-                scene,
-                object,
-                frames,
-                width,
-                height,
-            })
+            probes::run(&probes::ProbeBench { scene, object, frames, width, height }, load)
         }
         BenchCommand::Rays { mesh, rays: ray_file, threads } => {
             let t0 = Instant::now();
@@ -177,13 +176,14 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 paper_bake: false,
                 preset: None,
                 quiet: true,
+                load: load.clone(),
             };
             println!(
                 "{:<20} {:>10} {:>12} {:>12} {:>9} {:>12}",
                 "scene", "triangles", "texels", "rays", "wall_s", "texels/s"
             );
             for spec in scenes {
-                let scene = commands::load(&spec)?;
+                let scene = commands::load(&spec, load)?;
                 let (_, r) = commands::bake_scene(&scene, &opts)?;
                 println!(
                     "{:<20} {:>10} {:>12} {:>12} {:>9.3} {:>12.0}",
@@ -246,7 +246,7 @@ pub fn run(which: BenchCommand) -> Result<()> {
                 );
             }
             for spec in inputs {
-                let r = bench_atlas(&spec, texel_size, padding, max_page_size, runs, keep_materials)?;
+                let r = bench_atlas(&spec, load, texel_size, padding, max_page_size, runs, keep_materials)?;
                 let name = input_name(&spec);
                 if let Some(dir) = &export_obj {
                     let path = dir.join(format!("{name}.obj"));
@@ -316,13 +316,14 @@ struct AtlasRun {
 /// Loads `spec` (not timed), then lays it out `runs` times (the layout runs on one thread).
 fn bench_atlas(
     spec: &str,
+    load: &LoadOptions,
     texel_size: Option<f32>,
     padding: u32,
     max_page_size: u32,
     runs: usize,
     keep_materials: bool,
 ) -> Result<AtlasRun> {
-    let loaded = commands::load(spec)?;
+    let loaded = commands::load(spec, load)?;
     let scene = if keep_materials { loaded } else { one_object(&loaded) };
     let defaults = ChartSettings::default();
     // The automatic texel size of `charts::layout`, computed here to report it.

@@ -3,9 +3,11 @@
 //! beside it. Everything is written into a staging folder first and moved into place at the
 //! end, so a failed bake leaves no report behind.
 
-use crate::report_images::{self, Density};
+mod images;
+
 use crate::BakeArgs;
 use anyhow::{bail, Context, Result};
+use images::Density;
 use lumel_bake::Baked;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -151,12 +153,12 @@ pub fn write_images(s: &Staging, b: &Baked) -> Result<()> {
         let preview = lumel_io::codec::hdr::tonemap_rgb8(lm).context("a page without texels")?;
         s.write(
             &page_image(i),
-            &report_images::png(preview.width(), preview.height(), |x, y| preview.get_pixel(x, y).0)?,
+            &images::png(preview.width(), preview.height(), |x, y| preview.get_pixel(x, y).0)?,
         )?;
-        s.write(&outlines_image(i), &report_images::outlines_png(&b.scene, i, &preview)?)?;
-        s.write(&charts_image(i), &report_images::charts_png(page)?)?;
+        s.write(&outlines_image(i), &images::outlines_png(&b.scene, i, &preview)?)?;
+        s.write(&charts_image(i), &images::charts_png(page)?)?;
         let density = Density::of(&b.atlas, i);
-        s.write(&density_image(i), &report_images::density_png(page, &density)?)?;
+        s.write(&density_image(i), &images::density_png(page, &density)?)?;
     }
     Ok(())
 }
@@ -206,7 +208,7 @@ pub fn finish(s: Staging, a: &BakeArgs, b: &Baked, t: &Timings) -> Result<()> {
                 "width": p.width, "height": p.height, "batch": p.batch,
                 "image": page_image(i), "outlines_image": outlines_image(i),
                 "charts_image": charts_image(i), "density_image": density_image(i),
-                "charts": report_images::chart_count(p),
+                "charts": images::chart_count(p),
                 "density": d.stats().map(|(min, median, max)| json!({
                     "against": d.against(), "min": min, "median": median, "max": max })),
             })
@@ -312,7 +314,7 @@ fn html(
             "<h3>Page {i}: {}×{} texels, {}</h3><p>Batch {}: <code>{}</code></p>",
             p.width,
             p.height,
-            match report_images::chart_count(p) {
+            match images::chart_count(p) {
                 1 => "1 chart".to_string(),
                 n => format!("{n} charts"),
             },
@@ -345,7 +347,7 @@ fn html(
 
 /// The density colour map's legend: a CSS gradient of its stops with the ratios under it.
 fn legend() -> String {
-    let stops: Vec<String> = report_images::DENSITY_STOPS
+    let stops: Vec<String> = images::DENSITY_STOPS
         .iter()
         .map(|(t, [r, g, b])| format!("rgb({r},{g},{b}) {:.0}%", 50.0 * (t + 1.0)))
         .collect();

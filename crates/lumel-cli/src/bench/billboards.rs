@@ -45,11 +45,17 @@ fn with_puffs(base: &Scene, n: usize) -> Scene {
     s
 }
 
-pub fn run(scene: &str, counts: &[usize], frames: usize, (width, height): (u32, u32)) -> Result<()> {
+pub fn run(
+    scene: &str,
+    load: &lumel_io::LoadOptions,
+    counts: &[usize],
+    frames: usize,
+    (width, height): (u32, u32),
+) -> Result<()> {
     if frames == 0 || width == 0 || height == 0 {
         bail!("--frames, --width and --height must be at least 1");
     }
-    let base = commands::load(scene)?;
+    let base = commands::load(scene, load)?;
     let camera = base.cameras.first().cloned().context("the scene has no camera")?;
     println!("{scene}, {width}×{height}, median of {frames} frames after 5 warm-up");
     println!("| billboards | median frame ms | ratio | draw calls |");
