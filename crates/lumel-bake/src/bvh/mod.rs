@@ -27,8 +27,11 @@ use layout::{Node8, Tri4};
 /// A ray with a parametric extent `(0, tmax)`; `dir` need not be unit length.
 #[derive(Clone, Copy, Debug)]
 pub struct Ray {
+    /// Where the ray starts, world space.
     pub origin: Vec3,
+    /// Its direction.
     pub dir: Vec3,
+    /// Farthest hit accepted, in units of `dir`.
     pub tmax: f32,
 }
 

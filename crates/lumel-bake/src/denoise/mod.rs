@@ -49,6 +49,7 @@ pub struct Guide {
     pub variance: f32,
 }
 
+/// The parameters of the joint bilateral filter (see the module doc).
 #[derive(Clone, Debug)]
 pub struct DenoiseSettings {
     /// Radius of the first pass in texels of the texel's page (world radius = radius × the
