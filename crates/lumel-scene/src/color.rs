@@ -38,6 +38,7 @@ mod tests {
             assert!((linear_to_srgb(srgb_to_linear(c)) - c).abs() < 1e-5, "{c}");
         }
         assert!((luminance([1.0, 1.0, 1.0]) - 1.0).abs() < 1e-6);
-        assert_eq!(linear_to_srgb(2.0), 1.0);
+        // Clamped: 1.055 − 0.055 is 1 within an f32 step.
+        assert!((linear_to_srgb(2.0) - 1.0).abs() < 1e-6);
     }
 }
