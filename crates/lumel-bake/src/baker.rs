@@ -14,15 +14,17 @@ use std::time::Instant;
 /// ```
 /// use lumel_bake::{BakeSettings, Baker};
 ///
-/// let scene = lumel_builtin::load("cornell").unwrap();
-/// // The paper's bake: direct light at each texel's centre, on a coarse grid of texels.
+/// // The paper's scene and bake: the Cornell box under 4×4 point lights, direct light only,
+/// // on texels 5 cm wide.
+/// let scene = lumel_builtin::load("cornell-points").unwrap();
 /// let atlas = lumel_atlas::AtlasSettings::Charts(lumel_atlas::ChartSettings {
 ///     texel_size: Some(0.05),
 ///     ..Default::default()
 /// });
 /// let baked = Baker::new(BakeSettings::direct_only()).with_atlas(atlas).bake(&scene).unwrap();
 /// assert_eq!(baked.report.pages, baked.scene.lightmaps.len());
-/// assert!(baked.scene.lightmaps[0].texels.iter().any(|t| t[0] > 0.0));
+/// let lit = baked.scene.lightmaps.iter().flat_map(|page| &page.texels).filter(|t| t[0] > 0.0);
+/// assert!(lit.count() > 100);
 /// ```
 pub struct Baker<'p> {
     settings: BakeSettings,
