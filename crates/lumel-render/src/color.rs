@@ -2,7 +2,7 @@
 //!
 //! Pipeline: HDR target holds scene radiance L (cd/m², linear Rec.709) → × exposure →
 //! Khronos PBR Neutral tone map → sRGB encoding (by the Rgba8UnormSrgb target, or in the
-//! shader for non-sRGB swapchains). `tonemap.wgsl` mirrors [`pbr_neutral`] line by line.
+//! shader for non-sRGB swapchains). `passes/tonemap/shader.wgsl` mirrors [`pbr_neutral`] line by line.
 
 use std::f32::consts::PI;
 

@@ -1,16 +1,16 @@
 //! The scene on the GPU: one vertex + index buffer per batch (mesh), one uniform and bind
 //! group per material holding its base texture, its G.L lightmap page and its layer
 //! textures, and the pipelines its materials' shaders need; the scene's reflection probes,
-//! captured once here (see [`crate::probe`]).
+//! captured once here (see [`crate::passes::probe`]).
 
 use crate::error::{RenderError, Result};
-pub use crate::material_pipelines::MaterialKey;
-use crate::material_pipelines::MaterialPipelines;
-use crate::material_shader::{
+use crate::passes::lightmap::material_shader::{
     self, LayerUniform, LightmapFetch, ProbeUniform, TextureSlot, FIRST_LAYER_BINDING, PROBE_BINDING,
 };
-use crate::probe::{GpuProbe, ReflectionProbe};
-use crate::probe_filter::ProbeKit;
+pub use crate::passes::lightmap::pipelines::MaterialKey;
+use crate::passes::lightmap::pipelines::MaterialPipelines;
+use crate::passes::probe::filter::ProbeKit;
+use crate::passes::probe::{GpuProbe, ReflectionProbe};
 use crate::texture::{self, Samplers};
 use crate::Gpu;
 use glam::{Vec3, Vec4};
@@ -46,7 +46,7 @@ impl Vertex {
     }
 }
 
-/// Mirrors `struct Material` in `lightmap.wgsl`.
+/// Mirrors `struct Material` in `passes/lightmap/shader.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct MaterialUniform {
@@ -133,8 +133,8 @@ pub struct GpuScene {
     pub probe_kit: Option<ProbeKit>,
     /// What probes see where nothing is drawn: the sky's mean radiance (cd/m²).
     pub sky_radiance: Vec3,
-    pub billboards: Vec<crate::billboard::GpuBillboardSet>,
-    pub billboard_kit: Option<crate::billboard::BillboardKit>,
+    pub billboards: Vec<crate::passes::billboard::sets::GpuBillboardSet>,
+    pub billboard_kit: Option<crate::passes::billboard::sets::BillboardKit>,
 }
 
 impl GpuScene {
@@ -156,13 +156,13 @@ impl GpuScene {
             .iter()
             .enumerate()
             .map(|(i, lm)| {
-                let t = crate::lightmap_upload::upload_page(gpu, &format!("lightmap page {i}"), lm)?;
+                let t = crate::passes::lightmap::pages::upload_page(gpu, &format!("lightmap page {i}"), lm)?;
                 Ok(PageViews {
                     view: t.texture.create_view(&Default::default()),
                     ao: t.ao.map(|a| a.create_view(&Default::default())),
                     fetch: t.fetch,
                     uv_scale: t.uv_scale,
-                    scale: crate::lightmap_upload::page_scale(lm, t.fetch),
+                    scale: crate::passes::lightmap::pages::page_scale(lm, t.fetch),
                 })
             })
             .collect::<Result<_>>()?;
@@ -355,8 +355,8 @@ impl GpuScene {
                 batches.push(b);
             }
         }
-        let billboard_kit =
-            (!scene.billboards.is_empty()).then(|| crate::billboard::BillboardKit::new(dev, view_layout));
+        let billboard_kit = (!scene.billboards.is_empty())
+            .then(|| crate::passes::billboard::sets::BillboardKit::new(dev, view_layout));
         let billboards = match &billboard_kit {
             Some(kit) => {
                 scene.billboards.iter().map(|s| kit.upload(dev, s, &base_views)).collect::<Result<_>>()?
@@ -412,7 +412,7 @@ impl GpuScene {
         for pi in 0..self.probes.len() {
             let p = &self.probes[pi];
             p.changed.store(true, std::sync::atomic::Ordering::Relaxed);
-            if p.probe.exclude == Some(b) && p.probe.mode != crate::probe::ProbeMode::Static {
+            if p.probe.exclude == Some(b) && p.probe.mode != crate::passes::probe::ProbeMode::Static {
                 self.move_probe(gpu, pi, p.probe.position + shift);
             }
         }

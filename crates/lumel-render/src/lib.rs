@@ -9,8 +9,6 @@
 //! L = ρ·E/π (+ emissive). The HDR target holds L; the tone map pass applies exposure,
 //! Khronos PBR Neutral ([`color::pbr_neutral`]) and sRGB encoding.
 
-pub mod billboard;
-pub mod billboard_pass;
 pub mod color;
 pub mod compare;
 pub mod context;
@@ -19,17 +17,11 @@ pub mod exposure;
 pub mod frame;
 pub mod frame_timing;
 pub mod gpu_scene;
-pub mod lightmap_pass;
-pub mod lightmap_upload;
-pub mod material_pipelines;
-pub mod material_shader;
 pub mod offscreen;
-pub mod probe;
-pub mod probe_filter;
+pub mod passes;
 pub mod renderer;
 pub mod stats;
 pub mod texture;
-pub mod tonemap_pass;
 pub mod view;
 
 pub use context::Gpu;

@@ -4,11 +4,11 @@
 use crate::error::{RenderError, Result};
 use crate::frame::{Frame, FrameTargets, OutputTarget};
 use crate::gpu_scene::GpuScene;
-use crate::lightmap_pass::LightmapPass;
-use crate::probe::{CaptureSwitches, ProbeMode, ProbePass};
+use crate::passes::lightmap::LightmapPass;
+use crate::passes::probe::{CaptureSwitches, ProbeMode, ProbePass};
+use crate::passes::tonemap::TonemapPass;
 use crate::stats::{FrameStats, GpuTimer};
 use crate::texture::Samplers;
-use crate::tonemap_pass::TonemapPass;
 use crate::view::{view_layout, GpuView, ViewUniform};
 use crate::Gpu;
 use lumel_scene::{Camera, LightmapFilter, Scene};
@@ -147,7 +147,7 @@ impl Renderer {
             let frame = Frame::new(vec![
                 Box::new(ProbePass),
                 Box::new(LightmapPass::new()),
-                Box::new(crate::billboard_pass::BillboardPass::default()),
+                Box::new(crate::passes::billboard::BillboardPass::default()),
                 Box::new(TonemapPass::new(&gpu)),
             ])?;
             Ok((scene, view, frame))

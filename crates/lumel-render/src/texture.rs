@@ -1,5 +1,5 @@
 //! Texture upload: mipmapped base textures, Rgba16Float lightmap textures (pages go through
-//! `lightmap_upload.rs`), and the samplers for both.
+//! `passes/lightmap/pages.rs`), and the samplers for both.
 
 use crate::color::{linear_to_srgb, srgb_to_linear};
 use crate::error::{RenderError, Result};

@@ -8,7 +8,7 @@ use wgpu::util::DeviceExt;
 /// Most dynamic lights a view shades.
 pub const MAX_DYNAMIC_LIGHTS: usize = 4;
 
-/// Mirrors `struct DynamicLight` in `lightmap.wgsl`.
+/// Mirrors `struct DynamicLight` in `passes/lightmap/shader.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct DynamicLight {

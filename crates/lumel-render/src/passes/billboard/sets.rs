@@ -1,5 +1,5 @@
 //! Billboard sets on the GPU: per set a uniform (grid, timing, orientation, blending), its
-//! sprite sheet and an instance buffer the [`BillboardPass`](crate::billboard_pass) rewrites
+//! sprite sheet and an instance buffer the [`BillboardPass`](crate::passes::billboard) rewrites
 //! in back-to-front order; one pipeline per blend mode, shared.
 
 use crate::error::{RenderError, Result};
@@ -10,7 +10,7 @@ use glam::Vec3;
 use lumel_scene::{BillboardBlend, BillboardInstance, BillboardSet, Orientation, PlayMode};
 use wgpu::util::DeviceExt;
 
-/// Mirrors `struct Set` in `billboard.wgsl`.
+/// Mirrors `struct Set` in `shader.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct SetUniform {
@@ -21,7 +21,7 @@ pub struct SetUniform {
     pub shading: [f32; 4],
 }
 
-/// Mirrors `struct Instance` in `billboard.wgsl` (a vertex buffer stepped per instance).
+/// Mirrors `struct Instance` in `shader.wgsl` (a vertex buffer stepped per instance).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct InstanceData {
@@ -103,7 +103,7 @@ impl BillboardKit {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("billboard"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("billboard.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("billboard"),

@@ -1,4 +1,4 @@
-//! A probe's two cubes and the filter chain between them (`probe_filter.wgsl`):
+//! A probe's two cubes and the filter chain between them (`shader.wgsl`):
 //!
 //! - **radiance**: the capture in mip 0, then a 2×2 box pyramid (read by the filter, for
 //!   filtered importance sampling);
@@ -49,7 +49,7 @@ impl ProbeKit {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("probe filter"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("probe_filter.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("probe filter"),

@@ -5,14 +5,14 @@
 
 const PI: f32 = 3.14159265358979;
 
-// The head of `View` in lightmap.wgsl (flags.x: lightmaps on; flags.w: time).
+// The head of `View` in passes/lightmap/shader.wgsl (flags.x: lightmaps on; flags.w: time).
 struct View {
     view_proj: mat4x4<f32>,
     camera_pos: vec4<f32>,
     flags: vec4<f32>,
 };
 
-// Mirrors SetUniform in billboard.rs.
+// Mirrors SetUniform in sets.rs.
 struct Set {
     tint: vec4<f32>,
     // xyz: cylinder axis; w: 0 spherical, 1 cylindrical.

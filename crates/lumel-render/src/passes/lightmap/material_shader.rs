@@ -10,7 +10,7 @@
 use lumel_scene::{LayerOp, LayerStage, MaskSource, Material, MaterialLayer, TextureRef, MAX_LAYERS};
 use std::fmt::Write;
 
-const TEMPLATE: &str = include_str!("lightmap.wgsl");
+const TEMPLATE: &str = include_str!("shader.wgsl");
 
 /// First binding of the layer textures in bind group 1 (after uniform, base, sampler,
 /// lightmap, lightmap sampler).
@@ -53,7 +53,7 @@ const REFLECTION: &str = "    {
     }
 ";
 
-/// Mirrors `struct Layer` in `lightmap.wgsl`.
+/// Mirrors `struct Layer` in `shader.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct LayerUniform {
@@ -79,7 +79,7 @@ pub enum TextureSlot {
     LightmapAo,
 }
 
-/// How the shader reads the lightmap page (`lightmap_upload.rs`): `lm` is E in rgb (before
+/// How the shader reads the lightmap page (`pages.rs`): `lm` is E in rgb (before
 /// the material's multiplier) and AO in alpha whatever the texture.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum LightmapFetch {

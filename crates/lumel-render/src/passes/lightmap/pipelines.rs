@@ -5,8 +5,8 @@
 
 use crate::frame::{DEPTH_FORMAT, HDR_FORMAT};
 use crate::gpu_scene::{MaterialUniform, Vertex};
-use crate::material_shader::ProbeUniform;
-use crate::material_shader::{FIRST_LAYER_BINDING, PROBE_BINDING};
+use crate::passes::lightmap::material_shader::ProbeUniform;
+use crate::passes::lightmap::material_shader::{FIRST_LAYER_BINDING, PROBE_BINDING};
 use std::collections::HashMap;
 
 /// How a material is drawn besides its shader.
@@ -26,7 +26,7 @@ pub struct MaterialPipelines {
     /// Set before building: also build [`Self::mirrored`].
     pub with_mirrored: bool,
     /// Same index as `pipelines`, front faces clockwise: for views with a mirroring basis
-    /// (cube map faces, see `probe.rs`).
+    /// (cube map faces, see `passes/probe/`).
     pub mirrored: Vec<wgpu::RenderPipeline>,
 }
 

@@ -56,7 +56,7 @@ impl TonemapPass {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         Self {
-            shader: dev.create_shader_module(wgpu::include_wgsl!("tonemap.wgsl")),
+            shader: dev.create_shader_module(wgpu::include_wgsl!("shader.wgsl")),
             layout,
             pipeline_layout,
             uniform,

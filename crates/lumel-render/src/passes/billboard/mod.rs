@@ -3,10 +3,12 @@
 //! alpha-tested foliage gets it too). The scene's depth is read, not attached: the shader
 //! tests against it and fades soft edges.
 
-use crate::billboard::{back_to_front, InstanceData};
+pub mod sets;
+
 use crate::error::Result;
 use crate::frame::{Pass, PassContext, Slot};
 use crate::gpu_scene::GpuScene;
+use crate::passes::billboard::sets::{back_to_front, InstanceData};
 
 #[derive(Default)]
 pub struct BillboardPass {

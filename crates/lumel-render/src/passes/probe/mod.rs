@@ -8,15 +8,17 @@
 //! along (1, −tc, −sc) with sc = 2s − 1, tc = 2t − 1. So on the side faces the image's up is
 //! +Y (wgpu's framebuffer row 0 is the top; OpenGL's "up = −Y" is for its bottom-up rows),
 //! +Y's up is −Z, −Y's is +Z. That basis is mirrored, so faces are drawn with clockwise
-//! front faces ([`MaterialPipelines::mirrored`](crate::material_pipelines::MaterialPipelines)).
+//! front faces ([`MaterialPipelines::mirrored`](crate::passes::lightmap::pipelines::MaterialPipelines)).
 //!
-//! Each capture is filtered into a GGX-prefiltered cube ([`crate::probe_filter`]); a
+//! Each capture is filtered into a GGX-prefiltered cube ([`crate::passes::probe::filter`]); a
 //! reflection reads its mip roughness × last mip.
+
+pub mod filter;
 
 use crate::error::Result;
 use crate::frame::{Pass, PassContext, Slot, DEPTH_FORMAT};
 use crate::gpu_scene::GpuScene;
-use crate::probe_filter::{ProbeCube, ProbeCubes, ProbeKit};
+use crate::passes::probe::filter::{ProbeCube, ProbeCubes, ProbeKit};
 use crate::view::{GpuView, ViewUniform};
 use crate::Gpu;
 use glam::{Mat4, Vec2, Vec3, Vec4};
@@ -281,10 +283,10 @@ impl GpuScene {
             // Billboards, sorted back to front from the probe.
             if let Some(kit) = self.billboard_kit.as_ref().filter(|_| opts.billboards) {
                 let depth = kit.depth_bind(&gpu.device, &p.depth, &p.clip);
-                let order = crate::billboard_pass::sets_back_to_front(self, p.probe.position);
+                let order = crate::passes::billboard::sets_back_to_front(self, p.probe.position);
                 let target = p.cubes.capture_target(face);
                 let load = wgpu::LoadOp::Load;
-                crate::billboard_pass::draw_sets(
+                crate::passes::billboard::draw_sets(
                     self,
                     &order,
                     encoder,

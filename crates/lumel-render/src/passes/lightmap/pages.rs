@@ -3,7 +3,7 @@
 //! RGBM bytes decoded in the shader; the last two keep AO in an R8 texture of its own.
 
 use crate::error::{RenderError, Result};
-use crate::material_shader::LightmapFetch;
+use crate::passes::lightmap::material_shader::LightmapFetch;
 use crate::texture::{check_size, extent, lightmap_texture, sampled_texture};
 use crate::Gpu;
 use lumel_io::codec::bc6h;
