@@ -8,7 +8,7 @@ use std::f32::consts::PI;
 
 pub use lumel_scene::color::{linear_to_srgb, luminance, srgb_to_linear, LUMA};
 
-/// Linear value that [`auto_exposure`](crate::auto_exposure) maps the median texel to.
+/// Linear value that [`auto_exposure`](crate::exposure::auto_exposure) maps the median texel to.
 pub const MIDDLE_GREY: f32 = 0.18;
 
 /// Khronos PBR Neutral tone map (Khronos 3D Commerce, 2024). Chosen because it keeps base

@@ -2,7 +2,7 @@
 //! renders against a reference rendering (e.g. Mitsuba's, `lumel compare`).
 
 use crate::color::luminance;
-use crate::HdrImage;
+use crate::hdr_image::HdrImage;
 use image::RgbaImage;
 
 fn check(a: &RgbaImage, b: &RgbaImage) {

@@ -1,6 +1,7 @@
 //! Automatic exposure from the baked lightmaps, on the CPU (deterministic, no GPU).
 
 use crate::color::{luminance, MIDDLE_GREY};
+use crate::hdr_image::HdrImage;
 use lumel_scene::Scene;
 use std::f32::consts::PI;
 
@@ -48,7 +49,7 @@ fn median_positive(mut v: Vec<f32>) -> Option<f32> {
 /// median luminance (Rec.709) of its pixels with radiance (luminance > 0). For comparisons
 /// against a reference image: both sides exposed by the reference's own key, independent of
 /// how either was lit or baked. No lit pixel → 1.0.
-pub fn image_exposure(image: &crate::HdrImage) -> f32 {
+pub fn image_exposure(image: &HdrImage) -> f32 {
     let lit: Vec<f32> = image.pixels.iter().map(|p| luminance([p[0], p[1], p[2]])).collect();
     median_positive(lit).map_or(1.0, |m| MIDDLE_GREY / m)
 }
@@ -60,9 +61,9 @@ mod tests {
     #[test]
     fn image_exposure_maps_the_median_pixel_to_middle_grey() {
         let rgb = [[0.0; 3], [2.0; 3], [4.0; 3], [1000.0; 3]];
-        let k = image_exposure(&crate::HdrImage::from_rgb(2, 2, &rgb));
+        let k = image_exposure(&HdrImage::from_rgb(2, 2, &rgb));
         assert!((k * 4.0 - MIDDLE_GREY).abs() < 1e-6, "{k}");
-        assert_eq!(image_exposure(&crate::HdrImage::from_rgb(1, 1, &[[0.0; 3]])), 1.0);
+        assert_eq!(image_exposure(&HdrImage::from_rgb(1, 1, &[[0.0; 3]])), 1.0);
     }
     use lumel_scene::{Lightmap, LightmapFilter, LightmapRef, Material};
 

@@ -7,71 +7,24 @@
 //! to the first and last pass. New stages (material layers, probes, billboards, post) are
 //! new `Pass` values inserted by name, without touching the others.
 
+use crate::context::Gpu;
 use crate::error::{RenderError, Result};
 use crate::gpu_scene::GpuScene;
+use crate::options::RenderOptions;
 use crate::stats::{FrameStats, GpuTimer};
+use crate::targets::{FrameTargets, OutputTarget};
 use crate::view::GpuView;
-use crate::{Gpu, RenderOptions};
 use lumel_scene::Camera;
-
-/// Scene-referred HDR colour: radiance in cd/m², alpha = coverage.
-pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// A frame resource.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Slot {
-    /// [`HDR_FORMAT`] colour, cleared to transparent black.
+    /// [`HDR_FORMAT`](crate::targets::HDR_FORMAT) colour, cleared to transparent black.
     Hdr,
-    /// [`DEPTH_FORMAT`] depth, cleared to 1 (far).
+    /// [`DEPTH_FORMAT`](crate::targets::DEPTH_FORMAT) depth, cleared to 1 (far).
     Depth,
     /// The display-referred image (swapchain or offscreen texture).
     Output,
-}
-
-/// The textures behind [`Slot::Hdr`] and [`Slot::Depth`], sized to the frame.
-pub struct FrameTargets {
-    pub width: u32,
-    pub height: u32,
-    pub hdr: wgpu::Texture,
-    pub hdr_view: wgpu::TextureView,
-    pub depth: wgpu::Texture,
-    pub depth_view: wgpu::TextureView,
-}
-
-impl FrameTargets {
-    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        let make = |label, format| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: crate::texture::extent(width, height),
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::TEXTURE_BINDING
-                    | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            })
-        };
-        let hdr = make("hdr", HDR_FORMAT);
-        let depth = make("depth", DEPTH_FORMAT);
-        Self {
-            width,
-            height,
-            hdr_view: hdr.create_view(&Default::default()),
-            depth_view: depth.create_view(&Default::default()),
-            hdr,
-            depth,
-        }
-    }
-}
-
-/// Where [`Slot::Output`] lives this frame.
-pub struct OutputTarget<'a> {
-    pub view: &'a wgpu::TextureView,
-    pub format: wgpu::TextureFormat,
 }
 
 /// Everything a pass may read while recording.

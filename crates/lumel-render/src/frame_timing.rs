@@ -2,8 +2,10 @@
 //! recording to GPU idle (so the GPU work is in the figure, not just the submit).
 
 use crate::error::Result;
-use crate::frame::OutputTarget;
-use crate::{RenderOptions, Renderer};
+use crate::options::RenderOptions;
+use crate::renderer::Renderer;
+use crate::targets::OutputTarget;
+use crate::texture::extent;
 use lumel_scene::Camera;
 use std::time::Instant;
 
@@ -21,7 +23,7 @@ pub fn frame_times(
     let format = wgpu::TextureFormat::Rgba8UnormSrgb;
     let texture = r.gpu().device.create_texture(&wgpu::TextureDescriptor {
         label: Some("frame timing"),
-        size: crate::texture::extent(width, height),
+        size: extent(width, height),
         mip_level_count: 1,
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,

@@ -1,105 +1,27 @@
 //! The renderer: a GPU context, the uploaded scene and the frame's passes. Created once,
 //! renders any number of views; the offscreen API and the viewer both drive it.
 
+use crate::context::Gpu;
 use crate::error::{RenderError, Result};
-use crate::frame::{Frame, FrameTargets, OutputTarget};
+use crate::frame::Frame;
 use crate::gpu_scene::GpuScene;
+use crate::hdr_image::HdrImage;
+use crate::options::RenderOptions;
+use crate::passes::billboard::BillboardPass;
 use crate::passes::lightmap::LightmapPass;
-use crate::passes::probe::{CaptureSwitches, ProbeMode, ProbePass};
+use crate::passes::probe::capture::CaptureSwitches;
+use crate::passes::probe::filter::ProbeCube;
+use crate::passes::probe::gpu_probe::ProbeMode;
+use crate::passes::probe::ProbePass;
 use crate::passes::tonemap::TonemapPass;
+use crate::readback::OffscreenTarget;
 use crate::stats::{FrameStats, GpuTimer};
+use crate::targets::{FrameTargets, OutputTarget};
 use crate::texture::Samplers;
 use crate::view::{view_layout, GpuView, ViewUniform};
-use crate::Gpu;
-use lumel_scene::{Camera, LightmapFilter, Scene};
+use lumel_scene::{Camera, Scene};
+use std::sync::atomic::Ordering;
 use std::time::Instant;
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct RenderOptions {
-    /// Linear multiplier on scene radiance before the tone map.
-    pub exposure: f32,
-    /// `false`: ignore lightmaps, E = π everywhere (unlit preview of base colours).
-    pub lightmap: bool,
-    /// Sample every lightmap page with this filter instead of the page's own.
-    pub force_filter: Option<LightmapFilter>,
-    /// Linear display colour (RGBA, after the tone map) where nothing is drawn.
-    pub clear_color: [f32; 4],
-    /// The baked AO channel as a multiplier of the lightmap, E·(1 − s·(1 − AO)): 0 off (the
-    /// baked irradiance already holds the occlusion), 1 full, for a dirtier look.
-    pub ao_strength: f32,
-    /// Lights shaded per fragment on top of the lightmap (unshadowed; normal-mapped by Dot3):
-    /// the first four point, spot or directional ones.
-    pub dynamic_lights: Vec<lumel_scene::Light>,
-    /// Scene time in seconds: poses the scene's moving meshes ([`lumel_scene::Motion`]) and
-    /// scrolls animated normal maps.
-    pub time: f32,
-    /// `false`: reflective materials show no probe reflection (as with reflectivity 0).
-    pub reflections: bool,
-    /// `false`: the billboard pass draws nothing, and probes capture none.
-    pub billboards: bool,
-    /// `false`: normal maps are read but not applied (the geometric normal everywhere).
-    pub normal_maps: bool,
-    /// What the surfaces show: shaded, or a false-colour view of the atlas.
-    pub surface_view: SurfaceView,
-    /// Material layers switched off, as (material, layer) indices: each renders as if its
-    /// strength were 0, i.e. as the stack without it.
-    pub layers_off: Vec<(usize, usize)>,
-}
-
-/// False-colour views of the lightmap atlas; both keep the lightmap's shading.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum SurfaceView {
-    #[default]
-    Shaded,
-    /// Each lightmap page (G.L batch) a distinct hue as the surface colour.
-    Batches,
-    /// Lightmap texels per metre, blue (sparse) to red (dense), relative to `density_ref`.
-    TexelDensity { density_ref: u32 },
-}
-
-impl SurfaceView {
-    fn code(self) -> (f32, f32) {
-        match self {
-            SurfaceView::Shaded => (0.0, 0.0),
-            SurfaceView::Batches => (1.0, 0.0),
-            SurfaceView::TexelDensity { density_ref } => (2.0, density_ref.max(1) as f32),
-        }
-    }
-}
-
-impl RenderOptions {
-    /// The view uniform's `modes`: reflections on, surface view, its parameter, normal maps on.
-    pub fn view_modes(&self) -> [f32; 4] {
-        let (mode, param) = self.surface_view.code();
-        let on = |b: bool| if b { 1.0 } else { 0.0 };
-        [on(self.reflections), mode, param, on(self.normal_maps)]
-    }
-
-    /// The view uniform's switches (and the time in w).
-    pub fn view_flags(&self) -> [f32; 4] {
-        let time = if self.time.is_finite() { self.time } else { 0.0 };
-        [if self.lightmap { 1.0 } else { 0.0 }, self.ao_strength.clamp(0.0, 1.0), 0.0, time]
-    }
-}
-
-impl Default for RenderOptions {
-    fn default() -> Self {
-        Self {
-            exposure: 1.0,
-            lightmap: true,
-            force_filter: None,
-            clear_color: [0.0, 0.0, 0.0, 1.0],
-            ao_strength: 0.0,
-            dynamic_lights: Vec::new(),
-            time: 0.0,
-            reflections: true,
-            billboards: true,
-            normal_maps: true,
-            surface_view: SurfaceView::Shaded,
-            layers_off: Vec::new(),
-        }
-    }
-}
 
 pub struct Renderer {
     gpu: Gpu,
@@ -110,7 +32,7 @@ pub struct Renderer {
     frame: Frame,
     pub(crate) targets: Option<FrameTargets>,
     timer: Option<GpuTimer>,
-    pub(crate) offscreen: Option<crate::offscreen::OffscreenTarget>,
+    pub(crate) offscreen: Option<OffscreenTarget>,
     /// Moving meshes: (batch, motion, pose at t = 0).
     motions: Vec<(usize, lumel_scene::Motion, lumel_scene::Mesh)>,
     /// The time the moving meshes are posed at.
@@ -119,6 +41,19 @@ pub struct Renderer {
     probes_at_rest: Vec<glam::Vec3>,
     /// The switches static probes were last captured with (at upload: the defaults).
     static_switches: CaptureSwitches,
+}
+
+/// Uploads `scene` and captures its probes once, with the default switches (static probes keep
+/// that capture until a switch they see changes).
+fn upload(
+    gpu: &Gpu,
+    scene: &Scene,
+    view_layout: &wgpu::BindGroupLayout,
+    samplers: &Samplers,
+) -> Result<GpuScene> {
+    let scene = GpuScene::upload(gpu, scene, view_layout, samplers)?;
+    scene.capture_all_probes(gpu);
+    Ok(scene)
 }
 
 /// The scene's moving meshes by batch (batches are the meshes with triangles, in order).
@@ -142,12 +77,12 @@ impl Renderer {
         let samplers = Samplers::new(&gpu.device);
         let motions = moving_batches(scene);
         let (scene, view, frame) = gpu.checked("renderer setup", || -> Result<_> {
-            let scene = GpuScene::upload(&gpu, scene, &view_layout, &samplers)?;
+            let scene = upload(&gpu, scene, &view_layout, &samplers)?;
             let view = GpuView::new(&gpu.device, &view_layout);
             let frame = Frame::new(vec![
                 Box::new(ProbePass),
                 Box::new(LightmapPass::new()),
-                Box::new(crate::passes::billboard::BillboardPass::default()),
+                Box::new(BillboardPass::default()),
                 Box::new(TonemapPass::new(&gpu)),
             ])?;
             Ok((scene, view, frame))
@@ -193,7 +128,7 @@ impl Renderer {
     pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
         let gpu = &self.gpu;
         self.scene =
-            gpu.checked("scene upload", || GpuScene::upload(gpu, scene, &self.view_layout, &self.samplers))??;
+            gpu.checked("scene upload", || upload(gpu, scene, &self.view_layout, &self.samplers))??;
         self.motions = moving_batches(scene);
         self.posed_at = 0.0;
         self.probes_at_rest = self.scene.probes.iter().map(|p| p.probe.position).collect();
@@ -256,6 +191,22 @@ impl Renderer {
             }
         }
         Ok(())
+    }
+
+    /// Reads back face `face` (0..6, +X −X +Y −Y +Z −Z) of probe `probe`'s `cube` at `mip`.
+    pub fn read_probe_face(&self, probe: usize, cube: ProbeCube, face: u32, mip: u32) -> Result<HdrImage> {
+        let scene = self.scene();
+        let p = scene.probes.get(probe).ok_or_else(|| RenderError::Readback("no such probe".into()))?;
+        let kit = scene.probe_kit.as_ref().ok_or_else(|| RenderError::Readback("no probes".into()))?;
+        p.cubes.read_face(self.gpu(), kit, cube, face, mip)
+    }
+
+    /// Tells on-change probes that the scene changed (e.g. a light moved): they re-render
+    /// next frame.
+    pub fn mark_probes_changed(&self) {
+        for p in &self.scene().probes {
+            p.changed.store(true, Ordering::Relaxed);
+        }
     }
 
     /// Renders `camera`'s view into `output` and submits.

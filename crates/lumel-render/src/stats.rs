@@ -1,6 +1,6 @@
 //! Per-frame counters and GPU timing.
 
-use crate::Gpu;
+use crate::context::Gpu;
 
 /// What one frame cost. Counters are kept by the passes as they record.
 #[derive(Clone, Debug, Default, PartialEq)]

@@ -2,9 +2,9 @@
 //! `passes/lightmap/pages.rs`), and the samplers for both.
 
 use crate::color::{linear_to_srgb, srgb_to_linear};
+use crate::context::Gpu;
 use crate::error::{RenderError, Result};
-use crate::Gpu;
-use lumel_scene::{Lightmap, LightmapFilter, Texture};
+use lumel_scene::{LightmapFilter, Texture};
 use wgpu::util::DeviceExt;
 
 /// Format a scene texture is uploaded as: sRGB bytes get hardware decoding.
@@ -128,23 +128,6 @@ pub fn lightmap_texture(
         .collect();
     let format = wgpu::TextureFormat::Rgba16Float;
     sampled_texture(gpu, label, extent(w, h), 1, format, bytemuck::cast_slice(&data))
-}
-
-/// Uploads a page's directional data (xyz dominant direction, w directionality) as
-/// Rgba8Snorm, 4 bytes a texel (half the Rgba16Float irradiance); `None` when it has none.
-pub fn upload_direction(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<Option<wgpu::Texture>> {
-    let Some(dir) = &lm.direction else { return Ok(None) };
-    if dir.len() != lm.texels.len() {
-        return Err(RenderError::InvalidScene(format!(
-            "lightmap {label} holds {} direction texels for {} texels",
-            dir.len(),
-            lm.texels.len()
-        )));
-    }
-    let snorm = |v: f32| (if v.is_finite() { v.clamp(-1.0, 1.0) } else { 0.0 } * 127.0).round() as i8 as u8;
-    let data: Vec<u8> = dir.iter().flat_map(|d| d.map(snorm)).collect();
-    let size = extent(lm.width, lm.height);
-    Ok(Some(sampled_texture(gpu, label, size, 1, wgpu::TextureFormat::Rgba8Snorm, &data)))
 }
 
 /// Samplers shared by all materials.

@@ -3,7 +3,7 @@
 //! planar mirror image, dynamic, time-sliced and on-change updates.
 
 use glam::{Vec2, Vec3, Vec4};
-use lumel_render::passes::probe::cube_direction;
+use lumel_render::passes::probe::faces::cube_direction;
 use lumel_render::passes::probe::filter::ProbeCube::{Radiance, Specular};
 use lumel_render::{HdrImage, RenderOptions, Renderer};
 use lumel_scene::{Camera, Material, Mesh, Probe, Scene};

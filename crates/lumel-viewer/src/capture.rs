@@ -1,7 +1,7 @@
 //! Read-back of the presented swapchain image (before the overlay is drawn on it), for the
 //! viewer's scripted screenshots: what the window shows, not a second offscreen render.
 
-use lumel_render::offscreen::{map_read, padded_bytes_per_row};
+use lumel_render::readback::{map_read, padded_bytes_per_row};
 use lumel_render::Gpu;
 use lumel_render::{RenderError, Result};
 

@@ -3,11 +3,11 @@
 //! in back-to-front order; one pipeline per blend mode, shared.
 
 use crate::error::{RenderError, Result};
-use crate::frame::HDR_FORMAT;
+use crate::targets::HDR_FORMAT;
 use crate::texture::{sampler_entry, texture_2d_entry, texture_entry, uniform_entry};
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
-use lumel_scene::{BillboardBlend, BillboardInstance, BillboardSet, Orientation, PlayMode};
+use lumel_scene::{BillboardBlend, BillboardInstance, BillboardSet, Orientation, PlayMode, Scene};
 use wgpu::util::DeviceExt;
 
 /// Mirrors `struct Set` in `shader.wgsl`.
@@ -258,6 +258,22 @@ impl BillboardKit {
             bind_group,
         })
     }
+}
+
+/// Uploads the billboard sets of `scene`, their sheets read from `sheets` (the scene's
+/// textures), and the kit they share; none without sets.
+pub(crate) fn upload_billboards(
+    dev: &wgpu::Device,
+    scene: &Scene,
+    view_layout: &wgpu::BindGroupLayout,
+    sheets: &[wgpu::TextureView],
+) -> Result<(Option<BillboardKit>, Vec<GpuBillboardSet>)> {
+    if scene.billboards.is_empty() {
+        return Ok((None, Vec::new()));
+    }
+    let kit = BillboardKit::new(dev, view_layout);
+    let sets = scene.billboards.iter().map(|s| kit.upload(dev, s, sheets)).collect::<Result<_>>()?;
+    Ok((Some(kit), sets))
 }
 
 /// Instance indices of `instances` from the farthest from `eye` to the nearest.

@@ -7,34 +7,13 @@
 //!
 //! The formulas are those of [`lumel_scene::evaluate_layers`], the CPU reference.
 
+use crate::passes::lightmap::interface::{
+    LayerUniform, LightmapFetch, FIRST_LAYER_BINDING, MAX_LAYER_TEXTURES, PROBE_BINDING,
+};
 use lumel_scene::{LayerOp, LayerStage, MaskSource, Material, MaterialLayer, TextureRef, MAX_LAYERS};
 use std::fmt::Write;
 
 const TEMPLATE: &str = include_str!("shader.wgsl");
-
-/// First binding of the layer textures in bind group 1 (after uniform, base, sampler,
-/// lightmap, lightmap sampler).
-pub const FIRST_LAYER_BINDING: u32 = 5;
-
-/// Most distinct layer textures one material may bind (16 per stage in wgpu's defaults, two
-/// of them base and lightmap, one a probe cube).
-pub const MAX_LAYER_TEXTURES: usize = 12;
-
-/// Bindings of a reflective material's probe: uniform, cube texture, sampler.
-pub const PROBE_BINDING: u32 = FIRST_LAYER_BINDING + MAX_LAYER_TEXTURES as u32;
-
-/// Mirrors `struct Probe` of the reflection stage.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct ProbeUniform {
-    /// xyz: probe position; w: the cube's last mip level.
-    pub position: [f32; 4],
-    /// xyz: box min; w: 1 = box projection on.
-    pub box_min: [f32; 4],
-    pub box_max: [f32; 4],
-    /// x: reflectivity (Schlick F0); y: roughness.
-    pub params: [f32; 4],
-}
 
 /// The reflection stage: r = reflect(−v, n), box-projected when the probe has a box, the cube
 /// read at mip roughness × last mip, mixed in by Schlick's Fresnel with F0 = reflectivity.
@@ -53,21 +32,6 @@ const REFLECTION: &str = "    {
     }
 ";
 
-/// Mirrors `struct Layer` in `shader.wgsl`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct LayerUniform {
-    pub factor: [f32; 4],
-    /// Columns of the layer texture's UV transform.
-    pub uv: [[f32; 4]; 3],
-    /// Columns of the mask texture's UV transform.
-    pub mask_uv: [[f32; 4]; 3],
-    /// xyz: height-band axis.
-    pub band_axis: [f32; 4],
-    /// min, max, falloff of the height band; strength.
-    pub band: [f32; 4],
-}
-
 /// What a texture binding after the lightmap holds.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum TextureSlot {
@@ -77,19 +41,6 @@ pub enum TextureSlot {
     LightmapDirection,
     /// The lightmap page's AO channel, when the page texture has no alpha for it.
     LightmapAo,
-}
-
-/// How the shader reads the lightmap page (`pages.rs`): `lm` is E in rgb (before
-/// the material's multiplier) and AO in alpha whatever the texture.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub enum LightmapFetch {
-    /// Rgba16Float, AO in alpha.
-    #[default]
-    Float,
-    /// BC6H (no alpha): UV1 scaled onto the padded texture; AO from its own texture if `ao`.
-    Bc6h { ao: bool },
-    /// RGBM, sampled as sRGB: E = rgb · a (the range is in the multiplier).
-    Rgbm { ao: bool },
 }
 
 /// The `//@LIGHTMAP` stage: `let lm = …`.

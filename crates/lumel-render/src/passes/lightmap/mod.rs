@@ -2,7 +2,10 @@
 //! material's layer stages) into the HDR target. Opaque and masked batches first in scene
 //! order, then blended ones back to front; pipelines come from the uploaded scene.
 
+pub mod geometry;
+pub mod interface;
 pub mod material_shader;
+pub mod materials;
 pub mod pages;
 pub mod pipelines;
 

@@ -1,13 +1,59 @@
-//! A lightmap page on the GPU in the form it came in: Rgba16Float (baked pages, EXR; AO in
+//! Lightmap pages on the GPU in the form they came in: Rgba16Float (baked pages, EXR; AO in
 //! alpha), BC6H blocks as they were stored (KTX2 pages, where the adapter has BC formats) or
-//! RGBM bytes decoded in the shader; the last two keep AO in an R8 texture of its own.
+//! RGBM bytes decoded in the shader; the last two keep AO in an R8 texture of its own. A
+//! directional page's dominant directions ride beside it as Rgba8Snorm.
 
+use crate::context::Gpu;
 use crate::error::{RenderError, Result};
-use crate::passes::lightmap::material_shader::LightmapFetch;
+use crate::passes::lightmap::interface::LightmapFetch;
 use crate::texture::{check_size, extent, lightmap_texture, sampled_texture};
-use crate::Gpu;
 use lumel_io::codec::bc6h;
-use lumel_scene::{EncodedPage, Lightmap};
+use lumel_scene::{EncodedPage, Lightmap, Scene};
+use std::f32::consts::PI;
+
+/// A lightmap page's views and how its material reads them.
+pub(crate) struct PageViews {
+    pub(crate) view: wgpu::TextureView,
+    pub(crate) ao: Option<wgpu::TextureView>,
+    /// The dominant-direction page of a directional lightmap.
+    pub(crate) direction: Option<wgpu::TextureView>,
+    pub(crate) fetch: LightmapFetch,
+    pub(crate) uv_scale: [f32; 2],
+    /// Factor on the material's multiplier (an RGBM page's range).
+    pub(crate) scale: f32,
+}
+
+/// Uploads every page of `scene`, then the directional data of those that have it.
+pub(crate) fn upload_pages(gpu: &Gpu, scene: &Scene) -> Result<Vec<PageViews>> {
+    let view = |t: &wgpu::Texture| t.create_view(&Default::default());
+    let mut pages: Vec<PageViews> = scene
+        .lightmaps
+        .iter()
+        .enumerate()
+        .map(|(i, lm)| {
+            let t = upload_page(gpu, &format!("lightmap page {i}"), lm)?;
+            Ok(PageViews {
+                view: view(&t.texture),
+                ao: t.ao.as_ref().map(view),
+                direction: None,
+                fetch: t.fetch,
+                uv_scale: t.uv_scale,
+                scale: page_scale(lm, t.fetch),
+            })
+        })
+        .collect::<Result<_>>()?;
+    for (i, (page, lm)) in pages.iter_mut().zip(&scene.lightmaps).enumerate() {
+        page.direction =
+            upload_direction(gpu, &format!("lightmap page {i} direction"), lm)?.map(|t| view(&t));
+    }
+    Ok(pages)
+}
+
+/// The page of materials without a lightmap: 1×1, E = π, so that ρ·E/π = ρ (they show their
+/// base colour).
+pub(crate) fn unlit_page(gpu: &Gpu) -> wgpu::TextureView {
+    lightmap_texture(gpu, "unlit lightmap", 1, 1, &[[PI; 3]], None).create_view(&Default::default())
+}
 
 /// A page's textures and how the shader reads them.
 pub struct LightmapTexture {
@@ -72,4 +118,21 @@ fn ao_page(gpu: &Gpu, label: &str, w: u32, h: u32, ao: &[f32]) -> wgpu::Texture 
     let data: Vec<u8> = ao.iter().map(|a| (a.clamp(0.0, 1.0) * 255.0).round() as u8).collect();
     let label = format!("{label} AO");
     sampled_texture(gpu, &label, extent(w, h), 1, wgpu::TextureFormat::R8Unorm, &data)
+}
+
+/// Uploads a page's directional data (xyz dominant direction, w directionality) as
+/// Rgba8Snorm, 4 bytes a texel (half the Rgba16Float irradiance); `None` when it has none.
+pub fn upload_direction(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<Option<wgpu::Texture>> {
+    let Some(dir) = &lm.direction else { return Ok(None) };
+    if dir.len() != lm.texels.len() {
+        return Err(RenderError::InvalidScene(format!(
+            "lightmap {label} holds {} direction texels for {} texels",
+            dir.len(),
+            lm.texels.len()
+        )));
+    }
+    let snorm = |v: f32| (if v.is_finite() { v.clamp(-1.0, 1.0) } else { 0.0 } * 127.0).round() as i8 as u8;
+    let data: Vec<u8> = dir.iter().flat_map(|d| d.map(snorm)).collect();
+    let size = extent(lm.width, lm.height);
+    Ok(Some(sampled_texture(gpu, label, size, 1, wgpu::TextureFormat::Rgba8Snorm, &data)))
 }

@@ -3,10 +3,11 @@
 //! group 1, one per count of layer textures (and probe binding). With probes in the scene each
 //! pipeline has a mirrored twin (clockwise front faces) for drawing cube faces.
 
-use crate::frame::{DEPTH_FORMAT, HDR_FORMAT};
-use crate::gpu_scene::{MaterialUniform, Vertex};
-use crate::passes::lightmap::material_shader::ProbeUniform;
-use crate::passes::lightmap::material_shader::{FIRST_LAYER_BINDING, PROBE_BINDING};
+use crate::passes::lightmap::interface::{
+    MaterialUniform, ProbeUniform, Vertex, FIRST_LAYER_BINDING, PROBE_BINDING,
+};
+use crate::targets::{DEPTH_FORMAT, HDR_FORMAT};
+use crate::texture::{sampler_entry, texture_2d_entry, texture_entry};
 use std::collections::HashMap;
 
 /// How a material is drawn besides its shader.
@@ -135,7 +136,7 @@ fn build_pipeline(
 }
 
 fn material_layout(device: &wgpu::Device, layer_textures: usize, probe: bool) -> wgpu::BindGroupLayout {
-    let (tex, sampler) = (crate::texture::texture_2d_entry, crate::texture::sampler_entry);
+    let (tex, sampler) = (texture_2d_entry, sampler_entry);
     let mut entries = vec![
         wgpu::BindGroupLayoutEntry {
             binding: 0,
@@ -166,7 +167,7 @@ fn material_layout(device: &wgpu::Device, layer_textures: usize, probe: bool) ->
         });
         let filterable = wgpu::TextureSampleType::Float { filterable: true };
         let cube = wgpu::TextureViewDimension::Cube;
-        entries.push(crate::texture::texture_entry(PROBE_BINDING + 1, cube, filterable));
+        entries.push(texture_entry(PROBE_BINDING + 1, cube, filterable));
         entries.push(sampler(PROBE_BINDING + 2));
     }
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

@@ -8,9 +8,12 @@
 //!
 //! Both are Rgba16Float cubes in the Vulkan face order +X, −X, +Y, −Y, +Z, −Z.
 
+use crate::context::Gpu;
 use crate::error::{RenderError, Result};
-use crate::frame::HDR_FORMAT;
-use crate::texture::{sampler_entry, texture_entry};
+use crate::hdr_image::HdrImage;
+use crate::readback::read_rgba16f;
+use crate::targets::HDR_FORMAT;
+use crate::texture::{extent, sampler_entry, texture_entry};
 
 pub const PROBE_FORMAT: wgpu::TextureFormat = HDR_FORMAT;
 
@@ -219,12 +222,12 @@ impl ProbeCubes {
     /// Reads face `face` of `cube` at `mip` back to the CPU, through a 2D target.
     pub fn read_face(
         &self,
-        gpu: &crate::Gpu,
+        gpu: &Gpu,
         kit: &ProbeKit,
         cube: ProbeCube,
         face: u32,
         mip: u32,
-    ) -> Result<crate::HdrImage> {
+    ) -> Result<HdrImage> {
         if face >= 6 || mip >= self.mips {
             return Err(RenderError::Readback(format!("no face {face} at mip {mip}")));
         }
@@ -235,7 +238,7 @@ impl ProbeCubes {
         };
         let flat = gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("probe face readback"),
-            size: crate::texture::extent(size, size),
+            size: extent(size, size),
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -247,7 +250,7 @@ impl ProbeCubes {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         let flat_view = flat.create_view(&Default::default());
         cube_face_pass(&mut encoder, "probe readback", &flat_view, &kit.copy_pipeline, &source, face);
-        crate::offscreen::read_rgba16f(gpu, &flat, size, size, encoder)
+        read_rgba16f(gpu, &flat, size, size, encoder)
     }
 }
 

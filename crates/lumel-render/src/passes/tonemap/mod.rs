@@ -1,8 +1,8 @@
 //! The tone map pass: reads the HDR target, writes the display-referred output.
 
+use crate::context::Gpu;
 use crate::error::Result;
 use crate::frame::{Pass, PassContext, Slot};
-use crate::Gpu;
 use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
