@@ -53,6 +53,7 @@ pub fn diff_image(a: &RgbaImage, b: &RgbaImage, gain: f32) -> RgbaImage {
 /// same exposure and lumel's display pipeline ([`HdrImage::tonemap`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct HdrComparison {
+    /// The exposure both images were tone-mapped with.
     pub exposure: f32,
     /// PSNR of the two 8-bit sRGB tone-mapped images (dB).
     pub psnr: f64,
@@ -60,8 +61,9 @@ pub struct HdrComparison {
     pub max_abs_diff: u8,
     /// RMS difference of linear RGB radiance over every pixel (cd/m²).
     pub rmse: f64,
-    /// The same over the pixels that show no emitter (see [`compare_hdr`]), and their count.
+    /// The same over the pixels that show no emitter (see [`compare_hdr`]).
     pub rmse_surfaces: f64,
+    /// How many pixels that is.
     pub surface_pixels: usize,
     /// Mean luminance of the reference over those pixels (cd/m²): the scale of `rmse_surfaces`.
     pub reference_mean_surfaces: f64,

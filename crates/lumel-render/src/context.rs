@@ -7,10 +7,15 @@ use crate::error::{RenderError, Result};
 
 /// A device ready to record work, plus what it can do.
 pub struct Gpu {
+    /// The instance the adapter came from (surfaces are created from it).
     pub instance: wgpu::Instance,
+    /// The adapter the device was opened on.
     pub adapter: wgpu::Adapter,
+    /// The device every resource is created on.
     pub device: wgpu::Device,
+    /// The device's queue: uploads, submissions.
     pub queue: wgpu::Queue,
+    /// The adapter's name, backend and driver, for logs.
     pub info: wgpu::AdapterInfo,
     /// `TIMESTAMP_QUERY` was available and is enabled: frames report GPU time.
     pub timestamps: bool,

@@ -29,13 +29,21 @@ pub enum Slot {
 
 /// Everything a pass may read while recording.
 pub struct PassContext<'a> {
+    /// The device and queue.
     pub gpu: &'a Gpu,
+    /// The uploaded scene: batches, materials and their pipelines, probes, billboards.
     pub scene: &'a GpuScene,
+    /// The camera of the view being rendered.
     pub camera: &'a Camera,
+    /// Bind group 0 of that view (camera, view switches, dynamic lights).
     pub view: &'a GpuView,
+    /// The switches of this render.
     pub opts: &'a RenderOptions,
+    /// The `Hdr` and `Depth` textures.
     pub targets: &'a FrameTargets,
+    /// The `Output` texture.
     pub output: &'a OutputTarget<'a>,
+    /// Counters the passes add to as they record.
     pub stats: FrameStats,
     timer: Option<&'a GpuTimer>,
     first_writes: Vec<Slot>,
@@ -71,11 +79,16 @@ impl<'a> PassContext<'a> {
     }
 }
 
+/// One stage of the frame: which [`Slot`]s it reads and writes, and its GPU work.
 pub trait Pass {
     /// Unique within a frame; used to insert passes relative to each other.
     fn name(&self) -> &'static str;
+    /// Slots this pass reads; an earlier pass must have written each.
     fn reads(&self) -> &[Slot];
+    /// Slots this pass writes; the first writer of a slot in the frame clears it.
     fn writes(&self) -> &[Slot];
+    /// Records the pass's work into `encoder` (attachments loaded or cleared by
+    /// [`PassContext::load_op`]).
     fn record(&mut self, ctx: &mut PassContext<'_>, encoder: &mut wgpu::CommandEncoder) -> Result<()>;
 }
 
@@ -86,12 +99,14 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// A frame of `passes` in this order, checked.
     pub fn new(passes: Vec<Box<dyn Pass>>) -> Result<Self> {
         let f = Self { passes };
         f.validate()?;
         Ok(f)
     }
 
+    /// The passes' names in order.
     pub fn pass_names(&self) -> Vec<&'static str> {
         self.passes.iter().map(|p| p.name()).collect()
     }
@@ -110,6 +125,7 @@ impl Frame {
         self.validate_or_undo(i)
     }
 
+    /// Takes out the pass called `name`, unless the frame would be out of order without it.
     pub fn remove(&mut self, name: &str) -> Result<Box<dyn Pass>> {
         let i = self.index_of(name)?;
         let p = self.passes.remove(i);

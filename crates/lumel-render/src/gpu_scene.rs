@@ -17,15 +17,24 @@ use glam::Vec3;
 use lumel_scene::Scene;
 use std::sync::atomic::Ordering;
 
+/// A [`Scene`] uploaded for drawing; every index below is into these vectors.
 pub struct GpuScene {
+    /// The meshes with triangles, in scene order: one draw call each.
     pub batches: Vec<GpuBatch>,
+    /// The scene's materials, in order.
     pub materials: Vec<GpuMaterial>,
+    /// The lightmap pass's pipelines, one per material shader shape; shared by passes that draw
+    /// the scene into the HDR target.
     pub pipelines: MaterialPipelines,
+    /// The scene's reflection probes, in order.
     pub probes: Vec<GpuProbe>,
+    /// What the probes share (filter pipelines, sampler); `None` without probes.
     pub probe_kit: Option<ProbeKit>,
     /// What probes see where nothing is drawn: the sky's mean radiance (cd/m²).
     pub sky_radiance: Vec3,
+    /// The scene's billboard sets, in order.
     pub billboards: Vec<GpuBillboardSet>,
+    /// What the billboard sets share (layouts, pipelines); `None` without sets.
     pub billboard_kit: Option<BillboardKit>,
 }
 
@@ -127,6 +136,7 @@ impl GpuScene {
         }
     }
 
+    /// Triangles of all batches.
     pub fn triangle_count(&self) -> u64 {
         self.batches.iter().map(|b| b.index_count as u64 / 3).sum()
     }

@@ -6,8 +6,11 @@ use crate::color::expected_srgb8;
 /// nothing was drawn), rows top to bottom: what the HDR target holds before exposure.
 #[derive(Clone, Debug, PartialEq)]
 pub struct HdrImage {
+    /// Width, pixels.
     pub width: u32,
+    /// Height, pixels.
     pub height: u32,
+    /// RGBA per pixel, rows top to bottom: radiance (cd/m²) and coverage.
     pub pixels: Vec<[f32; 4]>,
 }
 
@@ -18,6 +21,7 @@ impl HdrImage {
         Self { width, height, pixels: rgb.iter().map(|c| [c[0], c[1], c[2], 1.0]).collect() }
     }
 
+    /// Pixel (x, y), row y from the top.
     pub fn get(&self, x: u32, y: u32) -> [f32; 4] {
         self.pixels[(y * self.width + x) as usize]
     }

@@ -8,6 +8,18 @@
 //! Convention: a lightmap texel is irradiance E (lux); a surface of albedo ρ shows radiance
 //! L = ρ·E/π (+ emissive). The HDR target holds L; the tone map pass applies exposure,
 //! Khronos PBR Neutral ([`color::pbr_neutral`]) and sRGB encoding.
+//!
+//! Layers, each module using only those above it:
+//! - plain types and CPU tools: [`error`], [`color`], [`options`], [`hdr_image`], [`exposure`],
+//!   [`compare`];
+//! - GPU core: [`context`], [`texture`], [`view`], [`stats`], [`targets`], [`readback`];
+//! - each pass's resources, uploaded by its own folder of [`passes`] (geometry, materials and
+//!   pages under `lightmap/`, probes under `probe/`, billboard sets under `billboard/`);
+//! - [`gpu_scene`], which holds them; [`frame`], the passes over slots;
+//! - the passes themselves (`passes/*/mod.rs`, and the probe captures);
+//! - [`renderer`], then [`offscreen`] and [`frame_timing`] on top of it.
+
+#![warn(missing_docs)]
 
 pub mod color;
 pub mod compare;

@@ -2,6 +2,7 @@
 
 use lumel_scene::LightmapFilter;
 
+/// The switches of one render; [`Default`] is the plain lit view at exposure 1.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RenderOptions {
     /// Linear multiplier on scene radiance before the tone map.
@@ -37,12 +38,16 @@ pub struct RenderOptions {
 /// False-colour views of the lightmap atlas; both keep the lightmap's shading.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum SurfaceView {
+    /// Base colour × lightmap, the material's own look.
     #[default]
     Shaded,
     /// Each lightmap page (G.L batch) a distinct hue as the surface colour.
     Batches,
     /// Lightmap texels per metre, blue (sparse) to red (dense), relative to `density_ref`.
-    TexelDensity { density_ref: u32 },
+    TexelDensity {
+        /// Texels per metre shown green, mid-ramp (blue at a quarter of it, red at 4×).
+        density_ref: u32,
+    },
 }
 
 impl SurfaceView {

@@ -23,6 +23,8 @@ use lumel_scene::{Camera, Scene};
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
+/// A GPU context, an uploaded scene and the frame's passes (probes → lightmap → billboards →
+/// tone map), with the targets of the last view size.
 pub struct Renderer {
     gpu: Gpu,
     view_layout: wgpu::BindGroupLayout,
@@ -105,10 +107,12 @@ impl Renderer {
         })
     }
 
+    /// The device it renders with.
     pub fn gpu(&self) -> &Gpu {
         &self.gpu
     }
 
+    /// The uploaded scene.
     pub fn scene(&self) -> &GpuScene {
         &self.scene
     }

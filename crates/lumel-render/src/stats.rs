@@ -5,7 +5,9 @@ use crate::context::Gpu;
 /// What one frame cost. Counters are kept by the passes as they record.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct FrameStats {
+    /// Frame width, pixels.
     pub width: u32,
+    /// Frame height, pixels.
     pub height: u32,
     /// Scene draw calls: one per batch drawn (the paper's count).
     pub draw_calls: u32,
@@ -22,8 +24,8 @@ pub struct FrameStats {
 }
 
 /// Two timestamps (frame start, frame end) resolved into a mappable buffer.
-pub struct GpuTimer {
-    pub query_set: wgpu::QuerySet,
+pub(crate) struct GpuTimer {
+    pub(crate) query_set: wgpu::QuerySet,
     resolve: wgpu::Buffer,
     readback: wgpu::Buffer,
     period_ns: f32,
@@ -31,7 +33,7 @@ pub struct GpuTimer {
 
 impl GpuTimer {
     /// `None` when the device was opened without `TIMESTAMP_QUERY`.
-    pub fn new(gpu: &Gpu) -> Option<Self> {
+    pub(crate) fn new(gpu: &Gpu) -> Option<Self> {
         if !gpu.timestamps {
             return None;
         }
@@ -59,13 +61,14 @@ impl GpuTimer {
         })
     }
 
-    pub fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
+    /// Records the resolve of both timestamps and their copy to the mappable buffer.
+    pub(crate) fn resolve(&self, encoder: &mut wgpu::CommandEncoder) {
         encoder.resolve_query_set(&self.query_set, 0..2, &self.resolve, 0);
         encoder.copy_buffer_to_buffer(&self.resolve, 0, &self.readback, 0, self.resolve.size());
     }
 
     /// Blocks until the frame is done and returns its GPU time in milliseconds.
-    pub fn read(&self, gpu: &Gpu) -> Option<f64> {
+    pub(crate) fn read(&self, gpu: &Gpu) -> Option<f64> {
         let slice = self.readback.slice(..);
         let (tx, rx) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {

@@ -1,5 +1,5 @@
 //! Texture upload: mipmapped base textures, Rgba16Float lightmap textures (pages go through
-//! `passes/lightmap/pages.rs`), and the samplers for both.
+//! `passes/lightmap/pages.rs`), the samplers for both, and bind group layout entries.
 
 use crate::color::{linear_to_srgb, srgb_to_linear};
 use crate::context::Gpu;
@@ -8,7 +8,7 @@ use lumel_scene::{LightmapFilter, Texture};
 use wgpu::util::DeviceExt;
 
 /// Format a scene texture is uploaded as: sRGB bytes get hardware decoding.
-pub fn base_format(srgb: bool) -> wgpu::TextureFormat {
+pub(crate) fn base_format(srgb: bool) -> wgpu::TextureFormat {
     if srgb {
         wgpu::TextureFormat::Rgba8UnormSrgb
     } else {
@@ -18,7 +18,7 @@ pub fn base_format(srgb: bool) -> wgpu::TextureFormat {
 
 /// The full mip chain of an RGBA8 image, level 0 first, by a 2×2 box filter. sRGB images
 /// are averaged in linear light (averaging encoded bytes darkens edges); alpha is linear.
-pub fn mip_chain(width: u32, height: u32, rgba8: &[u8], srgb: bool) -> Vec<(u32, u32, Vec<u8>)> {
+pub(crate) fn mip_chain(width: u32, height: u32, rgba8: &[u8], srgb: bool) -> Vec<(u32, u32, Vec<u8>)> {
     let mut levels = vec![(width, height, rgba8.to_vec())];
     let decode = |b: u8, ch: usize| {
         let v = b as f32 / 255.0;
@@ -56,7 +56,7 @@ pub fn mip_chain(width: u32, height: u32, rgba8: &[u8], srgb: bool) -> Vec<(u32,
 }
 
 /// Uploads a base texture with its whole mip chain.
-pub fn upload_base_texture(gpu: &Gpu, tex: &Texture) -> Result<wgpu::Texture> {
+pub(crate) fn upload_base_texture(gpu: &Gpu, tex: &Texture) -> Result<wgpu::Texture> {
     let expected = tex.width as usize * tex.height as usize * 4;
     if tex.width == 0 || tex.height == 0 || tex.rgba8.len() != expected {
         return Err(RenderError::InvalidScene(format!(
@@ -75,13 +75,13 @@ pub fn upload_base_texture(gpu: &Gpu, tex: &Texture) -> Result<wgpu::Texture> {
 }
 
 /// A 1×1 RGBA8 texture, for materials without a base texture.
-pub fn solid_texture(gpu: &Gpu, label: &str, rgba: [u8; 4]) -> wgpu::Texture {
+pub(crate) fn solid_texture(gpu: &Gpu, label: &str, rgba: [u8; 4]) -> wgpu::Texture {
     sampled_texture(gpu, label, extent(1, 1), 1, wgpu::TextureFormat::Rgba8UnormSrgb, &rgba)
 }
 
 /// A 2D texture for sampling, filled with `data`: `mips` levels in order, each layer-major
 /// with rows top to bottom.
-pub fn sampled_texture(
+pub(crate) fn sampled_texture(
     gpu: &Gpu,
     label: &str,
     size: wgpu::Extent3d,
@@ -108,7 +108,7 @@ pub fn sampled_texture(
 
 /// Rgba16Float texture from linear RGB texels, rows top to bottom; alpha holds the AO channel
 /// (1 without one), so it is filtered with the irradiance and costs no extra bind.
-pub fn lightmap_texture(
+pub(crate) fn lightmap_texture(
     gpu: &Gpu,
     label: &str,
     w: u32,
@@ -131,17 +131,17 @@ pub fn lightmap_texture(
 }
 
 /// Samplers shared by all materials.
-pub struct Samplers {
+pub(crate) struct Samplers {
     /// Trilinear, repeat: base textures are tiled and minified.
-    pub base: wgpu::Sampler,
+    pub(crate) base: wgpu::Sampler,
     /// Point sampling, no mips, clamp: the paper's fix for lightmap bleeding across G.L cells.
-    pub lightmap_nearest: wgpu::Sampler,
+    pub(crate) lightmap_nearest: wgpu::Sampler,
     /// Bilinear, no mips, clamp: for chart atlases with gutters.
-    pub lightmap_bilinear: wgpu::Sampler,
+    pub(crate) lightmap_bilinear: wgpu::Sampler,
 }
 
 impl Samplers {
-    pub fn new(device: &wgpu::Device) -> Self {
+    pub(crate) fn new(device: &wgpu::Device) -> Self {
         let lightmap = |label, filter| {
             device.create_sampler(&wgpu::SamplerDescriptor {
                 label: Some(label),
@@ -171,7 +171,8 @@ impl Samplers {
         }
     }
 
-    pub fn lightmap(&self, filter: LightmapFilter) -> &wgpu::Sampler {
+    /// The lightmap sampler of `filter`.
+    pub(crate) fn lightmap(&self, filter: LightmapFilter) -> &wgpu::Sampler {
         match filter {
             LightmapFilter::Nearest => &self.lightmap_nearest,
             LightmapFilter::Bilinear => &self.lightmap_bilinear,
@@ -179,12 +180,13 @@ impl Samplers {
     }
 }
 
+/// A 2D `width` × `height` extent of one layer.
 pub fn extent(width: u32, height: u32) -> wgpu::Extent3d {
     wgpu::Extent3d { width, height, depth_or_array_layers: 1 }
 }
 
 /// Refuses a `w` × `h` texture over the adapter's limit; `what` names it ("texture 'wood'").
-pub fn check_size(gpu: &Gpu, what: &str, w: u32, h: u32) -> Result<()> {
+pub(crate) fn check_size(gpu: &Gpu, what: &str, w: u32, h: u32) -> Result<()> {
     let max = gpu.device.limits().max_texture_dimension_2d;
     if w > max || h > max {
         return Err(RenderError::InvalidScene(format!(
@@ -195,7 +197,7 @@ pub fn check_size(gpu: &Gpu, what: &str, w: u32, h: u32) -> Result<()> {
 }
 
 /// A fragment-stage texture binding of a bind group layout.
-pub fn texture_entry(
+pub(crate) fn texture_entry(
     binding: u32,
     view_dimension: wgpu::TextureViewDimension,
     sample_type: wgpu::TextureSampleType,
@@ -209,13 +211,13 @@ pub fn texture_entry(
 }
 
 /// A filterable 2D float texture binding (fragment stage).
-pub fn texture_2d_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+pub(crate) fn texture_2d_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     let filterable = wgpu::TextureSampleType::Float { filterable: true };
     texture_entry(binding, wgpu::TextureViewDimension::D2, filterable)
 }
 
 /// A filtering sampler binding (fragment stage).
-pub fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+pub(crate) fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::FRAGMENT,
@@ -225,7 +227,7 @@ pub fn sampler_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
 }
 
 /// A uniform buffer binding seen by both stages.
-pub fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+pub(crate) fn uniform_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
     wgpu::BindGroupLayoutEntry {
         binding,
         visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,

@@ -41,15 +41,19 @@ impl DynamicLight {
     }
 }
 
+/// Mirrors `struct View` in `passes/lightmap/shader.wgsl` (bind group 0, binding 0).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct ViewUniform {
+    /// Columns of projection × view (world → clip, wgpu's depth 0..1).
     pub view_proj: [[f32; 4]; 4],
     /// xyz: camera position (world).
     pub camera_pos: [f32; 4],
     /// x: 1 = use lightmaps, 0 = E = π everywhere (unlit preview); y: strength of the baked
-    /// AO channel as a multiplier of the lightmap (0 off); z: number of dynamic lights.
+    /// AO channel as a multiplier of the lightmap (0 off); z: number of dynamic lights; w: scene
+    /// time (s).
     pub flags: [f32; 4],
+    /// The dynamic lights; the first `flags.z` are used.
     pub lights: [DynamicLight; MAX_DYNAMIC_LIGHTS],
     /// x: 1 = probe reflections on; y: surface view (0 shaded, 1 lightmap page hue, 2 texel
     /// density); z: the density view's reference in texels per metre; w: 1 = normal maps on.
@@ -78,7 +82,8 @@ impl ViewUniform {
     }
 }
 
-pub fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+/// Layout of bind group 0: the [`ViewUniform`], seen by both stages.
+pub(crate) fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("view"),
         entries: &[wgpu::BindGroupLayoutEntry {
@@ -96,11 +101,14 @@ pub fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
 
 /// A view uniform buffer and its bind group.
 pub struct GpuView {
+    /// Holds the [`ViewUniform`].
     pub buffer: wgpu::Buffer,
+    /// Bind group 0 over `buffer`.
     pub bind_group: wgpu::BindGroup,
 }
 
 impl GpuView {
+    /// A view of a placeholder camera; [`Self::update`] before drawing.
     pub fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout) -> Self {
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("view"),
@@ -120,6 +128,7 @@ impl GpuView {
         Self { buffer, bind_group }
     }
 
+    /// Writes `u` into the buffer (seen by work submitted after).
     pub fn update(&self, queue: &wgpu::Queue, u: &ViewUniform) {
         queue.write_buffer(&self.buffer, 0, bytemuck::bytes_of(u));
     }

@@ -10,6 +10,7 @@ use crate::frame::{Pass, PassContext, Slot};
 use crate::gpu_scene::GpuScene;
 use crate::passes::billboard::sets::{back_to_front, InstanceData};
 
+/// The billboard pass: reads `Depth`, writes `Hdr` (see the module doc).
 #[derive(Default)]
 pub struct BillboardPass {
     order: Vec<u32>,
@@ -18,6 +19,7 @@ pub struct BillboardPass {
 }
 
 impl BillboardPass {
+    /// The pass's name in the frame.
     pub const NAME: &'static str = "billboards";
 }
 

@@ -13,25 +13,33 @@ use wgpu::util::DeviceExt;
 /// Mirrors `struct Set` in `shader.wgsl`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct SetUniform {
-    pub tint: [f32; 4],
-    pub axis: [f32; 4],
-    pub grid: [u32; 4],
-    pub timing: [f32; 4],
-    pub shading: [f32; 4],
+pub(crate) struct SetUniform {
+    /// Linear RGBA factor on the sheet.
+    pub(crate) tint: [f32; 4],
+    /// xyz: cylinder axis; w: 0 spherical, 1 cylindrical.
+    pub(crate) axis: [f32; 4],
+    /// cols, rows, frames, play mode (0 loop, 1 once, 2 ping-pong).
+    pub(crate) grid: [u32; 4],
+    /// fps, frame blending (0/1), alpha cutoff (< 0: none), soft distance (m).
+    pub(crate) timing: [f32; 4],
+    /// lit (0/1), unlit intensity, blend mode (0 test, 1 alpha, 2 additive, 3 premultiplied), −.
+    pub(crate) shading: [f32; 4],
 }
 
 /// Mirrors `struct Instance` in `shader.wgsl` (a vertex buffer stepped per instance).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct InstanceData {
-    pub position_rotation: [f32; 4],
-    pub size_start: [f32; 4],
-    pub light: [f32; 4],
+pub(crate) struct InstanceData {
+    /// xyz: position (world); w: rotation in the view plane (radians).
+    pub(crate) position_rotation: [f32; 4],
+    /// Width, height (m), start time (s), −.
+    pub(crate) size_start: [f32; 4],
+    /// rgb: baked irradiance (lux); w: 1 when baked.
+    pub(crate) light: [f32; 4],
 }
 
 impl InstanceData {
-    pub fn new(b: &BillboardInstance) -> Self {
+    pub(crate) fn new(b: &BillboardInstance) -> Self {
         Self {
             position_rotation: b.position.extend(b.rotation).to_array(),
             size_start: [b.size.x, b.size.y, b.start, 0.0],
@@ -49,7 +57,8 @@ fn blend_index(b: BillboardBlend) -> usize {
     }
 }
 
-pub fn set_uniform(s: &BillboardSet) -> SetUniform {
+/// The uniform of set `s`.
+pub(crate) fn set_uniform(s: &BillboardSet) -> SetUniform {
     let (axis, kind) = match s.orientation {
         Orientation::Spherical => (Vec3::Y, 0.0),
         Orientation::Cylindrical(a) => (a.normalize_or(Vec3::Y), 1.0),
@@ -71,10 +80,15 @@ pub fn set_uniform(s: &BillboardSet) -> SetUniform {
 
 /// One set, uploaded.
 pub struct GpuBillboardSet {
+    /// The set's name in the scene.
     pub name: String,
+    /// How it is blended (picks the kit's pipeline).
     pub blend: BillboardBlend,
+    /// The instances as uploaded, in scene order.
     pub instances: Vec<BillboardInstance>,
+    /// The instances as the shader reads them, rewritten each frame in drawing order.
     pub buffer: wgpu::Buffer,
+    /// Bind group 1: the set's uniform, sheet and sampler.
     pub bind_group: wgpu::BindGroup,
     /// Mean instance position, to order sets back to front.
     pub centre: Vec3,
@@ -82,13 +96,18 @@ pub struct GpuBillboardSet {
 
 /// What the billboard sets share: layouts and a pipeline per blend mode.
 pub struct BillboardKit {
+    /// Layout of bind group 1: set uniform, sheet, sampler.
     pub set_layout: wgpu::BindGroupLayout,
+    /// Layout of bind group 2: the scene's depth and the view's clip planes.
     pub depth_layout: wgpu::BindGroupLayout,
+    /// One pipeline per [`BillboardBlend`]: alpha test, alpha, additive, premultiplied.
     pub pipelines: [wgpu::RenderPipeline; 4],
+    /// Trilinear sampler of the sheets.
     pub sampler: wgpu::Sampler,
 }
 
 impl BillboardKit {
+    /// The layouts and pipelines; bind group 0 laid out as `view_layout`.
     pub fn new(device: &wgpu::Device, view_layout: &wgpu::BindGroupLayout) -> Self {
         let set_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("billboard set"),
@@ -208,6 +227,7 @@ impl BillboardKit {
         })
     }
 
+    /// The pipeline of `blend`.
     pub fn pipeline(&self, blend: BillboardBlend) -> &wgpu::RenderPipeline {
         &self.pipelines[blend_index(blend)]
     }
@@ -277,7 +297,7 @@ pub(crate) fn upload_billboards(
 }
 
 /// Instance indices of `instances` from the farthest from `eye` to the nearest.
-pub fn back_to_front(instances: &[BillboardInstance], eye: Vec3, order: &mut Vec<u32>) {
+pub(crate) fn back_to_front(instances: &[BillboardInstance], eye: Vec3, order: &mut Vec<u32>) {
     order.clear();
     order.extend(0..instances.len() as u32);
     order.sort_by(|&a, &b| {

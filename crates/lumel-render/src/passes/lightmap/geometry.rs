@@ -9,10 +9,15 @@ use wgpu::util::DeviceExt;
 
 /// One draw call: a mesh with one material.
 pub struct GpuBatch {
+    /// The mesh's name (a baked batch is named "a+b+c" after its meshes).
     pub name: String,
+    /// [`Vertex`]es.
     pub vertices: wgpu::Buffer,
+    /// `u32` indices, whole triangles.
     pub indices: wgpu::Buffer,
+    /// Number of indices (3 per triangle).
     pub index_count: u32,
+    /// Index into the scene's materials.
     pub material: usize,
     /// For back-to-front ordering of blended batches.
     pub centroid: Vec3,

@@ -4,11 +4,15 @@
 
 use lumel_scene::MAX_LAYERS;
 
+/// Mirrors the vertex input of `shader.wgsl` (locations 0–5).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct Vertex {
+    /// World position, metres.
     pub position: [f32; 3],
+    /// World normal (+Z when the mesh has none).
     pub normal: [f32; 3],
+    /// Base texture UV.
     pub uv0: [f32; 2],
     /// Lightmap UV; zero when the mesh has none.
     pub uv1: [f32; 2],
@@ -19,10 +23,12 @@ pub struct Vertex {
 }
 
 impl Vertex {
+    /// The fields as shader locations 0–5.
     pub const ATTRIBUTES: [wgpu::VertexAttribute; 6] = wgpu::vertex_attr_array![
         0 => Float32x3, 1 => Float32x3, 2 => Float32x2, 3 => Float32x2, 4 => Float32x4, 5 => Float32x4
     ];
 
+    /// The vertex buffer layout of the lightmap pipelines.
     pub fn layout() -> wgpu::VertexBufferLayout<'static> {
         wgpu::VertexBufferLayout {
             array_stride: std::mem::size_of::<Vertex>() as u64,
@@ -44,6 +50,7 @@ pub struct MaterialUniform {
     pub emissive: [f32; 4],
     /// Alpha MASK cutoff; negative disables the test.
     pub alpha_cutoff: f32,
+    /// Multiplier on E: the material's lightmap intensity × its page's own scale.
     pub lightmap_intensity: f32,
     /// Which UV set (0/1) the base texture reads.
     pub base_uv_set: u32,
@@ -55,6 +62,7 @@ pub struct MaterialUniform {
     pub normal_scroll: [f32; 4],
     /// xy: UV1 scale onto the lightmap texture (`LightmapTexture::uv_scale`).
     pub lightmap_uv: [f32; 4],
+    /// The layer stages' numbers, in stack order.
     pub layers: [LayerUniform; MAX_LAYERS],
 }
 
@@ -62,6 +70,7 @@ pub struct MaterialUniform {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct LayerUniform {
+    /// Linear RGBA factor on the layer texture (the layer's colour without one).
     pub factor: [f32; 4],
     /// Columns of the layer texture's UV transform.
     pub uv: [[f32; 4]; 3],
@@ -92,6 +101,7 @@ pub struct ProbeUniform {
     pub position: [f32; 4],
     /// xyz: box min; w: 1 = box projection on.
     pub box_min: [f32; 4],
+    /// xyz: box max.
     pub box_max: [f32; 4],
     /// x: reflectivity (Schlick F0); y: roughness.
     pub params: [f32; 4],
@@ -105,7 +115,13 @@ pub enum LightmapFetch {
     #[default]
     Float,
     /// BC6H (no alpha): UV1 scaled onto the padded texture; AO from its own texture if `ao`.
-    Bc6h { ao: bool },
+    Bc6h {
+        /// The page has an AO channel (in a texture of its own).
+        ao: bool,
+    },
     /// RGBM, sampled as sRGB: E = rgb · a (the range is in the multiplier).
-    Rgbm { ao: bool },
+    Rgbm {
+        /// The page has an AO channel (in a texture of its own).
+        ao: bool,
+    },
 }

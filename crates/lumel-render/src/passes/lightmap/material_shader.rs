@@ -74,6 +74,7 @@ pub struct LayerProgram {
     pub source: String,
     /// What each binding from [`FIRST_LAYER_BINDING`] on holds, in binding order.
     pub textures: Vec<TextureSlot>,
+    /// The layers' numbers for the material's uniform, in stack order.
     pub uniforms: [LayerUniform; MAX_LAYERS],
     /// The reflection stage is in (binds a probe at [`PROBE_BINDING`]).
     pub reflective: bool,

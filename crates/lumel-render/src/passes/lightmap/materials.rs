@@ -17,21 +17,27 @@ use glam::Vec3;
 use lumel_scene::{AlphaMode, LightmapFilter, Material, Scene, TextureRef, UvTransform};
 use wgpu::util::DeviceExt;
 
+/// A material on the GPU: its uniform, its bind groups 1 and its pipeline.
 pub struct GpuMaterial {
+    /// The material's name in the scene.
     pub name: String,
+    /// Culling and blending.
     pub key: MaterialKey,
     /// Index into [`GpuScene::pipelines`](crate::gpu_scene::GpuScene::pipelines).
     pub pipeline: usize,
     /// The filter the lightmap page asks for.
     pub filter: LightmapFilter,
+    /// Holds the [`MaterialUniform`] (layers switched off written with strength 0).
     pub uniform: wgpu::Buffer,
     /// What `uniform` holds with every layer on.
     pub uniform_data: MaterialUniform,
     /// Bit i set: layer i is written with strength 0 (see
     /// [`GpuScene::switch_layers`](crate::gpu_scene::GpuScene::switch_layers)).
     pub layers_off: u8,
-    /// One bind group per lightmap filter, so forcing a filter needs no rebuild.
+    /// Bind group 1 with the page sampled nearest; one bind group per lightmap filter, so
+    /// forcing a filter needs no rebuild.
     pub bind_nearest: wgpu::BindGroup,
+    /// As `bind_nearest`, the page sampled bilinearly.
     pub bind_bilinear: wgpu::BindGroup,
     /// Index into [`GpuScene::probes`](crate::gpu_scene::GpuScene::probes) of the probe a
     /// reflective material reads.
@@ -43,6 +49,7 @@ pub struct GpuMaterial {
 }
 
 impl GpuMaterial {
+    /// The bind group for the page's own filter, or `force`'s.
     pub fn bind_group(&self, force: Option<LightmapFilter>) -> &wgpu::BindGroup {
         match force.unwrap_or(self.filter) {
             LightmapFilter::Nearest => &self.bind_nearest,

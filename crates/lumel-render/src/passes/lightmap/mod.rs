@@ -12,14 +12,17 @@ pub mod pipelines;
 use crate::error::Result;
 use crate::frame::{Pass, PassContext, Slot};
 
+/// The lightmap pass: writes `Hdr` and `Depth` (see the module doc).
 #[derive(Default)]
 pub struct LightmapPass {
     order: Vec<usize>,
 }
 
 impl LightmapPass {
+    /// The pass's name in the frame.
     pub const NAME: &'static str = "lightmap";
 
+    /// The pass; it holds only its draw order between frames.
     pub fn new() -> Self {
         Self::default()
     }

@@ -56,19 +56,21 @@ pub(crate) fn unlit_page(gpu: &Gpu) -> wgpu::TextureView {
 }
 
 /// A page's textures and how the shader reads them.
-pub struct LightmapTexture {
-    pub texture: wgpu::Texture,
+pub(crate) struct LightmapTexture {
+    /// The page in its upload format.
+    pub(crate) texture: wgpu::Texture,
     /// The AO channel, when the page has one and `texture` has no alpha for it.
-    pub ao: Option<wgpu::Texture>,
-    pub fetch: LightmapFetch,
+    pub(crate) ao: Option<wgpu::Texture>,
+    /// How the shader reads `texture`.
+    pub(crate) fetch: LightmapFetch,
     /// UV1 scale onto `texture`: a BC6H texture is padded to whole 4×4 blocks (its extra texels
     /// repeat the edge), so the page covers (width / padded width, height / padded height).
-    pub uv_scale: [f32; 2],
+    pub(crate) uv_scale: [f32; 2],
 }
 
 /// Uploads a page: BC6H as stored when it has blocks and the device has BC formats, RGBM as
 /// stored when it has RGBM bytes, else its texels as Rgba16Float.
-pub fn upload_page(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<LightmapTexture> {
+pub(crate) fn upload_page(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<LightmapTexture> {
     let (w, h) = (lm.width, lm.height);
     if w == 0 || h == 0 || lm.texels.len() != (w * h) as usize {
         return Err(RenderError::InvalidScene(format!(
@@ -107,7 +109,7 @@ pub fn upload_page(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<LightmapText
 }
 
 /// The factor the shader applies on top of the material's multiplier: an RGBM page's range.
-pub fn page_scale(lm: &Lightmap, fetch: LightmapFetch) -> f32 {
+pub(crate) fn page_scale(lm: &Lightmap, fetch: LightmapFetch) -> f32 {
     match (&lm.encoded, fetch) {
         (Some(EncodedPage::Rgbm { range, .. }), LightmapFetch::Rgbm { .. }) => *range,
         _ => 1.0,
@@ -122,7 +124,7 @@ fn ao_page(gpu: &Gpu, label: &str, w: u32, h: u32, ao: &[f32]) -> wgpu::Texture 
 
 /// Uploads a page's directional data (xyz dominant direction, w directionality) as
 /// Rgba8Snorm, 4 bytes a texel (half the Rgba16Float irradiance); `None` when it has none.
-pub fn upload_direction(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<Option<wgpu::Texture>> {
+pub(crate) fn upload_direction(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<Option<wgpu::Texture>> {
     let Some(dir) = &lm.direction else { return Ok(None) };
     if dir.len() != lm.texels.len() {
         return Err(RenderError::InvalidScene(format!(

@@ -13,16 +13,21 @@ use std::collections::HashMap;
 /// How a material is drawn besides its shader.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct MaterialKey {
+    /// No back-face culling.
     pub double_sided: bool,
+    /// Alpha-blended, no depth writes (drawn after the opaque batches, back to front).
     pub blend: bool,
 }
 
+/// The scene's lightmap pipelines and the shader modules and bind group 1 layouts behind them.
 #[derive(Default)]
 pub struct MaterialPipelines {
     /// Bind group 1 layouts by number of layer textures and probe binding.
     layouts: HashMap<(usize, bool), wgpu::BindGroupLayout>,
     modules: HashMap<String, wgpu::ShaderModule>,
     index: HashMap<(String, MaterialKey), usize>,
+    /// Indexed by [`GpuMaterial::pipeline`](super::materials::GpuMaterial::pipeline); front faces
+    /// counter-clockwise.
     pub pipelines: Vec<wgpu::RenderPipeline>,
     /// Set before building: also build [`Self::mirrored`].
     pub with_mirrored: bool,

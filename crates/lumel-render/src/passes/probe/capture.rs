@@ -26,6 +26,7 @@ pub struct CaptureSwitches {
 }
 
 impl CaptureSwitches {
+    /// The capture switches of `opts` (layers off sorted, without repeats).
     pub fn of(opts: &RenderOptions) -> Self {
         let mut layers_off = opts.layers_off.clone();
         layers_off.sort_unstable();

@@ -15,6 +15,7 @@ use crate::readback::read_rgba16f;
 use crate::targets::HDR_FORMAT;
 use crate::texture::{extent, sampler_entry, texture_entry};
 
+/// Format of both cubes: the HDR target's, radiance in cd/m².
 pub const PROBE_FORMAT: wgpu::TextureFormat = HDR_FORMAT;
 
 /// Which of a probe's cubes to read back.
@@ -32,12 +33,14 @@ pub struct ProbeKit {
     box_pipeline: wgpu::RenderPipeline,
     ggx_pipeline: wgpu::RenderPipeline,
     copy_pipeline: wgpu::RenderPipeline,
+    /// Trilinear sampler of the cubes.
     pub sampler: wgpu::Sampler,
     /// A black 1×1 cube bound by reflective materials drawn into a probe (no recursion).
     pub black_view: wgpu::TextureView,
 }
 
 impl ProbeKit {
+    /// The filter pipelines, their layout, the sampler and the black cube.
     pub fn new(device: &wgpu::Device) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("probe filter"),
@@ -158,7 +161,9 @@ fn face_targets(t: &wgpu::Texture, mips: u32) -> Vec<Vec<wgpu::TextureView>> {
 
 /// A probe's radiance and specular cubes with their targets and filter sources.
 pub struct ProbeCubes {
+    /// Face side of mip 0, texels.
     pub size: u32,
+    /// Mip levels of each cube, down to 1×1.
     pub mips: u32,
     radiance: wgpu::Texture,
     specular: wgpu::Texture,
@@ -173,6 +178,7 @@ pub struct ProbeCubes {
 }
 
 impl ProbeCubes {
+    /// Both cubes at `size`² with their full mip chains, not yet drawn.
     pub fn new(device: &wgpu::Device, kit: &ProbeKit, size: u32) -> Self {
         let mips = 32 - size.leading_zeros();
         let radiance = cube_texture(device, "probe radiance", size, mips);

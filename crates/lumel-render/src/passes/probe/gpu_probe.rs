@@ -12,12 +12,16 @@ use lumel_scene::Scene;
 use std::sync::atomic::{AtomicBool, AtomicU32};
 use wgpu::util::DeviceExt;
 
+/// When a probe is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ProbeMode {
     /// Rendered once, at scene upload.
     Static,
     /// Re-rendered by [`ProbePass`](super::ProbePass), `faces_per_frame` faces (1..=6) a frame.
-    Dynamic { faces_per_frame: u32 },
+    Dynamic {
+        /// Faces drawn each frame, round robin.
+        faces_per_frame: u32,
+    },
     /// Re-rendered whole by [`ProbePass`](super::ProbePass) in the frame after a change
     /// ([`Renderer::update_mesh`](crate::renderer::Renderer::update_mesh) or [`Renderer::mark_probes_changed`](crate::renderer::Renderer::mark_probes_changed)).
     OnChange,
@@ -26,6 +30,7 @@ pub enum ProbeMode {
 /// A probe as the renderer draws it (from a [`lumel_scene::Probe`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReflectionProbe {
+    /// Centre of the cube (world, metres).
     pub position: Vec3,
     /// Face side in texels.
     pub size: u32,
@@ -33,6 +38,7 @@ pub struct ReflectionProbe {
     pub exclude: Option<usize>,
     /// World AABB (min, max) for parallax correction.
     pub box_extent: Option<(Vec3, Vec3)>,
+    /// When it is drawn.
     pub mode: ProbeMode,
 }
 
@@ -66,6 +72,7 @@ impl ReflectionProbe {
         }
     }
 
+    /// Mip levels of its cubes, down to 1×1.
     pub fn mip_count(&self) -> u32 {
         32 - self.size.leading_zeros()
     }
@@ -73,7 +80,9 @@ impl ReflectionProbe {
 
 /// A probe's GPU side: its cubes, depth buffer and six face views.
 pub struct GpuProbe {
+    /// The probe; its position follows a moving reflector.
     pub probe: ReflectionProbe,
+    /// Its radiance and specular cubes.
     pub cubes: ProbeCubes,
     pub(crate) depth: wgpu::Texture,
     pub(crate) depth_view: wgpu::TextureView,
@@ -87,6 +96,8 @@ pub struct GpuProbe {
 }
 
 impl GpuProbe {
+    /// The probe's cubes, depth buffer and face views (bind group 0 laid out as
+    /// `view_layout`), not yet captured.
     pub fn new(
         device: &wgpu::Device,
         kit: &ProbeKit,

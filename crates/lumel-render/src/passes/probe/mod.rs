@@ -21,6 +21,7 @@ use std::sync::atomic::Ordering;
 pub struct ProbePass;
 
 impl ProbePass {
+    /// The pass's name in the frame.
     pub const NAME: &'static str = "probes";
 }
 

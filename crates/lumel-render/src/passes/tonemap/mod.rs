@@ -6,6 +6,7 @@ use crate::frame::{Pass, PassContext, Slot};
 use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
+/// The tone map pass: reads `Hdr`, writes `Output` (exposure, Khronos PBR Neutral, sRGB).
 pub struct TonemapPass {
     layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
@@ -16,8 +17,10 @@ pub struct TonemapPass {
 }
 
 impl TonemapPass {
+    /// The pass's name in the frame.
     pub const NAME: &'static str = "tonemap";
 
+    /// The pass's layout, shader and uniform; pipelines are built per output format met.
     pub fn new(gpu: &Gpu) -> Self {
         let dev = &gpu.device;
         let layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
