@@ -29,13 +29,17 @@ pub fn page_image(scene: &Scene, page: usize, exposure: f32, outlines: bool) -> 
 /// The window's state: which page, outlines on, the texture egui shows.
 #[derive(Default)]
 pub struct AtlasWindow {
+    /// The window is shown.
     pub open: bool,
+    /// The page shown.
     pub page: usize,
+    /// Chart outlines off.
     pub hide_outlines: bool,
     texture: Option<((usize, bool, u32), egui::TextureHandle)>,
 }
 
 impl AtlasWindow {
+    /// Draws the window if open: a page picker, the outline switch and the page at `exposure`.
     pub fn show(&mut self, ctx: &egui::Context, scene: &Scene, exposure: f32) {
         let pages = scene.lightmaps.len();
         if !self.open || pages == 0 {

@@ -3,15 +3,20 @@
 use glam::Vec3;
 use lumel_scene::Camera;
 
+/// A camera that flies: position and yaw/pitch, moved by [`MoveInput`].
 #[derive(Clone, Debug)]
 pub struct FlyCamera {
+    /// Eye position (world, metres).
     pub position: Vec3,
     /// Radians about +Y; 0 looks down −Z.
     pub yaw: f32,
     /// Radians above the horizon, kept inside ±89°.
     pub pitch: f32,
+    /// Vertical field of view, radians.
     pub yfov: f32,
+    /// Near plane, metres.
     pub znear: f32,
+    /// Far plane, metres.
     pub zfar: f32,
     /// Metres per second.
     pub speed: f32,
@@ -22,12 +27,19 @@ pub struct FlyCamera {
 /// Which movement keys are held.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct MoveInput {
+    /// W or ↑ held.
     pub forward: bool,
+    /// S or ↓ held.
     pub back: bool,
+    /// A or ← held.
     pub left: bool,
+    /// D or → held.
     pub right: bool,
+    /// E or Page Up held.
     pub up: bool,
+    /// Q or Page Down held.
     pub down: bool,
+    /// Shift held: four times as fast.
     pub fast: bool,
 }
 
@@ -49,12 +61,14 @@ impl FlyCamera {
         }
     }
 
+    /// The unit view direction.
     pub fn forward(&self) -> Vec3 {
         let (sy, cy) = self.yaw.sin_cos();
         let (sp, cp) = self.pitch.sin_cos();
         Vec3::new(-sy * cp, sp, -cy * cp)
     }
 
+    /// The scene camera of this view.
     pub fn camera(&self) -> Camera {
         Camera {
             name: "fly".into(),
@@ -78,6 +92,7 @@ impl FlyCamera {
         self.speed = (self.speed * 1.2f32.powf(steps)).clamp(1e-3, 1e5);
     }
 
+    /// Moves by the held keys for `dt` seconds: W/S along the view, A/D sideways, E/Q along ±Y.
     pub fn update(&mut self, input: &MoveInput, dt: f32) {
         let f = self.forward();
         let right = f.cross(Vec3::Y).normalize_or(Vec3::X);

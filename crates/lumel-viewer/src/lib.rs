@@ -6,6 +6,8 @@
 //! thread ([`presets`]), the atlas window ([`atlas_view`]) and screenshots. The renderer
 //! knows nothing of windows' input; this crate knows nothing of GPU passes.
 
+#![warn(missing_docs)]
+
 pub mod atlas_view;
 mod capture;
 pub mod fly_camera;

@@ -7,8 +7,10 @@ use lumel_scene::Camera;
 
 const MAX_PITCH: f32 = 89.0 * std::f32::consts::PI / 180.0;
 
+/// A camera that turns about a target point.
 #[derive(Clone, Debug)]
 pub struct OrbitCamera {
+    /// The point looked at and turned about (world, metres).
     pub target: Vec3,
     /// Metres from the target.
     pub distance: f32,
@@ -16,8 +18,11 @@ pub struct OrbitCamera {
     pub yaw: f32,
     /// Radians above the horizon, kept inside ±89°.
     pub pitch: f32,
+    /// Vertical field of view, radians.
     pub yfov: f32,
+    /// Near plane, metres.
     pub znear: f32,
+    /// Far plane, metres.
     pub zfar: f32,
     /// Radians per pixel of drag.
     pub sensitivity: f32,
@@ -39,16 +44,19 @@ impl OrbitCamera {
         }
     }
 
+    /// The unit view direction (eye → target).
     pub fn forward(&self) -> Vec3 {
         let (sy, cy) = self.yaw.sin_cos();
         let (sp, cp) = self.pitch.sin_cos();
         Vec3::new(-sy * cp, sp, -cy * cp)
     }
 
+    /// The eye: `distance` behind the target.
     pub fn position(&self) -> Vec3 {
         self.target - self.forward() * self.distance
     }
 
+    /// The scene camera of this view.
     pub fn camera(&self) -> Camera {
         Camera {
             name: "orbit".into(),

@@ -5,6 +5,7 @@ use egui_wgpu::ScreenDescriptor;
 use winit::event::WindowEvent;
 use winit::window::Window;
 
+/// egui's context, input state and wgpu renderer for the window.
 pub struct Overlay {
     ctx: egui::Context,
     input: egui_winit::State,
@@ -14,6 +15,7 @@ pub struct Overlay {
 }
 
 impl Overlay {
+    /// An overlay for `window`, drawing into `format` targets; visible.
     pub fn new(window: &Window, device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
         let ctx = egui::Context::default();
         let max_side = device.limits().max_texture_dimension_2d as usize;

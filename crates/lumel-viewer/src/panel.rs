@@ -6,13 +6,17 @@ use lumel_scene::{LightmapFilter, Scene};
 
 /// What the panel shows and edits besides the render options.
 pub struct Controls {
+    /// Scene time stands still (`Space`).
     pub paused: bool,
+    /// The orbit camera drives the view, not the fly camera (`O`).
     pub orbit: bool,
     /// The scene camera last picked (the viewer jumps to it when it changes).
     pub camera: usize,
+    /// The scene cameras' names, in order.
     pub camera_names: Vec<String>,
     /// Set by the screenshot button; the viewer takes it and clears it.
     pub screenshot: bool,
+    /// Frames per second, as last measured.
     pub fps: f64,
     /// The first page's own filter, shown when nothing is forced.
     pub page_filter: LightmapFilter,
@@ -44,6 +48,7 @@ pub fn layer_label(l: &lumel_scene::MaterialLayer) -> String {
 }
 
 impl Controls {
+    /// The controls of `scene` viewed with `opts`: nothing paused, the first camera.
     pub fn new(scene: &Scene, opts: &RenderOptions) -> Self {
         Self {
             paused: false,

@@ -18,9 +18,11 @@ pub type BakedPreset = Result<(Scene, RenderOptions), String>;
 /// The presets a viewer offers.
 #[derive(Clone)]
 pub struct Presets {
+    /// The presets' names, in the panel's order.
     pub names: Vec<String>,
     /// The one the viewer's scene is lit as.
     pub current: usize,
+    /// Bakes one by name.
     pub bake: PresetBaker,
 }
 
@@ -32,6 +34,7 @@ impl std::fmt::Debug for Presets {
 
 /// A preset switch in progress, and the presets baked so far.
 pub struct PresetSwitch {
+    /// The presets offered; `current` is the one shown.
     pub presets: Presets,
     /// Set by the panel: the preset asked for.
     pub wanted: usize,
@@ -42,6 +45,7 @@ pub struct PresetSwitch {
 }
 
 impl PresetSwitch {
+    /// No switch yet: `wanted` is the current preset.
     pub fn new(presets: Presets) -> Self {
         Self { wanted: presets.current, presets, baked: HashMap::new(), pending: None, error: None }
     }

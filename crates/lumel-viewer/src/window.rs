@@ -24,10 +24,14 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::keyboard::{KeyCode, PhysicalKey};
 use winit::window::{Window, WindowId};
 
+/// How the viewer starts.
 #[derive(Clone, Debug)]
 pub struct ViewerOptions {
+    /// The render switches it starts with (the panel edits them).
     pub render: RenderOptions,
+    /// Window width, pixels.
     pub width: u32,
+    /// Window height, pixels.
     pub height: u32,
     /// Where `P` writes screenshots.
     pub screenshot_dir: PathBuf,
