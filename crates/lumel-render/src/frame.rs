@@ -7,82 +7,43 @@
 //! to the first and last pass. New stages (material layers, probes, billboards, post) are
 //! new `Pass` values inserted by name, without touching the others.
 
+use crate::context::Gpu;
 use crate::error::{RenderError, Result};
 use crate::gpu_scene::GpuScene;
+use crate::options::RenderOptions;
 use crate::stats::{FrameStats, GpuTimer};
+use crate::targets::{FrameTargets, OutputTarget};
 use crate::view::GpuView;
-use crate::{Gpu, RenderOptions};
 use lumel_scene::Camera;
-
-/// Scene-referred HDR colour: radiance in cd/m², alpha = coverage.
-pub const HDR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba16Float;
-pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
 
 /// A frame resource.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Slot {
-    /// [`HDR_FORMAT`] colour, cleared to transparent black.
+    /// [`HDR_FORMAT`](crate::targets::HDR_FORMAT) colour, cleared to transparent black.
     Hdr,
-    /// [`DEPTH_FORMAT`] depth, cleared to 1 (far).
+    /// [`DEPTH_FORMAT`](crate::targets::DEPTH_FORMAT) depth, cleared to 1 (far).
     Depth,
     /// The display-referred image (swapchain or offscreen texture).
     Output,
 }
 
-/// The textures behind [`Slot::Hdr`] and [`Slot::Depth`], sized to the frame.
-pub struct FrameTargets {
-    pub width: u32,
-    pub height: u32,
-    pub hdr: wgpu::Texture,
-    pub hdr_view: wgpu::TextureView,
-    pub depth: wgpu::Texture,
-    pub depth_view: wgpu::TextureView,
-}
-
-impl FrameTargets {
-    pub fn new(device: &wgpu::Device, width: u32, height: u32) -> Self {
-        let make = |label, format| {
-            device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: crate::texture::extent(width, height),
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                    | wgpu::TextureUsages::TEXTURE_BINDING
-                    | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            })
-        };
-        let hdr = make("hdr", HDR_FORMAT);
-        let depth = make("depth", DEPTH_FORMAT);
-        Self {
-            width,
-            height,
-            hdr_view: hdr.create_view(&Default::default()),
-            depth_view: depth.create_view(&Default::default()),
-            hdr,
-            depth,
-        }
-    }
-}
-
-/// Where [`Slot::Output`] lives this frame.
-pub struct OutputTarget<'a> {
-    pub view: &'a wgpu::TextureView,
-    pub format: wgpu::TextureFormat,
-}
-
 /// Everything a pass may read while recording.
 pub struct PassContext<'a> {
+    /// The device and queue.
     pub gpu: &'a Gpu,
+    /// The uploaded scene: batches, materials and their pipelines, probes, billboards.
     pub scene: &'a GpuScene,
+    /// The camera of the view being rendered.
     pub camera: &'a Camera,
+    /// Bind group 0 of that view (camera, view switches, dynamic lights).
     pub view: &'a GpuView,
+    /// The switches of this render.
     pub opts: &'a RenderOptions,
+    /// The `Hdr` and `Depth` textures.
     pub targets: &'a FrameTargets,
+    /// The `Output` texture.
     pub output: &'a OutputTarget<'a>,
+    /// Counters the passes add to as they record.
     pub stats: FrameStats,
     timer: Option<&'a GpuTimer>,
     first_writes: Vec<Slot>,
@@ -118,11 +79,16 @@ impl<'a> PassContext<'a> {
     }
 }
 
+/// One stage of the frame: which [`Slot`]s it reads and writes, and its GPU work.
 pub trait Pass {
     /// Unique within a frame; used to insert passes relative to each other.
     fn name(&self) -> &'static str;
+    /// Slots this pass reads; an earlier pass must have written each.
     fn reads(&self) -> &[Slot];
+    /// Slots this pass writes; the first writer of a slot in the frame clears it.
     fn writes(&self) -> &[Slot];
+    /// Records the pass's work into `encoder` (attachments loaded or cleared by
+    /// [`PassContext::load_op`]).
     fn record(&mut self, ctx: &mut PassContext<'_>, encoder: &mut wgpu::CommandEncoder) -> Result<()>;
 }
 
@@ -133,12 +99,14 @@ pub struct Frame {
 }
 
 impl Frame {
+    /// A frame of `passes` in this order, checked.
     pub fn new(passes: Vec<Box<dyn Pass>>) -> Result<Self> {
         let f = Self { passes };
         f.validate()?;
         Ok(f)
     }
 
+    /// The passes' names in order.
     pub fn pass_names(&self) -> Vec<&'static str> {
         self.passes.iter().map(|p| p.name()).collect()
     }
@@ -157,6 +125,7 @@ impl Frame {
         self.validate_or_undo(i)
     }
 
+    /// Takes out the pass called `name`, unless the frame would be out of order without it.
     pub fn remove(&mut self, name: &str) -> Result<Box<dyn Pass>> {
         let i = self.index_of(name)?;
         let p = self.passes.remove(i);

@@ -8,9 +8,19 @@
 //! Convention: a lightmap texel is irradiance E (lux); a surface of albedo ρ shows radiance
 //! L = ρ·E/π (+ emissive). The HDR target holds L; the tone map pass applies exposure,
 //! Khronos PBR Neutral ([`color::pbr_neutral`]) and sRGB encoding.
+//!
+//! Layers, each module using only those above it:
+//! - plain types and CPU tools: [`error`], [`color`], [`options`], [`hdr_image`], [`exposure`],
+//!   [`compare`];
+//! - GPU core: [`context`], [`texture`], [`view`], [`stats`], [`targets`], [`readback`];
+//! - each pass's resources, uploaded by its own folder of [`passes`] (geometry, materials and
+//!   pages under `lightmap/`, probes under `probe/`, billboard sets under `billboard/`);
+//! - [`gpu_scene`], which holds them; [`frame`], the passes over slots;
+//! - the passes themselves (`passes/*/mod.rs`, and the probe captures);
+//! - [`renderer`], then [`offscreen`] and [`frame_timing`] on top of it.
 
-pub mod billboard;
-pub mod billboard_pass;
+#![warn(missing_docs)]
+
 pub mod color;
 pub mod compare;
 pub mod context;
@@ -19,23 +29,24 @@ pub mod exposure;
 pub mod frame;
 pub mod frame_timing;
 pub mod gpu_scene;
-pub mod lightmap_pass;
-pub mod lightmap_upload;
-pub mod material_pipelines;
-pub mod material_shader;
+pub mod hdr_image;
 pub mod offscreen;
-pub mod probe;
-pub mod probe_filter;
+pub mod options;
+pub mod passes;
+pub mod readback;
 pub mod renderer;
 pub mod stats;
+pub mod targets;
 pub mod texture;
-pub mod tonemap_pass;
 pub mod view;
 
 pub use context::Gpu;
 pub use error::{RenderError, Result};
 pub use exposure::auto_exposure;
-pub use frame::{Frame, FrameTargets, OutputTarget, Pass, PassContext, Slot};
-pub use offscreen::{render_offscreen, HdrImage};
-pub use renderer::{RenderOptions, Renderer, SurfaceView};
+pub use frame::{Frame, Pass, PassContext, Slot};
+pub use hdr_image::HdrImage;
+pub use offscreen::render_offscreen;
+pub use options::{RenderOptions, SurfaceView};
+pub use renderer::Renderer;
 pub use stats::FrameStats;
+pub use targets::{FrameTargets, OutputTarget};

@@ -3,30 +3,36 @@
 //! group 1, one per count of layer textures (and probe binding). With probes in the scene each
 //! pipeline has a mirrored twin (clockwise front faces) for drawing cube faces.
 
-use crate::frame::{DEPTH_FORMAT, HDR_FORMAT};
-use crate::gpu_scene::{MaterialUniform, Vertex};
-use crate::material_shader::ProbeUniform;
-use crate::material_shader::{FIRST_LAYER_BINDING, PROBE_BINDING};
+use crate::passes::lightmap::interface::{
+    MaterialUniform, ProbeUniform, Vertex, FIRST_LAYER_BINDING, PROBE_BINDING,
+};
+use crate::targets::{DEPTH_FORMAT, HDR_FORMAT};
+use crate::texture::{sampler_entry, texture_2d_entry, texture_entry};
 use std::collections::HashMap;
 
 /// How a material is drawn besides its shader.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct MaterialKey {
+    /// No back-face culling.
     pub double_sided: bool,
+    /// Alpha-blended, no depth writes (drawn after the opaque batches, back to front).
     pub blend: bool,
 }
 
+/// The scene's lightmap pipelines and the shader modules and bind group 1 layouts behind them.
 #[derive(Default)]
 pub struct MaterialPipelines {
     /// Bind group 1 layouts by number of layer textures and probe binding.
     layouts: HashMap<(usize, bool), wgpu::BindGroupLayout>,
     modules: HashMap<String, wgpu::ShaderModule>,
     index: HashMap<(String, MaterialKey), usize>,
+    /// Indexed by [`GpuMaterial::pipeline`](super::materials::GpuMaterial::pipeline); front faces
+    /// counter-clockwise.
     pub pipelines: Vec<wgpu::RenderPipeline>,
     /// Set before building: also build [`Self::mirrored`].
     pub with_mirrored: bool,
     /// Same index as `pipelines`, front faces clockwise: for views with a mirroring basis
-    /// (cube map faces, see `probe.rs`).
+    /// (cube map faces, see `passes/probe/`).
     pub mirrored: Vec<wgpu::RenderPipeline>,
 }
 
@@ -135,7 +141,7 @@ fn build_pipeline(
 }
 
 fn material_layout(device: &wgpu::Device, layer_textures: usize, probe: bool) -> wgpu::BindGroupLayout {
-    let (tex, sampler) = (crate::texture::texture_2d_entry, crate::texture::sampler_entry);
+    let (tex, sampler) = (texture_2d_entry, sampler_entry);
     let mut entries = vec![
         wgpu::BindGroupLayoutEntry {
             binding: 0,
@@ -166,7 +172,7 @@ fn material_layout(device: &wgpu::Device, layer_textures: usize, probe: bool) ->
         });
         let filterable = wgpu::TextureSampleType::Float { filterable: true };
         let cube = wgpu::TextureViewDimension::Cube;
-        entries.push(crate::texture::texture_entry(PROBE_BINDING + 1, cube, filterable));
+        entries.push(texture_entry(PROBE_BINDING + 1, cube, filterable));
         entries.push(sampler(PROBE_BINDING + 2));
     }
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {

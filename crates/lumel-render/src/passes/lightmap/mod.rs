@@ -2,17 +2,27 @@
 //! material's layer stages) into the HDR target. Opaque and masked batches first in scene
 //! order, then blended ones back to front; pipelines come from the uploaded scene.
 
+pub mod geometry;
+pub mod interface;
+pub mod material_shader;
+pub mod materials;
+pub mod pages;
+pub mod pipelines;
+
 use crate::error::Result;
 use crate::frame::{Pass, PassContext, Slot};
 
+/// The lightmap pass: writes `Hdr` and `Depth` (see the module doc).
 #[derive(Default)]
 pub struct LightmapPass {
     order: Vec<usize>,
 }
 
 impl LightmapPass {
+    /// The pass's name in the frame.
     pub const NAME: &'static str = "lightmap";
 
+    /// The pass; it holds only its draw order between frames.
     pub fn new() -> Self {
         Self::default()
     }

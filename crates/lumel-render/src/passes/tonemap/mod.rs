@@ -1,11 +1,12 @@
 //! The tone map pass: reads the HDR target, writes the display-referred output.
 
+use crate::context::Gpu;
 use crate::error::Result;
 use crate::frame::{Pass, PassContext, Slot};
-use crate::Gpu;
 use std::collections::HashMap;
 use wgpu::util::DeviceExt;
 
+/// The tone map pass: reads `Hdr`, writes `Output` (exposure, Khronos PBR Neutral, sRGB).
 pub struct TonemapPass {
     layout: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
@@ -16,8 +17,10 @@ pub struct TonemapPass {
 }
 
 impl TonemapPass {
+    /// The pass's name in the frame.
     pub const NAME: &'static str = "tonemap";
 
+    /// The pass's layout, shader and uniform; pipelines are built per output format met.
     pub fn new(gpu: &Gpu) -> Self {
         let dev = &gpu.device;
         let layout = dev.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -56,7 +59,7 @@ impl TonemapPass {
             usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
         });
         Self {
-            shader: dev.create_shader_module(wgpu::include_wgsl!("tonemap.wgsl")),
+            shader: dev.create_shader_module(wgpu::include_wgsl!("shader.wgsl")),
             layout,
             pipeline_layout,
             uniform,

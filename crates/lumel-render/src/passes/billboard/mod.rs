@@ -3,11 +3,14 @@
 //! alpha-tested foliage gets it too). The scene's depth is read, not attached: the shader
 //! tests against it and fades soft edges.
 
-use crate::billboard::{back_to_front, InstanceData};
+pub mod sets;
+
 use crate::error::Result;
 use crate::frame::{Pass, PassContext, Slot};
 use crate::gpu_scene::GpuScene;
+use crate::passes::billboard::sets::{back_to_front, InstanceData};
 
+/// The billboard pass: reads `Depth`, writes `Hdr` (see the module doc).
 #[derive(Default)]
 pub struct BillboardPass {
     order: Vec<u32>,
@@ -16,6 +19,7 @@ pub struct BillboardPass {
 }
 
 impl BillboardPass {
+    /// The pass's name in the frame.
     pub const NAME: &'static str = "billboards";
 }
 

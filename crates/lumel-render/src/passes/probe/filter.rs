@@ -1,4 +1,4 @@
-//! A probe's two cubes and the filter chain between them (`probe_filter.wgsl`):
+//! A probe's two cubes and the filter chain between them (`shader.wgsl`):
 //!
 //! - **radiance**: the capture in mip 0, then a 2×2 box pyramid (read by the filter, for
 //!   filtered importance sampling);
@@ -8,10 +8,14 @@
 //!
 //! Both are Rgba16Float cubes in the Vulkan face order +X, −X, +Y, −Y, +Z, −Z.
 
+use crate::context::Gpu;
 use crate::error::{RenderError, Result};
-use crate::frame::HDR_FORMAT;
-use crate::texture::{sampler_entry, texture_entry};
+use crate::hdr_image::HdrImage;
+use crate::readback::read_rgba16f;
+use crate::targets::HDR_FORMAT;
+use crate::texture::{extent, sampler_entry, texture_entry};
 
+/// Format of both cubes: the HDR target's, radiance in cd/m².
 pub const PROBE_FORMAT: wgpu::TextureFormat = HDR_FORMAT;
 
 /// Which of a probe's cubes to read back.
@@ -29,12 +33,14 @@ pub struct ProbeKit {
     box_pipeline: wgpu::RenderPipeline,
     ggx_pipeline: wgpu::RenderPipeline,
     copy_pipeline: wgpu::RenderPipeline,
+    /// Trilinear sampler of the cubes.
     pub sampler: wgpu::Sampler,
     /// A black 1×1 cube bound by reflective materials drawn into a probe (no recursion).
     pub black_view: wgpu::TextureView,
 }
 
 impl ProbeKit {
+    /// The filter pipelines, their layout, the sampler and the black cube.
     pub fn new(device: &wgpu::Device) -> Self {
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("probe filter"),
@@ -49,7 +55,7 @@ impl ProbeKit {
         });
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("probe filter"),
-            source: wgpu::ShaderSource::Wgsl(include_str!("probe_filter.wgsl").into()),
+            source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("probe filter"),
@@ -155,7 +161,9 @@ fn face_targets(t: &wgpu::Texture, mips: u32) -> Vec<Vec<wgpu::TextureView>> {
 
 /// A probe's radiance and specular cubes with their targets and filter sources.
 pub struct ProbeCubes {
+    /// Face side of mip 0, texels.
     pub size: u32,
+    /// Mip levels of each cube, down to 1×1.
     pub mips: u32,
     radiance: wgpu::Texture,
     specular: wgpu::Texture,
@@ -170,6 +178,7 @@ pub struct ProbeCubes {
 }
 
 impl ProbeCubes {
+    /// Both cubes at `size`² with their full mip chains, not yet drawn.
     pub fn new(device: &wgpu::Device, kit: &ProbeKit, size: u32) -> Self {
         let mips = 32 - size.leading_zeros();
         let radiance = cube_texture(device, "probe radiance", size, mips);
@@ -219,12 +228,12 @@ impl ProbeCubes {
     /// Reads face `face` of `cube` at `mip` back to the CPU, through a 2D target.
     pub fn read_face(
         &self,
-        gpu: &crate::Gpu,
+        gpu: &Gpu,
         kit: &ProbeKit,
         cube: ProbeCube,
         face: u32,
         mip: u32,
-    ) -> Result<crate::HdrImage> {
+    ) -> Result<HdrImage> {
         if face >= 6 || mip >= self.mips {
             return Err(RenderError::Readback(format!("no face {face} at mip {mip}")));
         }
@@ -235,7 +244,7 @@ impl ProbeCubes {
         };
         let flat = gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("probe face readback"),
-            size: crate::texture::extent(size, size),
+            size: extent(size, size),
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -247,7 +256,7 @@ impl ProbeCubes {
         let mut encoder = gpu.device.create_command_encoder(&Default::default());
         let flat_view = flat.create_view(&Default::default());
         cube_face_pass(&mut encoder, "probe readback", &flat_view, &kit.copy_pipeline, &source, face);
-        crate::offscreen::read_rgba16f(gpu, &flat, size, size, encoder)
+        read_rgba16f(gpu, &flat, size, size, encoder)
     }
 }
 
