@@ -1,6 +1,6 @@
 //! `lumel bake --shard` and `lumel merge`: one bake as independent scheduler tasks.
 
-use crate::commands::{check_output, dump_atlas, layout, load_lit, summary};
+use crate::commands::{check_output, dump_atlas, layout, load_error, load_lit, summary};
 use crate::progress::BakeProgress;
 use crate::BakeOptions;
 use anyhow::{bail, Context, Result};
@@ -120,7 +120,7 @@ pub fn resolve(spec: &str, count: Option<u32>, env: &dyn Fn(&str) -> Option<Stri
 pub(crate) fn prepared(spec: &str, opts: &BakeOptions) -> Result<Scene> {
     let mut scene = load_lit(spec, opts)?;
     if let Some(sky) = &opts.sky {
-        scene.sky = lumel_io::parse_sky(sky, opts.sky_intensity).context("--sky")?;
+        scene.sky = lumel_io::parse_sky(sky, opts.sky_intensity).map_err(load_error).context("--sky")?;
     }
     Ok(scene)
 }

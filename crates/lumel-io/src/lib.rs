@@ -13,6 +13,8 @@
 //! # Ok::<(), lumel_io::Error>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod codec;
 pub mod error;
 pub mod fs;

@@ -1,7 +1,7 @@
 //! Sky light from files and command lines: equirectangular HDR environment maps (Radiance
 //! `.hdr` or OpenEXR) and constant colours.
 
-use crate::fs::sandbox::{Sandbox, DEFAULT_MAX_MEMORY};
+use crate::fs::sandbox::{DecodeError, Sandbox, DEFAULT_MAX_MEMORY};
 use crate::{codec::hdr, Error, Result};
 use lumel_scene::{EnvironmentMap, Sky};
 use std::path::Path;
@@ -20,14 +20,14 @@ pub fn read_environment(path: &Path, intensity: f32) -> Result<EnvironmentMap> {
 }
 
 /// Decodes a map from its bytes (the format from `name`'s extension), holding no more than
-/// `max_memory` bytes for it; the error is a message without the file name.
+/// `max_memory` bytes for it; the error names no file.
 pub fn environment_from_memory(
     bytes: &[u8],
     name: &Path,
     intensity: f32,
     max_memory: u64,
-) -> std::result::Result<EnvironmentMap, String> {
-    decode_environment(bytes, name, intensity, &Sandbox::budget_only(max_memory))
+) -> std::result::Result<EnvironmentMap, DecodeError> {
+    decode_environment(bytes, name, intensity, &Sandbox::budget_only(max_memory)).map_err(DecodeError)
 }
 
 /// Decodes a map's bytes (the format from `name`'s extension), its texels charged to the
@@ -41,10 +41,10 @@ pub(crate) fn decode_environment(
     let ext = name.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     let (width, height, texels) = match ext.as_deref() {
         Some("exr") => {
-            let cost = hdr::exr_cost(bytes)?;
+            let cost = hdr::exr_cost(bytes).map_err(|e| e.0)?;
             let what = format!("an EXR environment map of {} texels", cost.texels);
             sandbox.charge(cost.bytes(12), &what)?;
-            let lm = hdr::decode_exr(bytes)?;
+            let lm = hdr::decode_exr(bytes).map_err(|e| e.0)?;
             (lm.width, lm.height, lm.texels)
         }
         Some("hdr") => {
@@ -55,7 +55,7 @@ pub(crate) fn decode_environment(
         _ => return Err("unsupported environment map format (expected .hdr or .exr)".into()),
     };
     let map = EnvironmentMap { width, height, texels, intensity };
-    map.check()?;
+    map.check().map_err(|e| e.0)?;
     Ok(map)
 }
 

@@ -88,7 +88,7 @@ fn a_jpeg_whose_dc_coefficient_overflows_is_refused() {
     let (_, bytes) = fixture("texture", "jpeg-dc-overflow.jpg");
     match lumel_io::fs::sandbox::decode_image(&bytes, MAX_MEMORY) {
         Err(e) => assert!(
-            e.contains(
+            e.0.contains(
                 "cannot decode: the image decoder failed on this file (attempt to multiply with overflow)"
             ),
             "{e}"
@@ -126,7 +126,7 @@ fn a_jpeg_that_trips_an_assertion_in_the_decoder_is_refused() {
     let avx2 = false;
     match lumel_io::fs::sandbox::decode_image(&bytes, MAX_MEMORY) {
         Err(e) => assert!(
-            e.contains("cannot decode: the image decoder failed on this file (assertion failed"),
+            e.0.contains("cannot decode: the image decoder failed on this file (assertion failed"),
             "{e}"
         ),
         Ok(img) => assert!(!avx2, "decoded {}x{} on the AVX2 path", img.width(), img.height()),
@@ -142,7 +142,8 @@ fn an_exr_whose_decoder_block_exceeds_the_budget_is_refused_before_decoding() {
     let cost = lumel_io::codec::hdr::exr_cost(&bytes).unwrap();
     assert_eq!(cost.texels, 2_424_830 * 2);
     assert_eq!(cost.block_bytes, 2_424_830 * 256 * 12);
-    let e =
-        lumel_io::sky::environment_from_memory(&bytes, Path::new("sky.exr"), 1.0, MAX_MEMORY).unwrap_err();
-    assert!(e.contains("environment map of 4849660 texels") && e.contains("max-memory"), "{e}");
+    let e = lumel_io::sky::environment_from_memory(&bytes, Path::new("sky.exr"), 1.0, MAX_MEMORY)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("environment map of 4849660 texels") && e.contains("LoadOptions::max_memory"), "{e}");
 }

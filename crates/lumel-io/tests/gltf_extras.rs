@@ -62,7 +62,7 @@ fn bad_extras_name_their_key() {
         (json!({ "lumel_normal_scroll": [[0, 1], [0, "x"]] }), "lumel_normal_scroll"),
         (json!({ "lumel_directional_lightmap": 1 }), "lumel_directional_lightmap"),
     ] {
-        let e = read_material(&material(bad.clone()), 0).unwrap_err();
+        let e = read_material(&material(bad.clone()), 0).unwrap_err().to_string();
         assert!(e.contains(key) && e.contains("material 0"), "{bad}: {e}");
     }
     let motions = |m: serde_json::Value| json!({ "scenes": [{ "extras": { "lumel_motions": m } }] });
@@ -75,7 +75,7 @@ fn bad_extras_name_their_key() {
         (json!([{ "mesh": "a", "pivot": [0, 0, 0], "axis": [0, 0, 0], "period": 3 }]), "axis"),
         (json!([{ "mesh": "a", "pivot": [0, 0, 0], "axis": [0, 1, 0], "period": 0 }]), "period"),
     ] {
-        let e = read_motions(&motions(bad.clone()), 0).unwrap_err();
+        let e = read_motions(&motions(bad.clone()), 0).unwrap_err().to_string();
         assert!(e.contains(key), "{bad}: {e}");
     }
 }
@@ -129,6 +129,7 @@ fn billboards_round_trip_through_glb_with_their_sheet() {
     assert_eq!((sheet.width, sheet.height, &sheet.rgba8), (64, 64, &s.textures[0].rgba8));
     // A bad set is an error naming the file and the key.
     let e = lumel_io::gltf::extras::read_billboards(&json!({ "scenes": [{ "extras": { "lumel_billboards": [{ "sheet": 0, "instances": [[0, 0, 0]] }] } }] }), 0)
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("instances[0]"), "{e}");
 }

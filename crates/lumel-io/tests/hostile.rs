@@ -44,7 +44,7 @@ fn parent_escape_is_refused_unless_allowed() {
     let path = textured_wall("../secret/brick.png").write_external(&scene, "scene");
     let text = err_text(gltf_import::load(&path), "scene.gltf");
     assert_has(&text, "image 0: \"../secret/brick.png\" leaves the scene's folder; refused");
-    assert_has(&text, "--allow-dir");
+    assert_has(&text, "LoadOptions::allow_dirs");
     let s = gltf_import::load_with(&path, &allow(&secret)).unwrap();
     assert_eq!(&s.textures[0].rgba8[..4], &[200, 100, 50, 255]);
 }
@@ -182,7 +182,7 @@ fn four_billion_vertices_in_a_tiny_file() {
     let opts = LoadOptions { max_memory: 64 << 20, ..Default::default() };
     let text = err_text(gltf_import::load_with(&path, &opts), "zeros.glb");
     assert_has(&text, "accessor 0 (POSITION of mesh \"wall\" primitive 0): 16777216 elements of 12 bytes");
-    assert_has(&text, "memory budget of 64.0 MiB (--max-memory");
+    assert_has(&text, "memory budget of 64.0 MiB (LoadOptions::max_memory");
 }
 
 /// A PNG whose header declares 60000 × 60000 texels (14 GB decoded) in a few dozen bytes.

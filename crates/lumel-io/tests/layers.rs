@@ -166,7 +166,7 @@ fn height_band_trapezoid() {
 fn validation_names_the_problem() {
     let ok = MaterialLayer::default();
     assert_eq!(validate_layers(&[ok; MAX_LAYERS], 0), Ok(()));
-    let e = validate_layers(&[ok; MAX_LAYERS + 1], 0).unwrap_err();
+    let e = validate_layers(&[ok; MAX_LAYERS + 1], 0).unwrap_err().to_string();
     assert!(e.contains("9 layers") && e.contains('8'), "{e}");
     let tex = TextureRef { texture: 3, tex_coord: 0, transform: UvTransform::default() };
     let cases = [
@@ -202,7 +202,7 @@ fn validation_names_the_problem() {
         ),
     ];
     for (l, want) in cases {
-        let e = validate_layers(&[ok, l], 2).unwrap_err();
+        let e = validate_layers(&[ok, l], 2).unwrap_err().to_string();
         assert!(e.starts_with("layer 1: ") && e.contains(want), "{e} (want {want})");
     }
 }

@@ -4,8 +4,10 @@
 //!
 //! The formulas here are the CPU references of `billboard.wgsl`.
 
+use crate::ValidationError;
 use glam::{Vec2, Vec3, Vec4};
 
+/// How a billboard turns towards the camera.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Orientation {
     /// The quad's normal points at the camera.
@@ -14,6 +16,7 @@ pub enum Orientation {
     Cylindrical(Vec3),
 }
 
+/// How a flipbook runs through its frames.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PlayMode {
     /// 0, 1, …, n − 1, 0, 1, …
@@ -25,6 +28,7 @@ pub enum PlayMode {
 }
 
 impl PlayMode {
+    /// The name files use (`ping-pong`).
     pub fn name(self) -> &'static str {
         match self {
             PlayMode::Loop => "loop",
@@ -33,11 +37,13 @@ impl PlayMode {
         }
     }
 
+    /// The mode [`PlayMode::name`] calls `s`.
     pub fn from_name(s: &str) -> Option<Self> {
         [PlayMode::Loop, PlayMode::Once, PlayMode::PingPong].into_iter().find(|m| m.name() == s)
     }
 }
 
+/// How a billboard's sheet is drawn over the scene.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum BillboardBlend {
     /// Opaque where the sheet's alpha ≥ the cutoff, discarded elsewhere (foliage).
@@ -51,6 +57,7 @@ pub enum BillboardBlend {
 }
 
 impl BillboardBlend {
+    /// The name files use (`alpha-test`).
     pub fn name(self) -> &'static str {
         match self {
             BillboardBlend::AlphaTest(_) => "alpha-test",
@@ -80,31 +87,38 @@ pub struct BillboardInstance {
 /// A set of billboards sharing a sprite sheet, orientation, timing and blending: one draw call.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BillboardSet {
+    /// The set's name.
     pub name: String,
     /// Index into [`crate::Scene::textures`] of the sprite sheet (sRGB colour, alpha).
     pub sheet: usize,
-    /// The sheet's grid: frames run left to right, top to bottom.
+    /// Columns of the sheet's grid; frames run left to right, top to bottom.
     pub cols: u32,
+    /// Rows of the sheet's grid.
     pub rows: u32,
     /// Frames used (1..=cols × rows).
     pub frames: u32,
     /// Frames a second.
     pub fps: f32,
+    /// How the frames run.
     pub play: PlayMode,
     /// Cross-fade each frame into the next.
     pub blend_frames: bool,
+    /// How the quads face the camera.
     pub orientation: Orientation,
+    /// How the sheet is drawn over the scene.
     pub blend: BillboardBlend,
     /// Linear RGBA multiplier of the sheet.
     pub tint: Vec4,
     /// Lit: radiance = tint · sheet · E/π with E the baked light where it stands. Unlit: the
     /// sheet is emitted radiance, tint · sheet · `intensity` (cd/m²).
     pub lit: bool,
+    /// Scale of an unlit sheet's radiance (cd/m² at sheet = tint = 1); unused when lit.
     pub intensity: f32,
     /// Fade out over this depth (world units) where the quad meets scene geometry; 0: hard.
     pub soft_distance: f32,
     /// Bake crossed cards of the sheet's first frame as alpha-tested shadow casters.
     pub cast_shadows: bool,
+    /// The billboards of the set.
     pub instances: Vec<BillboardInstance>,
 }
 
@@ -185,19 +199,21 @@ pub fn frame_rect(k: u32, cols: u32, rows: u32) -> (Vec2, Vec2) {
 
 impl BillboardSet {
     /// Why the set cannot be drawn, if it cannot.
-    pub fn validate(&self, textures: usize) -> Result<(), String> {
+    pub fn validate(&self, textures: usize) -> Result<(), ValidationError> {
         if self.sheet >= textures {
-            return Err(format!("sheet texture {} does not exist ({textures} textures)", self.sheet));
+            return Err(format!("sheet texture {} does not exist ({textures} textures)", self.sheet).into());
         }
         if self.cols == 0 || self.rows == 0 || self.frames == 0 || self.frames > self.cols * self.rows {
-            return Err(format!("{} frames do not fit a {}×{} sheet", self.frames, self.cols, self.rows));
+            return Err(
+                format!("{} frames do not fit a {}×{} sheet", self.frames, self.cols, self.rows).into()
+            );
         }
         if !(self.fps.is_finite() && self.fps >= 0.0) {
-            return Err(format!("fps {} is not a number ≥ 0", self.fps));
+            return Err(format!("fps {} is not a number ≥ 0", self.fps).into());
         }
         if let BillboardBlend::AlphaTest(c) = self.blend {
             if !(0.0..=1.0).contains(&c) {
-                return Err(format!("alpha cutoff {c} is not in 0..=1"));
+                return Err(format!("alpha cutoff {c} is not in 0..=1").into());
             }
         }
         if let Some(i) = self.instances.iter().position(|b| {
@@ -206,7 +222,7 @@ impl BillboardSet {
                 && b.size.cmpgt(Vec2::ZERO).all()
                 && b.start.is_finite())
         }) {
-            return Err(format!("instance {i}: position, size (> 0) and start must be finite"));
+            return Err(format!("instance {i}: position, size (> 0) and start must be finite").into());
         }
         Ok(())
     }

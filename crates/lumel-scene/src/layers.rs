@@ -26,21 +26,26 @@
 //! samples are linear RGBA (sRGB textures decoded before filtering). [`evaluate_layers`] is
 //! the reference the renderer's shader is tested against and what the baker uses for albedo.
 
-use crate::TextureRef;
+use crate::{TextureRef, ValidationError};
 use glam::{Vec3, Vec4};
 
 /// Most layers a material may have (the shader's fixed stage count).
 pub const MAX_LAYERS: usize = 8;
 
+/// One stage of a material's layer stack (see the module's table).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MaterialLayer {
+    /// How t combines with the colour so far.
     pub op: LayerOp,
+    /// The layer's texture; `None`: t is `factor` alone.
     pub texture: Option<TextureRef>,
     /// Linear RGBA factor multiplied with the texture sample (or used alone).
     pub factor: Vec4,
+    /// Where the layer applies, and how much.
     pub mask: LayerMask,
     /// Multiplies the mask; the product is clamped to [0, 1].
     pub strength: f32,
+    /// Before or after the lightmap.
     pub stage: LayerStage,
 }
 
@@ -60,16 +65,24 @@ impl Default for MaterialLayer {
 /// How a layer combines the colour so far (c) with its own colour (t).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum LayerOp {
+    /// c · t.rgb.
     Modulate,
+    /// 2 · c · t.rgb.
     Modulate2x,
+    /// c + t.rgb.
     Add,
+    /// c + t.rgb − 0.5.
     AddSigned,
+    /// max(c − t.rgb, 0).
     Subtract,
+    /// t.rgb, the mask multiplied by t.a.
     ReplaceByAlpha,
+    /// t.rgb.
     LerpByMask,
 }
 
 impl LayerOp {
+    /// Every op, in declaration order.
     pub const ALL: [LayerOp; 7] = [
         LayerOp::Modulate,
         LayerOp::Modulate2x,
@@ -93,6 +106,7 @@ impl LayerOp {
         }
     }
 
+    /// The op [`LayerOp::name`] calls `name`.
     pub fn from_name(name: &str) -> Option<LayerOp> {
         Self::ALL.into_iter().find(|op| op.name() == name)
     }
@@ -109,6 +123,7 @@ pub enum LayerStage {
 }
 
 impl LayerStage {
+    /// The name files use (`surface`, `lit`).
     pub fn name(self) -> &'static str {
         match self {
             LayerStage::Surface => "surface",
@@ -116,14 +131,18 @@ impl LayerStage {
         }
     }
 
+    /// The stage [`LayerStage::name`] calls `name`.
     pub fn from_name(name: &str) -> Option<LayerStage> {
         [LayerStage::Surface, LayerStage::Lit].into_iter().find(|s| s.name() == name)
     }
 }
 
+/// A layer's mask: where it applies, in [0, 1].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct LayerMask {
+    /// Where the value comes from.
     pub source: MaskSource,
+    /// Use 1 − the value.
     pub invert: bool,
 }
 
@@ -136,14 +155,31 @@ pub enum MaskSource {
     /// The layer's own t.a.
     LayerAlpha,
     /// One channel (0..=3: r, g, b, a) of a texture, linear.
-    Texture { texture: TextureRef, channel: u8 },
+    Texture {
+        /// The mask texture (linear).
+        texture: TextureRef,
+        /// 0..=3: r, g, b, a.
+        channel: u8,
+    },
     /// One channel of the mesh's vertex colour (glTF COLOR_0; 1 when the mesh has none).
-    VertexColor { channel: u8 },
+    VertexColor {
+        /// 0..=3: r, g, b, a.
+        channel: u8,
+    },
     /// The baked AO of the material's lightmap page at the fragment's UV1 (1 when absent).
     Ao,
     /// A band of heights h = axis · p (world position, `axis` unit): 1 in [min, max], linear
     /// ramps to 0 over `falloff` on either side (0: hard edges).
-    HeightBand { axis: Vec3, min: f32, max: f32, falloff: f32 },
+    HeightBand {
+        /// Unit direction heights are measured along.
+        axis: Vec3,
+        /// Lowest height of full mask, metres.
+        min: f32,
+        /// Highest height of full mask, metres.
+        max: f32,
+        /// Width of each ramp, metres.
+        falloff: f32,
+    },
 }
 
 impl MaskSource {
@@ -252,17 +288,17 @@ pub fn height_band(h: f32, min: f32, max: f32, falloff: f32) -> f32 {
 
 impl MaterialLayer {
     /// Checks the layer against a scene with `textures` textures.
-    pub fn validate(&self, textures: usize) -> Result<(), String> {
-        let check_tex = |t: &TextureRef, what: &str| {
+    pub fn validate(&self, textures: usize) -> Result<(), ValidationError> {
+        let check_tex = |t: &TextureRef, what: &str| -> Result<(), ValidationError> {
             if t.texture >= textures {
-                return Err(format!("{what} {} is out of range of {textures} textures", t.texture));
+                return Err(format!("{what} {} is out of range of {textures} textures", t.texture).into());
             }
             if t.tex_coord > 1 {
-                return Err(format!("{what} texCoord {} is not 0 or 1", t.tex_coord));
+                return Err(format!("{what} texCoord {} is not 0 or 1", t.tex_coord).into());
             }
             let tt = &t.transform;
             if !(tt.offset.is_finite() && tt.scale.is_finite() && tt.rotation.is_finite()) {
-                return Err(format!("{what} has a non-finite UV transform"));
+                return Err(format!("{what} has a non-finite UV transform").into());
             }
             Ok(())
         };
@@ -270,14 +306,14 @@ impl MaterialLayer {
             check_tex(t, "texture")?;
         }
         if !self.factor.is_finite() {
-            return Err(format!("factor {} is not finite", self.factor));
+            return Err(format!("factor {} is not finite", self.factor).into());
         }
         if !self.strength.is_finite() {
-            return Err(format!("strength {} is not finite", self.strength));
+            return Err(format!("strength {} is not finite", self.strength).into());
         }
         let channel = |c: u8| match c {
             0..=3 => Ok(()),
-            _ => Err(format!("mask channel {c} is not 0..3")),
+            _ => Err(ValidationError(format!("mask channel {c} is not 0..3"))),
         };
         match &self.mask.source {
             MaskSource::Texture { texture, channel: c } => {
@@ -293,10 +329,10 @@ impl MaterialLayer {
                     return Err("height-band mask axis is zero".into());
                 }
                 if *falloff < 0.0 {
-                    return Err(format!("height-band mask falloff {falloff} is negative"));
+                    return Err(format!("height-band mask falloff {falloff} is negative").into());
                 }
                 if min > max {
-                    return Err(format!("height-band mask min {min} is above max {max}"));
+                    return Err(format!("height-band mask min {min} is above max {max}").into());
                 }
             }
             MaskSource::One | MaskSource::LayerAlpha | MaskSource::Ao => {}
@@ -307,19 +343,19 @@ impl MaterialLayer {
 
 /// Checks a material's layer stack: at most [`MAX_LAYERS`], each layer valid. The message
 /// names the layer (`layer 2: …`).
-pub fn validate_layers(layers: &[MaterialLayer], textures: usize) -> Result<(), String> {
+pub fn validate_layers(layers: &[MaterialLayer], textures: usize) -> Result<(), ValidationError> {
     if layers.len() > MAX_LAYERS {
-        return Err(format!("{} layers, more than the {MAX_LAYERS} allowed", layers.len()));
+        return Err(format!("{} layers, more than the {MAX_LAYERS} allowed", layers.len()).into());
     }
     for (i, l) in layers.iter().enumerate() {
-        l.validate(textures).map_err(|e| format!("layer {i}: {e}"))?;
+        l.validate(textures).map_err(|e| ValidationError(format!("layer {i}: {e}")))?;
     }
     Ok(())
 }
 
 impl crate::Material {
     /// [`validate_layers`] on this material's layers.
-    pub fn validate_layers(&self, textures: usize) -> Result<(), String> {
+    pub fn validate_layers(&self, textures: usize) -> Result<(), ValidationError> {
         validate_layers(&self.layers, textures)
     }
 }

@@ -22,14 +22,18 @@
 //! assert_eq!(scene.triangle_count(), 0);
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod billboards;
 pub mod color;
 pub mod directional;
+pub mod error;
 pub mod layers;
 pub mod model;
 pub mod tangents;
 
 pub use billboards::*;
 pub use directional::directional_irradiance;
+pub use error::ValidationError;
 pub use layers::*;
 pub use model::*;

@@ -9,19 +9,26 @@
 //! surface of albedo ρ shown under it has outgoing radiance L = ρ·E/π.
 
 use crate::layers::MaterialLayer;
+use crate::ValidationError;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::path::PathBuf;
 
 /// A whole scene, node transforms already applied (every mesh is in world space).
 #[derive(Clone, Debug, Default)]
 pub struct Scene {
+    /// The scene's name: the file stem, or the built-in name.
     pub name: String,
     /// File the scene was read from; `None` for built-in scenes.
     pub source: Option<PathBuf>,
+    /// Triangle meshes, in world space.
     pub meshes: Vec<Mesh>,
+    /// Materials, referenced by [`Mesh::material`].
     pub materials: Vec<Material>,
+    /// Textures, referenced by [`TextureRef::texture`].
     pub textures: Vec<Texture>,
+    /// Punctual and area lights.
     pub lights: Vec<Light>,
+    /// Cameras the file brings, in file order.
     pub cameras: Vec<Camera>,
     /// Baked lightmap pages (the paper's G.L), referenced by [`Material::lightmap`].
     pub lightmaps: Vec<Lightmap>,
@@ -51,10 +58,13 @@ impl Scene {
 /// `period` seconds (negative: the other way), from its pose as stored at t = 0.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Motion {
+    /// Name of the mesh that moves ([`Mesh::name`]).
     pub mesh: String,
+    /// A point on the axis, world space (metres).
     pub pivot: Vec3,
     /// Unit axis.
     pub axis: Vec3,
+    /// Seconds a turn; negative turns the other way, 0 stands still.
     pub period: f32,
 }
 
@@ -85,7 +95,9 @@ impl Motion {
 /// while the scene runs (dynamic).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Probe {
+    /// The probe's name (its glTF node's).
     pub name: String,
+    /// Centre of the cube map, world space (metres).
     pub position: Vec3,
     /// Side of each cube face in texels.
     pub size: u32,
@@ -119,9 +131,11 @@ impl Default for Probe {
 /// Indexed triangles in world space. All attribute arrays have `positions.len()` entries.
 #[derive(Clone, Debug, Default)]
 pub struct Mesh {
+    /// The mesh's name (its glTF mesh's, or the OBJ object's).
     pub name: String,
     /// Index into [`Scene::materials`].
     pub material: usize,
+    /// World-space vertex positions (metres).
     pub positions: Vec<Vec3>,
     /// Unit shading normals.
     pub normals: Vec<Vec3>,
@@ -141,19 +155,25 @@ pub struct Mesh {
     pub texel_size: Option<f32>,
 }
 
+/// How a material's alpha is used (glTF `alphaMode`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum AlphaMode {
+    /// Alpha is ignored.
     Opaque,
     /// Alpha-tested with this cutoff.
     Mask(f32),
+    /// Alpha-blended over what is behind.
     Blend,
 }
 
 /// 2D affine transform of texture coordinates (KHR_texture_transform).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UvTransform {
+    /// Translation, UV units.
     pub offset: Vec2,
+    /// Rotation in radians, counter-clockwise in UV space.
     pub rotation: f32,
+    /// Scale along u and v.
     pub scale: Vec2,
 }
 
@@ -174,6 +194,7 @@ impl UvTransform {
         ]
     }
 
+    /// `uv` transformed by [`UvTransform::matrix`].
     pub fn apply(&self, uv: Vec2) -> Vec2 {
         let m = self.matrix();
         Vec2::new(m[0][0] * uv.x + m[1][0] * uv.y + m[2][0], m[0][1] * uv.x + m[1][1] * uv.y + m[2][1])
@@ -187,6 +208,7 @@ pub struct TextureRef {
     pub texture: usize,
     /// Which UV set (0 or 1) it reads.
     pub tex_coord: u32,
+    /// Applied to the UV set before sampling.
     pub transform: UvTransform,
 }
 
@@ -199,19 +221,27 @@ pub struct LightmapRef {
     pub intensity: f32,
 }
 
+/// A surface's look: glTF metallic-roughness reduced to what lumel bakes and draws, plus
+/// lumel's layers, lightmap and reflections.
 #[derive(Clone, Debug)]
 pub struct Material {
+    /// The material's name.
     pub name: String,
     /// Linear RGBA factor.
     pub base_color: Vec4,
+    /// Base colour texture (sRGB), multiplied with `base_color`.
     pub base_color_texture: Option<TextureRef>,
+    /// How alpha is used.
     pub alpha_mode: AlphaMode,
+    /// Both faces are lit and drawn; else back faces are culled.
     pub double_sided: bool,
     /// Kept for the normal-mapping stage.
     pub normal_texture: Option<TextureRef>,
     /// Linear emissive colour, strength applied (KHR_materials_emissive_strength).
     pub emissive: Vec3,
+    /// Emissive texture (sRGB), multiplied with `emissive`.
     pub emissive_texture: Option<TextureRef>,
+    /// The material's baked lightmap page; `None` before the bake.
     pub lightmap: Option<LightmapRef>,
     /// Bake a directional lightmap for this material's page (glTF `extras.lumel_directional_lightmap`,
     /// manifest `directional_lightmap`), so its normal map responds to baked light; `lumel bake
@@ -253,35 +283,59 @@ impl Default for Material {
 /// An 8-bit RGBA image. `srgb` says whether the bytes are sRGB-encoded (base colour) or linear.
 #[derive(Clone, Debug)]
 pub struct Texture {
+    /// The texture's name (its image's name or URI).
     pub name: String,
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
+    /// The bytes are sRGB-encoded; else linear.
     pub srgb: bool,
     /// `width * height * 4` bytes, rows top to bottom.
     pub rgba8: Vec<u8>,
 }
 
+/// What shape a light has and how its intensity reads.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum LightKind {
     /// Intensity in candela.
     Point,
     /// Intensity in candela; cone angles in radians from the axis (glTF falloff).
-    Spot { inner_cone: f32, outer_cone: f32 },
+    Spot {
+        /// Angle where the falloff starts; full intensity inside it.
+        inner_cone: f32,
+        /// Angle where the intensity reaches 0.
+        outer_cone: f32,
+    },
     /// Intensity in lux.
     Directional,
     /// A one-sided rectangle centred on `position`, emitting towards `direction`, `width` along
     /// `right` (unit, perpendicular to `direction`); intensity is its luminance in cd/m².
-    Rect { width: f32, height: f32, right: Vec3 },
+    Rect {
+        /// Side along `right`, metres.
+        width: f32,
+        /// Side along `direction` × `right`, metres.
+        height: f32,
+        /// Unit direction of the `width` side.
+        right: Vec3,
+    },
     /// A one-sided disk centred on `position`, emitting towards `direction`; luminance in cd/m².
-    Disk { radius: f32 },
+    Disk {
+        /// Radius in metres.
+        radius: f32,
+    },
 }
 
+/// A light: punctual (glTF KHR_lights_punctual) or area (lumel's extras).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Light {
+    /// The light's name.
     pub name: String,
+    /// Shape, and the unit `intensity` is in.
     pub kind: LightKind,
     /// Linear RGB colour.
     pub color: Vec3,
+    /// Candela (point, spot), lux (directional) or cd/m² (rect, disk); see [`LightKind`].
     pub intensity: f32,
     /// Distance cut-off in metres (glTF `range`); `None` is infinite.
     pub range: Option<f32>,
@@ -320,11 +374,16 @@ pub enum Sky {
     Map(EnvironmentMap),
 }
 
+/// An equirectangular radiance map, laid out as [`EnvironmentMap::direction`] says.
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnvironmentMap {
+    /// Width in texels (u: 0 towards −X, ½ towards +X).
     pub width: u32,
+    /// Height in texels (v: row 0 straight up, +Y).
     pub height: u32,
+    /// Linear RGB radiance, cd/m² before `intensity`, rows top to bottom.
     pub texels: Vec<[f32; 3]>,
+    /// Multiplier applied to every texel.
     pub intensity: f32,
 }
 
@@ -334,28 +393,28 @@ pub const MAX_ENVIRONMENT_TEXELS: u64 = 1 << 27;
 impl EnvironmentMap {
     /// Fails unless the map is non-empty, not too large, and every radiance is finite and
     /// non-negative.
-    pub fn check(&self) -> std::result::Result<(), String> {
+    pub fn check(&self) -> Result<(), ValidationError> {
         let n = self.width as u64 * self.height as u64;
         if n == 0 || n > MAX_ENVIRONMENT_TEXELS || self.texels.len() as u64 != n {
-            return Err(format!(
+            return Err(ValidationError(format!(
                 "environment map is {}x{} with {} texels (at most {MAX_ENVIRONMENT_TEXELS} texels)",
                 self.width,
                 self.height,
                 self.texels.len()
-            ));
+            )));
         }
         if !self.intensity.is_finite() || self.intensity < 0.0 {
-            return Err(format!(
+            return Err(ValidationError(format!(
                 "environment intensity {} is not a finite non-negative number",
                 self.intensity
-            ));
+            )));
         }
         if let Some(i) = self.texels.iter().position(|t| t.iter().any(|c| !c.is_finite() || *c < 0.0)) {
             let (x, y) = (i as u32 % self.width, i as u32 / self.width);
-            return Err(format!(
+            return Err(ValidationError(format!(
                 "environment texel ({x}, {y}) is {:?}: not finite and non-negative",
                 self.texels[i]
-            ));
+            )));
         }
         Ok(())
     }
@@ -387,20 +446,27 @@ impl EnvironmentMap {
     }
 }
 
+/// A perspective camera.
 #[derive(Clone, Debug)]
 pub struct Camera {
+    /// The camera's name.
     pub name: String,
+    /// Eye position, world space (metres).
     pub position: Vec3,
     /// Unit view direction.
     pub forward: Vec3,
+    /// World up the view is kept level with.
     pub up: Vec3,
     /// Vertical field of view in radians.
     pub yfov: f32,
+    /// Near plane distance, metres.
     pub znear: f32,
+    /// Far plane distance, metres.
     pub zfar: f32,
 }
 
 impl Camera {
+    /// A camera at `from` looking at `to`, +Y up, `yfov` radians; near 0.05 m, far 1000 m.
     pub fn look_at(name: &str, from: Vec3, to: Vec3, yfov: f32) -> Self {
         Self {
             name: name.to_string(),
@@ -413,6 +479,7 @@ impl Camera {
         }
     }
 
+    /// Right-handed world-to-view matrix.
     pub fn view(&self) -> Mat4 {
         Mat4::look_to_rh(self.position, self.forward, self.up)
     }
@@ -435,9 +502,13 @@ pub enum LightmapFilter {
 /// One lightmap page: linear HDR irradiance (lux), rows top to bottom.
 #[derive(Clone, Debug)]
 pub struct Lightmap {
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
+    /// Irradiance per texel, lux, linear RGB; `width * height` of them.
     pub texels: Vec<[f32; 3]>,
+    /// How the renderer samples the page.
     pub filter: LightmapFilter,
     /// Ambient occlusion per texel (1 open, 0 fully occluded), when baked: same layout.
     pub ao: Option<Vec<f32>>,
@@ -457,15 +528,22 @@ pub enum EncodedPage {
     /// a KTX2 page ([`crate::bc6h`]).
     Bc6h(Vec<u8>),
     /// RGBM bytes, 4 a texel ([`crate::rgbm`]): E = rgb · a · `range`, rgb and a linear.
-    Rgbm { rgba8: Vec<u8>, range: f32 },
+    Rgbm {
+        /// `width * height * 4` bytes, rows top to bottom.
+        rgba8: Vec<u8>,
+        /// The page's largest value (lux), what rgb = a = 1 decodes to.
+        range: f32,
+    },
 }
 
 impl Lightmap {
+    /// A black `width` × `height` page.
     pub fn new(width: u32, height: u32, filter: LightmapFilter) -> Self {
         let texels = vec![[0.0; 3]; (width * height) as usize];
         Self { width, height, texels, filter, ao: None, direction: None, encoded: None }
     }
 
+    /// The irradiance (lux) of texel (`x`, `y`), row 0 at the top.
     pub fn get(&self, x: u32, y: u32) -> [f32; 3] {
         self.texels[(y * self.width + x) as usize]
     }
@@ -484,6 +562,7 @@ impl Mesh {
 }
 
 impl Scene {
+    /// Triangles over all meshes.
     pub fn triangle_count(&self) -> usize {
         self.meshes.iter().map(|m| m.indices.len() / 3).sum()
     }

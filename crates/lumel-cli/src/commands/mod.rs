@@ -22,7 +22,8 @@ impl BakeOptions {
         if !scene.to_ascii_lowercase().ends_with(".toml") {
             return Ok(());
         }
-        let b = lumel_io::manifest::read_manifest_with(scene.as_ref(), &load_options())?.bake;
+        let b =
+            lumel_io::manifest::read_manifest_with(scene.as_ref(), &load_options()).map_err(load_error)?.bake;
         let unset = |id: &str| !given(id);
         if let Some(v) = b.texel_size.filter(|_| unset("texel_size")) {
             self.texel_size = Some(v);
@@ -144,14 +145,26 @@ pub fn load_options() -> LoadOptions {
     LOAD_OPTIONS.get().cloned().unwrap_or_default()
 }
 
+/// A load error in the command line's words: the [`LoadOptions`] fields it names become the
+/// flags that set them.
+pub(crate) fn load_error(e: lumel_io::Error) -> anyhow::Error {
+    let text = e.to_string();
+    if !text.contains("LoadOptions::") {
+        return e.into();
+    }
+    anyhow::anyhow!(text
+        .replace("LoadOptions::max_memory", "--max-memory")
+        .replace("LoadOptions::allow_dirs", "--allow-dir"))
+}
+
 /// Loads a scene file or built-in scene.
 pub fn load(spec: &str) -> Result<Scene> {
-    Ok(lumel_io::load_with(spec, &load_options())?)
+    lumel_io::load_with(spec, &load_options()).map_err(load_error)
 }
 
 /// Loads a scene as a bake lights it: a manifest as its `--preset` (default: its first).
 pub fn load_lit(spec: &str, opts: &BakeOptions) -> Result<Scene> {
-    Ok(lumel_io::load_preset(spec, &load_options(), opts.preset.as_deref())?)
+    lumel_io::load_preset(spec, &load_options(), opts.preset.as_deref()).map_err(load_error)
 }
 
 /// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.
@@ -182,7 +195,7 @@ pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
     let with_sky;
     let scene = match &opts.sky {
         Some(spec) => {
-            let sky = lumel_io::parse_sky(spec, opts.sky_intensity).context("--sky")?;
+            let sky = lumel_io::parse_sky(spec, opts.sky_intensity).map_err(load_error).context("--sky")?;
             with_sky = Scene { sky, ..scene.clone() };
             &with_sky
         }
@@ -215,7 +228,7 @@ pub fn preset_names(spec: &str) -> Result<Vec<String>> {
     if !spec.to_ascii_lowercase().ends_with(".toml") {
         return Ok(Vec::new());
     }
-    let m = lumel_io::manifest::read_manifest_with(spec.as_ref(), &load_options())?;
+    let m = lumel_io::manifest::read_manifest_with(spec.as_ref(), &load_options()).map_err(load_error)?;
     Ok(m.presets.into_iter().map(|p| p.name).collect())
 }
 

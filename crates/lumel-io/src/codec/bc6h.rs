@@ -10,6 +10,7 @@
 //! must not blur across cells), so lower levels would be dead weight. RGB only: BC6H has no
 //! alpha, the AO channel stays in the glTF occlusion texture.
 
+use super::CodecError;
 use crate::{fs::atomic, Error, Result};
 use lumel_scene::{EncodedPage, Lightmap, LightmapFilter};
 use std::path::Path;
@@ -29,8 +30,8 @@ const NO_ENCODER: &str = "cannot encode BC6H: lumel-io was built without its bc6
 
 /// [`encode_blocks`] without the encoder: an error.
 #[cfg(not(feature = "bc6h-encoder"))]
-pub fn encode_blocks(_lm: &Lightmap) -> std::result::Result<Vec<u8>, String> {
-    Err(NO_ENCODER.into())
+pub fn encode_blocks(_lm: &Lightmap) -> std::result::Result<Vec<u8>, CodecError> {
+    Err(CodecError(NO_ENCODER.into()))
 }
 
 /// [`ktx2_bytes`] without the encoder: an error.
@@ -40,8 +41,8 @@ pub fn ktx2_bytes(
     _h: u32,
     _blocks: &[u8],
     _zstd: Option<i32>,
-) -> std::result::Result<Vec<u8>, String> {
-    Err(NO_ENCODER.into())
+) -> std::result::Result<Vec<u8>, CodecError> {
+    Err(CodecError(NO_ENCODER.into()))
 }
 
 /// Bytes of the BC6H blocks of a `width` × `height` page.
@@ -60,7 +61,12 @@ pub const FLOOR_STOPS: i32 = 23;
 /// clamp) and raised to 2^−[`FLOOR_STOPS`] of the page's peak; the partial blocks of an edge
 /// repeat the edge texel.
 #[cfg(feature = "bc6h-encoder")]
-pub fn encode_blocks(lm: &Lightmap) -> std::result::Result<Vec<u8>, String> {
+pub fn encode_blocks(lm: &Lightmap) -> std::result::Result<Vec<u8>, CodecError> {
+    encode_bc6h_blocks(lm).map_err(CodecError)
+}
+
+#[cfg(feature = "bc6h-encoder")]
+fn encode_bc6h_blocks(lm: &Lightmap) -> std::result::Result<Vec<u8>, String> {
     check(lm)?;
     let peak = crate::codec::hdr::page_intensity(lm).min(65504.0);
     let floor = peak * (-FLOOR_STOPS as f32).exp2();
@@ -104,6 +110,16 @@ pub fn ktx2_bytes(
     height: u32,
     blocks: &[u8],
     zstd_level: Option<i32>,
+) -> std::result::Result<Vec<u8>, CodecError> {
+    ktx2_container(width, height, blocks, zstd_level).map_err(CodecError)
+}
+
+#[cfg(feature = "bc6h-encoder")]
+fn ktx2_container(
+    width: u32,
+    height: u32,
+    blocks: &[u8],
+    zstd_level: Option<i32>,
 ) -> std::result::Result<Vec<u8>, String> {
     if blocks.len() != blocks_len(width, height) || width == 0 || height == 0 {
         return Err(format!("{} bytes of BC6H blocks do not fill a {width}x{height} page", blocks.len()));
@@ -124,12 +140,12 @@ pub fn ktx2_bytes(
 /// Writes the page as a BC6H KTX2 file (Zstandard at [`ZSTD_LEVEL`] when `zstd`), atomically;
 /// reuses the page's own blocks when it was read from BC6H, so a round trip adds no loss.
 pub fn write_ktx2(path: &Path, lm: &Lightmap, zstd: bool) -> Result<()> {
-    let bytes = encode_ktx2(lm, zstd).map_err(|e| Error::invalid(path, e))?;
+    let bytes = encode_ktx2(lm, zstd).map_err(|e| Error::invalid(path, e.0))?;
     atomic::write(path, &bytes).map_err(|e| Error::io(path, e))
 }
 
 /// [`write_ktx2`]'s bytes.
-pub fn encode_ktx2(lm: &Lightmap, zstd: bool) -> std::result::Result<Vec<u8>, String> {
+pub fn encode_ktx2(lm: &Lightmap, zstd: bool) -> std::result::Result<Vec<u8>, CodecError> {
     let fresh;
     let blocks = match &lm.encoded {
         Some(EncodedPage::Bc6h(b)) if b.len() == blocks_len(lm.width, lm.height) => b,
@@ -144,7 +160,7 @@ pub fn encode_ktx2(lm: &Lightmap, zstd: bool) -> std::result::Result<Vec<u8>, St
 /// Reads a BC6H KTX2 page.
 pub fn read_ktx2(path: &Path) -> Result<Lightmap> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    decode_ktx2(&bytes).map_err(|message| Error::invalid(path, message))
+    decode_ktx2(&bytes).map_err(|e| Error::invalid(path, e.0))
 }
 
 /// The header of a BC6H KTX2 page, checked: (width, height).
@@ -167,8 +183,8 @@ fn header(reader: &ktx2::Reader<&[u8]>) -> std::result::Result<(u32, u32), Strin
 }
 
 /// The texel count a KTX2 page declares, from its header alone (for the memory budget).
-pub fn ktx2_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
-    crate::fs::sandbox::guarded("KTX2 decoder", || ktx2_header_texels(bytes))
+pub fn ktx2_texels(bytes: &[u8]) -> std::result::Result<u64, CodecError> {
+    crate::fs::sandbox::guarded("KTX2 decoder", || ktx2_header_texels(bytes)).map_err(CodecError)
 }
 
 fn ktx2_header_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
@@ -178,9 +194,9 @@ fn ktx2_header_texels(bytes: &[u8]) -> std::result::Result<u64, String> {
 }
 
 /// Decodes a BC6H KTX2 page: the blocks of level 0 kept as [`EncodedPage::Bc6h`], the texels
-/// their decode. The error is a message without the file name.
-pub fn decode_ktx2(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
-    crate::fs::sandbox::guarded("KTX2 decoder", || decode_bc6h_ktx2(bytes))
+/// their decode. The error names no file.
+pub fn decode_ktx2(bytes: &[u8]) -> std::result::Result<Lightmap, CodecError> {
+    crate::fs::sandbox::guarded("KTX2 decoder", || decode_bc6h_ktx2(bytes)).map_err(CodecError)
 }
 
 fn decode_bc6h_ktx2(bytes: &[u8]) -> std::result::Result<Lightmap, String> {

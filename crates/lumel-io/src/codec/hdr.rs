@@ -6,6 +6,7 @@
 //! `srgb_to_linear(byte / 255) · intensity`, so the brightest texel survives exactly and the
 //! sRGB curve spends the 8 bits where the eye sees them.
 
+use super::CodecError;
 use crate::{fs::atomic, Error, Result};
 use image::{ExtendedColorType, ImageEncoder};
 use lumel_scene::{Lightmap, LightmapFilter};
@@ -40,15 +41,20 @@ pub fn write_exr(path: &Path, lm: &Lightmap) -> Result<()> {
 /// Writes the page as an RGB OpenEXR file (ZIP), 16-bit half floats when `half` (what the
 /// renderer's Rgba16Float page holds: negatives and NaN 0, clamped at 65504), else 32-bit.
 pub fn write_exr_as(path: &Path, lm: &Lightmap, half: bool) -> Result<()> {
-    let bytes = encode_exr(lm, half).map_err(|e| Error::invalid(path, e))?;
+    let bytes = encode_exr(lm, half).map_err(|e| Error::invalid(path, e.0))?;
     atomic::write(path, &bytes).map_err(|e| Error::io(path, e))
 }
 
 /// [`write_exr_as`]'s bytes.
-pub fn encode_exr(lm: &Lightmap, half: bool) -> std::result::Result<Vec<u8>, String> {
+pub fn encode_exr(lm: &Lightmap, half: bool) -> std::result::Result<Vec<u8>, CodecError> {
     use exr::prelude::{Encoding, Image, SpecificChannels, Vec2, WritableImage};
     if lm.width == 0 || lm.height == 0 || lm.texels.len() != lm.width as usize * lm.height as usize {
-        return Err(format!("lightmap is {}x{} but holds {} texels", lm.width, lm.height, lm.texels.len()));
+        return Err(CodecError(format!(
+            "lightmap is {}x{} but holds {} texels",
+            lm.width,
+            lm.height,
+            lm.texels.len()
+        )));
     }
     let w = lm.width as usize;
     let size = (w, lm.height as usize);
@@ -66,7 +72,7 @@ pub fn encode_exr(lm: &Lightmap, half: bool) -> std::result::Result<Vec<u8>, Str
         });
         Image::from_encoded_channels(size, Encoding::SMALL_LOSSLESS, channels).write().to_buffered(&mut bytes)
     };
-    written.map_err(|e| format!("cannot encode EXR: {e}"))?;
+    written.map_err(|e| CodecError(format!("cannot encode EXR: {e}")))?;
     Ok(bytes.into_inner())
 }
 
@@ -74,7 +80,7 @@ pub fn encode_exr(lm: &Lightmap, half: bool) -> std::result::Result<Vec<u8>, Str
 /// The filter is [`LightmapFilter::Nearest`]; callers override it from their metadata.
 pub fn read_exr(path: &Path) -> Result<Lightmap> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    decode_exr(&bytes).map_err(|message| Error::invalid(path, message))
+    decode_exr(&bytes).map_err(|e| Error::invalid(path, e.0))
 }
 
 /// What decoding an EXR file costs, declared by its headers alone ([`exr_cost`]).
@@ -96,8 +102,8 @@ impl ExrCost {
 
 /// The decoding cost an EXR file declares, from its headers alone, over every layer (the
 /// decoder reads the first layer with RGB channels, not necessarily the first).
-pub fn exr_cost(bytes: &[u8]) -> std::result::Result<ExrCost, String> {
-    crate::fs::sandbox::guarded("EXR decoder", || exr_header_cost(bytes))
+pub fn exr_cost(bytes: &[u8]) -> std::result::Result<ExrCost, CodecError> {
+    crate::fs::sandbox::guarded("EXR decoder", || exr_header_cost(bytes)).map_err(CodecError)
 }
 
 fn exr_header_cost(bytes: &[u8]) -> std::result::Result<ExrCost, String> {
@@ -118,9 +124,9 @@ fn exr_header_cost(bytes: &[u8]) -> std::result::Result<ExrCost, String> {
     Ok(cost)
 }
 
-/// Decodes EXR bytes; the error is a message without the file name.
-pub fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
-    crate::fs::sandbox::guarded("EXR decoder", || decode_rgb_exr(bytes))
+/// Decodes EXR bytes; the error names no file.
+pub fn decode_exr(bytes: &[u8]) -> std::result::Result<Lightmap, CodecError> {
+    crate::fs::sandbox::guarded("EXR decoder", || decode_rgb_exr(bytes)).map_err(CodecError)
 }
 
 fn decode_rgb_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
@@ -296,10 +302,10 @@ fn checked_direction<'a>(path: &Path, lm: &'a Lightmap) -> Result<&'a [[f32; 4]]
     }
 }
 
-/// Decodes a direction EXR (RGBA; A = 1 when absent): (width, height, texels). The error is a
-/// message without the file name.
-pub fn decode_direction_exr(bytes: &[u8]) -> std::result::Result<(u32, u32, Vec<[f32; 4]>), String> {
-    crate::fs::sandbox::guarded("EXR decoder", || decode_rgba_exr(bytes))
+/// Decodes a direction EXR (RGBA; A = 1 when absent): (width, height, texels). The error
+/// names no file.
+pub fn decode_direction_exr(bytes: &[u8]) -> std::result::Result<(u32, u32, Vec<[f32; 4]>), CodecError> {
+    crate::fs::sandbox::guarded("EXR decoder", || decode_rgba_exr(bytes)).map_err(CodecError)
 }
 
 fn decode_rgba_exr(bytes: &[u8]) -> std::result::Result<(u32, u32, Vec<[f32; 4]>), String> {

@@ -6,3 +6,9 @@ pub mod bc6h;
 pub mod hdr;
 pub mod psnr;
 pub mod rgbm;
+
+/// Why a lightmap page could not be encoded or decoded: a message naming no file (the
+/// `read_*` and `write_*` functions add it, as an [`Error::Invalid`](crate::Error::Invalid)).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct CodecError(pub String);

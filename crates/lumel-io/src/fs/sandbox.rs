@@ -8,7 +8,7 @@ use std::cell::Cell;
 use std::collections::HashMap;
 use std::path::{Component, Path, PathBuf};
 
-/// The default `--max-memory`: 4 GiB.
+/// The default [`LoadOptions::max_memory`]: 4 GiB.
 pub const DEFAULT_MAX_MEMORY: u64 = 4 << 30;
 
 /// How far a scene load may reach.
@@ -27,9 +27,28 @@ impl Default for LoadOptions {
     }
 }
 
+/// A text that is not a byte count ([`parse_size`]).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ParseSizeError {
+    /// The unit letter is not K, M, G or T.
+    #[error("\"{text}\": unknown unit '{unit}' (expected K, M, G or T)")]
+    UnknownUnit {
+        /// The text parsed.
+        text: String,
+        /// Its unit letter.
+        unit: char,
+    },
+    /// No whole number before the unit.
+    #[error("\"{0}\" is not a byte count such as 512M or 4G")]
+    NotACount(String),
+    /// Zero bytes, or more than a `u64` holds.
+    #[error("\"{0}\" is not a byte count above 0")]
+    OutOfRange(String),
+}
+
 /// Parses a byte count: `1048576`, `512K`, `512M`, `4G`, `1T` (powers of 1024; a trailing
 /// `B` or `iB` is allowed, e.g. `4GiB`).
-pub fn parse_size(s: &str) -> Result<u64, String> {
+pub fn parse_size(s: &str) -> Result<u64, ParseSizeError> {
     let t = s.trim();
     let t = t.strip_suffix("iB").or_else(|| t.strip_suffix('B')).unwrap_or(t);
     let (digits, shift) = match t.char_indices().last() {
@@ -39,15 +58,14 @@ pub fn parse_size(s: &str) -> Result<u64, String> {
                 'M' => 20,
                 'G' => 30,
                 'T' => 40,
-                _ => return Err(format!("\"{s}\": unknown unit '{c}' (expected K, M, G or T)")),
+                _ => return Err(ParseSizeError::UnknownUnit { text: s.to_string(), unit: c }),
             };
             (&t[..i], shift)
         }
         _ => (t, 0),
     };
-    let n: u64 =
-        digits.trim().parse().map_err(|_| format!("\"{s}\" is not a byte count such as 512M or 4G"))?;
-    n.checked_mul(1 << shift).filter(|&b| b > 0).ok_or_else(|| format!("\"{s}\" is not a byte count above 0"))
+    let n: u64 = digits.trim().parse().map_err(|_| ParseSizeError::NotACount(s.to_string()))?;
+    n.checked_mul(1 << shift).filter(|&b| b > 0).ok_or_else(|| ParseSizeError::OutOfRange(s.to_string()))
 }
 
 /// Human-readable bytes for messages.
@@ -67,6 +85,7 @@ pub struct MemoryFiles {
 }
 
 impl MemoryFiles {
+    /// An empty folder.
     pub fn new() -> Self {
         Self::default()
     }
@@ -102,7 +121,8 @@ impl Sandbox {
         let mut roots = vec![std::fs::canonicalize(dir)
             .map_err(|e| format!("cannot open the scene's folder {}: {e}", dir.display()))?];
         for d in &opts.allow_dirs {
-            let c = std::fs::canonicalize(d).map_err(|e| format!("--allow-dir {}: {e}", d.display()))?;
+            let c = std::fs::canonicalize(d)
+                .map_err(|e| format!("allowed folder {} (LoadOptions::allow_dirs): {e}", d.display()))?;
             roots.push(c);
         }
         Ok(Sandbox { files: Files::Disk(roots), max: opts.max_memory, used: Cell::new(0) })
@@ -146,8 +166,11 @@ impl Sandbox {
                 "\"{uri}\" is an absolute path; scene files may only name files relative to the scene"
             ));
         }
-        let leaves =
-            || format!("\"{uri}\" leaves the scene's folder; refused (allow a folder with --allow-dir)");
+        let leaves = || {
+            format!(
+                "\"{uri}\" leaves the scene's folder; refused (allow a folder with LoadOptions::allow_dirs)"
+            )
+        };
         let roots = match &self.files {
             Files::Disk(roots) => roots,
             Files::Memory(m) => {
@@ -182,7 +205,7 @@ impl Sandbox {
         let real = std::fs::canonicalize(&lexical).map_err(|e| format!("cannot read \"{uri}\": {e}"))?;
         if !inside(roots, &real) {
             return Err(format!(
-                "\"{uri}\" leads out of the scene's folder through a symbolic link; refused (allow a folder with --allow-dir)"
+                "\"{uri}\" leads out of the scene's folder through a symbolic link; refused (allow a folder with LoadOptions::allow_dirs)"
             ));
         }
         if !real.is_file() {
@@ -221,7 +244,7 @@ impl Sandbox {
         let used = self.used.get().saturating_add(bytes);
         if used > self.max {
             return Err(format!(
-                "{what} would take the scene past its memory budget of {} (--max-memory; {} used so far)",
+                "{what} would take the scene past its memory budget of {} (LoadOptions::max_memory; {} used so far)",
                 bytes_text(self.max),
                 bytes_text(self.used.get())
             ));
@@ -291,10 +314,16 @@ pub(crate) fn guarded<T>(what: &str, decode: impl FnOnce() -> Result<T, String>)
     }
 }
 
+/// Why bytes could not be decoded into an image or an environment map: the decoder failed,
+/// or they would take more than the memory allowed. The message names no file.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct DecodeError(pub String);
+
 /// Decodes a texture (PNG, JPEG, Radiance HDR: the format from its first bytes) as every
 /// scene loader does, holding no more than `max_memory` bytes for it.
-pub fn decode_image(bytes: &[u8], max_memory: u64) -> Result<DynamicImage, String> {
-    Sandbox::budget_only(max_memory).decode_image(bytes)
+pub fn decode_image(bytes: &[u8], max_memory: u64) -> Result<DynamicImage, DecodeError> {
+    Sandbox::budget_only(max_memory).decode_image(bytes).map_err(DecodeError)
 }
 
 /// `base` joined with `p`, `..` and `.` folded away without touching the file system.

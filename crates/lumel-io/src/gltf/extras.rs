@@ -9,11 +9,26 @@ use lumel_scene::{BillboardBlend, BillboardInstance, BillboardSet, Orientation, 
 use lumel_scene::{Material, Motion};
 use serde_json::{json, Map, Value};
 
+/// A bad value among lumel's glTF extras: the message names the material, scene or node, the
+/// key and what it should be, but no file.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{0}")]
+pub struct ExtrasError(pub String);
+
+impl From<String> for ExtrasError {
+    fn from(message: String) -> Self {
+        ExtrasError(message)
+    }
+}
+
 /// The material extras lumel reads.
 #[derive(Debug, Default)]
 pub struct MaterialExtras {
+    /// `lumel_directional_lightmap` ([`Material::directional_lightmap`]).
     pub directional_lightmap: bool,
+    /// `lumel_reflectivity` ([`Material::reflectivity`]).
     pub reflectivity: f32,
+    /// `lumel_normal_scroll` ([`Material::normal_scroll`]).
     pub normal_scroll: Option<[Vec2; 2]>,
 }
 
@@ -42,14 +57,14 @@ fn numbers<const N: usize>(v: &Value) -> Option<[f32; N]> {
 }
 
 /// Material `index`'s extras from the document's JSON.
-pub fn read_material(json: &Value, index: usize) -> Result<MaterialExtras, String> {
+pub fn read_material(json: &Value, index: usize) -> Result<MaterialExtras, ExtrasError> {
     let e = &json["materials"][index]["extras"];
     let what = |key: &str| format!("material {index} extras.{key}");
     let mut out = MaterialExtras::default();
     match &e["lumel_directional_lightmap"] {
         Value::Null => {}
         Value::Bool(b) => out.directional_lightmap = *b,
-        v => return Err(format!("{} {v} is not true or false", what("lumel_directional_lightmap"))),
+        v => return Err(format!("{} {v} is not true or false", what("lumel_directional_lightmap")).into()),
     }
     match &e["lumel_reflectivity"] {
         Value::Null => {}
@@ -91,7 +106,7 @@ pub fn motions(motions: &[Motion]) -> Option<Value> {
 }
 
 /// Scene `index`'s `lumel_motions`.
-pub fn read_motions(json: &Value, index: usize) -> Result<Vec<Motion>, String> {
+pub fn read_motions(json: &Value, index: usize) -> Result<Vec<Motion>, ExtrasError> {
     let v = &json["scenes"][index]["extras"]["lumel_motions"];
     if v.is_null() {
         return Ok(Vec::new());
@@ -170,14 +185,18 @@ pub fn billboards(sets: &[BillboardSet]) -> Option<Value> {
 /// Scene `index`'s `lumel_billboards`: sets whose instances are
 /// `[x, y, z, width, height, rotation, start]` plus the baked light `[r, g, b]` when baked.
 /// `sheet` is left as the glTF texture index (the importer maps and checks it).
-pub fn read_billboards(json: &Value, index: usize) -> Result<Vec<BillboardSet>, String> {
+pub fn read_billboards(json: &Value, index: usize) -> Result<Vec<BillboardSet>, ExtrasError> {
     let v = &json["scenes"][index]["extras"]["lumel_billboards"];
     if v.is_null() {
         return Ok(Vec::new());
     }
     let what = format!("scene {index} extras.lumel_billboards");
     let list = v.as_array().ok_or_else(|| format!("{what} is not a list"))?;
-    list.iter().enumerate().map(|(i, s)| read_set(s, &format!("{what}[{i}]"))).collect()
+    list.iter()
+        .enumerate()
+        .map(|(i, s)| read_set(s, &format!("{what}[{i}]")))
+        .collect::<Result<_, _>>()
+        .map_err(ExtrasError)
 }
 
 fn read_set(s: &Value, what: &str) -> Result<BillboardSet, String> {

@@ -8,6 +8,7 @@ use lumel_scene::{
 };
 use serde_json::{json, Map, Value};
 
+/// The extension's name.
 pub const EXTENSION: &str = "LUMEL_material_layers";
 
 /// The mask source names, as [`MaskSource::name`] gives them.

@@ -4,19 +4,25 @@
 //! node's world origin; the box is given in the node's frame and becomes the world AABB of
 //! its corners. See docs/probes.md.
 
+use super::extras::ExtrasError;
 use glam::{Mat4, Vec3};
 use lumel_scene::model::Probe;
 use serde_json::{json, Value};
 
 /// The probe of node `index`, if its extras declare one.
-pub fn probe_from_node(json: &Value, index: usize, name: &str, world: Mat4) -> Result<Option<Probe>, String> {
+pub fn probe_from_node(
+    json: &Value,
+    index: usize,
+    name: &str,
+    world: Mat4,
+) -> Result<Option<Probe>, ExtrasError> {
     let p = &json["nodes"][index]["extras"]["lumel_probe"];
     if p.is_null() {
         return Ok(None);
     }
     let what = format!("node {index} extras.lumel_probe");
     if !p.is_object() {
-        return Err(format!("{what} is not an object"));
+        return Err(format!("{what} is not an object").into());
     }
     let uint = |key: &str, default: u32, max: u32| match &p[key] {
         Value::Null => Ok(default),
@@ -47,7 +53,7 @@ pub fn probe_from_node(json: &Value, index: usize, name: &str, world: Mat4) -> R
             let (a, b) = corners.fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(a, b), c| (a.min(c), b.max(c)));
             Some((a, b))
         }
-        _ => return Err(format!("{what}: box_min and box_max must both be given, min < max")),
+        _ => return Err(format!("{what}: box_min and box_max must both be given, min < max").into()),
     };
     let flag = |key: &str| match &p[key] {
         Value::Null => Ok(false),
@@ -55,7 +61,7 @@ pub fn probe_from_node(json: &Value, index: usize, name: &str, world: Mat4) -> R
     };
     let (dynamic, on_change) = (flag("dynamic")?, flag("on_change")?);
     if on_change && !dynamic {
-        return Err(format!("{what}.on_change needs \"dynamic\": true"));
+        return Err(format!("{what}.on_change needs \"dynamic\": true").into());
     }
     let exclude = match &p["exclude"] {
         Value::Null => None,

@@ -99,7 +99,7 @@ impl Reader<'_> {
             cast_shadows: raw.cast_shadows.unwrap_or(false),
             instances,
         };
-        set.validate(loaded.textures.len()).map_err(bad)?;
+        set.validate(loaded.textures.len()).map_err(|e| bad(e.0))?;
         Ok(set)
     }
 }

@@ -30,12 +30,17 @@ pub const BUILTIN_TEXTURE_SIZE: u32 = 256;
 /// [`Manifest::apply`] appends those to the scene's.
 #[derive(Clone, Debug)]
 pub struct Manifest {
+    /// The manifest file.
     pub path: PathBuf,
     /// The scene to load: a path resolved against the manifest's folder, or `builtin:NAME`.
     pub scene: String,
+    /// `[bake]`: bake settings the manifest sets.
     pub bake: BakeOverrides,
+    /// `[[lights]]`: lights added to the scene's.
     pub lights: Vec<Light>,
+    /// `[[materials]]`: layers and settings for the scene's materials, by name.
     pub materials: Vec<MaterialLayers>,
+    /// Textures the manifest's layers and billboards name, in first-use order.
     pub textures: Vec<Texture>,
     /// `sky`: replaces the scene's sky (`Some(None)`: `sky = "none"`).
     pub sky: Option<Option<Sky>>,
@@ -52,19 +57,30 @@ pub struct Manifest {
 /// `[bake]`: each set key overrides the bake flag of the same name the command line left out.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct BakeOverrides {
+    /// `texel_size`: metres per lightmap texel.
     pub texel_size: Option<f32>,
+    /// `bounces`: diffuse bounces after direct light.
     pub bounces: Option<u32>,
+    /// `samples`: direct-light sample points per texel.
     pub samples: Option<u32>,
+    /// `indirect_samples`: gather rays per texel for each bounce.
     pub indirect_samples: Option<u32>,
+    /// `ao_distance`: bake ambient occlusion with occluders up to this many metres.
     pub ao_distance: Option<f32>,
+    /// `denoise`: whether the bake is denoised.
     pub denoise: Option<bool>,
+    /// `atlas`: the UV2 layout.
     pub atlas: Option<AtlasLayout>,
+    /// `max_page_size`: largest lightmap page side, texels.
     pub max_page_size: Option<u32>,
 }
 
+/// A manifest's `atlas` value: which UV2 layout the bake uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AtlasLayout {
+    /// `charts`: chart atlases.
     Charts,
+    /// `grid`: the paper's G.L grid.
     Grid,
 }
 
@@ -81,17 +97,21 @@ impl AtlasLayout {
 /// One `[[materials]]` entry: layers appended to every scene material of that name.
 #[derive(Clone, Debug)]
 pub struct MaterialLayers {
+    /// The scene material's name.
     pub name: String,
+    /// `[[materials.layers]]`: appended to the material's own.
     pub layers: Vec<MaterialLayer>,
     /// `directional_lightmap`: when set, replaces the material's own choice.
     pub directional_lightmap: Option<bool>,
     /// `reflectivity` (Schlick F0) and `roughness` for reflection probes, when set.
     pub reflectivity: Option<f32>,
+    /// `roughness`, 0 sharp .. 1 the blurriest probe mip.
     pub roughness: Option<f32>,
     /// `normal_scroll = [[u, v], [u, v]]`: an animated normal map, when set.
     pub normal_scroll: Option<[Vec2; 2]>,
-    /// Where the entry's `name` stands in the manifest (1-based).
+    /// Where the entry's `name` stands in the manifest (1-based): the line.
     pub line: usize,
+    /// The column (1-based).
     pub column: usize,
 }
 

@@ -12,6 +12,7 @@ use toml::Spanned;
 /// One `[[presets]]` entry.
 #[derive(Clone, Debug)]
 pub struct LightingPreset {
+    /// `name`: what the preset is chosen by.
     pub name: String,
     /// `sky`: replaces the scene's (`Some(None)`: `sky = "none"`).
     pub sky: Option<Option<Sky>>,
@@ -23,8 +24,9 @@ pub struct LightingPreset {
     /// `[presets.emissive]`: material name → emitted radiance (cd/m²) replacing its own, so a
     /// lamp's glass can go dark by day and glow at night.
     pub emissive: Vec<(String, Vec3)>,
-    /// Where the entry's `name` stands in the manifest (1-based).
+    /// Where the entry's `name` stands in the manifest (1-based): the line.
     pub line: usize,
+    /// The column (1-based).
     pub column: usize,
 }
 

@@ -33,6 +33,7 @@ pub enum LightmapEncoding {
 }
 
 impl LightmapEncoding {
+    /// Every encoding.
     pub const ALL: [Self; 5] = [Self::Exr, Self::ExrHalf, Self::Ktx2, Self::Rgbm, Self::Png];
 
     /// The command-line name.
@@ -64,6 +65,7 @@ impl LightmapEncoding {
 /// Settings of [`super::write_glb_with`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ExportOptions {
+    /// How the lightmap pages are stored.
     pub lightmap_encoding: LightmapEncoding,
 }
 

@@ -122,7 +122,7 @@ impl<'a> MaterialImporter<'a> {
         }
         let name = m.name().map_or_else(|| format!("material{index}"), str::to_string);
         let layers = self.layers(scene, index, &name)?;
-        let extras = crate::gltf::extras::read_material(self.json, index).map_err(|e| self.bad(e))?;
+        let extras = crate::gltf::extras::read_material(self.json, index).map_err(|e| self.bad(e.0))?;
         Ok(Material {
             name,
             base_color: Vec4::from(pbr.base_color_factor()),

@@ -79,7 +79,7 @@ fn load_bytes(path: &Path, bytes: &[u8], sandbox: &Sandbox, dir: &Path) -> Resul
     if let Some(index) = doc.default_scene().or_else(|| doc.scenes().next()).map(|s| s.index()) {
         scene.sky = sky::scene_sky(&json, index, sandbox, dir).map_err(|m| Error::invalid(path, m))?;
         scene.motions =
-            crate::gltf::extras::read_motions(&json, index).map_err(|m| Error::invalid(path, m))?;
+            crate::gltf::extras::read_motions(&json, index).map_err(|e| Error::invalid(path, e.0))?;
         if let Some(m) = scene.motions.iter().find(|m| !scene.meshes.iter().any(|x| x.name == m.mesh)) {
             return Err(Error::invalid(path, format!("lumel_motions: no mesh named \"{}\"", m.mesh)));
         }
@@ -87,7 +87,7 @@ fn load_bytes(path: &Path, bytes: &[u8], sandbox: &Sandbox, dir: &Path) -> Resul
     scene.skipped_primitives = walk.skipped_primitives;
     if let Some(index) = doc.default_scene().or_else(|| doc.scenes().next()).map(|s| s.index()) {
         let mut sets =
-            crate::gltf::extras::read_billboards(&json, index).map_err(|m| Error::invalid(path, m))?;
+            crate::gltf::extras::read_billboards(&json, index).map_err(|e| Error::invalid(path, e.0))?;
         for (i, set) in sets.iter_mut().enumerate() {
             set.sheet = mats.texture_index(&mut scene, set.sheet, true)?;
             set.validate(scene.textures.len())
@@ -221,7 +221,7 @@ impl Walk<'_> {
             scene.lights.push(light);
         }
         let probe = crate::gltf::probes::probe_from_node(self.json, node.index(), &node_name, world);
-        scene.probes.extend(probe.map_err(|m| Error::invalid(self.path, m))?);
+        scene.probes.extend(probe.map_err(|e| Error::invalid(self.path, e.0))?);
         if let Some(camera) = node.camera() {
             if let gltf::camera::Projection::Perspective(p) = camera.projection() {
                 scene.cameras.push(Camera {
