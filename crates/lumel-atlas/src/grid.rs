@@ -6,6 +6,7 @@ use crate::AtlasError;
 use glam::Vec2;
 use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Scene};
 
+/// Settings of the paper's G.L grid atlas ([`crate::AtlasSettings::Grid`]).
 #[derive(Clone, Copy, Debug)]
 pub struct GridSettings {
     /// Texels per side of every page; `None` picks it from the settings below.

@@ -19,19 +19,34 @@ pub struct TexelSample {
 #[derive(Clone, Debug)]
 pub enum Ownership {
     /// The paper's G.L: a k×k grid of square cells of `cell` texels, triangle i in cell i.
-    Grid { k: u32, cell: u32, triangles: u32 },
+    Grid {
+        /// Cells per side.
+        k: u32,
+        /// Texels per cell side.
+        cell: u32,
+        /// Triangles of the batch; cells from this index on are unused.
+        triangles: u32,
+    },
     /// Chart atlases: per texel (row-major) the owning triangle or `u32::MAX`, and per batch
     /// triangle its chart. Every texel a bilinear tap of a chart can read has an owner.
-    Raster { owner: Vec<u32>, chart: Vec<u32> },
+    Raster {
+        /// Per texel, row-major: the owning batch triangle, or `u32::MAX`.
+        owner: Vec<u32>,
+        /// Per batch triangle: its chart, numbered per page.
+        chart: Vec<u32>,
+    },
 }
 
 /// One lightmap page: a texture of `width × height` texels bound by one batch.
 #[derive(Clone, Debug)]
 pub struct Page {
+    /// Width in texels.
     pub width: u32,
+    /// Height in texels.
     pub height: u32,
     /// Index of the batch (mesh of [`Atlas::scene`]) that draws with this page.
     pub batch: usize,
+    /// Which triangle each texel belongs to.
     pub ownership: Ownership,
     /// Per batch triangle, its corners in texel coordinates (x right, y down).
     pub footprints: Vec<[Vec2; 3]>,
@@ -48,9 +63,11 @@ pub struct Atlas {
     /// The scene re-batched: one mesh per batch, `uv1` set, each material's `lightmap` pointing
     /// at its page; `lightmaps` still empty (the baker fills them).
     pub scene: Scene,
+    /// One page per batch, in batch order.
     pub pages: Vec<Page>,
-    /// Vertices before and after cloning.
+    /// Vertices of the input meshes.
     pub vertices_in: usize,
+    /// Vertices of the batches, after vertices were split along chart (or cell) edges.
     pub vertices_out: usize,
     /// Charts laid out (grid mode: one per triangle).
     pub charts: usize,
@@ -74,6 +91,7 @@ impl Atlas {
 }
 
 impl Page {
+    /// `width × height`.
     pub fn texel_count(&self) -> usize {
         (self.width * self.height) as usize
     }

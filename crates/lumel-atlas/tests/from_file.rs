@@ -256,7 +256,7 @@ fn overlapping() -> Scene {
 fn overlapping_uvs_are_refused_naming_the_file_and_mesh() {
     let (text, r) = refused(&overlapping());
     assert!(text.contains("room.glb") && text.contains("'Floor'") && text.contains("overlap"), "{text}");
-    assert!(text.contains("--uv2-invalid fallback"), "{text}");
+    assert!(text.contains("OnInvalid::Fallback"), "{text}");
     let p = r.problem("Floor", ProblemKind::Overlap).unwrap();
     assert_eq!((p.count, &p.examples[..], &p.partners[..]), (1, &[0][..], &[1][..]));
     assert!(r.problem("Box", ProblemKind::Overlap).is_none());

@@ -113,7 +113,7 @@ fn a_grid_too_fine_is_a_clear_error() {
     let scene = random_soup(100, 1);
     let settings = GridSettings { atlas_size: Some(64), ..Default::default() };
     let err = grid::layout(&scene, &settings).unwrap_err().to_string();
-    assert!(err.contains("16×16 grid") && err.contains("--atlas-size"), "{err}");
+    assert!(err.contains("16×16 grid") && err.contains("GridSettings::atlas_size"), "{err}");
     let err = grid::layout(&scene, &GridSettings { atlas_size: Some(100), ..Default::default() });
     assert!(err.unwrap_err().to_string().contains("power of two"));
 }

@@ -145,6 +145,6 @@ fn more_pages_than_allowed_is_a_clear_error() {
     assert!(pages >= 3, "{pages}");
     let e = charts(&s, ChartSettings { max_pages: Some(2), ..settings }).unwrap_err();
     assert!(matches!(e, AtlasError::TooManyPages { pages: p, max: 2 } if p == pages), "{e}");
-    assert!(e.to_string().contains("--max-pages"), "{e}");
+    assert!(e.to_string().contains("ChartSettings::max_pages"), "{e}");
     assert!(charts(&s, ChartSettings { max_pages: Some(pages as u32), ..settings }).is_ok());
 }

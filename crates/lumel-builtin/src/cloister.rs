@@ -79,12 +79,15 @@ const PARAPET: f32 = 0.9;
 const FOUNTAIN: Vec3 = Vec3::new(0.3, 0.0, 0.3);
 const FOUNTAIN_INNER: f32 = 1.05;
 
-/// Sun elevation and azimuth (from south toward east), degrees; illuminance in lux.
+/// Sun elevation above the horizon, degrees.
 pub const SUN_ELEVATION: f32 = 10.0;
+/// Sun azimuth from south toward east, degrees.
 pub const SUN_AZIMUTH: f32 = 30.0;
+/// Sun illuminance normal to the beam, lux.
 pub const SUN_LUX: f32 = 4_000.0;
 /// A clear late-afternoon sky, cd/m²: π·L ≈ 1 000 lux on open ground, a quarter of the sun.
 pub const SKY_RADIANCE: Vec3 = Vec3::new(250.0, 310.0, 400.0);
+/// Each gallery lantern's intensity, candela.
 pub const LANTERN_CANDELA: f32 = 400.0;
 
 const SANDSTONE: usize = 0;
@@ -297,6 +300,7 @@ fn layers(materials: &mut [Material], textures: &mut Vec<Texture>) {
     materials[FLAGSTONES].layers = vec![wx::dirt_in_crevices(0.8)];
 }
 
+/// `builtin:cloister`: the cloister by day, as the module describes it.
 pub fn scene() -> Scene {
     let mut parts = Parts {
         walls: MeshBuilder::default(),

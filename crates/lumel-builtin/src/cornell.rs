@@ -15,15 +15,20 @@ use super::shapes::MeshBuilder;
 use glam::{Vec2, Vec3, Vec4};
 use lumel_scene::{Camera, Light, LightKind, Material, Scene};
 
-/// Published reflectances approximated in linear RGB.
+/// Published reflectance of the white walls, floor, ceiling and blocks, approximated in
+/// linear RGB.
 pub const WHITE: Vec3 = Vec3::new(0.725, 0.71, 0.68);
+/// Published reflectance of the red (left) wall, linear RGB.
 pub const RED: Vec3 = Vec3::new(0.63, 0.065, 0.05);
+/// Published reflectance of the green (right) wall, linear RGB.
 pub const GREEN: Vec3 = Vec3::new(0.14, 0.45, 0.091);
 
 /// Light opening in metres: x 0.213–0.343, z 0.227–0.332, at y = 0.5488.
+/// The opening's low corner.
 pub const LIGHT_MIN: Vec3 = Vec3::new(0.213, 0.5488, 0.227);
+/// The opening's high corner.
 pub const LIGHT_MAX: Vec3 = Vec3::new(0.343, 0.5488, 0.332);
-/// 0.130 × 0.105 m.
+/// Area of the opening, m²: 0.130 × 0.105 m.
 pub const LIGHT_AREA: f32 = 0.130 * 0.105;
 
 /// Luminance of the light, cd/m² (white). A diffuse panel of 10 000 cd/m² has luminous

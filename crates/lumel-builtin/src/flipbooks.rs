@@ -6,8 +6,9 @@ use super::procedural::{fbm, smoothstep, srgb_byte};
 use glam::{Vec2, Vec3};
 use lumel_scene::Texture;
 
-/// Frames and grid of [`smoke`] and [`explosion`].
+/// Columns and rows of [`smoke`]'s sheet, one frame a cell.
 pub const SMOKE_GRID: (u32, u32) = (8, 8);
+/// Columns and rows of [`explosion`]'s sheet, one frame a cell.
 pub const EXPLOSION_GRID: (u32, u32) = (4, 4);
 
 /// Fills a `cols` × `rows` sheet of `cell`² frames from `f(frame, age 0..1, uv in the frame)`

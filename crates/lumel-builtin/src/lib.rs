@@ -2,6 +2,8 @@
 //! Cornell Box) and `cloister` (a stone arcade with procedural textures), by day and by night;
 //! `city-N` (a procedural city of about N triangles, [`city`]) for scale tests.
 
+#![warn(missing_docs)]
+
 pub mod billboards;
 pub mod city;
 pub mod cloister;

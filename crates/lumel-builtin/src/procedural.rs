@@ -10,10 +10,15 @@ use lumel_scene::Texture;
 
 /// Metres of surface one tile of each texture covers.
 pub mod tile_metres {
+    /// [`super::sandstone_ashlar`].
     pub const SANDSTONE: f32 = 2.0;
+    /// [`super::flagstones`].
     pub const FLAGSTONES: f32 = 3.0;
+    /// [`super::limestone`].
     pub const LIMESTONE: f32 = 1.0;
+    /// [`super::timber`].
     pub const TIMBER: f32 = 2.0;
+    /// [`super::roof_tiles`].
     pub const ROOF_TILES: f32 = 2.0;
 }
 
@@ -55,6 +60,7 @@ fn lerp(a: f32, b: f32, t: f32) -> f32 {
     a + (b - a) * t
 }
 
+/// Hermite step: 0 at `x` ≤ `e0`, 1 at `x` ≥ `e1`, smooth between (as GLSL's).
 pub fn smoothstep(e0: f32, e1: f32, x: f32) -> f32 {
     let t = ((x - e0) / (e1 - e0)).clamp(0.0, 1.0);
     t * t * (3.0 - 2.0 * t)

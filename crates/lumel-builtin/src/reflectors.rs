@@ -16,8 +16,9 @@ pub const WATER_LEVEL: f32 = 0.48;
 /// Where the car stands (its footprint's centre) and its half length, half width.
 pub const CAR: Vec3 = Vec3::new(-2.9, 0.0, 3.0);
 const CAR_HALF: Vec2 = Vec2::new(1.25, 0.62);
-/// The ball: radius, and the circle it rolls on round the fountain.
+/// The ball's radius, metres.
 pub const BALL_RADIUS: f32 = 0.3;
+/// Radius of the circle the ball rolls on round the fountain, metres.
 pub const BALL_ORBIT: f32 = 2.3;
 /// Seconds per turn round the fountain.
 pub const BALL_PERIOD: f32 = 16.0;

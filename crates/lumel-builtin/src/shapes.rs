@@ -9,15 +9,22 @@ use glam::{Vec2, Vec3};
 use lumel_scene::Mesh;
 use std::f32::consts::PI;
 
+/// A mesh under construction: vertices and triangles added by the shape methods, then
+/// [`MeshBuilder::finish`]ed into a [`Mesh`].
 #[derive(Clone, Debug, Default)]
 pub struct MeshBuilder {
+    /// Vertex positions, metres.
     pub positions: Vec<Vec3>,
+    /// Unit vertex normals.
     pub normals: Vec<Vec3>,
+    /// Vertex UVs (TEXCOORD_0), metres for the built-in textures.
     pub uv0: Vec<Vec2>,
+    /// Three indices per triangle.
     pub indices: Vec<u32>,
 }
 
 impl MeshBuilder {
+    /// Adds a vertex (the normal normalised) and returns its index.
     pub fn vertex(&mut self, p: Vec3, n: Vec3, uv: Vec2) -> u32 {
         self.positions.push(p);
         self.normals.push(n.normalize());
@@ -183,6 +190,7 @@ impl MeshBuilder {
         self.polygon(&pts, if up { Vec3::Y } else { -Vec3::Y });
     }
 
+    /// Adds `other`'s vertices and triangles.
     pub fn append(&mut self, other: &MeshBuilder) {
         let base = self.positions.len() as u32;
         self.positions.extend_from_slice(&other.positions);
@@ -191,10 +199,12 @@ impl MeshBuilder {
         self.indices.extend(other.indices.iter().map(|i| i + base));
     }
 
+    /// Triangles so far.
     pub fn triangles(&self) -> usize {
         self.indices.len() / 3
     }
 
+    /// The mesh `name` of material `material`: no lightmap UV, colours or tangents.
     pub fn finish(self, name: &str, material: usize) -> Mesh {
         Mesh {
             name: name.to_string(),
@@ -213,25 +223,37 @@ impl MeshBuilder {
 
 /// Which faces of a [`MeshBuilder::cuboid`] to emit.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Faces(pub u8);
+pub struct Faces(
+    /// One bit a face, in the order −x, +x, −y, +y, −z, +z.
+    pub u8,
+);
 
 impl Faces {
+    /// The −x face.
     pub const NX: Faces = Faces(1);
+    /// The +x face.
     pub const PX: Faces = Faces(2);
+    /// The −y face (the bottom).
     pub const NY: Faces = Faces(4);
+    /// The +y face (the top).
     pub const PY: Faces = Faces(8);
+    /// The −z face.
     pub const NZ: Faces = Faces(16);
+    /// The +z face.
     pub const PZ: Faces = Faces(32);
+    /// All six faces.
     pub const ALL: Faces = Faces(63);
     /// All but the bottom (resting on something).
     pub const NO_BOTTOM: Faces = Faces(63 & !4);
     /// Only the four sides.
     pub const SIDES: Faces = Faces(1 | 2 | 16 | 32);
 
+    /// These faces and `o`'s.
     pub const fn with(self, o: Faces) -> Faces {
         Faces(self.0 | o.0)
     }
 
+    /// These faces less `o`'s.
     pub const fn without(self, o: Faces) -> Faces {
         Faces(self.0 & !o.0)
     }
@@ -240,16 +262,21 @@ impl Faces {
 /// A vertical frame for arcades: `along` the arcade, `across` toward the courtyard, y up.
 #[derive(Clone, Copy, Debug)]
 pub struct Frame {
+    /// The frame's origin, world space (metres).
     pub origin: Vec3,
+    /// Unit horizontal direction along the arcade.
     pub along: Vec3,
+    /// Unit horizontal direction across it, toward the courtyard.
     pub across: Vec3,
 }
 
 impl Frame {
+    /// The point `s` along, `y` up and `t` across, in world space.
     pub fn p(&self, s: f32, y: f32, t: f32) -> Vec3 {
         self.origin + self.along * s + Vec3::Y * y + self.across * t
     }
 
+    /// The vector `s` along, `y` up and `t` across, in world space.
     pub fn v(&self, s: f32, y: f32, t: f32) -> Vec3 {
         self.along * s + Vec3::Y * y + self.across * t
     }

@@ -12,9 +12,13 @@ use lumel_scene::{LayerMask, LayerOp, MaskSource, MaterialLayer, Texture, Textur
 
 /// Metres of surface one tile of each texture covers.
 pub mod tile_metres {
+    /// [`super::stone`].
     pub const STONE: f32 = 2.0;
+    /// [`super::ice`].
     pub const ICE: f32 = 2.0;
+    /// [`super::stains`].
     pub const STAINS: f32 = 2.0;
+    /// [`super::rust`].
     pub const RUST: f32 = 1.0;
 }
 

@@ -348,7 +348,9 @@ fn bench_atlas(
     let mut atlas = None;
     for _ in 0..runs.max(1) {
         let (t0, c0) = (Instant::now(), thread_cpu_seconds());
-        let a = lumel_atlas::layout(&scene, &settings).with_context(|| spec.to_string())?;
+        let a = lumel_atlas::layout(&scene, &settings)
+            .map_err(commands::atlas_error)
+            .with_context(|| spec.to_string())?;
         seconds.push(t0.elapsed().as_secs_f64());
         cpu_seconds = match (cpu_seconds, c0, thread_cpu_seconds()) {
             (Some(mut v), Some(c0), Some(c1)) => {

@@ -2,9 +2,9 @@
 //! with bounded stretch, rasterised at a texel density and packed by shape into pages.
 //! A batch is (material, page); materials are duplicated for their extra pages.
 
-pub mod flatten;
-pub mod grow;
-pub mod overlap;
+pub(crate) mod flatten;
+pub(crate) mod grow;
+pub(crate) mod overlap;
 pub mod pack;
 
 use crate::layout::{Atlas, Ownership, Page};
@@ -14,6 +14,7 @@ use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Scene};
 use pack::{ChartRaster, PageBits};
 use std::collections::HashMap;
 
+/// Settings of a chart atlas ([`crate::AtlasSettings::Charts`]).
 #[derive(Clone, Copy, Debug)]
 pub struct ChartSettings {
     /// World units per texel; `None` spreads the scene's area over `texel_budget` texels.
@@ -23,6 +24,7 @@ pub struct ChartSettings {
     pub texel_budget: u32,
     /// Gutter between charts' covered texels (at least 2: each side needs a ring for taps).
     pub padding: u32,
+    /// Largest page side in texels.
     pub max_page_size: u32,
     /// Most pages the layout may use; `None` for no limit.
     pub max_pages: Option<u32>,
@@ -51,7 +53,7 @@ impl Default for ChartSettings {
 
 /// One chart of a batch: triangles (indices into the material's merged triangles), its welded
 /// vertices, their UVs in world units and its triangles in local vertex indices.
-pub struct Chart {
+pub(crate) struct Chart {
     pub triangles: Vec<u32>,
     pub vertices: Vec<u32>,
     pub uv: Vec<Vec2>,
@@ -71,6 +73,7 @@ struct Merged<'a> {
 /// The most surface texels one layout may need (2²⁸ ≈ 3 GiB of f32 RGB).
 pub const MAX_TEXELS: u64 = 1 << 28;
 
+/// Lays out the scene as a chart atlas: one batch per (material, page), pages bilinear.
 pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasError> {
     let area: f32 = scene.meshes.iter().map(mesh_area).sum();
     let texel_size =

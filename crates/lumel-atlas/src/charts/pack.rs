@@ -10,7 +10,9 @@ use glam::Vec2;
 /// A chart in texel units, its origin snapped to a texel, with one texel of margin all round.
 #[derive(Clone)]
 pub struct ChartRaster {
+    /// Width in texels, margin included.
     pub width: u32,
+    /// Height in texels, margin included.
     pub height: u32,
     /// Per corner of each chart triangle, in the raster's texel coordinates.
     pub footprints: Vec<[Vec2; 3]>,
@@ -19,9 +21,11 @@ pub struct ChartRaster {
     pub owner: Vec<u32>,
     /// Runs of covered texels: (row, first, last), row-major.
     pub runs: Vec<[u32; 3]>,
+    /// Texels the chart's triangles cover.
     pub covered: u64,
     /// Texel position = `rotate(uv / texel_size) + shift` (before placement).
     pub rotated: bool,
+    /// The offset of that formula, texels.
     pub shift: Vec2,
 }
 
@@ -112,17 +116,21 @@ fn closest_point_or_inside(c: Vec2, t: &[Vec2; 3]) -> f32 {
 
 /// A page being filled: per row a bitset of texels blocked (covered, dilated by the padding).
 pub struct PageBits {
+    /// Side of the square page, texels.
     pub size: u32,
     words: usize,
     blocked: Vec<u64>,
     /// Per row, its longest run of free texels: rows that cannot hold a chart's row are
     /// skipped without scanning.
     free_run: Vec<u32>,
+    /// Extent (width, height) of what is placed, texels.
     pub used: (u32, u32),
+    /// Charts that did not fit, counted by the packer to give up on a full page.
     pub failures: u32,
 }
 
 impl PageBits {
+    /// An empty `size` × `size` page.
     pub fn new(size: u32) -> Self {
         let words = size.div_ceil(64) as usize;
         Self {

@@ -6,8 +6,8 @@
 //! for) unless a texel size is given; otherwise its size follows the texel size and the ratio
 //! of 3D area to UV area.
 
-pub mod check;
-pub mod raster;
+pub(crate) mod check;
+pub(crate) mod raster;
 pub mod report;
 
 pub use report::{MeshCheck, Problem, ProblemKind, Uv2Report};
@@ -20,6 +20,7 @@ use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Scene};
 use std::collections::BTreeSet;
 use std::iter::repeat;
 
+/// Settings of a layout that keeps the file's own lightmap UV ([`AtlasSettings::FromFile`]).
 #[derive(Clone, Debug)]
 pub struct FromFileSettings {
     /// World units per texel; `None` keeps the size of a lightmap the file binds to the
@@ -64,6 +65,7 @@ struct PagePlan {
     target: Option<f32>,
 }
 
+/// Lays out the scene on its TEXCOORD_1 after checking it; [`Atlas::uv2`] holds the check.
 pub fn layout(scene: &Scene, s: &FromFileSettings) -> Result<Atlas, AtlasError> {
     let area: f32 =
         scene.meshes.iter().flat_map(|m| m.indices.chunks_exact(3).map(|t| check::area3(m, t))).sum();

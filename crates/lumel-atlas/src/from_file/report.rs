@@ -23,6 +23,7 @@ pub enum ProblemKind {
 }
 
 impl ProblemKind {
+    /// Whether the problem refuses the UVs (all but [`ProblemKind::TightPadding`]).
     pub fn is_error(self) -> bool {
         self != ProblemKind::TightPadding
     }
@@ -31,6 +32,7 @@ impl ProblemKind {
 /// One problem of one mesh: how many, and a few triangle indices of the mesh.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Problem {
+    /// What is wrong.
     pub kind: ProblemKind,
     /// Triangles; overlap: triangle pairs; padding: texels; missing: TEXCOORD_1 entries.
     pub count: usize,
@@ -43,8 +45,11 @@ pub struct Problem {
 /// The check of one input mesh.
 #[derive(Clone, Debug, Default)]
 pub struct MeshCheck {
+    /// The mesh's name.
     pub mesh: String,
+    /// Its vertex count.
     pub vertices: usize,
+    /// Its triangle count.
     pub triangles: usize,
     /// UV-connected components of TEXCOORD_1 (0 when not checked).
     pub islands: usize,
@@ -52,6 +57,7 @@ pub struct MeshCheck {
     pub page: Option<(u32, u32)>,
     /// Shares its page with other meshes of its material.
     pub shared: bool,
+    /// What the check found, by kind; empty when the UVs are fine.
     pub problems: Vec<Problem>,
 }
 
@@ -60,6 +66,7 @@ pub struct MeshCheck {
 pub struct Uv2Report {
     /// The file the UVs came from (or the scene's name).
     pub source: String,
+    /// One check per input mesh, in scene order.
     pub meshes: Vec<MeshCheck>,
     /// Pages the file's UVs need.
     pub pages: usize,
@@ -68,10 +75,12 @@ pub struct Uv2Report {
 }
 
 impl Uv2Report {
+    /// Problems that refuse the UVs, over all meshes.
     pub fn errors(&self) -> usize {
         self.problems().filter(|(_, p)| p.kind.is_error()).count()
     }
 
+    /// Problems that only warn ([`ProblemKind::TightPadding`]), over all meshes.
     pub fn warnings(&self) -> usize {
         self.problems().filter(|(_, p)| !p.kind.is_error()).count()
     }
@@ -106,6 +115,16 @@ impl Uv2Report {
         }
     }
 
+    /// Every mesh's errors, `; `-joined: the first 8, and how many more there are.
+    pub fn errors_text(&self) -> String {
+        let errors: Vec<String> = self
+            .problems()
+            .filter(|(_, p)| p.kind.is_error())
+            .map(|(m, p)| format!("mesh '{}': {}", m.mesh, describe(m, p)))
+            .collect();
+        first(errors, 8)
+    }
+
     /// What the user should be told on stderr even when the layout went ahead.
     pub fn warning_lines(&self) -> Vec<String> {
         let mut out = Vec::new();
@@ -127,17 +146,13 @@ impl Uv2Report {
 /// The error: every mesh's errors, and what to do.
 impl fmt::Display for Uv2Report {
     fn fmt(&self, f: &mut fmt::Formatter) -> fmt::Result {
-        let errors: Vec<String> = self
-            .problems()
-            .filter(|(_, p)| p.kind.is_error())
-            .map(|(m, p)| format!("mesh '{}': {}", m.mesh, describe(m, p)))
-            .collect();
         write!(
             f,
-            "{}: TEXCOORD_1 cannot be used as the lightmap UV (--uv2 from-file): {}; fix the UVs \
-             (e.g. Blender's Lightmap Pack), or pass --uv2-invalid fallback or --uv2 generate",
+            "{}: TEXCOORD_1 cannot be used as the lightmap UV (AtlasSettings::FromFile): {}; fix the \
+             UVs (e.g. Blender's Lightmap Pack), or fall back to a generated layout \
+             (OnInvalid::Fallback) or generate one (AtlasSettings::Charts)",
             self.source,
-            first(errors, 8)
+            self.errors_text()
         )
     }
 }

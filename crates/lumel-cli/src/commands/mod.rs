@@ -157,6 +157,34 @@ pub(crate) fn load_error(e: lumel_io::Error) -> anyhow::Error {
         .replace("LoadOptions::allow_dirs", "--allow-dir"))
 }
 
+/// A layout error in the command line's words: each remedy names the flags that apply it.
+pub(crate) fn atlas_error(e: lumel_atlas::AtlasError) -> anyhow::Error {
+    use lumel_atlas::AtlasError as E;
+    match e {
+        E::GridTooFine { material, triangles, k, max, cell, min } => anyhow::anyhow!(
+            "batch '{material}': {triangles} triangles need a {k}×{k} grid; at most {max} texels per side \
+             gives cells of {cell} texels (< {min}); raise --atlas-size or use --atlas charts"
+        ),
+        E::TooManyTexels { texels, max, texel_size } => anyhow::anyhow!(
+            "texel size {texel_size} m needs about {texels} texels of surface, more than {max}; raise --texel-size"
+        ),
+        E::TooManyPages { pages, max } => anyhow::anyhow!(
+            "the layout needs {pages} pages, more than the {max} allowed; raise --max-pages, --max-page-size \
+             or --texel-size"
+        ),
+        E::ChartTooLarge { need, max } => {
+            anyhow::anyhow!("a triangle needs {need} texels but pages are at most {max}; raise --texel-size")
+        }
+        E::InvalidUv2(r) => anyhow::anyhow!(
+            "{}: TEXCOORD_1 cannot be used as the lightmap UV (--uv2 from-file): {}; fix the UVs (e.g. \
+             Blender's Lightmap Pack), or pass --uv2-invalid fallback or --uv2 generate",
+            r.source,
+            r.errors_text()
+        ),
+        e => e.into(),
+    }
+}
+
 /// Loads a scene file or built-in scene.
 pub fn load(spec: &str) -> Result<Scene> {
     lumel_io::load_with(spec, &load_options()).map_err(load_error)
@@ -169,7 +197,7 @@ pub fn load_lit(spec: &str, opts: &BakeOptions) -> Result<Scene> {
 
 /// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.
 pub fn layout(scene: &Scene, opts: &BakeOptions) -> Result<Atlas> {
-    let atlas = lumel_atlas::layout(scene, &opts.atlas_settings()?)?;
+    let atlas = lumel_atlas::layout(scene, &opts.atlas_settings()?).map_err(atlas_error)?;
     for w in atlas.uv2.iter().flat_map(|r| r.warning_lines()) {
         eprintln!("warning: {w}");
     }
