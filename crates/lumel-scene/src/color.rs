@@ -38,6 +38,7 @@ mod tests {
             assert!((linear_to_srgb(srgb_to_linear(c)) - c).abs() < 1e-5, "{c}");
         }
         assert!((luminance([1.0, 1.0, 1.0]) - 1.0).abs() < 1e-6);
-        assert_eq!(linear_to_srgb(2.0), 1.0);
+        // Clamped to 1 before encoding; 1.055 − 0.055 is 0.99999994 in f32.
+        assert!((linear_to_srgb(2.0) - 1.0).abs() < 1e-6);
     }
 }
