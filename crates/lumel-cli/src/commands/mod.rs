@@ -22,7 +22,7 @@ impl BakeOptions {
         if !scene.to_ascii_lowercase().ends_with(".toml") {
             return Ok(());
         }
-        let b = lumel_io::manifest::read_manifest_with(scene.as_ref(), &self.load)?.bake;
+        let b = lumel_io::manifest::read_manifest_with(scene.as_ref(), &self.load).map_err(load_error)?.bake;
         let unset = |id: &str| !given(id);
         if let Some(v) = b.texel_size.filter(|_| unset("texel_size")) {
             self.texel_size = Some(v);
@@ -147,19 +147,59 @@ pub fn load_options(allow_dirs: &[PathBuf], max_memory: &str) -> Result<LoadOpti
     Ok(LoadOptions { allow_dirs: allow_dirs.to_vec(), max_memory })
 }
 
+/// A load error in the command line's words: the [`LoadOptions`] fields it names become the
+/// flags that set them.
+pub(crate) fn load_error(e: lumel_io::Error) -> anyhow::Error {
+    let text = e.to_string();
+    if !text.contains("LoadOptions::") {
+        return e.into();
+    }
+    anyhow::anyhow!(text
+        .replace("LoadOptions::max_memory", "--max-memory")
+        .replace("LoadOptions::allow_dirs", "--allow-dir"))
+}
+
+/// A layout error in the command line's words: each remedy names the flags that apply it.
+pub(crate) fn atlas_error(e: lumel_atlas::AtlasError) -> anyhow::Error {
+    use lumel_atlas::AtlasError as E;
+    match e {
+        E::GridTooFine { material, triangles, k, max, cell, min } => anyhow::anyhow!(
+            "batch '{material}': {triangles} triangles need a {k}×{k} grid; at most {max} texels per side \
+             gives cells of {cell} texels (< {min}); raise --atlas-size or use --atlas charts"
+        ),
+        E::TooManyTexels { texels, max, texel_size } => anyhow::anyhow!(
+            "texel size {texel_size} m needs about {texels} texels of surface, more than {max}; raise --texel-size"
+        ),
+        E::TooManyPages { pages, max } => anyhow::anyhow!(
+            "the layout needs {pages} pages, more than the {max} allowed; raise --max-pages, --max-page-size \
+             or --texel-size"
+        ),
+        E::ChartTooLarge { need, max } => {
+            anyhow::anyhow!("a triangle needs {need} texels but pages are at most {max}; raise --texel-size")
+        }
+        E::InvalidUv2(r) => anyhow::anyhow!(
+            "{}: TEXCOORD_1 cannot be used as the lightmap UV (--uv2 from-file): {}; fix the UVs (e.g. \
+             Blender's Lightmap Pack), or pass --uv2-invalid fallback or --uv2 generate",
+            r.source,
+            r.errors_text()
+        ),
+        e => e.into(),
+    }
+}
+
 /// Loads a scene file or built-in scene.
 pub fn load(spec: &str, load: &LoadOptions) -> Result<Scene> {
-    Ok(lumel_io::load_with(spec, load)?)
+    lumel_io::load_with(spec, load).map_err(load_error)
 }
 
 /// Loads a scene as a bake lights it: a manifest as its `--preset` (default: its first).
 pub fn load_lit(spec: &str, opts: &BakeOptions) -> Result<Scene> {
-    Ok(lumel_io::load_preset(spec, &opts.load, opts.preset.as_deref())?)
+    lumel_io::load_preset(spec, &opts.load, opts.preset.as_deref()).map_err(load_error)
 }
 
 /// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.
 pub fn layout(scene: &Scene, opts: &BakeOptions) -> Result<Atlas> {
-    let atlas = lumel_atlas::layout(scene, &opts.atlas_settings()?)?;
+    let atlas = lumel_atlas::layout(scene, &opts.atlas_settings()?).map_err(atlas_error)?;
     for w in atlas.uv2.iter().flat_map(|r| r.warning_lines()) {
         eprintln!("warning: {w}");
     }
@@ -178,7 +218,7 @@ pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
     let with_sky;
     let scene = match &opts.sky {
         Some(spec) => {
-            let sky = lumel_io::parse_sky(spec, opts.sky_intensity).context("--sky")?;
+            let sky = lumel_io::parse_sky(spec, opts.sky_intensity).map_err(load_error).context("--sky")?;
             with_sky = Scene { sky, ..scene.clone() };
             &with_sky
         }
@@ -218,7 +258,7 @@ pub fn preset_names(spec: &str, load: &LoadOptions) -> Result<Vec<String>> {
     if !spec.to_ascii_lowercase().ends_with(".toml") {
         return Ok(Vec::new());
     }
-    let m = lumel_io::manifest::read_manifest_with(spec.as_ref(), load)?;
+    let m = lumel_io::manifest::read_manifest_with(spec.as_ref(), load).map_err(load_error)?;
     Ok(m.presets.into_iter().map(|p| p.name).collect())
 }
 
