@@ -418,9 +418,7 @@ impl EnvironmentMap {
         }
         Ok(())
     }
-}
 
-impl EnvironmentMap {
     /// The unit direction at texel-space point (u, v) ∈ [0,1]²: v = 0 straight up (+Y); u = 0
     /// towards −X, turning through −Z (u = ¼), +X (the centre, u = ½) and +Z (u = ¾), as
     /// three.js reads equirectangular maps (φ = 2πu − π from +X towards +Z).

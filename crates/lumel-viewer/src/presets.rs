@@ -13,7 +13,21 @@ use std::sync::Arc;
 pub type PresetBaker = Arc<dyn Fn(&str) -> BakedPreset + Send + Sync>;
 
 /// A preset's bake: its scene and starting options, or why it failed.
-pub type BakedPreset = Result<(Scene, RenderOptions), String>;
+pub type BakedPreset = Result<(Scene, RenderOptions), PresetError>;
+
+/// Why a preset's bake failed: the baker's own error, shown in the panel with its causes.
+pub type PresetError = Box<dyn std::error::Error + Send + Sync>;
+
+/// `e` and its causes, `: `-separated.
+fn chain(e: &PresetError) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(&format!(": {s}"));
+        source = s.source();
+    }
+    text
+}
 
 /// The presets a viewer offers.
 #[derive(Clone)]
@@ -68,7 +82,7 @@ impl PresetSwitch {
                 }
                 Ok(Err(e)) => {
                     self.pending = None;
-                    self.error = Some(format!("{}: {e}", self.presets.names[i]));
+                    self.error = Some(format!("{}: {}", self.presets.names[i], chain(&e)));
                     self.wanted = self.presets.current;
                     return None;
                 }

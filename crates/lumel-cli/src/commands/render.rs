@@ -184,8 +184,7 @@ fn view_presets(a: &ViewArgs) -> Result<Option<lumel_viewer::Presets>> {
         let start = render_options(&scene, exposure, false, ao)?;
         Ok((scene, start))
     };
-    let bake: lumel_viewer::PresetBaker =
-        std::sync::Arc::new(move |name| baker(name).map_err(|e| format!("{e:#}")));
+    let bake: lumel_viewer::PresetBaker = std::sync::Arc::new(move |name| baker(name).map_err(Into::into));
     Ok(Some(lumel_viewer::Presets { names, current, bake }))
 }
 

@@ -10,7 +10,6 @@ use anyhow::{bail, Context, Result};
 use images::Density;
 use lumel_bake::Baked;
 use serde_json::json;
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -226,23 +225,51 @@ pub fn finish(s: Staging, a: &BakeArgs, b: &Baked, t: &Timings) -> Result<()> {
         "pages": pages,
     });
     s.write("report.json", serde_json::to_string_pretty(&doc)?.as_bytes())?;
-    s.write("index.html", html(a, b, &settings, &densities, t).as_bytes())?;
+    s.write("index.html", html(a, b, &settings, &densities, t)?.as_bytes())?;
     s.commit()
 }
 
-/// `s` with the characters HTML gives a meaning to escaped.
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;").replace('"', "&quot;")
+/// The report page: `index.html` beside this file, a Jinja template (minijinja), escaped as
+/// HTML.
+const TEMPLATE: &str = include_str!("index.html");
+
+/// A page's entry in the template.
+#[derive(serde::Serialize)]
+struct PageView {
+    index: usize,
+    width: u32,
+    height: u32,
+    charts: usize,
+    batch: usize,
+    batch_name: String,
+    shown_width: u32,
+    outlines: String,
+    plain: String,
+    charts_image: String,
+    density_image: String,
+    density: String,
 }
 
-const STYLE: &str = "body{font:15px/1.45 system-ui,sans-serif;margin:2em auto;max-width:72em;padding:0 1em;color:#222}
-h1,h2,h3{font-weight:600}table{border-collapse:collapse;margin:.5em 0}
-td,th{padding:.2em .8em;border-bottom:1px solid #ddd;text-align:left;vertical-align:top}
-td.n{text-align:right;font-variant-numeric:tabular-nums}.bar{background:#4a7fb5;height:.8em}
-figure{display:inline-block;margin:0 1em 1em 0;vertical-align:top}figcaption{font-size:90%;color:#555}
-img{max-width:100%;background:#000}img.px{image-rendering:pixelated}
-.legend{width:24em}.ramp{height:1em;border:1px solid #888}.ticks{display:flex;justify-content:space-between;font-size:85%}
-.other td{color:#777;font-style:italic}";
+/// What the template shows.
+#[derive(serde::Serialize)]
+struct ReportView<'a> {
+    scene: &'a str,
+    facts: &'a [(&'a str, String)],
+    stages: Vec<StageView>,
+    other: String,
+    total: String,
+    settings: &'a [(String, String)],
+    ramp: String,
+    pages: Vec<PageView>,
+}
+
+/// A timed stage in the template.
+#[derive(serde::Serialize)]
+struct StageView {
+    name: String,
+    seconds: String,
+    share: String,
+}
 
 fn html(
     a: &BakeArgs,
@@ -250,20 +277,15 @@ fn html(
     settings: &[(String, String)],
     densities: &[Density],
     t: &Timings,
-) -> String {
+) -> Result<String> {
     let r = &b.report;
-    let mut h = String::new();
-    let title = format!("lumel bake report: {}", esc(&a.scene));
-    let _ =
-        write!(h, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{title}</title>");
-    let _ = write!(h, "<style>{STYLE}</style></head><body>\n<h1>{title}</h1>\n<h2>Scene</h2><table>\n");
     let targets: Vec<f32> = b.atlas.pages.iter().flat_map(|p| p.target_texel_size.iter().copied()).collect();
     let target = match (targets.iter().copied().reduce(f32::min), targets.iter().copied().reduce(f32::max)) {
         (Some(lo), Some(hi)) if lo == hi => format!("{lo:.4} m"),
         (Some(lo), Some(hi)) => format!("{lo:.4}–{hi:.4} m"),
         _ => "none (grid cells or the file's lightmap size)".to_string(),
     };
-    let rows = [
+    let facts = [
         ("triangles", format!("{} ({} degenerate skipped)", r.triangles, r.degenerate_triangles)),
         ("batches", r.batches.to_string()),
         ("pages", r.pages.to_string()),
@@ -277,86 +299,59 @@ fn html(
         ("tiles, threads", format!("{}, {}", r.tiles, r.threads)),
         ("seam edges stitched", r.seam_edges.to_string()),
     ];
-    for (k, v) in rows {
-        let _ = writeln!(h, "<tr><th>{k}</th><td>{}</td></tr>", esc(&v));
-    }
-    h.push_str(
-        "</table>\n<h2>Timings</h2><table><tr><th>stage</th><th>seconds</th><th>share</th><th></th></tr>\n",
-    );
     let total = t.total.max(1e-9);
-    for (name, s) in &t.stages {
-        let share = 100.0 * s / total;
-        let _ = writeln!(
-            h,
-            "<tr><td>{}</td><td class=\"n\">{s:.3}</td><td class=\"n\">{share:.1} %</td>\
-             <td style=\"width:12em\"><div class=\"bar\" style=\"width:{share:.1}%\"></div></td></tr>",
-            esc(name)
-        );
-    }
+    let stages: Vec<StageView> = t
+        .stages
+        .iter()
+        .map(|(name, s)| StageView {
+            name: name.clone(),
+            seconds: format!("{s:.3}"),
+            share: format!("{:.1}", 100.0 * s / total),
+        })
+        .collect();
     let other = (t.total - t.stages.iter().map(|(_, s)| s).sum::<f64>()).max(0.0);
-    let _ = writeln!(
-        h,
-        "<tr class=\"other\"><td>other (page assembly, AO and directional pages, billboards)</td><td class=\"n\">{other:.3}</td><td></td><td></td></tr>\
-         <tr><th>total</th><th class=\"n\">{:.3}</th><td></td><td></td></tr></table>",
-        t.total
-    );
-    h.push_str("<h2>Settings</h2><table>\n");
-    for (k, v) in settings {
-        let _ = writeln!(h, "<tr><th><code>{}</code></th><td><code>{}</code></td></tr>", esc(k), esc(v));
-    }
-    h.push_str("</table>\n<h2>Pages</h2>\n");
-    h.push_str(&legend());
-    for (i, (p, d)) in b.atlas.pages.iter().zip(densities).enumerate() {
-        let batch = b.atlas.scene.meshes.get(p.batch).map_or("", |m| m.name.as_str());
-        let width = (p.width * (512 / p.width.max(1)).max(1)).min(512);
-        let _ = writeln!(
-            h,
-            "<h3>Page {i}: {}×{} texels, {}</h3><p>Batch {}: <code>{}</code></p>",
-            p.width,
-            p.height,
-            match images::chart_count(p) {
-                1 => "1 chart".to_string(),
-                n => format!("{n} charts"),
+    let pages: Vec<PageView> = b
+        .atlas
+        .pages
+        .iter()
+        .zip(densities)
+        .enumerate()
+        .map(|(i, (p, d))| PageView {
+            index: i,
+            width: p.width,
+            height: p.height,
+            charts: images::chart_count(p),
+            batch: p.batch,
+            batch_name: b.atlas.scene.meshes.get(p.batch).map_or("", |m| m.name.as_str()).to_string(),
+            shown_width: (p.width * (512 / p.width.max(1)).max(1)).min(512),
+            outlines: outlines_image(i),
+            plain: page_image(i),
+            charts_image: charts_image(i),
+            density_image: density_image(i),
+            density: match d.stats() {
+                Some((min, med, max)) => {
+                    format!("texel size ÷ {}: min {min:.3}, median {med:.3}, max {max:.3}", d.against())
+                }
+                None => "no triangle with area".to_string(),
             },
-            p.batch,
-            esc(batch)
-        );
-        let stats = match d.stats() {
-            Some((min, med, max)) => {
-                format!("texel size ÷ {}: min {min:.3}, median {med:.3}, max {max:.3}", d.against())
-            }
-            None => "no triangle with area".to_string(),
-        };
-        let plain = format!(" (<a href=\"{}\">without outlines</a>)", page_image(i));
-        for (file, caption, more) in [
-            (outlines_image(i), "as baked (tone-mapped), charts outlined".to_string(), plain.as_str()),
-            (charts_image(i), "charts, one colour each".to_string(), ""),
-            (density_image(i), stats, ""),
-        ] {
-            let _ = writeln!(
-                h,
-                "<figure><img class=\"px\" src=\"{file}\" width=\"{width}\" alt=\"{}\"><figcaption>{}{more}</figcaption></figure>",
-                esc(&caption),
-                esc(&caption)
-            );
-        }
-    }
-    h.push_str("</body></html>\n");
-    h
-}
-
-/// The density colour map's legend: a CSS gradient of its stops with the ratios under it.
-fn legend() -> String {
-    let stops: Vec<String> = images::DENSITY_STOPS
+        })
+        .collect();
+    let ramp: Vec<String> = images::DENSITY_STOPS
         .iter()
         .map(|(t, [r, g, b])| format!("rgb({r},{g},{b}) {:.0}%", 50.0 * (t + 1.0)))
         .collect();
-    format!(
-        "<div class=\"legend\"><p>Texel-density heat map: each triangle's world-space texel size \
-         (√(surface area ÷ texel area)) over its target texel size, log scale; blue is finer than \
-         the target, red coarser; grey is no triangle.</p>\
-         <div class=\"ramp\" style=\"background:linear-gradient(to right,{})\"></div>\
-         <div class=\"ticks\"><span>≤ ¼</span><span>½</span><span>1</span><span>2</span><span>≥ 4</span></div></div>\n",
-        stops.join(",")
-    )
+    let mut env = minijinja::Environment::new();
+    env.add_template("index.html", TEMPLATE).context("the report template")?;
+    let view = ReportView {
+        scene: &a.scene,
+        facts: &facts,
+        stages,
+        other: format!("{other:.3}"),
+        total: format!("{:.3}", t.total),
+        settings,
+        ramp: ramp.join(","),
+        pages,
+    };
+    let page = env.get_template("index.html")?.render(minijinja::value::Serde(&view));
+    Ok(page.context("the report page")? + "\n")
 }

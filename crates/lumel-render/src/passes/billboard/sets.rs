@@ -116,7 +116,11 @@ impl BillboardKit {
         let depth_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("billboard depth"),
             entries: &[
-                texture_entry(0, wgpu::TextureViewDimension::D2, wgpu::TextureSampleType::Depth),
+                texture_entry(
+                    0,
+                    wgpu::TextureViewDimension::D2,
+                    wgpu::TextureSampleType::Float { filterable: false },
+                ),
                 uniform_entry(1),
             ],
         });

@@ -34,7 +34,8 @@ struct Frame {
 @group(1) @binding(0) var<uniform> bset: Set;
 @group(1) @binding(1) var sheet: texture_2d<f32>;
 @group(1) @binding(2) var sheet_sampler: sampler;
-@group(2) @binding(0) var scene_depth: texture_depth_2d;
+// Bound as unfilterable float, not texture_depth_2d: GL cannot textureLoad a depth texture.
+@group(2) @binding(0) var scene_depth: texture_2d<f32>;
 @group(2) @binding(1) var<uniform> frame: Frame;
 
 struct Instance {
@@ -137,7 +138,7 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     let next = textureSample(sheet, sheet_sampler, in.uv_b);
     let c = mix(texel, next, in.mix_light.w) * bset.tint;
     // The depth test, by hand: the scene's depth is bound for reading.
-    let d = textureLoad(scene_depth, vec2<i32>(in.clip.xy), 0);
+    let d = textureLoad(scene_depth, vec2<i32>(in.clip.xy), 0).x;
     if in.clip.z >= d {
         discard;
     }

@@ -44,8 +44,8 @@ pub enum TextureSlot {
 }
 
 /// The `//@LIGHTMAP` stage: `let lm = …`.
-fn lightmap_code(fetch: LightmapFetch, textures: &mut Vec<TextureSlot>) -> Result<String, String> {
-    let ao = |on: bool, textures: &mut Vec<TextureSlot>| -> Result<String, String> {
+fn lightmap_code(fetch: LightmapFetch, textures: &mut Vec<TextureSlot>) -> Result<String, LayerError> {
+    let ao = |on: bool, textures: &mut Vec<TextureSlot>| -> Result<String, LayerError> {
         Ok(match on {
             true => format!(
                 "textureSample(layer_tex_{}, lightmap_sampler, in.uv1).r",
@@ -84,10 +84,29 @@ fn columns(t: &TextureRef) -> [[f32; 4]; 3] {
     t.transform.matrix().map(|c| [c[0], c[1], c[2], 0.0])
 }
 
+/// Why a material's stages do not fit one shader.
+#[derive(Debug, thiserror::Error, PartialEq, Eq)]
+pub enum LayerError {
+    /// More layers than a material holds.
+    #[error("{layers} layers, at most {max}")]
+    TooManyLayers {
+        /// The material's layers.
+        layers: usize,
+        /// The most a material holds.
+        max: usize,
+    },
+    /// More distinct textures than the stages may bind.
+    #[error("more than {max} distinct layer, mask and normal textures")]
+    TooManyTextures {
+        /// The most the stages may bind.
+        max: usize,
+    },
+}
+
 /// Compiles `material`'s stages: its normal map (Dot3, tangent frame from the vertices), its
 /// page's directional data when `directional`, its layer stack, its reflection when it has
 /// reflectivity and `probe` (one is bound). Fails on more stages or textures than it holds.
-pub fn compile(material: &Material, directional: bool, probe: bool) -> Result<LayerProgram, String> {
+pub fn compile(material: &Material, directional: bool, probe: bool) -> Result<LayerProgram, LayerError> {
     compile_with(material, directional, probe, LightmapFetch::Float)
 }
 
@@ -97,10 +116,10 @@ pub fn compile_with(
     directional: bool,
     probe: bool,
     fetch: LightmapFetch,
-) -> Result<LayerProgram, String> {
+) -> Result<LayerProgram, LayerError> {
     let layers = &material.layers;
     if layers.len() > MAX_LAYERS {
-        return Err(format!("{} layers, at most {MAX_LAYERS}", layers.len()));
+        return Err(LayerError::TooManyLayers { layers: layers.len(), max: MAX_LAYERS });
     }
     let mut program = LayerProgram::default();
     let lightmap = lightmap_code(fetch, &mut program.textures)?;
@@ -214,12 +233,12 @@ pub fn compile_with(
 }
 
 /// The binding of `texture`, shared by the stages that read it.
-fn slot(texture: TextureSlot, textures: &mut Vec<TextureSlot>) -> Result<usize, String> {
+fn slot(texture: TextureSlot, textures: &mut Vec<TextureSlot>) -> Result<usize, LayerError> {
     if let Some(i) = textures.iter().position(|&t| t == texture) {
         return Ok(i);
     }
     if textures.len() == MAX_LAYER_TEXTURES {
-        return Err(format!("more than {MAX_LAYER_TEXTURES} distinct layer, mask and normal textures"));
+        return Err(LayerError::TooManyTextures { max: MAX_LAYER_TEXTURES });
     }
     textures.push(texture);
     Ok(textures.len() - 1)
@@ -325,7 +344,9 @@ mod tests {
     #[test]
     fn limits_are_errors() {
         let many = Material { layers: vec![MaterialLayer::default(); MAX_LAYERS + 1], ..Default::default() };
-        assert!(compile(&many, false, false).unwrap_err().contains("at most"));
+        let e = compile(&many, false, false).unwrap_err();
+        assert_eq!(e, LayerError::TooManyLayers { layers: many.layers.len(), max: MAX_LAYERS });
+        assert!(e.to_string().contains("at most"));
         let band = MaterialLayer {
             mask: LayerMask {
                 source: MaskSource::HeightBand { axis: Vec3::Y, min: 1.0, max: 2.0, falloff: 0.5 },
