@@ -435,15 +435,6 @@ fn fill(atlas: &Atlas, pages: &mut [Lightmap], valid: &[Vec<bool>]) {
     }
 }
 
-/// Every triangle of the scene in world space, mesh by mesh.
-pub fn world_triangles(scene: &Scene) -> Vec<[Vec3; 3]> {
-    scene
-        .meshes
-        .iter()
-        .flat_map(|m| m.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|c| m.positions[t[c] as usize])))
-        .collect()
-}
-
 /// The baked scene: the atlas's batched scene with its lightmap pages filled in, its shadow
 /// cards dropped and its moving meshes put back.
 pub fn baked_scene(atlas: &Atlas, pages: Vec<Lightmap>) -> Scene {

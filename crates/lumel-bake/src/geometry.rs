@@ -69,7 +69,7 @@ pub struct SceneGeometry<'a> {
 
 impl<'a> SceneGeometry<'a> {
     pub fn new(scene: &'a Scene, relative_eps: f32) -> Self {
-        let bvh = Bvh::build(&crate::bake::world_triangles(scene));
+        let bvh = Bvh::build(&world_triangles(scene));
         let mut first = Vec::with_capacity(scene.meshes.len());
         let n_prims = scene.triangle_count();
         let mut see_through = vec![0u64; n_prims.div_ceil(64)];
@@ -205,4 +205,13 @@ pub fn blend_transmittance(mode: BlendShadows, alpha: f32, color: Vec3) -> Vec3 
         BlendShadows::Coverage => Vec3::splat(1.0 - alpha),
         BlendShadows::Coloured => Vec3::splat(1.0 - alpha) + alpha * color,
     }
+}
+
+/// Every triangle of the scene in world space, mesh by mesh.
+pub(crate) fn world_triangles(scene: &Scene) -> Vec<[Vec3; 3]> {
+    scene
+        .meshes
+        .iter()
+        .flat_map(|m| m.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|c| m.positions[t[c] as usize])))
+        .collect()
 }

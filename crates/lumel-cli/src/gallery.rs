@@ -11,7 +11,8 @@
 //! | `fig19-night.png` | fig. 19 | a night exterior lit by many lamps |
 //! | `fig20-reflections.png` | fig. 20 | water and a vehicle reflecting static cube maps |
 
-use crate::commands::{self, bake_scene, render_options, render_to_png, write_png};
+use crate::commands::render::{self, render_options, render_to_png, write_png};
+use crate::steps::{self, bake_scene};
 use crate::BakeOptions;
 use anyhow::{Context, Result};
 use glam::Vec3;
@@ -140,7 +141,7 @@ fn figures(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene) -
     )?;
     g.figure("fig20-reflections", "figure 20", "Water under an animated normal map and a glossy car reflecting static cube maps; a chrome ball with a dynamic one", cloister, camera(cloister, "fountain")?, 0.0)?;
 
-    let lights = bake_scene(&commands::load("builtin:cornell-points", &bake.load)?, bake)?.0;
+    let lights = bake_scene(&steps::load("builtin:cornell-points", &bake.load)?, bake)?.0;
     g.figure(
         "fig16-lights",
         "figure 16",
@@ -150,7 +151,7 @@ fn figures(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene) -
         0.0,
     )?;
 
-    let night = bake_scene(&commands::load("builtin:cloister-night", &bake.load)?, bake)?.0;
+    let night = bake_scene(&steps::load("builtin:cloister-night", &bake.load)?, bake)?.0;
     g.figure(
         "fig19-night",
         "figure 19",
@@ -170,18 +171,14 @@ fn compare_figure(g: &mut Gallery) -> Result<()> {
     let reference_path = g.dir.join("fig18-reference.exr");
     atomic::write(&reference_path, MITSUBA_DIRECT)
         .with_context(|| format!("{}: cannot write", reference_path.display()))?;
-    let reference = commands::read_hdr_image(&reference_path)?;
+    let reference = render::read_hdr_image(&reference_path)?;
     let opts = BakeOptions { paper_bake: true, ..g.bake.clone() };
-    let scene = bake_scene(&commands::load("builtin:cornell-points", &opts.load)?, &opts)?.0;
+    let scene = bake_scene(&steps::load("builtin:cornell-points", &opts.load)?, &opts)?.0;
     let (render, supersample) =
-        commands::render_linear(&scene, &scene.cameras[0], (reference.width, reference.height), 4)?;
+        render::render_linear(&scene, &scene.cameras[0], (reference.width, reference.height), 4)?;
     let exposure = lumel_render::exposure::image_exposure(&reference);
-    let c = lumel_render::compare::compare_hdr(
-        &render,
-        &reference,
-        exposure,
-        commands::emitter_threshold(&scene),
-    );
+    let c =
+        lumel_render::compare::compare_hdr(&render, &reference, exposure, render::emitter_threshold(&scene));
     let (mine, theirs) = (render.tonemap(exposure), reference.tonemap(exposure));
     write_png(&mine, &g.dir.join("fig18-lumel.png"))?;
     write_png(&theirs, &g.dir.join("fig18-mitsuba.png"))?;

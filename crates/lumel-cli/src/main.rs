@@ -7,6 +7,7 @@ mod progress;
 mod report;
 mod resume;
 mod shard;
+mod steps;
 
 use clap::parser::ValueSource;
 use clap::{Args, CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
@@ -381,7 +382,7 @@ impl Command {
 fn main() -> ExitCode {
     let matches = Cli::command().get_matches();
     let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
-    let load = match commands::load_options(&cli.allow_dir, &cli.max_memory) {
+    let load = match steps::load_options(&cli.allow_dir, &cli.max_memory) {
         Ok(load) => load,
         Err(e) => {
             eprintln!("error: {e:#}");

@@ -2,9 +2,9 @@
 //! ([`lumel_bake::resume`]); run again after an interruption, it continues from what it
 //! finished. The folder is removed once the .glb is written.
 
-use crate::commands::{check_glb_output, layout, summary};
 use crate::progress::BakeProgress;
 use crate::shard::{prepared, settings_json};
+use crate::steps::{check_glb_output, layout, summary};
 use crate::BakeOptions;
 use anyhow::{Context, Result};
 use lumel_bake::resume::{self, ResumeReport};

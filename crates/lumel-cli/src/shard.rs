@@ -1,7 +1,7 @@
 //! `lumel bake --shard` and `lumel merge`: one bake as independent scheduler tasks.
 
-use crate::commands::{check_output, dump_atlas, layout, load_error, load_lit, summary};
 use crate::progress::BakeProgress;
+use crate::steps::{check_output, dump_atlas, layout, load_error, load_lit, summary};
 use crate::BakeOptions;
 use anyhow::{bail, Context, Result};
 use clap::Args;

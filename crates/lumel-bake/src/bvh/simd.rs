@@ -5,7 +5,8 @@
 use std::arch::x86_64::*;
 
 use super::layout::{leaf_range, Node8, Tri4, LEAF_BIT, WIDTH};
-use super::traverse::{self, Filter, Kernel, Lanes};
+use super::traverse::{self, Filter, Kernel};
+use super::triangle::Lanes;
 use super::triangle::{PreRay, FAR_SCALE};
 use super::{Hit, Ray};
 

@@ -12,17 +12,8 @@
 use std::mem::MaybeUninit;
 
 use super::layout::{leaf_range, Node8, Tri4, LEAF_BIT, STACK, WIDTH};
-use super::triangle::{node_scalar, tri4_any_scalar, tri4_closest_scalar, tri4_hits_scalar, PreRay};
+use super::triangle::{node_scalar, tri4_any_scalar, tri4_closest_scalar, tri4_hits_scalar, Lanes, PreRay};
 use super::{Hit, Ray};
-
-/// Every hit of a pack in `(0, tmax)`: bit `i` of `mask` set for lane `i`, with its `t` and
-/// barycentrics `u`, `v` (of vertices 1 and 2).
-pub(crate) struct Lanes {
-    pub mask: u32,
-    pub t: [f32; 4],
-    pub u: [f32; 4],
-    pub v: [f32; 4],
-}
 
 pub(crate) trait Kernel {
     /// Bit `i` set when child `i` is entered within `(0, tmax]`; `dist[i]` its entry distance.

@@ -1,8 +1,16 @@
 //! Per-ray precomputation and the portable (scalar) node and triangle tests.
 
 use super::layout::{Node8, Tri4, PACK, WIDTH};
-use super::traverse::Lanes;
 use super::Ray;
+
+/// Every hit of a pack in `(0, tmax)`: bit `i` of `mask` set for lane `i`, with its `t` and
+/// barycentrics `u`, `v` (of vertices 1 and 2).
+pub(crate) struct Lanes {
+    pub mask: u32,
+    pub t: [f32; 4],
+    pub u: [f32; 4],
+    pub v: [f32; 4],
+}
 
 /// `1 + 2 * gamma(3)` (PBRT): widening the far slab distance by this keeps the f32 slab test
 /// conservative, so rounding never culls a box the ray actually crosses.

@@ -1,7 +1,7 @@
 //! `lumel bench atlas`: chart layout of scenes merged into one object (utilisation and wall
 //! time, with exports for the xatlas comparison).
 
-use crate::commands;
+use crate::steps;
 use anyhow::{bail, Context, Result};
 use clap::Args;
 use glam::{Vec2, Vec3};
@@ -172,7 +172,7 @@ fn bench_atlas(
     runs: usize,
     keep_materials: bool,
 ) -> Result<AtlasRun> {
-    let loaded = commands::load(spec, load)?;
+    let loaded = steps::load(spec, load)?;
     let scene = if keep_materials { loaded } else { one_object(&loaded) };
     let defaults = ChartSettings::default();
     // The automatic texel size of `charts::layout`, computed here to report it.
@@ -199,7 +199,7 @@ fn bench_atlas(
     for _ in 0..runs.max(1) {
         let (t0, c0) = (Instant::now(), thread_cpu_seconds());
         let a = lumel_atlas::layout(&scene, &settings)
-            .map_err(commands::atlas_error)
+            .map_err(steps::atlas_error)
             .with_context(|| spec.to_string())?;
         seconds.push(t0.elapsed().as_secs_f64());
         cpu_seconds = match (cpu_seconds, c0, thread_cpu_seconds()) {

@@ -2,7 +2,7 @@
 //! sorted back to front every frame, soft edges) over the Cornell box, against the same frame
 //! without billboards, in one run.
 
-use crate::commands;
+use crate::steps;
 use anyhow::{bail, Context, Result};
 use glam::{Vec2, Vec3};
 use lumel_builtin::flipbooks::{smoke, SMOKE_GRID};
@@ -55,7 +55,7 @@ pub fn run(
     if frames == 0 || width == 0 || height == 0 {
         bail!("--frames, --width and --height must be at least 1");
     }
-    let base = commands::load(scene, load)?;
+    let base = steps::load(scene, load)?;
     let camera = base.cameras.first().cloned().context("the scene has no camera")?;
     println!("{scene}, {width}×{height}, median of {frames} frames after 5 warm-up");
     println!("| billboards | median frame ms | ratio | draw calls |");

@@ -5,6 +5,7 @@
 //! is decoded the way the importer decodes it; BC6H and RGBM pages go to the GPU as stored.
 
 use crate::commands;
+use crate::steps;
 use anyhow::{anyhow, Result};
 use lumel_io::codec::psnr::{hdr_psnr, to_f16, Psnr};
 use lumel_io::{codec::bc6h, codec::hdr, codec::rgbm};
@@ -167,7 +168,7 @@ impl Views {
 /// Bakes `spec` (or reads it when it is baked already) and prints the table, or JSON; renders
 /// the views at `view` size unless `None`.
 pub fn run(spec: &str, opts: &crate::BakeOptions, view: Option<(u32, u32)>, json: bool) -> Result<()> {
-    let scene = commands::baked(spec, opts)?;
+    let scene = steps::baked(spec, opts)?;
     let texels: u64 = scene.lightmaps.iter().map(|p| p.width as u64 * p.height as u64).sum();
     let rows = measure(&scene, view)?;
     if json {

@@ -7,6 +7,7 @@ mod encodings;
 mod probes;
 
 use crate::commands;
+use crate::steps;
 use anyhow::{Context, Result};
 use clap::Subcommand;
 use lumel_bake::bench as rays;
@@ -158,8 +159,8 @@ fn bake_throughput(scenes: Vec<String>, threads: Option<usize>, load: &LoadOptio
         "scene", "triangles", "texels", "rays", "wall_s", "texels/s"
     );
     for spec in scenes {
-        let scene = commands::load(&spec, load)?;
-        let (_, r) = commands::bake_scene(&scene, &opts)?;
+        let scene = steps::load(&spec, load)?;
+        let (_, r) = steps::bake_scene(&scene, &opts)?;
         println!(
             "{:<20} {:>10} {:>12} {:>12} {:>9.3} {:>12.0}",
             spec,

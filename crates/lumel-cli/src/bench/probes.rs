@@ -3,7 +3,7 @@
 //! from a probe at its centre that excludes it; without a probe it is drawn by the plain
 //! shader.
 
-use crate::commands;
+use crate::steps;
 use anyhow::{bail, Context, Result};
 use lumel_render::frame_timing::frame_times;
 use lumel_render::{RenderOptions, Renderer};
@@ -111,7 +111,7 @@ pub fn run(b: &ProbeBench, load: &lumel_io::LoadOptions) -> Result<()> {
     if b.frames == 0 || b.width == 0 || b.height == 0 {
         bail!("--frames, --width and --height must be at least 1");
     }
-    let base = commands::load(&b.scene, load)?;
+    let base = steps::load(&b.scene, load)?;
     println!(
         "{} ({}), {}×{}, median of {} frames after 5 warm-up",
         b.scene, b.object, b.width, b.height, b.frames

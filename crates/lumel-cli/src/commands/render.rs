@@ -1,7 +1,7 @@
 //! The commands that draw baked scenes: `render`, `view` and `compare`, and what they share
 //! with `demo` and the gallery (cameras, render options, PNG and HDR files).
 
-use super::{baked, check_output_file, load, preset_names};
+use crate::steps::{baked, check_output_file, load, preset_names};
 use crate::{BakeOptions, CameraArgs, CompareArgs, RenderArgs, ViewArgs};
 use anyhow::{bail, Context, Result};
 use glam::Vec3;
