@@ -14,8 +14,11 @@ pub const EXTENSION: &str = "LUMEL_material_layers";
 /// The mask source names, as [`MaskSource::name`] gives them.
 pub const MASK_SOURCES: [&str; 6] = ["one", "layer-alpha", "texture", "vertex-color", "ao", "height-band"];
 
-/// The extension object for `layers`; `texture_info` writes a textureInfo.
-pub(crate) fn to_json(layers: &[MaterialLayer], texture_info: &mut dyn FnMut(&TextureRef) -> Value) -> Value {
+/// The extension object for `layers`; `texture_info` gives the textureInfo of a texture.
+pub(crate) fn to_json(
+    layers: &[MaterialLayer],
+    texture_info: &mut dyn FnMut(&TextureRef) -> gltf::json::texture::Info,
+) -> Value {
     let list: Vec<Value> = layers
         .iter()
         .map(|l| {
@@ -26,7 +29,7 @@ pub(crate) fn to_json(layers: &[MaterialLayer], texture_info: &mut dyn FnMut(&Te
                 "stage": l.stage.name(),
             });
             if let Some(t) = &l.texture {
-                o["texture"] = texture_info(t);
+                o["texture"] = json!(texture_info(t));
             }
             let mut mask = json!({ "source": l.mask.source.name() });
             if l.mask.invert {
@@ -34,7 +37,7 @@ pub(crate) fn to_json(layers: &[MaterialLayer], texture_info: &mut dyn FnMut(&Te
             }
             match &l.mask.source {
                 MaskSource::Texture { texture, channel } => {
-                    mask["texture"] = texture_info(texture);
+                    mask["texture"] = json!(texture_info(texture));
                     mask["channel"] = json!(channel);
                 }
                 MaskSource::VertexColor { channel } => mask["channel"] = json!(channel),

@@ -81,6 +81,12 @@ pub fn probe_from_node(
 
 /// An empty node carrying `p` (translation = position, the box relative to it).
 pub fn probe_node(p: &Probe) -> Value {
+    let extras = json!({ "lumel_probe": probe_extras(p) });
+    json!({ "name": p.name, "translation": p.position.to_array(), "extras": extras })
+}
+
+/// The `lumel_probe` extras object of `p`'s node ([`probe_node`]).
+pub(crate) fn probe_extras(p: &Probe) -> Value {
     let mut extras =
         json!({ "size": p.size, "dynamic": p.dynamic, "faces_per_frame": p.faces_per_frame.clamp(1, 6) });
     if p.on_change {
@@ -93,5 +99,5 @@ pub fn probe_node(p: &Probe) -> Value {
     if let Some(e) = &p.exclude {
         extras["exclude"] = json!(e);
     }
-    json!({ "name": p.name, "translation": p.position.to_array(), "extras": { "lumel_probe": extras } })
+    extras
 }

@@ -8,6 +8,7 @@
 
 use super::Builder;
 use crate::{codec::bc6h, codec::hdr, codec::rgbm, fs::output_set, Error, Result};
+use gltf::json::{texture, Index};
 use lumel_scene::Lightmap;
 use std::path::Path;
 
@@ -74,7 +75,7 @@ pub(super) struct PageHdr {
     /// The name of the page's file beside the .glb.
     pub file: Option<String>,
     /// The RGBM texture and its range.
-    pub rgbm: Option<(usize, f32)>,
+    pub rgbm: Option<(Index<texture::Texture>, f32)>,
 }
 
 /// Encodes page `i` in `encoding`: a file beside the .glb (named
@@ -86,7 +87,7 @@ pub(super) fn encode_page(
     i: usize,
     (glb, stem): (&Path, &str),
     b: &mut Builder,
-    sampler: usize,
+    sampler: Index<texture::Sampler>,
 ) -> Result<(PageHdr, Option<output_set::Sidecar>)> {
     let bytes = match encoding {
         LightmapEncoding::Exr => Some(hdr::encode_exr(lm, false)),
