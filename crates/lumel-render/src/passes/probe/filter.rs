@@ -63,27 +63,7 @@ impl ProbeKit {
             immediate_size: 0,
         });
         let pipeline = |fs: &str| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(fs),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &module,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some(fs),
-                    compilation_options: Default::default(),
-                    targets: &[Some(PROBE_FORMAT.into())],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            crate::passes::fullscreen_pipeline(device, &pipeline_layout, &module, fs, PROBE_FORMAT)
         };
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("probe"),

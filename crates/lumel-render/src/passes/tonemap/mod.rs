@@ -69,31 +69,7 @@ impl TonemapPass {
 
     fn pipeline(&mut self, dev: &wgpu::Device, format: wgpu::TextureFormat) -> &wgpu::RenderPipeline {
         self.pipelines.entry(format).or_insert_with(|| {
-            dev.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some("tonemap"),
-                layout: Some(&self.pipeline_layout),
-                vertex: wgpu::VertexState {
-                    module: &self.shader,
-                    entry_point: Some("vs_main"),
-                    compilation_options: Default::default(),
-                    buffers: &[],
-                },
-                primitive: Default::default(),
-                depth_stencil: None,
-                multisample: Default::default(),
-                fragment: Some(wgpu::FragmentState {
-                    module: &self.shader,
-                    entry_point: Some("fs_main"),
-                    compilation_options: Default::default(),
-                    targets: &[Some(wgpu::ColorTargetState {
-                        format,
-                        blend: None,
-                        write_mask: wgpu::ColorWrites::ALL,
-                    })],
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
+            crate::passes::fullscreen_pipeline(dev, &self.pipeline_layout, &self.shader, "fs_main", format)
         })
     }
 }
