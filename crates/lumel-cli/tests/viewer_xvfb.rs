@@ -69,8 +69,10 @@ viewer=$!
 ( sleep 120; kill $viewer ) >/dev/null 2>&1 &
 watchdog=$!
 window=$(timeout 60 xdotool search --sync --name '^lumel' | head -n 1)
-sleep 2
+sleep 3
 xdotool windowfocus --sync "$window"
+# A key typed at once after the focus moves can be lost on a loaded machine.
+sleep 2
 xdotool key l
 sleep 2
 xdotool key p
