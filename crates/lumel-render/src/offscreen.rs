@@ -39,13 +39,14 @@ impl Renderer {
             return Err(RenderError::BadSize { width, height, max });
         }
         let target = match self.offscreen.take() {
-            Some(t) if (t.width, t.height) == (width, height) => t,
+            Some(t) if t.readback.size() == (width, height) => t,
             _ => OffscreenTarget::new(&self.gpu().device, width, height),
         };
         let output = OutputTarget { view: &target.view, format: OFFSCREEN_FORMAT };
-        let result =
-            self.render_with(camera, &output, width, height, opts, |encoder| target.record_copy(encoder));
-        let image = result.and_then(|stats| Ok((target.read(self.gpu())?, stats)));
+        let result = self.render_with(camera, &output, width, height, opts, |encoder| {
+            target.readback.record(encoder, &target.texture)
+        });
+        let image = result.and_then(|stats| Ok((target.readback.read(self.gpu())?, stats)));
         self.offscreen = Some(target);
         image
     }

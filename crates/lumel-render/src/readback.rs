@@ -9,14 +9,81 @@ use crate::texture::extent;
 /// Offscreen output format: the hardware does the sRGB encoding on store.
 pub const OFFSCREEN_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 
-/// Colour texture plus a readback buffer whose rows are padded to 256 bytes.
+/// A buffer that an 8-bit RGBA (or BGRA) texture of `width` × `height` is copied into, rows
+/// padded to 256 bytes, and read back from as an image.
+pub struct RgbaReadback {
+    buffer: wgpu::Buffer,
+    width: u32,
+    height: u32,
+    padded_row: u32,
+}
+
+impl RgbaReadback {
+    /// The buffer for a `width` × `height` texture.
+    pub fn new(device: &wgpu::Device, label: &str, width: u32, height: u32) -> Self {
+        let padded_row = padded_bytes_per_row(width);
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: padded_row as u64 * height as u64,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Self { buffer, width, height, padded_row }
+    }
+
+    /// The size it holds.
+    pub fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
+    /// Records into `encoder` the copy of mip 0 of `texture` into the buffer.
+    pub fn record(&self, encoder: &mut wgpu::CommandEncoder, texture: &wgpu::Texture) {
+        encoder.copy_texture_to_buffer(
+            texture.as_image_copy(),
+            wgpu::TexelCopyBufferInfo {
+                buffer: &self.buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(self.padded_row),
+                    rows_per_image: Some(self.height),
+                },
+            },
+            extent(self.width, self.height),
+        );
+    }
+
+    /// Waits for the copy and returns the image as stored, rows unpadded.
+    pub fn read(&self, gpu: &Gpu) -> Result<image::RgbaImage> {
+        self.read_with(gpu, |texel, out| out.extend_from_slice(texel))
+    }
+
+    /// [`read`](Self::read) with alpha set opaque, and red and blue swapped when `bgra` (a
+    /// swapchain's blue-first texels).
+    pub fn read_opaque(&self, gpu: &Gpu, bgra: bool) -> Result<image::RgbaImage> {
+        self.read_with(gpu, |p, out| {
+            let [r, g, b] = if bgra { [p[2], p[1], p[0]] } else { [p[0], p[1], p[2]] };
+            out.extend_from_slice(&[r, g, b, 255]);
+        })
+    }
+
+    fn read_with(&self, gpu: &Gpu, texel: impl Fn(&[u8], &mut Vec<u8>)) -> Result<image::RgbaImage> {
+        let data = map_read(gpu, &self.buffer)?;
+        let row = self.width as usize * 4;
+        let mut pixels = Vec::with_capacity(row * self.height as usize);
+        for y in 0..self.height as usize {
+            let start = y * self.padded_row as usize;
+            data[start..start + row].chunks_exact(4).for_each(|p| texel(p, &mut pixels));
+        }
+        image::RgbaImage::from_raw(self.width, self.height, pixels)
+            .ok_or_else(|| RenderError::Readback("short image buffer".into()))
+    }
+}
+
+/// Colour texture plus its read-back buffer.
 pub(crate) struct OffscreenTarget {
-    pub(crate) width: u32,
-    pub(crate) height: u32,
     pub(crate) texture: wgpu::Texture,
     pub(crate) view: wgpu::TextureView,
-    pub(crate) buffer: wgpu::Buffer,
-    pub(crate) padded_row: u32,
+    pub(crate) readback: RgbaReadback,
 }
 
 impl OffscreenTarget {
@@ -31,48 +98,8 @@ impl OffscreenTarget {
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
             view_formats: &[],
         });
-        let padded_row = padded_bytes_per_row(width);
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("offscreen readback"),
-            size: padded_row as u64 * height as u64,
-            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-            mapped_at_creation: false,
-        });
-        Self { width, height, view: texture.create_view(&Default::default()), texture, buffer, padded_row }
-    }
-
-    /// Records the copy of the texture into the buffer.
-    pub(crate) fn record_copy(&self, encoder: &mut wgpu::CommandEncoder) {
-        encoder.copy_texture_to_buffer(
-            wgpu::TexelCopyTextureInfo {
-                texture: &self.texture,
-                mip_level: 0,
-                origin: wgpu::Origin3d::ZERO,
-                aspect: wgpu::TextureAspect::All,
-            },
-            wgpu::TexelCopyBufferInfo {
-                buffer: &self.buffer,
-                layout: wgpu::TexelCopyBufferLayout {
-                    offset: 0,
-                    bytes_per_row: Some(self.padded_row),
-                    rows_per_image: Some(self.height),
-                },
-            },
-            self.texture.size(),
-        );
-    }
-
-    /// Waits for the copy and returns the image, rows unpadded.
-    pub(crate) fn read(&self, gpu: &Gpu) -> Result<image::RgbaImage> {
-        let data = map_read(gpu, &self.buffer)?;
-        let row = self.width as usize * 4;
-        let mut pixels = Vec::with_capacity(row * self.height as usize);
-        for y in 0..self.height as usize {
-            let start = y * self.padded_row as usize;
-            pixels.extend_from_slice(&data[start..start + row]);
-        }
-        image::RgbaImage::from_raw(self.width, self.height, pixels)
-            .ok_or_else(|| RenderError::Readback("short image buffer".into()))
+        let readback = RgbaReadback::new(device, "offscreen readback", width, height);
+        Self { view: texture.create_view(&Default::default()), texture, readback }
     }
 }
 
