@@ -9,11 +9,13 @@
 mod cards;
 pub mod chart_outline;
 pub mod charts;
+mod density;
 pub mod from_file;
 pub mod grid;
 pub mod layout;
 
 pub use charts::ChartSettings;
+pub use density::TexelDensity;
 pub use from_file::{FromFileSettings, OnInvalid, Uv2Report};
 pub use grid::{grid_cells_per_side, GridSettings};
 pub use layout::{Atlas, Page, TexelSample};

@@ -196,8 +196,9 @@ fn page_size_follows_the_texel_size_and_is_clamped() {
         |t: f32, max: u32| FromFileSettings { texel_size: Some(t), max_page_size: max, ..Default::default() };
     assert_eq!(size(at(0.1, 2048)), (40, 40));
     assert_eq!(size(at(0.1, 32)), (32, 32));
-    // The automatic texel size spreads the 4 m² over 2²⁰ texels: 4 × 2²⁰ page texels.
-    assert_eq!(size(FromFileSettings::default()), (2048, 2048));
+    // The automatic texel size: 50 a metre would give the 4 m² only 10,000 texels, so they
+    // get the 2¹⁶ the density's floor asks for, and the page 4 × 2¹⁶ texels.
+    assert_eq!(size(FromFileSettings::default()), (512, 512));
     // A lightmap the file binds to the material keeps its size, or its aspect at a given
     // texel size.
     let mut wide = s.clone();

@@ -1,14 +1,15 @@
-//! The bake driver: builds the BVH, runs the integrator's passes (direct light, then one per
-//! bounce) over every tile's texels in parallel, assembles pages, fills texels inside
-//! geometry, stitches seams.
+//! The bake driver: builds the BVH, runs the integrator's passes (direct light, then the final
+//! gather over the indirect cache, which holds the later bounces) over every tile's texels in
+//! parallel, assembles pages, fills texels inside geometry, stitches seams.
 //!
 //! Output is deterministic: each texel depends only on its own samples (hashed from its page,
 //! position and pass) and the previous pass, so the bytes are identical whatever the thread
 //! count or tile order.
 
 use crate::geometry::SceneGeometry;
+use crate::integrator::cache::IndirectCache;
 use crate::integrator::lights::DirectLight;
-use crate::integrator::{fill_invalid, Integrator, TexelResult};
+use crate::integrator::{fill_invalid, Fill, Integrator, TexelResult};
 use crate::shading::Shading;
 use crate::tiles::{tiles, Tile};
 use crate::{BakeError, BakeReport, BakeSettings, Resources};
@@ -77,18 +78,18 @@ pub(crate) fn integrator<'a>(
 /// `TexelResult::default()`.
 pub type PassResults = Vec<Vec<TexelResult>>;
 
-/// Pass `pass` over `work` (pass 0: direct light; pass k ≥ 1 a bounce over `previous`, the
-/// filled pages of pass k − 1): per tile its texels row by row, `None` where no triangle owns
-/// one. `progress(1)` is called as each tile finishes.
+/// Pass `pass` over `work` (pass 0: direct light; pass 1 the final gather over `previous`,
+/// pass 0's filled pages, and the cache of the later bounces): per tile its texels row by row,
+/// `None` where no triangle owns one. `progress(1)` is called as each tile finishes.
 pub(crate) fn run_tiles(
     integrator: &Integrator,
     work: &[Tile],
     pass: u32,
-    previous: Option<&[Lightmap]>,
+    previous: Option<(&[Lightmap], &IndirectCache)>,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<Vec<Option<TexelResult>>> {
     let texel = |pi: usize, x: u32, y: u32| match previous {
-        Some(previous) if pass > 0 => integrator.gather_texel(previous, pass, pi, x, y),
+        Some((direct, cache)) if pass > 0 => integrator.gather_texel(direct, cache, pass, pi, x, y),
         _ => integrator.direct_texel(pi, x, y),
     };
     work.par_iter()
@@ -173,7 +174,7 @@ impl Passes {
             .collect();
         let direct = to_lightmaps(atlas, &first, None);
         let mut pages = direct.clone();
-        fill(atlas, &mut pages, &valid);
+        fill(atlas, &mut pages, &valid, Fill::Darkest);
         let (rays, samples) = tally(&first);
         Self { first, valid, direct, pages, last: None, done: 1, rays, samples }
     }
@@ -200,7 +201,7 @@ impl Passes {
         self.rays += rays;
         self.samples += samples;
         self.pages = to_lightmaps(atlas, &gathered, Some(&self.direct));
-        fill(atlas, &mut self.pages, &self.valid);
+        fill(atlas, &mut self.pages, &self.valid, Fill::Darkest);
         self.last = Some(gathered);
         self.done += 1;
     }
@@ -223,7 +224,7 @@ fn bake_in_pool(
     let bvh_seconds = start.elapsed().as_secs_f64();
     let integrator = integrator(atlas, &geo, settings);
     let work = tiles(&atlas.pages, settings.tile_size);
-    let total = work.len() as u64 * (1 + settings.bounces as u64);
+    let total = work.len() as u64 * settings.passes() as u64;
     let done = AtomicU64::new(0);
     let tick = || {
         #[cfg(feature = "test-hooks")]
@@ -236,7 +237,7 @@ fn bake_in_pool(
         .iter()
         .map(|g| work.iter().copied().filter(|t| g.contains(&(t.page as usize))).collect())
         .collect();
-    let run = |pass: u32, previous: Option<&[Lightmap]>| {
+    let run = |pass: u32, previous: Option<(&[Lightmap], &IndirectCache)>| {
         let mut pages = empty_results(atlas);
         for group in &groups {
             for (tile, texels) in group.iter().zip(run_tiles(&integrator, group, pass, previous, &tick)) {
@@ -249,12 +250,13 @@ fn bake_in_pool(
     let t = Instant::now();
     let mut passes = Passes::after_direct(atlas, run(0, None));
     let mut pass_seconds = vec![t.elapsed().as_secs_f64()];
-    // Passes 1..: one bounce each over the previous pass's pages.
-    for pass in 1..=settings.bounces {
+    // Pass 1: the final gather, over pass 0's pages and the cache of the later bounces.
+    let mut cache_bounces = 0;
+    if settings.bounces > 0 {
         let t = Instant::now();
-        // The previous bounce's results are not read again: only its filled pages are.
-        passes.last = None;
-        let gathered = run(pass, Some(&passes.pages));
+        let cache = IndirectCache::solve(&integrator, &passes.pages, settings.bounces - 1);
+        cache_bounces = cache.bounces;
+        let gathered = run(1, Some((&passes.pages, &cache)));
         passes.add_bounce(atlas, gathered);
         pass_seconds.push(t.elapsed().as_secs_f64());
     }
@@ -267,6 +269,7 @@ fn bake_in_pool(
         model_min_bytes: plan.min,
         ..Default::default()
     };
+    report.bounces = settings.bounces.min(1) + cache_bounces;
     let pages = finish(atlas, settings, &geo.shading, passes, &mut report);
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
@@ -290,7 +293,6 @@ pub fn finish(
     report.pages = atlas.pages.len();
     report.texels = atlas.pages.iter().map(|p| p.texel_count() as u64).sum();
     report.threads = rayon::current_num_threads();
-    report.bounces = settings.bounces;
     (report.rays, report.samples) = (rays, samples);
     report.baked_texels = atlas
         .pages
@@ -319,8 +321,8 @@ pub fn finish(
         };
         let mut vectors = to_pages(atlas, |pi, i| sum(pi, i).truncate().to_array());
         let mut weights = to_pages(atlas, |pi, i| [sum(pi, i).w; 3]);
-        fill(atlas, &mut vectors, &valid);
-        fill(atlas, &mut weights, &valid);
+        fill(atlas, &mut vectors, &valid, Fill::Mean);
+        fill(atlas, &mut weights, &valid, Fill::Mean);
         let dirs = |pi: usize| {
             let texels = vectors[pi].texels.iter().zip(&weights[pi].texels);
             texels
@@ -333,7 +335,7 @@ pub fn finish(
     // The AO channel goes through the same filling, denoising and stitching, as grey pages.
     let mut ao_pages: Option<Vec<Lightmap>> = settings.ao.map(|_| {
         let mut ao = to_grey(atlas, &first, |r| r.ao);
-        fill(atlas, &mut ao, &valid);
+        fill(atlas, &mut ao, &valid, Fill::Darkest);
         ao
     });
     // What denoising weighs by; then the per-texel results go before its points are made.
@@ -427,11 +429,11 @@ fn to_grey(
         .collect()
 }
 
-/// Texels inside geometry take their chart neighbours' values.
-fn fill(atlas: &Atlas, pages: &mut [Lightmap], valid: &[Vec<bool>]) {
+/// Texels inside geometry take their chart neighbours' values as `rule` says.
+fn fill(atlas: &Atlas, pages: &mut [Lightmap], valid: &[Vec<bool>], rule: Fill) {
     for ((page, lm), valid) in atlas.pages.iter().zip(pages.iter_mut()).zip(valid) {
         let mut v = valid.clone();
-        fill_invalid(page, lm, &mut v, 16);
+        fill_invalid(page, lm, &mut v, 16, rule);
     }
 }
 

@@ -48,6 +48,7 @@ pub use baker::{finish_scene, Baked, Baker};
 pub use billboard_light::light_billboards;
 pub use denoise::{denoise, DenoiseReport, DenoiseSettings, Guide};
 pub use error::BakeError;
+pub use integrator::cache::TOLERANCE as BOUNCE_TOLERANCE;
 pub use report::BakeReport;
 pub use settings::{AoSettings, BakeSettings, Resources, Samples};
 

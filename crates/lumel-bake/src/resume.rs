@@ -73,7 +73,7 @@ pub fn bake(
     let stop_after = stop_after();
     let mut counts = ResumeReport::default();
     let mut previous: Option<(PathBuf, String)> = None;
-    for pass in 0..settings.bounces + 1 {
+    for pass in 0..settings.passes() {
         let state = previous.as_ref().map(|(p, _)| shard::read_state(p, atlas, false)).transpose()?;
         let mut parts = Vec::new();
         let mut baked_now = false;
@@ -105,7 +105,7 @@ pub fn bake(
         }
         let prev =
             previous.as_ref().map(|(p, _)| shard::read_state(p, atlas, true).map(|s| (p.as_path(), s)));
-        if pass == settings.bounces {
+        if pass + 1 == settings.passes() {
             let passes = shard::merge(atlas, settings, &parts, prev.transpose()?)?;
             let (pages, report) = shard::finish(atlas, settings, resources, passes)?;
             return Ok((pages, report, counts));

@@ -16,9 +16,10 @@ pub struct BakeSettings {
     pub seam_sweeps: u32,
     /// Points per texel at which direct light is sampled (one sample of every light each).
     pub direct_samples: Samples,
-    /// Diffuse bounces after direct light (0: direct only).
+    /// Most diffuse bounces after direct light (0: direct only). Bounces stop earlier once
+    /// one adds less than [`BOUNCE_TOLERANCE`](crate::BOUNCE_TOLERANCE) of the light.
     pub bounces: u32,
-    /// Gather rays per texel for each bounce.
+    /// Final-gather rays per texel.
     pub indirect_samples: Samples,
     /// Bake the AO channel.
     pub ao: Option<AoSettings>,
@@ -41,8 +42,8 @@ impl Default for BakeSettings {
             relative_eps: 1e-4,
             seam_sweeps: 8,
             direct_samples: Samples { min: 4, max: 16, target: 0.05 },
-            bounces: 2,
-            indirect_samples: Samples { min: 8, max: 32, target: 0.15 },
+            bounces: 64,
+            indirect_samples: Samples { min: 16, max: 64, target: 0.15 },
             ao: None,
             leak_probes: 4,
             emissive_lights: true,
@@ -53,6 +54,11 @@ impl Default for BakeSettings {
 }
 
 impl BakeSettings {
+    /// Passes over the texels: direct light, then the final gather when there are bounces.
+    pub fn passes(&self) -> u32 {
+        1 + self.bounces.min(1)
+    }
+
     /// The paper's bake: one point per texel, direct light from the scene's lights only.
     pub fn direct_only() -> Self {
         Self {

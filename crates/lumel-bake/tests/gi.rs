@@ -50,7 +50,7 @@ fn grey(rho: f32, emission: f32) -> Material {
 #[test]
 fn furnace_matches_the_geometric_series_of_bounces() {
     // Inside a closed box every wall emits L = 1 and reflects ρ = 0.5: after k bounces the
-    // irradiance is π·L·(1 + ρ + … + ρ^k) everywhere.
+    // irradiance is π·L·(1 + ρ + … + ρ^k) everywhere; the default (every bounce) π·L/(1 − ρ).
     let rho = 0.5;
     let scene = Scene {
         meshes: vec![room(Vec3::ZERO, Vec3::ONE, 0)],
@@ -58,7 +58,7 @@ fn furnace_matches_the_geometric_series_of_bounces() {
         ..Default::default()
     };
     let atlas = charts(&scene, 0.05);
-    for bounces in [0, 1, 3] {
+    for bounces in [0, 1, 3, BakeSettings::default().bounces] {
         let settings = BakeSettings {
             bounces,
             direct_samples: fixed(64),
@@ -231,6 +231,52 @@ fn no_light_leaks_through_a_thin_wall() {
     let dark_mean = mean(&|p| dark(p) && p.x > 0.1);
     let lit_mean = mean(&|p| p.y.abs() < 1e-4 && p.x < -0.1 && p.z < 0.5);
     assert!(dark_mean > 0.0 && dark_mean < 0.2 * lit_mean, "dark {dark_mean}, lit {lit_mean}");
+}
+
+/// A room split in two by a 2 cm wall that touches the floor, the ceiling and both side
+/// walls; a lamp on the left. No light can reach the right side.
+fn sealed_rooms() -> Scene {
+    let wall = cuboid(Vec3::new(-0.01, 0.0, -1.0), Vec3::new(0.01, 2.5, 1.5), 1);
+    let lamp = Light {
+        name: "lamp".into(),
+        intensity: 50.0,
+        position: Vec3::new(-1.0, 1.5, 0.0),
+        ..Default::default()
+    };
+    Scene {
+        meshes: vec![room(Vec3::new(-2.0, 0.0, -1.0), Vec3::new(2.0, 2.5, 1.5), 0), wall],
+        materials: vec![grey(0.8, 0.0), grey(0.8, 0.0)],
+        lights: vec![lamp],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn no_light_leaks_past_a_wall_that_touches_floor_ceiling_and_sides() {
+    let scene = sealed_rooms();
+    for texel in [0.05, 0.03] {
+        let atlas = charts(&scene, texel);
+        for denoise in [true, false] {
+            let mut settings = BakeSettings::default();
+            if !denoise {
+                settings.denoise = None;
+            }
+            let (pages, report) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+            assert!(report.bounces > 10, "{} bounces", report.bounces);
+            let all = texels(&atlas, &pages);
+            let lit: Vec<f32> = all.iter().filter(|t| t.0.x < -0.01).map(|t| t.1.max_element()).collect();
+            let lit_mean = lit.iter().sum::<f32>() / lit.len() as f32;
+            // Texels whose whole footprint lies on the dark side, wall faces included.
+            let dark = all.iter().filter(|t| t.0.x > 0.01 + 0.75 * texel || (t.0.x - 0.01).abs() < 1e-4);
+            let worst = dark.map(|t| (t.1.max_element(), t.0)).max_by(|a, b| a.0.total_cmp(&b.0)).unwrap();
+            assert!(
+                worst.0 <= 1e-4 * lit_mean,
+                "texel {texel}, denoise {denoise}: {} lux at {} (lit side {lit_mean})",
+                worst.0,
+                worst.1
+            );
+        }
+    }
 }
 
 #[test]

@@ -56,8 +56,12 @@ fn parts_merged_through_a_state_give_the_unsharded_pages() {
     let resources = Resources { threads: Some(1), ..Default::default() };
     let (want, report) = bake_with(&atlas, &settings, &resources, &|_, _| {}).unwrap();
     let dir = tempfile::tempdir().unwrap();
-    let id =
-        BakeId::new("builtin:cornell", shard::scene_hash(&atlas.scene), serde_json::json!({"test": 1}), 1);
+    let id = BakeId::new(
+        "builtin:cornell",
+        shard::scene_hash(&atlas.scene),
+        serde_json::json!({"test": 1}),
+        settings.passes(),
+    );
     let n = 3;
     let bake_pass = |pass: u32, previous: Option<(&std::path::Path, &shard::State)>| {
         let mut parts = Vec::new();

@@ -82,9 +82,13 @@ pub struct BakeOptions {
     /// meshes and the problems; `fallback` prints a warning and lays the scene out with --atlas.
     #[arg(long, value_enum, default_value_t = Uv2Invalid::Error)]
     pub uv2_invalid: Uv2Invalid,
-    /// Charts and from-file: world units (metres) per texel; automatic (about 1M texels, or
-    /// from-file: the file's lightmap size) by default. A glTF node, mesh or material with
-    /// `extras.lumel_texel_size` keeps its own (charts).
+    /// Charts and from-file: lightmap texels per metre. By default 50 (2 cm texels) for rooms
+    /// and buildings, finer for a scene too small to get 65,536 texels that way, coarser for
+    /// one that would get more than 1 Mi; from-file keeps the file's lightmap size. A glTF
+    /// node, mesh or material with `extras.lumel_texel_size` keeps its own (charts).
+    #[arg(long, conflicts_with = "texel_size")]
+    pub texels_per_metre: Option<f32>,
+    /// Charts and from-file: metres per texel, the inverse of --texels-per-metre.
     #[arg(long)]
     pub texel_size: Option<f32>,
     /// Charts and from-file: largest page side in texels.
@@ -106,15 +110,16 @@ pub struct BakeOptions {
     /// Tile side in texels: the unit of work that threads and shards share out.
     #[arg(long, default_value_t = 64)]
     pub tile_size: u32,
-    /// Diffuse bounces after direct light (0: direct light only).
-    #[arg(long, default_value_t = 2)]
+    /// Most diffuse bounces after direct light (0: direct light only). The bake stops earlier,
+    /// once a bounce adds less than 0.01 % of the indirect light: the default is every bounce.
+    #[arg(long, default_value_t = 64)]
     pub bounces: u32,
     /// Points per texel where direct light is sampled (more where the estimate stays noisy,
     /// up to 4×); 1 samples the texel's centre only, the paper's bake.
     #[arg(long, default_value_t = 4)]
     pub samples: u32,
-    /// Gather rays per texel for each bounce (more where noisy, up to 4×).
-    #[arg(long, default_value_t = 8)]
+    /// Final-gather rays per texel (more where noisy, up to 4×): they bring every bounce.
+    #[arg(long, default_value_t = 16)]
     pub indirect_samples: u32,
     /// Also bake ambient occlusion (the AO channel) with occluders up to this many metres.
     #[arg(long)]

@@ -36,7 +36,7 @@ pub fn bake(
     let hash = shard::scene_hash(&scene);
     let atlas = layout(&scene, opts)?;
     drop(scene);
-    let bake = BakeId::new(scene_spec, hash, settings_json(opts)?, settings.bounces);
+    let bake = BakeId::new(scene_spec, hash, settings_json(opts)?, settings.passes());
     let dir = resume::checkpoint_dir(out);
     let progress = BakeProgress::new(opts.quiet);
     let tick = |d, t| progress.update(d, t);

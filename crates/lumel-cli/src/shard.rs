@@ -26,12 +26,12 @@ pub struct ShardArgs {
     /// With --shard auto: the number of shards.
     #[arg(long, requires = "shard")]
     pub shard_count: Option<u32>,
-    /// With --shard: the pass to bake, 0 (direct light) to --bounces; by default 0, or the
-    /// one after --previous's.
+    /// With --shard: the pass to bake, 0 (direct light) or 1 (the final gather, which holds
+    /// every bounce; none with --bounces 0); by default 0, or the one after --previous's.
     #[arg(long, requires = "shard")]
     pub pass: Option<u32>,
-    /// With --shard, passes ≥ 1: the merged state of the previous pass (`lumel merge` of its
-    /// parts), whose pages this pass's bounce reads.
+    /// With --shard, pass 1: the merged state of pass 0 (`lumel merge` of its parts), whose
+    /// pages the final gather reads.
     #[arg(long, requires = "shard")]
     pub previous: Option<PathBuf>,
 }
@@ -148,8 +148,9 @@ pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, 
     check_output(out)?;
     let settings = opts.bake_settings()?;
     match (args.pass, &args.previous) {
-        (Some(k), _) if k > settings.bounces => {
-            bail!("--pass {k}: a bake with {} bounces has passes 0 to {}", settings.bounces, settings.bounces)
+        (Some(k), _) if k >= settings.passes() => {
+            let last = settings.passes() - 1;
+            bail!("--pass {k}: a bake with {} bounces has passes 0 to {last}", settings.bounces)
         }
         (Some(k), None) if k > 0 => {
             bail!("pass {k} reads the merged state of pass {} (give --previous)", k - 1)
@@ -166,14 +167,14 @@ pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, 
     let atlas = layout(&scene, opts)?;
     drop(scene);
     let layout_seconds = t.elapsed().as_secs_f64();
-    let bake = BakeId::new(scene_spec, hash, settings_json(opts)?, settings.bounces);
+    let bake = BakeId::new(scene_spec, hash, settings_json(opts)?, settings.passes());
     let previous = match &args.previous {
         Some(path) => Some((path.as_path(), shard::read_state(path, &atlas, false)?)),
         None => None,
     };
     let pass = args.pass.or(previous.as_ref().map(|(_, s)| s.header.done)).unwrap_or(0);
     if !opts.quiet {
-        eprintln!("shard {id}, pass {pass} (passes 0 to {}): {scene_spec}", settings.bounces);
+        eprintln!("shard {id}, pass {pass} (passes 0 to {}): {scene_spec}", settings.passes() - 1);
     }
     let setup_cpu = cpu_seconds().zip(cpu).map(|(b, a)| b - a);
     let progress = BakeProgress::new(opts.quiet);

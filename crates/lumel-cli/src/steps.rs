@@ -19,8 +19,12 @@ impl BakeOptions {
         }
         let b = lumel_io::manifest::read_manifest_with(scene.as_ref(), &self.load).map_err(load_error)?.bake;
         let unset = |id: &str| !given(id);
-        if let Some(v) = b.texel_size.filter(|_| unset("texel_size")) {
+        let density_unset = unset("texel_size") && unset("texels_per_metre");
+        if let Some(v) = b.texel_size.filter(|_| density_unset) {
             self.texel_size = Some(v);
+        }
+        if let Some(v) = b.texels_per_metre.filter(|_| density_unset) {
+            self.texels_per_metre = Some(v);
         }
         if let Some(v) = b.ao_distance.filter(|_| unset("ao_distance")) {
             self.ao_distance = Some(v);
@@ -51,7 +55,7 @@ impl BakeOptions {
         }
         self.check_texel_options()?;
         Ok(AtlasSettings::FromFile(FromFileSettings {
-            texel_size: self.texel_size,
+            texel_size: self.texel_size(),
             max_page_size: self.max_page_size,
             on_invalid: match self.uv2_invalid {
                 Uv2Invalid::Error => OnInvalid::Error,
@@ -72,7 +76,7 @@ impl BakeOptions {
             "charts" => {
                 self.check_texel_options()?;
                 Ok(AtlasSettings::Charts(ChartSettings {
-                    texel_size: self.texel_size,
+                    texel_size: self.texel_size(),
                     max_page_size: self.max_page_size,
                     max_pages: self.max_pages,
                     ..Default::default()
@@ -82,9 +86,22 @@ impl BakeOptions {
         }
     }
 
+    /// The texel size asked for, by `--texel-size` or `--texels-per-metre`.
+    fn texel_size(&self) -> Option<f32> {
+        self.texel_size.or(self.texels_per_metre.map(|d| 1.0 / d))
+    }
+
     fn check_texel_options(&self) -> Result<()> {
         if let Some(t) = self.texel_size.filter(|t| !(t.is_finite() && *t > 0.0)) {
             bail!("--texel-size {t}: expected a positive number of metres per texel");
+        }
+        if let Some(d) =
+            self.texels_per_metre.filter(|d| !(d.is_finite() && *d > 0.0 && (1.0 / d).is_finite()))
+        {
+            bail!("--texels-per-metre {d}: expected a positive number of texels per metre");
+        }
+        if self.texel_size.is_some() && self.texels_per_metre.is_some() {
+            bail!("texel_size and texels_per_metre both set: give one");
         }
         if self.max_page_size < 16 {
             bail!("--max-page-size {}: expected at least 16 texels", self.max_page_size);

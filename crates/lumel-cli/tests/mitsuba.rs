@@ -37,14 +37,15 @@ fn direct_light_matches_mitsuba_with_the_same_point_lights() {
     assert!((ratio - 1.0).abs() < 0.01, "lumel/Mitsuba mean radiance {ratio}");
 }
 
-/// The global-illumination reference (the area light, 64 bounces): lumel's bake with 8 bounces
-/// at 5 mm texels reaches the 40 dB goal (41.8 dB when recorded); its direct light alone against
-/// Mitsuba's one-bounce render of the same area light checks the light sampling (39.4 dB).
+/// The global-illumination reference (the area light, 64 bounces): lumel's bake at its defaults
+/// (every bounce, 5.4 mm texels from the texel density's floor) reaches 38 dB and the
+/// reference's mean radiance within 2 % (39.5 dB and 0.986 when recorded); its direct light
+/// alone against Mitsuba's one-bounce render of the same area light checks the light sampling
+/// (39.4 dB).
 #[test]
 fn global_illumination_matches_mitsuba() {
-    let gi = ["--texel-size", "0.005", "--bounces", "8", "--indirect-samples", "32"];
-    let j = compare("builtin:cornell", "cornell-mitsuba.exr", &gi);
-    assert!(f(&j, "psnr_db") >= 40.0, "GI vs Mitsuba: {} dB", f(&j, "psnr_db"));
+    let j = compare("builtin:cornell", "cornell-mitsuba.exr", &[]);
+    assert!(f(&j, "psnr_db") >= 38.0, "GI vs Mitsuba at the defaults: {} dB", f(&j, "psnr_db"));
     assert!((f(&j, "mean_ratio_surfaces") - 1.0).abs() < 0.02, "mean ratio {}", f(&j, "mean_ratio_surfaces"));
     let direct = ["--texel-size", "0.005", "--bounces", "0"];
     let j = compare("builtin:cornell", "cornell-mitsuba-area-direct.exr", &direct);

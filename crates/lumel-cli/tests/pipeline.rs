@@ -93,7 +93,7 @@ fn cornell_box_matches_reference_render() {
 }
 
 /// The Cornell box as lumel bakes it by default (chart atlas, bilinear pages, its area light,
-/// two diffuse bounces) at 5 mm texels, against its own committed reference (PSNR ≥ 40 dB).
+/// every diffuse bounce) at 5 mm texels, against its own committed reference (PSNR ≥ 40 dB).
 #[test]
 fn cornell_box_in_chart_mode_matches_its_reference() {
     let scene = lumel_io::load("builtin:cornell").unwrap();
@@ -103,7 +103,7 @@ fn cornell_box_in_chart_mode_matches_its_reference() {
         .bake(&scene)
         .map(|b| (b.scene, b.report))
         .unwrap();
-    assert_eq!(report.bounces, 2);
+    assert!(report.bounces >= 8, "{} bounces: the default runs until they add nothing", report.bounces);
     assert!(report.vertices_out < 3 * report.triangles, "charts share vertices inside a chart");
     assert!(baked.lightmaps.iter().all(|l| l.filter == lumel_scene::LightmapFilter::Bilinear));
     let camera = baked.cameras[0].clone();

@@ -38,7 +38,7 @@ fn a_resumed_bake_gives_the_bytes_of_an_uninterrupted_one() {
     let (ok, _, err) = bake(&a.join("out.glb"), &[], None);
     assert!(ok, "{err}");
 
-    // Stopped after 11 of the 24 parts (3 passes × 8): pass 0 merged, pass 1 under way.
+    // Stopped after 11 of the 16 parts (2 passes × 8): pass 0 merged, pass 1 under way.
     let out = b.join("out.glb");
     let (ok, _, err) = bake(&out, &["--resume"], Some(11));
     assert!(!ok && err.contains("stopped after 11 parts"), "{err}");
@@ -54,7 +54,7 @@ fn a_resumed_bake_gives_the_bytes_of_an_uninterrupted_one() {
     let (ok, json, err) = bake(&out, &["--resume", "--json"], None);
     assert!(ok, "{err}");
     let r: serde_json::Value = serde_json::from_str(&json).unwrap();
-    assert_eq!((r["parts_baked"].as_u64(), r["parts_reused"].as_u64()), (Some(13), Some(11)), "{json}");
+    assert_eq!((r["parts_baked"].as_u64(), r["parts_reused"].as_u64()), (Some(5), Some(11)), "{json}");
     assert_eq!(r["states_reused"], 1);
     assert_eq!(files(&a), files(&b), "the resumed bake's files differ from the uninterrupted one's");
 }
@@ -68,6 +68,6 @@ fn checkpoints_of_another_bake_are_not_reused() {
     let (ok, json, err) = bake(&out, &["--resume", "--json"], None);
     assert!(ok, "{err}");
     let r: serde_json::Value = serde_json::from_str(&json).unwrap();
-    assert_eq!((r["parts_baked"].as_u64(), r["parts_reused"].as_u64()), (Some(24), Some(0)), "{json}");
+    assert_eq!((r["parts_baked"].as_u64(), r["parts_reused"].as_u64()), (Some(16), Some(0)), "{json}");
     assert!(!dir.path().join("out.glb.resume").exists());
 }

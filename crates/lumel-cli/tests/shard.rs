@@ -6,7 +6,7 @@ use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-/// The Cornell box, small: 29 tiles of 16², two bounces, AO and directional pages.
+/// The Cornell box, small: 29 tiles of 16², two bounces at most, AO and directional pages.
 const SETTINGS: &[&str] = &[
     "--texel-size",
     "0.02",
@@ -80,7 +80,9 @@ fn sharded(root: &Path, scene: &str, settings: &[&str], n: u32) -> Vec<(String, 
     std::fs::create_dir_all(dir.join("out")).unwrap();
     let bounces: u32 =
         settings.iter().position(|a| *a == "--bounces").map_or(2, |i| settings[i + 1].parse().unwrap());
-    for pass in 0..=bounces {
+    // Direct light, then the final gather that holds every bounce.
+    let last = bounces.min(1);
+    for pass in 0..=last {
         let previous = format!("pass{}.lumelstate", pass.max(1) - 1);
         let mut parts = Vec::new();
         for i in 0..n {
@@ -92,7 +94,7 @@ fn sharded(root: &Path, scene: &str, settings: &[&str], n: u32) -> Vec<(String, 
             bake(&dir, scene, settings, &extra);
             parts.push(part);
         }
-        let out = if pass == bounces { "out/out.glb".to_string() } else { format!("pass{pass}.lumelstate") };
+        let out = if pass == last { "out/out.glb".to_string() } else { format!("pass{pass}.lumelstate") };
         let mut args = vec!["merge"];
         args.extend(parts.iter().map(|s| s.as_str()));
         args.extend(["-o", &out]);
@@ -224,11 +226,12 @@ fn chain_mistakes_are_refused() {
     for i in 0..2 {
         bake(dir, "builtin:cornell", SETTINGS, &["--shard", &format!("{i}/2"), "-o", &format!("p{i}")]);
     }
-    // Pass 0 of 3 is not the last: no .glb.
+    // Pass 0 of 2 is not the last: no .glb.
     let err = fails(dir, &["merge", "p0", "p1", "-o", "out/out.glb"]);
     assert_clean_failure(dir, &err, "out.glb", &["not the last"]);
     ok(dir, &["merge", "p0", "p1", "-o", "s0"]);
-    // Pass 1 needs the state of pass 0; a state is not a part; pass 2 cannot read pass 0's state.
+    // Pass 1 needs the state of pass 0; a state is not a part; there is no pass 2 (the final
+    // gather holds every bounce).
     let err = fails(dir, &["bake", "builtin:cornell", "--shard", "0/2", "--pass", "1", "-o", "out/x"]);
     assert!(err.contains("pass 1 reads the merged state of pass 0"), "{err}");
     let err = fails(dir, &["merge", "s0", "-o", "out/x"]);
@@ -237,7 +240,7 @@ fn chain_mistakes_are_refused() {
     args.extend(SETTINGS);
     args.extend(["--shard", "0/2", "--pass", "2", "--previous", "s0", "-o", "out/x"]);
     let err = fails(dir, &args);
-    assert_clean_failure(dir, &err, "s0", &["pass 2 reads the one after pass 1"]);
+    assert_clean_failure(dir, &err, "--pass 2", &["passes 0 to 1"]);
     // A state of other settings.
     let mut other = SETTINGS.to_vec();
     other[3] = "1";

@@ -17,11 +17,11 @@ use std::collections::HashMap;
 /// Settings of a chart atlas ([`crate::AtlasSettings::Charts`]).
 #[derive(Clone, Copy, Debug)]
 pub struct ChartSettings {
-    /// World units per texel; `None` spreads the scene's area over `texel_budget` texels.
-    /// A mesh's own [`Mesh::texel_size`] overrides it.
+    /// World units per texel; `None` takes it from `density` and the scene's area. A mesh's
+    /// own [`Mesh::texel_size`] overrides it.
     pub texel_size: Option<f32>,
-    /// Texels used for the automatic texel size.
-    pub texel_budget: u32,
+    /// The automatic texel size.
+    pub density: crate::TexelDensity,
     /// Gutter between charts' covered texels (at least 2: each side needs a ring for taps).
     pub padding: u32,
     /// Largest page side in texels.
@@ -40,7 +40,7 @@ impl Default for ChartSettings {
     fn default() -> Self {
         Self {
             texel_size: None,
-            texel_budget: 1 << 20,
+            density: crate::TexelDensity::default(),
             padding: 2,
             max_page_size: 2048,
             max_pages: None,
@@ -76,8 +76,7 @@ pub const MAX_TEXELS: u64 = 1 << 28;
 /// Lays out the scene as a chart atlas: one batch per (material, page), pages bilinear.
 pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasError> {
     let area: f32 = scene.meshes.iter().map(mesh_area).sum();
-    let texel_size =
-        settings.texel_size.unwrap_or_else(|| (area / settings.texel_budget as f32).sqrt().max(1e-6));
+    let texel_size = settings.texel_size.unwrap_or_else(|| settings.density.texel_size(area));
     let size_of = |m: &Mesh| m.texel_size.unwrap_or(texel_size);
     if let Some(bad) = std::iter::once(texel_size)
         .chain(scene.meshes.iter().map(size_of))

@@ -24,10 +24,10 @@ use std::iter::repeat;
 #[derive(Clone, Debug)]
 pub struct FromFileSettings {
     /// World units per texel; `None` keeps the size of a lightmap the file binds to the
-    /// material, else spreads the scene's area over `texel_budget` texels.
+    /// material, else takes it from `density` and the scene's area.
     pub texel_size: Option<f32>,
-    /// Texels used for the automatic texel size.
-    pub texel_budget: u32,
+    /// The automatic texel size.
+    pub density: crate::TexelDensity,
     /// Largest page side in texels.
     pub max_page_size: u32,
     /// What to do when the file's UVs fail the check.
@@ -36,7 +36,12 @@ pub struct FromFileSettings {
 
 impl Default for FromFileSettings {
     fn default() -> Self {
-        Self { texel_size: None, texel_budget: 1 << 20, max_page_size: 2048, on_invalid: OnInvalid::Error }
+        Self {
+            texel_size: None,
+            density: crate::TexelDensity::default(),
+            max_page_size: 2048,
+            on_invalid: OnInvalid::Error,
+        }
     }
 }
 
@@ -69,7 +74,7 @@ struct PagePlan {
 pub fn layout(scene: &Scene, s: &FromFileSettings) -> Result<Atlas, AtlasError> {
     let area: f32 =
         scene.meshes.iter().flat_map(|m| m.indices.chunks_exact(3).map(|t| check::area3(m, t))).sum();
-    let texel_size = s.texel_size.unwrap_or_else(|| (area / s.texel_budget as f32).sqrt().max(1e-6));
+    let texel_size = s.texel_size.unwrap_or_else(|| s.density.texel_size(area));
     if !(texel_size.is_finite() && texel_size > 0.0) {
         return Err(AtlasError::BadTexelSize(texel_size));
     }

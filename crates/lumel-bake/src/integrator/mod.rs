@@ -1,16 +1,20 @@
 //! The lightmap integrator. Pass 0 estimates, per texel, direct irradiance from every light
 //! (stratified over points within the texel, so shadow edges are anti-aliased), the AO channel
-//! and whether the texel's point lies inside geometry. Each later pass adds one bounce of
-//! diffuse interreflection by gathering: cosine-distributed rays from points in the texel,
-//! and at each hit y the radiance ρ(y)·E(y)/π read from the previous pass's pages, so
+//! and whether the texel's point lies inside geometry. Pass 1, the final gather, adds every
+//! bounce of diffuse interreflection: cosine-distributed rays from points in the texel, and
+//! at each hit y the radiance ρ(y)·(E_direct(y) + I(y))/π, with E_direct read from pass 0's
+//! pages and I, the bounces after the first, from the coarse [`cache::IndirectCache`]:
 //!
-//!   E₀ = E_direct,   E_k = E_direct + ∫ ρ(y) E_{k−1}(y)/π cos θ dω,
+//!   E = E_direct + ∫ ρ(y) (E_direct(y) + I(y))/π cos θ dω,
 //!
-//! the Neumann series of diffuse light transport cut after `bounces` terms (energy conserving
-//! for ρ ≤ 1). Emission reaches texels only through E_direct (emissive triangles are sampled
-//! as lights), so no light is counted twice. Samples come from a hash of (page, texel, pass):
-//! the bytes do not depend on threads or tile order.
+//! the Neumann series of diffuse light transport, summed until a bounce adds less than
+//! [`cache::TOLERANCE`] of the light or `bounces` terms are in (energy conserving for ρ ≤ 1).
+//! Emission reaches texels only through E_direct (emissive triangles are sampled as lights),
+//! so no light is counted twice. Samples come from a hash of (page, texel, pass): the bytes do
+//! not depend on threads or tile order.
 
+pub mod cache;
+pub mod junctions;
 pub mod lights;
 pub mod sampling;
 pub mod sky;
@@ -272,11 +276,12 @@ impl<'a> Integrator<'a> {
         (1.0 - ao.strength * (1.0 - visible), variance)
     }
 
-    /// Pass `pass` ≥ 1 for texel (x, y): the irradiance reflected onto it by one bounce off the
-    /// surfaces it sees, lit as `previous` says.
+    /// Pass `pass` ≥ 1 for texel (x, y): the irradiance reflected onto it by the surfaces it
+    /// sees, lit by `direct` (pass 0's filled pages) and the later bounces of `cache`.
     pub fn gather_texel(
         &self,
-        previous: &[Lightmap],
+        direct: &[Lightmap],
+        cache: &cache::IndirectCache,
         pass: u32,
         pi: usize,
         x: u32,
@@ -303,12 +308,8 @@ impl<'a> Integrator<'a> {
                 let ray = Ray { origin: sp.ray_origin(dir, self.geo.eps), dir, tmax: self.geo.far };
                 let e = match self.geo.intersect(&ray) {
                     Some(hit) if !hit.back || self.double_sided(hit.mesh) => {
-                        // Estimator of ∫ ρE/π cos dω with pdf cos/π: ρ·E; ρ averaged over the
-                        // ray's share of the hemisphere (a cone of 2π/n sr) where it lands.
-                        let cos = hit.point.geometric_normal.dot(-dir).abs().max(0.05);
-                        let width = hit.t * (std::f32::consts::TAU / n as f32).sqrt() / cos;
-                        self.geo.shading.albedo_footprint(hit.mesh, hit.triangle, hit.bary, width)
-                            * self.irradiance_at(previous, hit.mesh, hit.triangle, hit.bary)
+                        // Estimator of ∫ ρE/π cos dω with pdf cos/π: ρ·E.
+                        self.hit_albedo(&hit, dir, n) * self.irradiance_at(direct, cache, &hit)
                     }
                     _ => Vec3::ZERO,
                 };
@@ -327,14 +328,34 @@ impl<'a> Integrator<'a> {
         Some(out)
     }
 
-    /// The irradiance `pages` hold at a point of a batch triangle, read as the renderer reads it.
-    fn irradiance_at(&self, pages: &[Lightmap], mesh: usize, triangle: usize, bary: [f32; 3]) -> Vec3 {
+    /// The albedo at a gather ray's hit, averaged over the ray's share of the hemisphere (a
+    /// cone of 2π/n sr for n rays) where it lands.
+    fn hit_albedo(&self, hit: &crate::geometry::SurfaceHit, dir: Vec3, n: u32) -> Vec3 {
+        let cos = hit.point.geometric_normal.dot(-dir).abs().max(0.05);
+        let width = hit.t * (std::f32::consts::TAU / n as f32).sqrt() / cos;
+        self.geo.shading.albedo_footprint(hit.mesh, hit.triangle, hit.bary, width)
+    }
+
+    /// The page and texel-space point a point of a batch triangle is lightmapped at.
+    fn lightmap_point(&self, mesh: usize, triangle: usize, bary: [f32; 3]) -> Option<(usize, Vec2)> {
         let m = &self.atlas.scene.meshes[mesh];
-        let Some(lm) = self.atlas.scene.materials[m.material].lightmap else { return Vec3::ZERO };
-        let Some(uv1) = m.uv1.as_deref() else { return Vec3::ZERO };
-        let page = &pages[lm.page];
+        let lm = self.atlas.scene.materials[m.material].lightmap?;
+        let uv1 = m.uv1.as_deref()?;
+        let page = &self.atlas.pages[lm.page];
         let uv: Vec2 = (0..3).map(|c| uv1[m.indices[3 * triangle + c] as usize] * bary[c]).sum();
-        sample_page(page, uv * Vec2::new(page.width as f32, page.height as f32))
+        Some((lm.page, uv * Vec2::new(page.width as f32, page.height as f32)))
+    }
+
+    /// The irradiance at a gather hit: `direct` read as the renderer reads it from the texels
+    /// the hit sees, and the later bounces from `cache`.
+    fn irradiance_at(
+        &self,
+        direct: &[Lightmap],
+        cache: &cache::IndirectCache,
+        hit: &crate::geometry::SurfaceHit,
+    ) -> Vec3 {
+        let Some((pi, p)) = self.lightmap_point(hit.mesh, hit.triangle, hit.bary) else { return Vec3::ZERO };
+        cache.irradiance(self, direct, pi, p, &hit.point)
     }
 }
 
@@ -368,9 +389,20 @@ pub fn chart_of(page: &Page, x: u32, y: u32) -> Option<u32> {
     })
 }
 
-/// Replaces invalid texels (inside geometry) by the mean of their valid 8-neighbours of the
-/// same chart, growing inwards for up to `rounds` rings; returns how many were filled.
-pub fn fill_invalid(page: &Page, lm: &mut Lightmap, valid: &mut [bool], rounds: u32) -> usize {
+/// How an invalid texel takes its valid neighbours' values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fill {
+    /// Their mean (direction sums).
+    Mean,
+    /// The darkest of them (light): a texel under a wall that stands on its chart lies between
+    /// two rooms, and the renderer's bilinear read beside the wall must not carry the lit one
+    /// into the dark one; the junction reads as a contact shadow instead.
+    Darkest,
+}
+
+/// Replaces invalid texels (inside geometry) by their valid 8-neighbours of the same chart as
+/// `rule` says, growing inwards for up to `rounds` rings; returns how many were filled.
+pub fn fill_invalid(page: &Page, lm: &mut Lightmap, valid: &mut [bool], rounds: u32, rule: Fill) -> usize {
     let (w, h) = (page.width as i32, page.height as i32);
     let mut filled = 0;
     for _ in 0..rounds {
@@ -382,7 +414,7 @@ pub fn fill_invalid(page: &Page, lm: &mut Lightmap, valid: &mut [bool], rounds: 
                     continue;
                 }
                 let Some(chart) = chart_of(page, x as u32, y as u32) else { continue };
-                let (mut sum, mut n) = (Vec3::ZERO, 0);
+                let (mut sum, mut n, mut darkest) = (Vec3::ZERO, 0, None::<Vec3>);
                 for (dx, dy) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
                     let (nx, ny) = (x + dx, y + dy);
                     if nx < 0 || ny < 0 || nx >= w || ny >= h {
@@ -390,12 +422,18 @@ pub fn fill_invalid(page: &Page, lm: &mut Lightmap, valid: &mut [bool], rounds: 
                     }
                     let j = (ny * w + nx) as usize;
                     if valid[j] && chart_of(page, nx as u32, ny as u32) == Some(chart) {
-                        sum += Vec3::from(lm.texels[j]);
+                        let v = Vec3::from(lm.texels[j]);
+                        sum += v;
                         n += 1;
+                        if darkest.is_none_or(|d| luminance(v) < luminance(d)) {
+                            darkest = Some(v);
+                        }
                     }
                 }
-                if n > 0 {
-                    updates.push((i, sum / n as f32));
+                match (rule, darkest) {
+                    (Fill::Darkest, Some(d)) => updates.push((i, d)),
+                    (Fill::Mean, Some(_)) => updates.push((i, sum / n as f32)),
+                    _ => {}
                 }
             }
         }

@@ -3,9 +3,10 @@
 //!
 //! Every shard lays the scene out and cuts the same tiles, then deals them to shards by
 //! estimated cost ([`Plan`]), so no coordination is needed: shard i of n bakes its tiles of one
-//! pass and writes a part file ([`part`]). Pass 0 is direct light; pass k ≥ 1 is one bounce
-//! that reads the filled pages of pass k − 1, so bounces need a barrier: the parts of pass k
-//! are merged into a state file ([`state`]) that every shard of pass k + 1 reads. Merging the
+//! pass and writes a part file ([`part`]). Pass 0 is direct light; pass 1, the final gather,
+//! reads the filled pages of pass 0 (and the indirect cache every shard solves from them), so
+//! it needs a barrier: the parts of pass 0 are merged into a state file ([`state`]) that every
+//! shard of pass 1 reads. Merging the
 //! last pass's parts runs what follows the integrator once (AO and directional pages,
 //! denoising, seams) and gives the pages of an unsharded bake, bit for bit: a texel's samples
 //! are hashed from (page, texel, pass), never from the order or the process that bakes it.
@@ -100,15 +101,16 @@ pub struct BakeId {
     pub scene_hash: String,
     /// The bake and layout settings, as the caller describes them (compared, not read here).
     pub settings: serde_json::Value,
-    /// 1 + bounces.
+    /// Passes over the texels ([`BakeSettings::passes`](crate::BakeSettings::passes)).
     pub passes: u32,
 }
 
 impl BakeId {
-    /// The bake of `scene` (as named, with content hash `scene_hash`) with `settings` (as the caller records them) and `bounces + 1` passes.
-    pub fn new(scene: &str, scene_hash: String, settings: serde_json::Value, bounces: u32) -> Self {
+    /// The bake of `scene` (as named, with content hash `scene_hash`) with `settings` (as the
+    /// caller records them) in `passes` passes.
+    pub fn new(scene: &str, scene_hash: String, settings: serde_json::Value, passes: u32) -> Self {
         let lumel = env!("CARGO_PKG_VERSION").to_string();
-        Self { lumel, scene: scene.to_string(), scene_hash, settings, passes: bounces + 1 }
+        Self { lumel, scene: scene.to_string(), scene_hash, settings, passes }
     }
 
     /// How `other` differs from this bake, `None` when it is the same. The scene's name as

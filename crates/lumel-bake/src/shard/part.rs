@@ -8,11 +8,14 @@ use super::format::{self, Cursor, Reader, PART_MAGIC, RECORD};
 use super::{check_set, BakeId, Job, Plan, ShardError, ShardId, State, FORMAT};
 use crate::bake::{empty_results, in_pool, integrator, place, run_tiles, Passes};
 use crate::geometry::SceneGeometry;
+use crate::integrator::cache::IndirectCache;
+use crate::integrator::Integrator;
 use crate::{BakeSettings, Resources};
 use lumel_atlas::Atlas;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 /// The merged state a part of pass k ≥ 1 was baked over.
@@ -98,10 +101,11 @@ pub fn bake_shard(
             super::MAX_SHARDS
         )));
     }
-    if pass > settings.bounces {
+    if pass >= settings.passes() {
         return Err(ShardError::Set(format!(
             "pass {pass}: a bake with {} bounces has passes 0 to {}",
-            settings.bounces, settings.bounces
+            settings.bounces,
+            settings.passes() - 1
         )));
     }
     let previous_pages = match (pass, previous) {
@@ -144,7 +148,8 @@ pub fn bake_shard(
         let done = AtomicU64::new(0);
         let total = work.len() as u64;
         let tick = || progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-        let pages = previous_pages.map(|(_, s)| s.pages.as_slice());
+        let cache = previous_pages.map(|(_, s)| cache_of(&integrator, s, settings.bounces));
+        let pages = previous_pages.map(|(_, s)| s.pages.as_slice()).zip(cache.as_deref());
         let results = run_tiles(&integrator, &work, pass, pages, &tick);
         report.bake_seconds = t.elapsed().as_secs_f64();
         Ok(results)
@@ -180,6 +185,21 @@ pub fn bake_shard(
     format::write(out, PART_MAGIC, &json, &[&section])?;
     report.write_seconds = t.elapsed().as_secs_f64();
     Ok(report)
+}
+
+/// The indirect cache over `state`'s pages. A process that bakes several parts of one pass
+/// (a checkpointed bake) solves it once: the last one is kept, keyed by the state it read.
+fn cache_of(integrator: &Integrator, state: &State, bounces: u32) -> Arc<IndirectCache> {
+    static LAST: Mutex<Option<(String, u32, Arc<IndirectCache>)>> = Mutex::new(None);
+    let mut last = LAST.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some((id, b, cache)) = last.as_ref() {
+        if *id == state.id && *b == bounces {
+            return cache.clone();
+        }
+    }
+    let cache = Arc::new(IndirectCache::solve(integrator, &state.pages, bounces.saturating_sub(1)));
+    *last = Some((state.id.clone(), bounces, cache.clone()));
+    cache
 }
 
 /// Parses a header, checking its format version first.
@@ -219,10 +239,10 @@ pub fn merge(
 ) -> Result<Passes, ShardError> {
     check_set(parts)?;
     let (first_path, h) = &parts[0];
-    if h.bake.passes != settings.bounces + 1 {
+    if h.bake.passes != settings.passes() {
         return Err(ShardError::file(
             first_path,
-            format!("{} passes, not {}", h.bake.passes, settings.bounces + 1),
+            format!("{} passes, not {}", h.bake.passes, settings.passes()),
         ));
     }
     let plan = Plan::new(atlas, settings.tile_size, h.shards);

@@ -186,7 +186,8 @@ fn bench_atlas(
             })
         })
         .sum();
-    let texel_size = texel_size.unwrap_or_else(|| (area / defaults.texel_budget as f32).sqrt().max(1e-6));
+    // About 1 M texels whatever the mesh's size, so the figures stay comparable across meshes.
+    let texel_size = texel_size.unwrap_or_else(|| (area / (1u32 << 20) as f32).sqrt().max(1e-6));
     let settings = AtlasSettings::Charts(ChartSettings {
         texel_size: Some(texel_size),
         padding,

@@ -134,6 +134,7 @@ fn bake_throughput(scenes: Vec<String>, threads: Option<usize>, load: &LoadOptio
         uv2: crate::Uv2Source::Generate,
         uv2_invalid: crate::Uv2Invalid::Error,
         texel_size: None,
+        texels_per_metre: None,
         max_page_size: 2048,
         max_pages: None,
         atlas_size: None,

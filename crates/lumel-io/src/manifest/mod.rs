@@ -59,7 +59,10 @@ pub struct Manifest {
 pub struct BakeOverrides {
     /// `texel_size`: metres per lightmap texel.
     pub texel_size: Option<f32>,
-    /// `bounces`: diffuse bounces after direct light.
+    /// `texels_per_metre`: lightmap texels per metre (the inverse of `texel_size`).
+    pub texels_per_metre: Option<f32>,
+    /// `bounces`: most diffuse bounces after direct light (the bake stops once a bounce adds
+    /// next to nothing).
     pub bounces: Option<u32>,
     /// `samples`: direct-light sample points per texel.
     pub samples: Option<u32>,
@@ -405,6 +408,7 @@ impl Reader<'_> {
         };
         Ok(BakeOverrides {
             texel_size: positive(&b.texel_size, "texel_size")?,
+            texels_per_metre: positive(&b.texels_per_metre, "texels_per_metre")?,
             bounces: b.bounces,
             samples: at_least(&b.samples, "samples", 1)?,
             indirect_samples: at_least(&b.indirect_samples, "indirect_samples", 1)?,

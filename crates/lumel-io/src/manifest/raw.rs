@@ -103,6 +103,7 @@ pub(super) struct RawProbe {
 #[serde(deny_unknown_fields)]
 pub(super) struct RawBake {
     pub(super) texel_size: Option<Spanned<f32>>,
+    pub(super) texels_per_metre: Option<Spanned<f32>>,
     pub(super) bounces: Option<u32>,
     pub(super) samples: Option<Spanned<u32>>,
     pub(super) indirect_samples: Option<Spanned<u32>>,
