@@ -37,7 +37,8 @@ pub fn bake_with(
     resources: &Resources,
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<(Vec<Lightmap>, BakeReport), BakeError> {
-    // Before anything is allocated: does one page's work fit the budget?
+    // Before anything is allocated: can the denoiser run, does one page's work fit the budget?
+    settings.check_denoiser()?;
     let plan = crate::memory::plan(atlas, settings, resources)?;
     in_pool(resources, || bake_in_pool(atlas, settings, &plan, progress))
 }
@@ -267,20 +268,20 @@ fn bake_in_pool(
         model_min_bytes: plan.min,
         ..Default::default()
     };
-    let pages = finish(atlas, settings, &geo.shading, passes, &mut report);
+    let pages = finish(atlas, settings, &geo.shading, passes, &mut report)?;
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
 }
 
 /// After the last pass: AO and directional pages, denoising, seam stitching; fills in the
-/// report's counts (not its times, tiles or BVH time).
+/// report's counts (not its times, tiles or BVH time). Fails only when the denoiser does.
 pub fn finish(
     atlas: &Atlas,
     settings: &BakeSettings,
     shading: &Shading,
     passes: Passes,
     report: &mut BakeReport,
-) -> Vec<Lightmap> {
+) -> Result<Vec<Lightmap>, BakeError> {
     let scene = &atlas.scene;
     let Passes { first, valid, mut pages, last, rays, samples, direct, .. } = passes;
     drop(direct);
@@ -340,7 +341,7 @@ pub fn finish(
     let per_texel = |v: &dyn Fn(usize, usize) -> f32| -> Vec<Vec<f32>> {
         first.iter().enumerate().map(|(pi, r)| (0..r.len()).map(|i| v(pi, i)).collect()).collect()
     };
-    let denoising = settings.denoise.is_some();
+    let denoising = settings.denoise.is_some() && settings.denoiser == crate::Denoiser::Builtin;
     let variance = denoising
         .then(|| per_texel(&|pi, i| first[pi][i].variance + last.map_or(0.0, |l| l[pi][i].variance)));
     let ao_variance = (denoising && ao_pages.is_some()).then(|| per_texel(&|pi, i| first[pi][i].ao_variance));
@@ -368,6 +369,9 @@ pub fn finish(
         }
         report.denoise_seconds = t.elapsed().as_secs_f64();
     }
+    if settings.denoise.is_some() && settings.denoiser == crate::Denoiser::Oidn {
+        report.denoise_seconds = crate::denoise::oidn_pages(atlas, &mut pages, ao_pages.as_deref_mut())?;
+    }
     let t = Instant::now();
     report.seam_edges = crate::seams::stitch(atlas, &mut pages, settings.seam_sweeps);
     if let Some(ao) = &mut ao_pages {
@@ -382,7 +386,7 @@ pub fn finish(
     for (lm, dirs) in pages.iter_mut().zip(directions.into_iter().flatten()) {
         lm.direction = dirs;
     }
-    pages
+    Ok(pages)
 }
 
 /// Pages of `value(page, texel index)`.

@@ -19,4 +19,7 @@ pub enum BakeError {
     /// The bake does not fit its memory budget ([`Resources::max_memory`](crate::Resources)).
     #[error(transparent)]
     Memory(#[from] crate::memory::OverBudget),
+    /// The denoiser asked for cannot run (a build without it, or its library failed).
+    #[error(transparent)]
+    Denoiser(#[from] crate::denoise::DenoiserError),
 }

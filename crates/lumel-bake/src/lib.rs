@@ -46,7 +46,7 @@ mod tiles;
 pub use bake::{bake, bake_with, baked_scene};
 pub use baker::{finish_scene, Baked, Baker};
 pub use billboard_light::light_billboards;
-pub use denoise::{denoise, DenoiseReport, DenoiseSettings, Guide};
+pub use denoise::{denoise, DenoiseReport, DenoiseSettings, Denoiser, DenoiserError, Guide};
 pub use error::BakeError;
 pub use report::BakeReport;
 pub use settings::{AoSettings, BakeSettings, Resources, Samples};

@@ -68,7 +68,13 @@ pub fn state_bytes_per_texel(settings: &BakeSettings) -> u64 {
     let result = size_of::<TexelResult>() as u64;
     let passes = result + 1 + 12 + 12 + if settings.bounces > 0 { result + 12 } else { 0 };
     let guides = size_of::<Option<crate::denoise::Guide>>() as u64 + 4;
-    let denoise = settings.denoise.as_ref().map_or(0, |_| guides + crate::denoise::working_bytes_per_texel());
+    // OIDN: the ownership masks, and a page's padded copy, output and pyramid at a time
+    // (counted per texel of every page, an overestimate) besides OIDN's own tiles.
+    let denoise = match (&settings.denoise, settings.denoiser) {
+        (None, _) => 0,
+        (Some(_), crate::Denoiser::Builtin) => guides + crate::denoise::working_bytes_per_texel(),
+        (Some(_), crate::Denoiser::Oidn) => 1 + 64,
+    };
     let extra = settings.ao.map_or(0, |_| 16) + if settings.directional { 16 + 24 } else { 0 };
     let finish = 1 + 12 + 12 + denoise + extra;
     passes.max(finish)

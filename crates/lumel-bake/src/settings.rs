@@ -1,6 +1,6 @@
 //! What a bake computes ([`BakeSettings`]) and what it may use to compute it ([`Resources`]).
 
-use crate::denoise::DenoiseSettings;
+use crate::denoise::{DenoiseSettings, Denoiser};
 pub use crate::integrator::{AoSettings, Samples};
 
 /// What the bake computes: sampling, bounces, the channels baked and the filters after. Two
@@ -29,6 +29,9 @@ pub struct BakeSettings {
     /// Filter the Monte Carlo noise of the final pages (world-space, guided by position,
     /// normal, albedo and each texel's variance); `None` keeps them as estimated.
     pub denoise: Option<DenoiseSettings>,
+    /// Which filter denoises when `denoise` is set: the builtin one above (default) or Open
+    /// Image Denoise ([`Denoiser::Oidn`], the `oidn` feature), which ignores its parameters.
+    pub denoiser: Denoiser,
     /// Bake a directional lightmap too ([`Lightmap::direction`]): per texel the dominant
     /// direction of the incident light and its directionality, for normal-mapped surfaces.
     pub directional: bool,
@@ -47,12 +50,22 @@ impl Default for BakeSettings {
             leak_probes: 4,
             emissive_lights: true,
             denoise: Some(DenoiseSettings::default()),
+            denoiser: Denoiser::Builtin,
             directional: false,
         }
     }
 }
 
 impl BakeSettings {
+    /// Whether this build and machine can bake with these settings' denoiser: the
+    /// [`Denoiser::check`] of [`BakeSettings::denoiser`] when denoising is on.
+    pub fn check_denoiser(&self) -> Result<(), crate::denoise::DenoiserError> {
+        match self.denoise {
+            Some(_) => self.denoiser.check(),
+            None => Ok(()),
+        }
+    }
+
     /// The paper's bake: one point per texel, direct light from the scene's lights only.
     pub fn direct_only() -> Self {
         Self {

@@ -23,8 +23,21 @@
 //!
 //! Each output texel depends only on the inputs, summed in a fixed order: the bytes are the
 //! same on any thread count.
+//!
+//! [`Denoiser`] picks this filter or, with the `oidn` feature, Intel Open Image Denoise
+//! ([`denoise_oidn`] when built with it).
 
+mod backend;
 mod grid;
+#[cfg(feature = "oidn")]
+mod oidn;
+#[cfg(any(feature = "oidn", test))]
+pub mod pad;
+
+pub(crate) use backend::oidn_pages;
+pub use backend::{owned_texels, Denoiser, DenoiserError};
+#[cfg(feature = "oidn")]
+pub use oidn::denoise_oidn;
 
 use crate::shading::Shading;
 use crate::surface::SurfacePoint;

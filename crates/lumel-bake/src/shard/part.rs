@@ -92,6 +92,7 @@ pub fn bake_shard(
     progress: &(dyn Fn(u64, u64) + Sync),
 ) -> Result<ShardReport, ShardError> {
     let Job { atlas, settings, resources, bake } = *job;
+    settings.check_denoiser().map_err(crate::BakeError::from)?;
     if shard.count == 0 || shard.index >= shard.count || shard.count > super::MAX_SHARDS {
         return Err(ShardError::Set(format!(
             "shard {shard}: the index must be below the count, the count at most {}",
@@ -313,7 +314,7 @@ pub fn finish(
     let (pages, mut report) = in_pool(resources, || {
         let mut report = crate::BakeReport { tiles, ..Default::default() };
         let shading = crate::shading::Shading::new(&atlas.scene);
-        let pages = crate::bake::finish(atlas, settings, &shading, passes, &mut report);
+        let pages = crate::bake::finish(atlas, settings, &shading, passes, &mut report)?;
         Ok((pages, report))
     })?;
     report.seconds = start.elapsed().as_secs_f64();
