@@ -130,6 +130,10 @@ pub struct BakeOptions {
     /// Keep the Monte Carlo noise: no denoising of the baked pages.
     #[arg(long)]
     pub no_denoise: bool,
+    /// Which filter denoises the pages: `builtin` (lumel's world-space filter) or `oidn`
+    /// (Intel Open Image Denoise's lightmap filter; needs a lumel built with `--features oidn`).
+    #[arg(long, value_enum, default_value_t = DenoiserChoice::Builtin)]
+    pub denoiser: DenoiserChoice,
     /// Also bake a directional lightmap (dominant light direction and directionality per
     /// texel, for normal-mapped surfaces).
     #[arg(long)]
@@ -158,6 +162,14 @@ pub struct BakeOptions {
 pub enum Uv2Source {
     Generate,
     FromFile,
+}
+
+/// `--denoiser`: the backend that denoises the baked pages.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DenoiserChoice {
+    Builtin,
+    Oidn,
 }
 
 /// What `--uv2 from-file` does with a TEXCOORD_1 that fails the check.

@@ -2,10 +2,12 @@
 //! checking outputs, and the command line's words for the libraries' errors.
 
 use crate::progress::BakeProgress;
-use crate::{BakeOptions, Uv2Invalid, Uv2Source};
+use crate::{BakeOptions, DenoiserChoice, Uv2Invalid, Uv2Source};
 use anyhow::{bail, Context, Result};
 use lumel_atlas::{Atlas, AtlasSettings, ChartSettings, FromFileSettings, GridSettings, OnInvalid};
-use lumel_bake::{AoSettings, BakeError, BakeReport, BakeSettings, Baked, Baker, Resources, Samples};
+use lumel_bake::{
+    AoSettings, BakeError, BakeReport, BakeSettings, Baked, Baker, Denoiser, Resources, Samples,
+};
 use lumel_io::{codec::hdr, fs::atomic, LoadOptions};
 use lumel_scene::Scene;
 use std::path::{Path, PathBuf};
@@ -37,6 +39,9 @@ impl BakeOptions {
         }
         if let Some(d) = b.denoise.filter(|_| unset("no_denoise")) {
             self.no_denoise = !d;
+        }
+        if let Some(d) = b.denoiser.filter(|_| unset("denoiser")) {
+            self.denoiser = if d == "oidn" { DenoiserChoice::Oidn } else { DenoiserChoice::Builtin };
         }
         if let Some(a) = b.atlas.filter(|_| unset("atlas")) {
             self.atlas = a.name().to_string();
@@ -109,16 +114,23 @@ impl BakeOptions {
             bail!("--ao-distance {a}: expected a positive number of metres");
         }
         let samples = |n: u32, s: Samples| Samples { min: n, max: if n == 1 { 1 } else { 4 * n }, ..s };
-        Ok(BakeSettings {
+        let settings = BakeSettings {
             bounces: self.bounces,
             direct_samples: samples(self.samples, d.direct_samples),
             indirect_samples: samples(self.indirect_samples, d.indirect_samples),
             ao: self.ao_distance.map(|distance| AoSettings { distance, ..Default::default() }),
             denoise: if self.no_denoise { None } else { d.denoise.clone() },
+            denoiser: match self.denoiser {
+                DenoiserChoice::Builtin => Denoiser::Builtin,
+                DenoiserChoice::Oidn => Denoiser::Oidn,
+            },
             directional: self.directional,
             tile_size,
             ..d
-        })
+        };
+        // Before the scene is loaded: can the denoiser run in this build, on this machine?
+        settings.check_denoiser().with_context(|| format!("--denoiser {}", settings.denoiser))?;
+        Ok(settings)
     }
 
     /// What the bake may use: `--threads`, and `--max-memory` for the whole process.

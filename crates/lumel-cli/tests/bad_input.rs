@@ -254,3 +254,17 @@ fn overlapping_texcoord_1_falls_back_to_charts_with_a_warning() {
     let (ok, err) = lumel(&["info", p.to_str().unwrap(), "--uv2", "sideways"]);
     assert!(!ok && err.contains("from-file"), "{err}");
 }
+
+/// Without the `oidn` feature, `--denoiser oidn` is refused before the scene is read;
+/// `--no-denoise` does not ask for it.
+#[cfg(not(feature = "oidn"))]
+#[test]
+fn the_oidn_denoiser_without_the_feature_is_a_clear_error() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.glb");
+    let out = out.to_str().unwrap();
+    let (ok, err) = lumel(&["bake", "builtin:cornell", "-o", out, "-q", "--denoiser", "oidn"]);
+    assert!(!ok, "a bake with --denoiser oidn succeeded without the feature");
+    assert!(err.contains("--denoiser oidn") && err.contains("built without the oidn feature"), "{err}");
+    assert!(!err.contains("panicked") && !Path::new(out).exists(), "{err}");
+}

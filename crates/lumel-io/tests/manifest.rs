@@ -49,6 +49,7 @@ texel_size = 0.05
 bounces = 3
 ao_distance = 0.5
 denoise = false
+denoiser = "oidn"
 atlas = "grid"
 
 [[lights]]
@@ -118,6 +119,7 @@ fn manifest_adds_layers_lights_and_bake_settings() {
         bounces: Some(3),
         ao_distance: Some(0.5),
         denoise: Some(false),
+        denoiser: Some("oidn".into()),
         atlas: Some(AtlasLayout::Grid),
         ..Default::default()
     };
@@ -125,7 +127,7 @@ fn manifest_adds_layers_lights_and_bake_settings() {
     // ice.png as colour and as a mask, and the built-in rust.
     assert_eq!(m.textures.len(), 3);
     assert_eq!(m.materials.len(), 1);
-    assert_eq!((m.materials[0].line, m.materials[0].column), (27, 8));
+    assert_eq!((m.materials[0].line, m.materials[0].column), (28, 8));
 
     let s = lumel_io::load(path.to_str().unwrap()).unwrap();
     assert_eq!(s.lights.len(), 2);
@@ -251,6 +253,8 @@ fn bad_manifests_name_file_and_line() {
     assert!(e.contains("unknown light type \"laser\""), "{e}");
     let e = error_at(d, "bake.toml", "scene = \"room.glb\"\n[bake]\natlas = \"charts\"\nsamples = 0\n", 4);
     assert!(e.contains("samples 0 is below 1"), "{e}");
+    let e = error_at(d, "denoiser.toml", "scene = \"room.glb\"\n[bake]\ndenoiser = \"optix\"\n", 3);
+    assert!(e.contains("unknown denoiser \"optix\""), "{e}");
     let e = error_at(d, "syntax.toml", "scene = \"room.glb\"\n[bake\n", 2);
     assert!(!e.is_empty());
 }

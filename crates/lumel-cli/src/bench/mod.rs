@@ -148,6 +148,7 @@ fn bake_throughput(scenes: Vec<String>, threads: Option<usize>, load: &LoadOptio
         sky: None,
         sky_intensity: 1.0,
         no_denoise: true,
+        denoiser: crate::DenoiserChoice::Builtin,
         directional: false,
         paper_bake: false,
         preset: None,

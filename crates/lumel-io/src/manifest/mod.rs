@@ -69,6 +69,8 @@ pub struct BakeOverrides {
     pub ao_distance: Option<f32>,
     /// `denoise`: whether the bake is denoised.
     pub denoise: Option<bool>,
+    /// `denoiser`: which filter denoises, `"builtin"` or `"oidn"` (checked here).
+    pub denoiser: Option<String>,
     /// `atlas`: the UV2 layout.
     pub atlas: Option<AtlasLayout>,
     /// `max_page_size`: largest lightmap page side, texels.
@@ -403,6 +405,13 @@ impl Reader<'_> {
                 }
             }),
         };
+        let denoiser = match &b.denoiser {
+            Some(d) if !matches!(d.get_ref().as_str(), "builtin" | "oidn") => {
+                let other = d.get_ref();
+                return Err(self.at(d, &format!("unknown denoiser \"{other}\" (expected builtin or oidn)")));
+            }
+            d => d.as_ref().map(|d| d.get_ref().clone()),
+        };
         Ok(BakeOverrides {
             texel_size: positive(&b.texel_size, "texel_size")?,
             bounces: b.bounces,
@@ -410,6 +419,7 @@ impl Reader<'_> {
             indirect_samples: at_least(&b.indirect_samples, "indirect_samples", 1)?,
             ao_distance: positive(&b.ao_distance, "ao_distance")?,
             denoise: b.denoise,
+            denoiser,
             atlas,
             max_page_size: at_least(&b.max_page_size, "max_page_size", 4)?,
         })

@@ -108,6 +108,7 @@ pub(super) struct RawBake {
     pub(super) indirect_samples: Option<Spanned<u32>>,
     pub(super) ao_distance: Option<Spanned<f32>>,
     pub(super) denoise: Option<bool>,
+    pub(super) denoiser: Option<Spanned<String>>,
     pub(super) atlas: Option<Spanned<String>>,
     pub(super) max_page_size: Option<Spanned<u32>>,
 }
