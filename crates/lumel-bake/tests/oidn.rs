@@ -134,3 +134,39 @@ fn chart_borders_do_not_bleed_and_empty_texels_stay_empty() {
         }
     }
 }
+
+/// Side by side on the Cornell box at the command line's default settings (charts, automatic
+/// texel size, 2 bounces, `--samples 4 --indirect-samples 8`) against ×8 samples: relative
+/// RMSE of the noisy pages, the builtin denoiser and OIDN, and each one's seconds per million
+/// texels (run with `--release -- --ignored --nocapture`).
+#[test]
+#[ignore]
+fn cornell_side_by_side() {
+    let scene = lumel_builtin::load("cornell").unwrap();
+    let bake = |scale: u32, denoiser: Option<Denoiser>| {
+        let d = BakeSettings::default();
+        let s = |n: u32, base: Samples| Samples { min: n * scale, max: 4 * n * scale, ..base };
+        let settings = BakeSettings {
+            direct_samples: s(4, d.direct_samples),
+            indirect_samples: s(8, d.indirect_samples),
+            denoise: denoiser.map(|_| Default::default()),
+            denoiser: denoiser.unwrap_or_default(),
+            ..d
+        };
+        let resources = Resources { threads: Some(2), ..Default::default() };
+        Baker::new(settings).with_resources(resources).bake(&scene).unwrap()
+    };
+    let reference = bake(8, None);
+    let owned = owned_texels(&reference.atlas);
+    let n = owned.iter().flatten().filter(|o| **o).count() as f64;
+    for (name, d) in [("input", None), ("builtin", Some(Denoiser::Builtin)), ("oidn", Some(Denoiser::Oidn))] {
+        let b = bake(1, d);
+        let e = relative_rmse(&b.scene.lightmaps, &reference.scene.lightmaps, &owned);
+        let s = b.report.denoise_seconds;
+        eprintln!(
+            "{name}: relative RMSE {e:.4}; denoise {s:.3} s for {n} owned of {} texels ({:.2} s per million owned)",
+            b.report.texels,
+            s / n * 1e6
+        );
+    }
+}

@@ -10,7 +10,7 @@ pub enum Denoiser {
     #[default]
     Builtin,
     /// Intel Open Image Denoise's `RTLightmap` filter, page by page in atlas space, after the
-    /// empty texels between charts are padded from the charts ([`super::pad`]). Needs the
+    /// empty texels between charts are padded from the charts (`denoise::pad`). Needs the
     /// `oidn` cargo feature and `libOpenImageDenoise` at run time; `BakeSettings::denoise`'s
     /// parameters are not read.
     Oidn,

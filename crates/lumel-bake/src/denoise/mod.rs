@@ -25,7 +25,7 @@
 //! same on any thread count.
 //!
 //! [`Denoiser`] picks this filter or, with the `oidn` feature, Intel Open Image Denoise
-//! ([`denoise_oidn`] when built with it).
+//! (`denoise_oidn`, when built with it).
 
 mod backend;
 mod grid;
