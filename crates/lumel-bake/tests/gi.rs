@@ -296,3 +296,70 @@ fn bakes_are_identical_with_one_and_two_threads() {
         assert_eq!(p.ao, q.ao);
     }
 }
+
+/// Least-squares fit of a quadratic in (u, v) to `samples`; the RMS of the residuals.
+fn quadratic_residual(samples: &[(f64, f64, f64)]) -> f64 {
+    let basis = |u: f64, v: f64| [1.0, u, v, u * u, u * v, v * v];
+    let mut a = [[0.0f64; 7]; 6];
+    for &(u, v, z) in samples {
+        let b = basis(u, v);
+        for i in 0..6 {
+            for j in 0..6 {
+                a[i][j] += b[i] * b[j];
+            }
+            a[i][6] += b[i] * z;
+        }
+    }
+    // Gauss-Jordan elimination with partial pivoting.
+    for c in 0..6 {
+        let p = (c..6).max_by(|&x, &y| a[x][c].abs().total_cmp(&a[y][c].abs())).unwrap();
+        a.swap(c, p);
+        let pivot = a[c];
+        for (r, row) in a.iter_mut().enumerate() {
+            if r != c {
+                let f = row[c] / pivot[c];
+                row.iter_mut().zip(pivot).skip(c).for_each(|(x, p)| *x -= f * p);
+            }
+        }
+    }
+    let coef: Vec<f64> = (0..6).map(|i| a[i][6] / a[i][i]).collect();
+    let sq: f64 = samples
+        .iter()
+        .map(|&(u, v, z)| {
+            let fit: f64 = basis(u, v).iter().zip(&coef).map(|(b, c)| b * c).sum();
+            (z - fit).powi(2)
+        })
+        .sum();
+    (sq / samples.len() as f64).sqrt()
+}
+
+#[test]
+fn a_wall_lit_from_afar_is_smooth_after_denoising_at_the_defaults() {
+    // A closed 4 × 3 × 5 m room of albedo 0.7, a lamp near the far end: the near wall (z = 0)
+    // is lit mostly by bounced light, smooth; at the defaults (its own texel density) its
+    // central 2 × 1.5 m varies around a quadratic fit by at most 1 % of its mean (0.75 %
+    // when recorded; 4.3 % without the denoiser).
+    let lamp = Light {
+        name: "lamp".into(),
+        intensity: 200.0,
+        position: Vec3::new(2.0, 2.0, 4.0),
+        ..Default::default()
+    };
+    let scene = Scene {
+        meshes: vec![room(Vec3::ZERO, Vec3::new(4.0, 3.0, 5.0), 0)],
+        materials: vec![grey(0.7, 0.0)],
+        lights: vec![lamp],
+        ..Default::default()
+    };
+    let atlas = layout(&scene, &AtlasSettings::default()).unwrap();
+    let (pages, _) = bake(&atlas, &BakeSettings::default(), &|_, _| {}).unwrap();
+    let wall: Vec<(f64, f64, f64)> = texels(&atlas, &pages)
+        .iter()
+        .filter(|t| t.0.z.abs() < 1e-4 && (1.0..3.0).contains(&t.0.x) && (0.75..2.25).contains(&t.0.y))
+        .map(|t| (t.0.x as f64, t.0.y as f64, t.1.x as f64))
+        .collect();
+    assert!(wall.len() > 1000, "{} texels", wall.len());
+    let mean = wall.iter().map(|t| t.2).sum::<f64>() / wall.len() as f64;
+    let relative = quadratic_residual(&wall) / mean;
+    assert!(relative <= 0.01, "relative deviation {relative} around a quadratic fit (mean {mean} lux)");
+}
