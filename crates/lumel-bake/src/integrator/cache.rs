@@ -11,12 +11,13 @@
 //! stops when a bounce adds less than [`TOLERANCE`] of the light or after the cap. The final
 //! gather reads E_direct + I at its hits: bounce 1 at full resolution, the rest from the cells.
 //!
-//! A texel joins its cell only if its centre sees the cell's representative point, so a cell
-//! under a wall that touches its chart never mixes the two sides. Cells, rays and sums depend
+//! A texel joins its cell only if a chain of neighbours that see each other joins it to the
+//! cell's representative, so a cell under a wall that touches its chart never mixes the two
+//! sides. Cells, rays and sums depend
 //! only on the atlas and the direct pages: every process of a sharded bake builds the same
 //! cache.
 
-use super::junctions::{sees, Junctions};
+use super::junctions::Junctions;
 use super::sampling::{cosine_hemisphere, TexelSampler};
 use super::{chart_of, Integrator};
 use crate::bvh::Ray;
@@ -71,7 +72,7 @@ impl IndirectCache {
         if bounces == 0 {
             return Self { junctions, cell_of: Vec::new(), indirect: Vec::new(), bounces: 0, rays: 0 };
         }
-        let (cells, cell_of) = build_cells(integrator);
+        let (cells, cell_of) = build_cells(integrator, &junctions);
         let indirect = vec![Vec3::ZERO; cells.len()];
         let mut cache = Self { junctions, cell_of, indirect, bounces: 0, rays: 0 };
         let traced: Vec<(Vec3, Vec<Hit>, u32)> =
@@ -185,7 +186,7 @@ fn luminance(c: Vec3) -> f32 {
 }
 
 /// The cells of every page, in a fixed order, and per page and texel the cell it joins.
-fn build_cells(integrator: &Integrator) -> (Vec<Cell>, Vec<Vec<u32>>) {
+fn build_cells(integrator: &Integrator, junctions: &Junctions) -> (Vec<Cell>, Vec<Vec<u32>>) {
     let mut cells = Vec::new();
     let mut cell_of = Vec::with_capacity(integrator.atlas.pages.len());
     for (pi, page) in integrator.atlas.pages.iter().enumerate() {
@@ -196,7 +197,7 @@ fn build_cells(integrator: &Integrator) -> (Vec<Cell>, Vec<Vec<u32>>) {
             .map(|by| {
                 let mut out = Vec::new();
                 for bx in 0..page.width.div_ceil(CELL) {
-                    out.extend(block_cells(integrator, pi, bx, by));
+                    out.extend(block_cells(integrator, junctions, pi, bx, by));
                 }
                 out
             })
@@ -215,8 +216,15 @@ fn build_cells(integrator: &Integrator) -> (Vec<Cell>, Vec<Vec<u32>>) {
 }
 
 /// The cells of block (bx, by) of page `pi`, one per chart in it: the texel nearest the
-/// chart's texels' centroid whose point lies outside geometry, and the texels that see it.
-fn block_cells(integrator: &Integrator, pi: usize, bx: u32, by: u32) -> Vec<(Cell, Vec<u32>)> {
+/// chart's texels' centroid whose point lies outside geometry, and the texels joined to it by
+/// neighbours that see each other.
+fn block_cells(
+    integrator: &Integrator,
+    junctions: &Junctions,
+    pi: usize,
+    bx: u32,
+    by: u32,
+) -> Vec<(Cell, Vec<u32>)> {
     let page = &integrator.atlas.pages[pi];
     let (x0, y0) = (bx * CELL, by * CELL);
     let (x1, y1) = ((x0 + CELL).min(page.width), (y0 + CELL).min(page.height));
@@ -244,16 +252,29 @@ fn block_cells(integrator: &Integrator, pi: usize, bx: u32, by: u32) -> Vec<(Cel
         let s = TexelSampler::new(pi as u32, x0, y0, CACHE_PASS + 1);
         let rep = order.iter().copied().find_map(|(x, y)| {
             let sp = centre(x, y)?;
-            integrator.outside(&sp, &s, &mut 0).then_some((x, y, sp))
+            integrator.outside(&sp, &s, &mut 0).then_some((x, y))
         });
-        let Some((rx, ry, rep_point)) = rep else { continue };
-        let members = texels
-            .iter()
-            .filter(|&&(x, y)| {
-                (x, y) == (rx, ry) || centre(x, y).is_some_and(|sp| sees(integrator, &sp, &rep_point))
-            })
-            .map(|&(x, y)| y * page.width + x)
-            .collect();
+        let Some((rx, ry)) = rep else { continue };
+        // Flood from the representative over open side pairs, within the block's chart texels.
+        let mut members = vec![(rx, ry)];
+        let mut k = 0;
+        while k < members.len() {
+            let (x, y) = members[k];
+            k += 1;
+            for (dx, dy) in [(1, 0), (-1, 0), (0, 1), (0, -1)] {
+                let (nx, ny) = (x as i32 + dx, y as i32 + dy);
+                let next = (nx as u32, ny as u32);
+                if nx >= 0
+                    && ny >= 0
+                    && texels.contains(&next)
+                    && !members.contains(&next)
+                    && junctions.open(pi, page.width, x, y, dx, dy)
+                {
+                    members.push(next);
+                }
+            }
+        }
+        let members = members.iter().map(|&(x, y)| y * page.width + x).collect();
         out.push((Cell { page: pi as u32, x: rx, y: ry }, members));
     }
     out

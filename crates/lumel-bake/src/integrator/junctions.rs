@@ -3,8 +3,8 @@
 //!
 //! A floor chart runs under a wall that touches it: the texels on either side are neighbours
 //! in the page, and a bilinear read beside the wall mixes the two rooms. For each texel the
-//! bake tests, once, whether its centre sees the centres of its 8 neighbours (each pair one
-//! ray). A hit inside a texel whose neighbours all see it reads the taps its centre sees; a hit
+//! bake tests, once, whether its centre sees the centres of its 4 side neighbours (each pair
+//! one ray); a diagonal neighbour is open when one of the two paths round the corner is. A hit inside a texel whose neighbours all see it reads the taps its centre sees; a hit
 //! inside a texel cut by geometry tests each tap from the hit itself.
 
 use super::Integrator;
@@ -14,8 +14,8 @@ use glam::{Vec2, Vec3};
 use lumel_scene::{Lightmap, LightmapFilter};
 use rayon::prelude::*;
 
-/// Neighbour offsets tested from each texel, the other four being their mirror images.
-const FORWARD: [(i32, i32); 4] = [(1, 0), (0, 1), (1, 1), (-1, 1)];
+/// Neighbour offsets tested from each texel, the other two being their mirror images.
+const FORWARD: [(i32, i32); 2] = [(1, 0), (0, 1)];
 /// Bit of a texel's open mask for neighbour (dx, dy) ∈ [−1, 1]², centre excluded.
 fn bit(dx: i32, dy: i32) -> u8 {
     let k = ((dy + 1) * 3 + dx + 1) as u8;
@@ -81,6 +81,11 @@ impl Junctions {
         }
     }
 
+    /// Whether texel (x, y) of page `pi` and its side neighbour (x + dx, y + dy) see each other.
+    pub fn open(&self, pi: usize, width: u32, x: u32, y: u32, dx: i32, dy: i32) -> bool {
+        self.open[pi][(y * width + x) as usize] & bit(dx, dy) != 0
+    }
+
     /// Whether a hit inside texel `texel` of page `pi` may use the texel's own values: its
     /// centre sees all its neighbours, or the hit sees its centre.
     pub fn owns(
@@ -117,12 +122,12 @@ fn page_mask(integrator: &Integrator, pi: usize) -> Vec<u8> {
         Some((chart, integrator.surface(page, x as u32, y as u32, Vec2::splat(0.5))?))
     };
     // Per row, per texel: which forward pairs are blocked.
-    let blocked: Vec<Vec<[bool; 4]>> = (0..h)
+    let blocked: Vec<Vec<[bool; 2]>> = (0..h)
         .into_par_iter()
         .map(|y| {
             (0..w)
                 .map(|x| {
-                    let Some((chart, a)) = centre(x, y) else { return [false; 4] };
+                    let Some((chart, a)) = centre(x, y) else { return [false; 2] };
                     FORWARD.map(|(dx, dy)| match centre(x + dx, y + dy) {
                         Some((c, b)) if c == chart => !sees(integrator, &a, &b),
                         _ => false,
@@ -138,6 +143,23 @@ fn page_mask(integrator: &Integrator, pi: usize) -> Vec<u8> {
                 if blocked[y as usize][x as usize][k] {
                     mask[(y * w + x) as usize] &= !bit(dx, dy);
                     mask[((y + dy) * w + x + dx) as usize] &= !bit(-dx, -dy);
+                }
+            }
+        }
+    }
+    // Diagonals: open when one of the two paths round the corner is.
+    let side = |m: &[u8], x: i32, y: i32, dx: i32, dy: i32| {
+        let inside = x >= 0 && y >= 0 && x < w && y < h;
+        !inside || m[(y * w + x) as usize] & bit(dx, dy) != 0
+    };
+    let sides = mask.clone();
+    for y in 0..h {
+        for x in 0..w {
+            for (dx, dy) in [(1, 1), (1, -1), (-1, 1), (-1, -1)] {
+                let via_x = side(&sides, x, y, dx, 0) && side(&sides, x + dx, y, 0, dy);
+                let via_y = side(&sides, x, y, 0, dy) && side(&sides, x, y + dy, dx, 0);
+                if !(via_x || via_y) {
+                    mask[(y * w + x) as usize] &= !bit(dx, dy);
                 }
             }
         }
