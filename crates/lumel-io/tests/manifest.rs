@@ -255,6 +255,11 @@ fn bad_manifests_name_file_and_line() {
     assert!(e.contains("samples 0 is below 1"), "{e}");
     let e = error_at(d, "denoiser.toml", "scene = \"room.glb\"\n[bake]\ndenoiser = \"optix\"\n", 3);
     assert!(e.contains("unknown denoiser \"optix\""), "{e}");
+    let both = "scene = \"room.glb\"\n[bake]\ntexel_size = 0.1\ntexels_per_metre = 40\n";
+    let e = error_at(d, "density.toml", both, 4);
+    assert!(e.contains("both set"), "{e}");
+    let e = error_at(d, "tpm.toml", "scene = \"room.glb\"\n[bake]\ntexels_per_metre = -3\n", 3);
+    assert!(e.contains("texels_per_metre -3 is not a positive number"), "{e}");
     let e = error_at(d, "syntax.toml", "scene = \"room.glb\"\n[bake\n", 2);
     assert!(!e.is_empty());
 }

@@ -398,6 +398,9 @@ impl Reader<'_> {
                 _ => Ok(v.as_ref().map(|x| *x.get_ref())),
             }
         };
+        if let (Some(_), Some(d)) = (&b.texel_size, &b.texels_per_metre) {
+            return Err(self.at(d, "texels_per_metre and texel_size both set: give one"));
+        }
         let atlas = match &b.atlas {
             None => None,
             Some(a) => Some(match a.get_ref().as_str() {
