@@ -46,8 +46,6 @@ pub struct IndirectCache {
     indirect: Vec<Vec3>,
     /// Bounces the cache holds.
     pub bounces: u32,
-    /// Rays the cache cast.
-    pub rays: u64,
 }
 
 /// A cell as built: where its rays start.
@@ -70,14 +68,13 @@ impl IndirectCache {
     pub fn solve(integrator: &Integrator, direct: &[Lightmap], bounces: u32) -> Self {
         let junctions = Junctions::new(integrator);
         if bounces == 0 {
-            return Self { junctions, cell_of: Vec::new(), indirect: Vec::new(), bounces: 0, rays: 0 };
+            return Self { junctions, cell_of: Vec::new(), indirect: Vec::new(), bounces: 0 };
         }
         let (cells, cell_of) = build_cells(integrator, &junctions);
         let indirect = vec![Vec3::ZERO; cells.len()];
-        let mut cache = Self { junctions, cell_of, indirect, bounces: 0, rays: 0 };
-        let traced: Vec<(Vec3, Vec<Hit>, u32)> =
+        let mut cache = Self { junctions, cell_of, indirect, bounces: 0 };
+        let traced: Vec<(Vec3, Vec<Hit>)> =
             cells.par_iter().map(|c| cache.trace(integrator, direct, c)).collect();
-        cache.rays = traced.iter().map(|t| t.2 as u64).sum();
         let first: Vec<Vec3> = traced.iter().map(|t| t.0).collect();
         let hits: Vec<&[Hit]> = traced.iter().map(|t| t.1.as_slice()).collect();
         for _ in 0..bounces {
@@ -130,19 +127,19 @@ impl IndirectCache {
     }
 
     /// The cell's rays: the first bounce they bring (1/R Σ ρ E_direct), their hits (albedo
-    /// over R, so bounces are plain sums), rays cast. R counts the rays that leave a point
+    /// over R, so bounces are plain sums). R counts the rays that leave a point
     /// the cell's centre sees, as a texel's gather does.
-    fn trace(&self, integrator: &Integrator, direct: &[Lightmap], cell: &Cell) -> (Vec3, Vec<Hit>, u32) {
+    fn trace(&self, integrator: &Integrator, direct: &[Lightmap], cell: &Cell) -> (Vec3, Vec<Hit>) {
         let page = &integrator.atlas.pages[cell.page as usize];
         let (x, y) = (cell.x, cell.y);
         let mut hits = Vec::with_capacity(CELL_RAYS as usize);
         let mut first = Vec3::ZERO;
         let Some(centre) = integrator.surface(page, x, y, Vec2::splat(0.5)) else {
-            return (first, hits, 0);
+            return (first, hits);
         };
         let s = TexelSampler::new(cell.page, x, y, CACHE_PASS);
         let geo = integrator.geo;
-        let (mut rays, mut n) = (0, 0);
+        let mut n = 0;
         for i in 0..CELL_RAYS {
             let Some(sp) = integrator.texel_point(page, x, y, &centre, s.get2(0, i, CELL_RAYS)) else {
                 continue;
@@ -152,7 +149,6 @@ impl IndirectCache {
             if sp.geometric_normal.dot(dir) <= 0.0 {
                 continue;
             }
-            rays += 1;
             let ray = Ray { origin: sp.ray_origin(dir, geo.eps), dir, tmax: geo.far };
             let Some(hit) = geo.intersect(&ray) else { continue };
             if hit.back && !integrator.double_sided(hit.mesh) {
@@ -171,7 +167,7 @@ impl IndirectCache {
         }
         let scale = 1.0 / n.max(1) as f32;
         hits.iter_mut().for_each(|h| h.albedo *= scale);
-        (first * scale, hits, rays)
+        (first * scale, hits)
     }
 }
 

@@ -50,16 +50,19 @@ impl Junctions {
         let home = clamp(p.x.floor() as i32, p.y.floor() as i32);
         let value = |(x, y): (i32, i32)| Vec3::from(lm.get(x as u32, y as u32));
         let mask = self.open[pi][(home.1 * w + home.0) as usize];
-        // A clean texel's neighbours all see its centre, so they see every point of it.
-        let sees = |t: (i32, i32)| mask == 0xFF || sees_texel(integrator, pi, t, hit);
-        let taps: Vec<((i32, i32), f32)> = match lm.filter {
-            LightmapFilter::Nearest => vec![(home, 1.0)],
+        // A clean texel's neighbours all see its centre, so they see every point of it: the
+        // read is the renderer's. A texel cut by geometry keeps the taps the hit sees.
+        if mask == 0xFF {
+            return super::sample_page(lm, p);
+        }
+        let taps: [((i32, i32), f32); 4] = match lm.filter {
+            LightmapFilter::Nearest => [(home, 1.0), (home, 0.0), (home, 0.0), (home, 0.0)],
             LightmapFilter::Bilinear => {
                 let q = p - 0.5;
                 let (x, y) = (q.x.floor(), q.y.floor());
                 let (fx, fy) = (q.x - x, q.y - y);
                 let (x, y) = (x as i32, y as i32);
-                vec![
+                [
                     (clamp(x, y), (1.0 - fx) * (1.0 - fy)),
                     (clamp(x + 1, y), fx * (1.0 - fy)),
                     (clamp(x, y + 1), (1.0 - fx) * fy),
@@ -69,7 +72,7 @@ impl Junctions {
         };
         let (mut sum, mut weight) = (Vec3::ZERO, 0.0);
         for (t, wt) in taps {
-            if wt > 0.0 && sees(t) {
+            if wt > 0.0 && sees_texel(integrator, pi, t, hit) {
                 sum += value(t) * wt;
                 weight += wt;
             }
