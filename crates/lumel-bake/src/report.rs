@@ -43,7 +43,7 @@ pub struct BakeReport {
     pub denoise_seconds: f64,
     /// Wall time of seam stitching (AO pages included).
     pub seam_seconds: f64,
-    /// Page groups baked in turn to fit `--max-memory` (1: all pages at once).
+    /// Page groups baked in turn to fit [`Resources::max_memory`](crate::Resources::max_memory) (1: all pages at once).
     pub page_groups: usize,
     /// The memory model's expected peak of the bake, bytes ([`crate::memory`]).
     pub model_peak_bytes: u64,

@@ -61,6 +61,26 @@ fn stop_after() -> Option<u32> {
 /// the same bake left there: the pages, the bake's figures and what was reused. `progress`
 /// is called per part as its tiles finish. The folder is left in place; remove it once the
 /// result is safely written.
+///
+/// ```
+/// use lumel_bake::{resume, shard, BakeSettings, Baker, Resources};
+///
+/// let scene = lumel_builtin::load("cornell-points").unwrap();
+/// let settings = BakeSettings::direct_only();
+/// let charts = lumel_atlas::ChartSettings { texel_size: Some(0.05), ..Default::default() };
+/// let baker = Baker::new(settings.clone()).with_atlas(lumel_atlas::AtlasSettings::Charts(charts));
+/// let atlas = baker.layout(&scene).unwrap();
+/// let id = shard::BakeId::new("builtin:cornell-points", shard::scene_hash(&scene), "{}".into(), settings.passes());
+/// let dir = std::env::temp_dir().join(format!("lumel-resume-doc-{}", std::process::id()));
+/// let bake = || resume::bake(&atlas, &settings, &Resources::default(), &id, &dir, &|_, _| {}).unwrap();
+/// let (pages, _, first) = bake();
+/// assert_eq!(first.parts_baked, resume::CHECKPOINTS);
+/// // Run again (as after an interruption): every part is already there.
+/// let (again, _, second) = bake();
+/// assert_eq!((second.parts_baked, second.parts_reused), (0, resume::CHECKPOINTS));
+/// assert_eq!(pages[0].texels, again[0].texels);
+/// std::fs::remove_dir_all(&dir).unwrap();
+/// ```
 pub fn bake(
     atlas: &Atlas,
     settings: &BakeSettings,

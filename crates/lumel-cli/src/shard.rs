@@ -1,10 +1,9 @@
 //! `lumel bake --shard` and `lumel merge`: one bake as independent scheduler tasks.
 
+use crate::args::{BakeOptions, MergeArgs, ShardArgs};
 use crate::progress::BakeProgress;
 use crate::steps::{check_output, dump_atlas, layout, load_error, load_lit, summary};
-use crate::BakeOptions;
 use anyhow::{bail, Context, Result};
-use clap::Args;
 use lumel_bake::shard::{self, BakeId, PartHeader, ShardId};
 use lumel_scene::Scene;
 use std::path::{Path, PathBuf};
@@ -13,59 +12,6 @@ use std::time::Instant;
 /// Environment variables that carry a task's index, in the order they are looked at.
 const INDEX_VARS: [&str; 4] =
     ["LUMEL_SHARD_INDEX", "JOB_COMPLETION_INDEX", "SLURM_ARRAY_TASK_ID", "AWS_BATCH_JOB_ARRAY_INDEX"];
-
-#[derive(Args, Clone, Default)]
-pub struct ShardArgs {
-    /// Bake only shard I of N (0-based: `I/N`) of one pass and write a part file to -o, for
-    /// `lumel merge`; `auto` takes I from the scheduler's environment (LUMEL_SHARD_INDEX,
-    /// JOB_COMPLETION_INDEX of a Kubernetes Indexed Job, SLURM_ARRAY_TASK_ID minus
-    /// SLURM_ARRAY_TASK_MIN, AWS_BATCH_JOB_ARRAY_INDEX) and N from --shard-count,
-    /// LUMEL_SHARD_COUNT or SLURM_ARRAY_TASK_COUNT.
-    #[arg(long, value_name = "I/N|auto")]
-    pub shard: Option<String>,
-    /// With --shard auto: the number of shards.
-    #[arg(long, requires = "shard")]
-    pub shard_count: Option<u32>,
-    /// With --shard: the pass to bake, 0 (direct light) or 1 (the final gather, which holds
-    /// every bounce; none with --bounces 0); by default 0, or the one after --previous's.
-    #[arg(long, requires = "shard")]
-    pub pass: Option<u32>,
-    /// With --shard, pass 1: the merged state of pass 0 (`lumel merge` of its parts), whose
-    /// pages the final gather reads.
-    #[arg(long, requires = "shard")]
-    pub previous: Option<PathBuf>,
-}
-
-#[derive(Args)]
-pub struct MergeArgs {
-    /// The part files of one pass, every shard once.
-    #[arg(required = true)]
-    pub parts: Vec<PathBuf>,
-    /// After the last pass: the output .glb (lightmaps beside it, as `lumel bake` writes
-    /// them); before: the merged state file the next pass reads.
-    #[arg(short, long)]
-    pub output: PathBuf,
-    /// The merged state of the previous pass (passes ≥ 1; default: the one the parts name).
-    #[arg(long)]
-    pub previous: Option<PathBuf>,
-    /// The scene, when it is not where the parts name it (its content must be the same).
-    #[arg(long)]
-    pub scene: Option<String>,
-    /// After the last pass: also write each page as EXR and tone-mapped PNG into this folder.
-    #[arg(long)]
-    pub dump_atlas: Option<PathBuf>,
-    /// Print the merge's report as JSON on stdout.
-    #[arg(long)]
-    pub json: bool,
-    #[command(flatten)]
-    pub encoding: crate::EncodingArgs,
-    /// Threads for denoising and seams (default: all cores).
-    #[arg(long)]
-    pub threads: Option<usize>,
-    /// No progress output.
-    #[arg(long, short)]
-    pub quiet: bool,
-}
 
 /// The shard `spec` names (`I/N` or `auto`), the environment read through `env`.
 pub fn resolve(spec: &str, count: Option<u32>, env: &dyn Fn(&str) -> Option<String>) -> Result<ShardId> {

@@ -21,7 +21,7 @@ pub fn load(path: &Path) -> Result<Scene> {
 pub fn load_with(path: &Path, opts: &LoadOptions) -> Result<Scene> {
     let bad = |m: String| Error::invalid(path, m);
     let text = std::fs::read(path).map_err(|e| bad(format!("cannot read file: {e}")))?;
-    let sandbox = Sandbox::new(path, opts).map_err(bad)?;
+    let sandbox = Sandbox::new(path, opts).map_err(|e| bad(e.into()))?;
     load_bytes(path, &text, &sandbox, path.parent().unwrap_or(Path::new("")))
 }
 
@@ -34,7 +34,7 @@ pub fn load_from_memory(name: &Path, bytes: &[u8], files: MemoryFiles, max_memor
 fn load_bytes(path: &Path, text: &[u8], sandbox: &Sandbox, dir: &Path) -> Result<Scene> {
     let bad = |m: String| Error::invalid(path, m);
     // Parsed, a line of text becomes at most a few times its size in vertices and indices.
-    sandbox.charge((text.len() as u64).saturating_mul(4), "the parsed file").map_err(bad)?;
+    sandbox.charge((text.len() as u64).saturating_mul(4), "the parsed file").map_err(|e| bad(e.into()))?;
     check_finite_lines(path, text)?;
     check_face_indices(path, text)?;
 
@@ -170,8 +170,8 @@ impl TextureCache<'_> {
     fn read(&self, material: &str, key: &str, file: &Path, name: &str) -> Result<image::DynamicImage> {
         let what = format!("material \"{material}\" {key}");
         let bad = |m: String| Error::invalid(self.path, format!("{what}: {m}"));
-        let real = self.sandbox.resolve(file, name, name).map_err(bad)?;
-        let bytes = self.sandbox.read_resolved(&real, name).map_err(bad)?;
+        let real = self.sandbox.resolve(file, name, name).map_err(|e| bad(e.into()))?;
+        let bytes = self.sandbox.read_resolved(&real, name).map_err(|e| bad(e.into()))?;
         self.sandbox.decode_image(&bytes).map_err(|e| bad(format!("\"{name}\": {e}")))
     }
 

@@ -3,8 +3,9 @@
 /// Rec.709 relative luminance weights.
 pub const LUMA: [f32; 3] = [0.2126, 0.7152, 0.0722];
 
-/// Rec.709 relative luminance of a linear RGB colour.
-pub fn luminance(c: [f32; 3]) -> f32 {
+/// Rec.709 relative luminance of a linear RGB colour (`[f32; 3]` or a `glam::Vec3`).
+pub fn luminance(c: impl Into<[f32; 3]>) -> f32 {
+    let c: [f32; 3] = c.into();
     LUMA[0] * c[0] + LUMA[1] * c[1] + LUMA[2] * c[2]
 }
 

@@ -26,7 +26,8 @@
 //! samples are linear RGBA (sRGB textures decoded before filtering). [`evaluate_layers`] is
 //! the reference the renderer's shader is tested against and what the baker uses for albedo.
 
-use crate::{TextureRef, ValidationError};
+use crate::texture_ref::TextureRef;
+use crate::ValidationError;
 use glam::{Vec3, Vec4};
 
 /// Most layers a material may have (the shader's fixed stage count).
@@ -351,11 +352,4 @@ pub fn validate_layers(layers: &[MaterialLayer], textures: usize) -> Result<(), 
         l.validate(textures).map_err(|e| ValidationError(format!("layer {i}: {e}")))?;
     }
     Ok(())
-}
-
-impl crate::Material {
-    /// [`validate_layers`] on this material's layers.
-    pub fn validate_layers(&self, textures: usize) -> Result<(), ValidationError> {
-        validate_layers(&self.layers, textures)
-    }
 }

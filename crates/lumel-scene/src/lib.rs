@@ -31,9 +31,11 @@ pub mod error;
 pub mod layers;
 pub mod model;
 pub mod tangents;
+mod texture_ref;
 
 pub use billboards::*;
 pub use directional::directional_irradiance;
 pub use error::ValidationError;
 pub use layers::*;
 pub use model::*;
+pub use texture_ref::{TextureRef, UvTransform};

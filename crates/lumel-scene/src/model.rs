@@ -9,6 +9,7 @@
 //! surface of albedo ρ shown under it has outgoing radiance L = ρ·E/π.
 
 use crate::layers::MaterialLayer;
+use crate::texture_ref::TextureRef;
 use crate::ValidationError;
 use glam::{Mat4, Vec2, Vec3, Vec4};
 use std::path::PathBuf;
@@ -164,52 +165,6 @@ pub enum AlphaMode {
     Mask(f32),
     /// Alpha-blended over what is behind.
     Blend,
-}
-
-/// 2D affine transform of texture coordinates (KHR_texture_transform).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct UvTransform {
-    /// Translation, UV units.
-    pub offset: Vec2,
-    /// Rotation in radians, counter-clockwise in UV space.
-    pub rotation: f32,
-    /// Scale along u and v.
-    pub scale: Vec2,
-}
-
-impl Default for UvTransform {
-    fn default() -> Self {
-        Self { offset: Vec2::ZERO, rotation: 0.0, scale: Vec2::ONE }
-    }
-}
-
-impl UvTransform {
-    /// Column-major 3×3 (as three columns) in the order glTF specifies: T · R · S.
-    pub fn matrix(&self) -> [[f32; 3]; 3] {
-        let (s, c) = self.rotation.sin_cos();
-        [
-            [c * self.scale.x, -s * self.scale.x, 0.0],
-            [s * self.scale.y, c * self.scale.y, 0.0],
-            [self.offset.x, self.offset.y, 1.0],
-        ]
-    }
-
-    /// `uv` transformed by [`UvTransform::matrix`].
-    pub fn apply(&self, uv: Vec2) -> Vec2 {
-        let m = self.matrix();
-        Vec2::new(m[0][0] * uv.x + m[1][0] * uv.y + m[2][0], m[0][1] * uv.x + m[1][1] * uv.y + m[2][1])
-    }
-}
-
-/// A texture binding of a material.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TextureRef {
-    /// Index into [`Scene::textures`].
-    pub texture: usize,
-    /// Which UV set (0 or 1) it reads.
-    pub tex_coord: u32,
-    /// Applied to the UV set before sampling.
-    pub transform: UvTransform,
 }
 
 /// Binding of a material to a lightmap page.
@@ -582,5 +537,12 @@ impl Scene {
         cam.znear = (r * 0.01).max(1e-3);
         cam.zfar = r * 20.0;
         cam
+    }
+}
+
+impl Material {
+    /// [`crate::validate_layers`] on this material's layers.
+    pub fn validate_layers(&self, textures: usize) -> Result<(), ValidationError> {
+        crate::layers::validate_layers(&self.layers, textures)
     }
 }

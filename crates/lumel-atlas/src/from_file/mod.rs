@@ -1,4 +1,4 @@
-//! Authored lightmap UVs (`--uv2 from-file`): the file's TEXCOORD_1, as Blender's Lightmap
+//! Authored lightmap UVs ([`crate::AtlasSettings::FromFile`]): the file's TEXCOORD_1, as Blender's Lightmap
 //! Pack writes it, is checked and kept as it is (vertices are not split). Meshes of a material
 //! share a page when their UVs do not overlap each other, else each mesh has its own page and
 //! extra pages duplicate the material (a batch is (material, page)). A page keeps the size of
@@ -12,47 +12,14 @@ pub mod report;
 
 pub use report::{MeshCheck, Problem, ProblemKind, Uv2Report};
 
-use crate::charts::{ChartSettings, MAX_TEXELS};
+use crate::charts::MAX_TEXELS;
 use crate::layout::{covered_texels, Atlas, Ownership, Page};
-use crate::{AtlasError, AtlasSettings};
+pub use crate::settings::{FromFileSettings, OnInvalid};
+use crate::AtlasError;
 use glam::{Vec2, Vec3};
 use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Scene};
 use std::collections::BTreeSet;
 use std::iter::repeat;
-
-/// Settings of a layout that keeps the file's own lightmap UV ([`AtlasSettings::FromFile`]).
-#[derive(Clone, Debug)]
-pub struct FromFileSettings {
-    /// World units per texel; `None` keeps the size of a lightmap the file binds to the
-    /// material, else takes it from `density` and the scene's area.
-    pub texel_size: Option<f32>,
-    /// The automatic texel size.
-    pub density: crate::TexelDensity,
-    /// Largest page side in texels.
-    pub max_page_size: u32,
-    /// What to do when the file's UVs fail the check.
-    pub on_invalid: OnInvalid,
-}
-
-impl Default for FromFileSettings {
-    fn default() -> Self {
-        Self {
-            texel_size: None,
-            density: crate::TexelDensity::default(),
-            max_page_size: 2048,
-            on_invalid: OnInvalid::Error,
-        }
-    }
-}
-
-/// What happens when TEXCOORD_1 has errors (warnings never stop the layout).
-#[derive(Clone, Debug)]
-pub enum OnInvalid {
-    /// Refuse with [`AtlasError::InvalidUv2`], naming the file, the meshes and their problems.
-    Error,
-    /// Lay the scene out with this generated layout; [`Atlas::uv2`] says why.
-    Fallback(Box<AtlasSettings>),
-}
 
 /// Smallest page side.
 pub const MIN_PAGE_SIZE: u32 = 4;
@@ -71,7 +38,8 @@ struct PagePlan {
 }
 
 /// Lays out the scene on its TEXCOORD_1 after checking it; [`Atlas::uv2`] holds the check.
-pub fn layout(scene: &Scene, s: &FromFileSettings) -> Result<Atlas, AtlasError> {
+/// UVs that fail it give [`AtlasError::InvalidUv2`], whatever `on_invalid` says.
+pub(crate) fn layout(scene: &Scene, s: &FromFileSettings) -> Result<Atlas, AtlasError> {
     let area: f32 =
         scene.meshes.iter().flat_map(|m| m.indices.chunks_exact(3).map(|t| check::area3(m, t))).sum();
     let texel_size = s.texel_size.unwrap_or_else(|| s.density.texel_size(area));
@@ -97,18 +65,8 @@ pub fn layout(scene: &Scene, s: &FromFileSettings) -> Result<Atlas, AtlasError> 
         return Ok(build(scene, plans, report));
     }
     drop(plans);
-    match &s.on_invalid {
-        OnInvalid::Error => Err(AtlasError::InvalidUv2(Box::new(report))),
-        OnInvalid::Fallback(generated) => {
-            let mut atlas = match generated.as_ref() {
-                AtlasSettings::FromFile(_) => crate::charts::layout(scene, &ChartSettings::default())?,
-                other => crate::layout(scene, other)?,
-            };
-            report.fell_back = true;
-            atlas.uv2 = Some(report);
-            Ok(atlas)
-        }
-    }
+    // The caller falls back to a generated layout when `on_invalid` asks for one.
+    Err(AtlasError::InvalidUv2(Box::new(report)))
 }
 
 /// The file the scene came from, for messages.

@@ -1,5 +1,6 @@
-//! Which filter denoises a bake's pages ([`Denoiser`]) and why one cannot run
-//! ([`DenoiserError`]).
+//! Which filter denoises a bake's pages ([`Denoiser`]).
+
+use super::error::DenoiserError;
 
 /// The filter that denoises the baked pages when
 /// [`BakeSettings::denoise`](crate::BakeSettings::denoise) is set.
@@ -57,26 +58,11 @@ impl std::fmt::Display for Denoiser {
 }
 
 impl std::str::FromStr for Denoiser {
-    type Err = String;
+    type Err = DenoiserError;
 
-    fn from_str(s: &str) -> Result<Self, String> {
-        Denoiser::ALL
-            .into_iter()
-            .find(|d| d.name() == s)
-            .ok_or_else(|| format!("unknown denoiser '{s}' (available: builtin, oidn)"))
+    fn from_str(s: &str) -> Result<Self, DenoiserError> {
+        Denoiser::ALL.into_iter().find(|d| d.name() == s).ok_or_else(|| DenoiserError::Unknown(s.to_string()))
     }
-}
-
-/// Why a denoiser cannot run.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub enum DenoiserError {
-    /// OIDN was asked for, but this lumel was built without the `oidn` cargo feature.
-    #[error("the oidn denoiser was asked for, but lumel was built without the oidn feature")]
-    NotBuilt,
-    /// Open Image Denoise failed: no CPU device could be made (its device module did not load
-    /// or the CPU is not supported), the `RTLightmap` filter is missing, or filtering failed.
-    #[error("Open Image Denoise: {0}")]
-    Oidn(String),
 }
 
 /// Per page and texel (row-major): whether a triangle owns the texel.

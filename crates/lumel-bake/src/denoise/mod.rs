@@ -28,16 +28,20 @@
 //! (`denoise_oidn`, when built with it).
 
 mod backend;
+mod error;
 mod grid;
 #[cfg(feature = "oidn")]
 mod oidn;
 #[cfg(any(feature = "oidn", test))]
 pub mod pad;
+mod report;
 
 pub(crate) use backend::oidn_pages;
-pub use backend::{owned_texels, Denoiser, DenoiserError};
+pub use backend::{owned_texels, Denoiser};
+pub use error::DenoiserError;
 #[cfg(feature = "oidn")]
 pub use oidn::denoise_oidn;
+pub use report::DenoiseReport;
 
 use crate::shading::Shading;
 use crate::surface::SurfacePoint;
@@ -99,21 +103,6 @@ impl Default for DenoiseSettings {
             world_neighbours: true,
         }
     }
-}
-
-/// Figures of one denoise.
-#[derive(Clone, Debug, Default, serde::Serialize)]
-pub struct DenoiseReport {
-    /// Texels filtered (with a guide, on a page with a texel size).
-    pub texels: u64,
-    /// Passes run.
-    pub passes: u32,
-    /// Mean number of neighbours with weight, per texel and pass (the texel itself excluded).
-    pub mean_neighbours: f64,
-    /// Share of the neighbours' weight that came from another page.
-    pub cross_page_share: f64,
-    /// Wall time, seconds.
-    pub seconds: f64,
 }
 
 /// A guided texel as the filter reads it: one cache line.

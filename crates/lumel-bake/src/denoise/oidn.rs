@@ -3,7 +3,9 @@
 //! and its empty texels put back as they were. `RTLightmap` reads HDR colour only (no albedo
 //! or normal images), so the page's values go in as they are, in lux.
 
-use super::{pad::pad, DenoiseReport, DenoiserError};
+use super::error::DenoiserError;
+use super::pad::pad;
+use super::report::DenoiseReport;
 use lumel_scene::Lightmap;
 use oidn::sys::*;
 use std::ffi::{c_void, CStr};

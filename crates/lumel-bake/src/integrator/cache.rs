@@ -23,6 +23,7 @@ use super::{chart_of, Integrator};
 use crate::bvh::Ray;
 use crate::surface::SurfacePoint;
 use glam::{Vec2, Vec3};
+use lumel_scene::color::luminance;
 use lumel_scene::Lightmap;
 use rayon::prelude::*;
 
@@ -175,10 +176,6 @@ fn texel_index(width: u32, height: u32, p: Vec2) -> usize {
     let x = (p.x.floor() as i64).clamp(0, width as i64 - 1) as u32;
     let y = (p.y.floor() as i64).clamp(0, height as i64 - 1) as u32;
     (y * width + x) as usize
-}
-
-fn luminance(c: Vec3) -> f32 {
-    lumel_scene::color::luminance(c.to_array())
 }
 
 /// The cells of every page, in a fixed order, and per page and texel the cell it joins.

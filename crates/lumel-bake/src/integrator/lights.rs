@@ -11,6 +11,7 @@ use crate::direct::incidence;
 use crate::geometry::SceneGeometry;
 use crate::surface::SurfacePoint;
 use glam::{Vec2, Vec3, Vec4};
+use lumel_scene::color::luminance;
 use lumel_scene::{Light, LightKind, Sky};
 
 /// Sample dimensions: 0 is the point within the texel, 1 the bounce direction, then these.
@@ -259,7 +260,7 @@ impl<'a> DirectLight<'a> {
 
 /// One contribution `c` arriving from unit `dir` for a directional lightmap: (lum · dir, lum).
 pub fn weighted_direction(c: Vec3, dir: Vec3) -> Vec4 {
-    let lum = super::luminance(c).max(0.0);
+    let lum = luminance(c).max(0.0);
     (dir * lum).extend(lum)
 }
 

@@ -14,6 +14,7 @@
 //! not depend on threads or tile order.
 
 pub mod cache;
+mod gather;
 pub mod junctions;
 pub mod lights;
 pub mod sampling;
@@ -26,6 +27,7 @@ use glam::{Vec2, Vec3, Vec4};
 use lights::DirectLight;
 use lumel_atlas::layout::Ownership;
 use lumel_atlas::{Atlas, Page};
+use lumel_scene::color::luminance;
 use lumel_scene::{Lightmap, LightmapFilter};
 use sampling::{cosine_hemisphere, TexelSampler};
 
@@ -91,11 +93,6 @@ pub struct Integrator<'a> {
     pub ao: Option<AoSettings>,
     /// Rays from each texel's centre that decide whether it lies inside geometry.
     pub leak_probes: u32,
-}
-
-/// Rec.709 luminance.
-fn luminance(c: Vec3) -> f32 {
-    lumel_scene::color::luminance(c.to_array())
 }
 
 /// Running mean and variance of a texel's samples.
@@ -276,58 +273,6 @@ impl<'a> Integrator<'a> {
         (1.0 - ao.strength * (1.0 - visible), variance)
     }
 
-    /// Pass `pass` ≥ 1 for texel (x, y): the irradiance reflected onto it by the surfaces it
-    /// sees, lit by `direct` (pass 0's filled pages) and the later bounces of `cache`.
-    pub fn gather_texel(
-        &self,
-        direct: &[Lightmap],
-        cache: &cache::IndirectCache,
-        pass: u32,
-        pi: usize,
-        x: u32,
-        y: u32,
-    ) -> Option<TexelResult> {
-        let page = &self.atlas.pages[pi];
-        let centre = self.surface(page, x, y, Vec2::splat(0.5))?;
-        let s = TexelSampler::new(pi as u32, x, y, pass);
-        let mut out = TexelResult { valid: true, ..Default::default() };
-        let mut acc = Accumulator::default();
-        let n = self.indirect_samples.min.max(1);
-        let mut i = 0;
-        loop {
-            for _ in 0..n {
-                let sp = self.texel_point(page, x, y, &centre, s.get2(0, i, n));
-                let dir = sp.map(|sp| cosine_hemisphere(sp.normal, s.get2(1, i, n)));
-                i += 1;
-                let (Some(sp), Some(dir)) = (sp, dir) else { continue };
-                if sp.geometric_normal.dot(dir) <= 0.0 {
-                    acc.add(Vec3::ZERO);
-                    continue;
-                }
-                out.rays += 1;
-                let ray = Ray { origin: sp.ray_origin(dir, self.geo.eps), dir, tmax: self.geo.far };
-                let e = match self.geo.intersect(&ray) {
-                    Some(hit) if !hit.back || self.double_sided(hit.mesh) => {
-                        // Estimator of ∫ ρE/π cos dω with pdf cos/π: ρ·E.
-                        self.hit_albedo(&hit, dir, n) * self.irradiance_at(direct, cache, &hit)
-                    }
-                    _ => Vec3::ZERO,
-                };
-                acc.add(e);
-                acc.directions += lights::weighted_direction(e, dir);
-            }
-            if acc.converged(&self.indirect_samples) || i >= self.indirect_samples.max.max(n) {
-                break;
-            }
-        }
-        out.irradiance = acc.mean();
-        out.variance = acc.variance();
-        out.direction = acc.mean_directions();
-        out.normal = centre.normal;
-        out.samples = acc.n;
-        Some(out)
-    }
-
     /// The albedo at a gather ray's hit, averaged over the ray's share of the hemisphere (a
     /// cone of 2π/n sr for n rays) where it lands.
     fn hit_albedo(&self, hit: &crate::geometry::SurfaceHit, dir: Vec3, n: u32) -> Vec3 {
@@ -344,18 +289,6 @@ impl<'a> Integrator<'a> {
         let page = &self.atlas.pages[lm.page];
         let uv: Vec2 = (0..3).map(|c| uv1[m.indices[3 * triangle + c] as usize] * bary[c]).sum();
         Some((lm.page, uv * Vec2::new(page.width as f32, page.height as f32)))
-    }
-
-    /// The irradiance at a gather hit: `direct` read as the renderer reads it from the texels
-    /// the hit sees, and the later bounces from `cache`.
-    fn irradiance_at(
-        &self,
-        direct: &[Lightmap],
-        cache: &cache::IndirectCache,
-        hit: &crate::geometry::SurfaceHit,
-    ) -> Vec3 {
-        let Some((pi, p)) = self.lightmap_point(hit.mesh, hit.triangle, hit.bary) else { return Vec3::ZERO };
-        cache.irradiance(self, direct, pi, p, &hit.point)
     }
 }
 

@@ -10,7 +10,8 @@
 //! a section still knows the id. Numbers are little-endian; f32 are stored as their bits, so
 //! a texel comes back exactly as it was baked.
 
-use super::ShardError;
+use super::error::ShardError;
+use super::job::FORMAT;
 use crate::integrator::TexelResult;
 use glam::{Vec3, Vec4};
 use sha2::{Digest, Sha256};
@@ -54,7 +55,7 @@ pub fn put_result(out: &mut Vec<u8>, r: &TexelResult) {
 }
 
 /// Reads what [`put_result`] wrote.
-pub fn get_result(c: &mut Cursor) -> Result<TexelResult, String> {
+pub fn get_result(c: &mut Cursor) -> Result<TexelResult, SectionError> {
     let b = c.take(RECORD)?;
     let f = |i: usize| f32::from_le_bytes([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]);
     let u = |i: usize| u32::from_le_bytes([b[4 * i], b[4 * i + 1], b[4 * i + 2], b[4 * i + 3]]);
@@ -70,9 +71,29 @@ pub fn get_result(c: &mut Cursor) -> Result<TexelResult, String> {
         valid: match b[60] {
             0 => false,
             1 => true,
-            v => return Err(format!("bad texel flag {v}")),
+            v => return Err(SectionError::BadFlag(v)),
         },
     })
+}
+
+/// Why a section of a part or state file cannot be read.
+#[derive(Debug, thiserror::Error)]
+pub enum SectionError {
+    /// Fewer bytes than the section's records need.
+    #[error("data ends early (at byte {at} of the section)")]
+    EndsEarly {
+        /// Where the data ran out.
+        at: usize,
+    },
+    /// More bytes than its records.
+    #[error("{bytes} bytes left over at the end of a section")]
+    LeftOver {
+        /// Bytes not read.
+        bytes: usize,
+    },
+    /// A texel record whose valid flag is neither 0 nor 1.
+    #[error("bad texel flag {0}")]
+    BadFlag(u8),
 }
 
 /// Bounds-checked reading of a section's bytes.
@@ -86,33 +107,33 @@ impl<'a> Cursor<'a> {
         Self { bytes, at: 0 }
     }
 
-    pub fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
+    pub fn take(&mut self, n: usize) -> Result<&'a [u8], SectionError> {
         let end = self.at.checked_add(n).filter(|e| *e <= self.bytes.len());
-        let end = end.ok_or_else(|| format!("data ends early (at byte {} of the section)", self.at))?;
+        let end = end.ok_or(SectionError::EndsEarly { at: self.at })?;
         let out = &self.bytes[self.at..end];
         self.at = end;
         Ok(out)
     }
 
-    pub fn u8(&mut self) -> Result<u8, String> {
+    pub fn u8(&mut self) -> Result<u8, SectionError> {
         Ok(self.take(1)?[0])
     }
 
-    pub fn u32(&mut self) -> Result<u32, String> {
+    pub fn u32(&mut self) -> Result<u32, SectionError> {
         let b = self.take(4)?;
         Ok(u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
     }
 
-    pub fn f32(&mut self) -> Result<f32, String> {
+    pub fn f32(&mut self) -> Result<f32, SectionError> {
         Ok(f32::from_bits(self.u32()?))
     }
 
     /// Fails unless every byte was read.
-    pub fn end(&self) -> Result<(), String> {
+    pub fn end(&self) -> Result<(), SectionError> {
         if self.at == self.bytes.len() {
             Ok(())
         } else {
-            Err(format!("{} bytes left over at the end of a section", self.bytes.len() - self.at))
+            Err(SectionError::LeftOver { bytes: self.bytes.len() - self.at })
         }
     }
 }
@@ -227,4 +248,24 @@ impl Reader {
         }
         Ok(hex(&self.id.finalize()))
     }
+}
+
+/// Parses a header, checking its format version first.
+pub(crate) fn parse_header<T: serde::de::DeserializeOwned>(
+    path: &Path,
+    bytes: &[u8],
+) -> Result<T, ShardError> {
+    let value: serde_json::Value =
+        serde_json::from_slice(bytes).map_err(|e| ShardError::file(path, format!("bad header: {e}")))?;
+    let format = value.get("format").and_then(|f| f.as_u64());
+    if format != Some(FORMAT as u64) {
+        return Err(ShardError::file(
+            path,
+            format!(
+                "format {} (this lumel reads format {FORMAT})",
+                format.map_or("?".into(), |f| f.to_string())
+            ),
+        ));
+    }
+    serde_json::from_value(value).map_err(|e| ShardError::file(path, format!("bad header: {e}")))
 }

@@ -4,8 +4,11 @@
 //! (u32) and its texels row by row: a flag byte (0 no triangle owns the texel, 1 a result
 //! follows) and the [`TexelResult`] record.
 
-use super::format::{self, Cursor, Reader, PART_MAGIC, RECORD};
-use super::{check_set, BakeId, Job, Plan, ShardError, ShardId, State, FORMAT};
+use super::error::ShardError;
+use super::format::{self, parse_header, Cursor, Reader, SectionError, PART_MAGIC, RECORD};
+use super::job::{BakeId, Job, ShardId, FORMAT, MAX_SHARDS};
+use super::plan::Plan;
+use super::state::State;
 use crate::bake::{empty_results, in_pool, integrator, place, run_tiles, Passes};
 use crate::geometry::SceneGeometry;
 use crate::integrator::cache::IndirectCache;
@@ -96,10 +99,10 @@ pub fn bake_shard(
 ) -> Result<ShardReport, ShardError> {
     let Job { atlas, settings, resources, bake } = *job;
     settings.check_denoiser().map_err(crate::BakeError::from)?;
-    if shard.count == 0 || shard.index >= shard.count || shard.count > super::MAX_SHARDS {
+    if shard.count == 0 || shard.index >= shard.count || shard.count > MAX_SHARDS {
         return Err(ShardError::Set(format!(
             "shard {shard}: the index must be below the count, the count at most {}",
-            super::MAX_SHARDS
+            MAX_SHARDS
         )));
     }
     if pass >= settings.passes() {
@@ -203,26 +206,6 @@ fn cache_of(integrator: &Integrator, state: &State, bounces: u32) -> Arc<Indirec
     cache
 }
 
-/// Parses a header, checking its format version first.
-pub(crate) fn parse_header<T: serde::de::DeserializeOwned>(
-    path: &Path,
-    bytes: &[u8],
-) -> Result<T, ShardError> {
-    let value: serde_json::Value =
-        serde_json::from_slice(bytes).map_err(|e| ShardError::file(path, format!("bad header: {e}")))?;
-    let format = value.get("format").and_then(|f| f.as_u64());
-    if format != Some(FORMAT as u64) {
-        return Err(ShardError::file(
-            path,
-            format!(
-                "format {} (this lumel reads format {FORMAT})",
-                format.map_or("?".into(), |f| f.to_string())
-            ),
-        ));
-    }
-    serde_json::from_value(value).map_err(|e| ShardError::file(path, format!("bad header: {e}")))
-}
-
 /// Reads a part file's header only.
 pub fn read_part_header(path: &Path) -> Result<PartHeader, ShardError> {
     let r = Reader::open(path, PART_MAGIC, "part")?;
@@ -292,8 +275,9 @@ fn read_tiles(
     r.finish()?;
     let expected = plan.tiles_of(header.shard);
     let bad = |m: String| ShardError::file(path, m);
+    let cut = |e: SectionError| bad(e.to_string());
     let mut c = Cursor::new(&section);
-    let n = c.u32().map_err(&bad)? as usize;
+    let n = c.u32().map_err(&cut)? as usize;
     if n != expected.len() || header.tiles != n {
         return Err(bad(format!(
             "{n} tiles, but shard {} of {} has {} in this layout (another tile size or layout?)",
@@ -303,22 +287,22 @@ fn read_tiles(
         )));
     }
     for &want in &expected {
-        let i = c.u32().map_err(&bad)? as usize;
+        let i = c.u32().map_err(&cut)? as usize;
         if i != want {
             return Err(bad(format!("tile {i} where the plan has tile {want}")));
         }
         let tile = &plan.tiles[i];
         let mut texels = Vec::with_capacity((tile.width * tile.height) as usize);
         for _ in 0..tile.width * tile.height {
-            texels.push(match c.u8().map_err(&bad)? {
+            texels.push(match c.u8().map_err(&cut)? {
                 0 => None,
-                1 => Some(format::get_result(&mut c).map_err(&bad)?),
+                1 => Some(format::get_result(&mut c).map_err(&cut)?),
                 v => return Err(bad(format!("bad texel flag {v} in tile {i}"))),
             });
         }
         place(atlas, results, tile, texels);
     }
-    c.end().map_err(bad)
+    c.end().map_err(cut)
 }
 
 /// After the last pass's merge, what a bake does after its integrator (AO and directional
@@ -339,4 +323,65 @@ pub fn finish(
     })?;
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
+}
+
+/// Checks that `parts` (file, header) are one whole set: the same bake, pass, shard count and
+/// previous state, each shard exactly once.
+pub fn check_set(parts: &[(PathBuf, PartHeader)]) -> Result<(), ShardError> {
+    let Some((first_path, first)) = parts.first() else {
+        return Err(ShardError::Set("no part files given".into()));
+    };
+    for (path, h) in parts {
+        let other = |what: String| {
+            ShardError::file(path, format!("not from the same bake as {}: {what}", first_path.display()))
+        };
+        if let Some(d) = first.bake.difference(&h.bake) {
+            return Err(other(d));
+        }
+        if h.pass != first.pass {
+            return Err(other(format!("pass {}, not {}", h.pass, first.pass)));
+        }
+        if h.shards != first.shards {
+            return Err(other(format!("one of {} shards, not {}", h.shards, first.shards)));
+        }
+        if h.previous.as_ref().map(|p| &p.id) != first.previous.as_ref().map(|p| &p.id) {
+            return Err(other("baked over another merged state of the previous pass".into()));
+        }
+    }
+    let n = first.shards;
+    if n == 0 || n > MAX_SHARDS {
+        return Err(ShardError::file(first_path, format!("{n} shards (expected 1 to {MAX_SHARDS})")));
+    }
+    let mut seen: Vec<Option<&PathBuf>> = vec![None; n as usize];
+    for (path, h) in parts {
+        let Some(slot) = seen.get_mut(h.shard as usize) else {
+            return Err(ShardError::file(path, format!("shard {} is out of range 0..{n}", h.shard)));
+        };
+        if let Some(before) = slot {
+            return Err(ShardError::file(
+                path,
+                format!(
+                    "shard {}/{n} of pass {} is given twice (also {})",
+                    h.shard,
+                    h.pass,
+                    before.display()
+                ),
+            ));
+        }
+        *slot = Some(path);
+    }
+    let missing: Vec<String> =
+        seen.iter().enumerate().filter(|(_, p)| p.is_none()).map(|(i, _)| i.to_string()).collect();
+    if !missing.is_empty() {
+        let given: Vec<String> =
+            parts.iter().map(|(p, h)| format!("{} ({})", p.display(), h.shard)).collect();
+        return Err(ShardError::Set(format!(
+            "pass {}: shard{} {} of {n} missing; the parts given are {}",
+            first.pass,
+            if missing.len() > 1 { "s" } else { "" },
+            missing.join(", "),
+            given.join(", ")
+        )));
+    }
+    Ok(())
 }

@@ -3,9 +3,9 @@
 //! reads) and pass 0's results, every texel of every page (what only the last merge needs:
 //! AO, directions, variances, inside-geometry flags).
 
-use super::format::{self, Cursor, Reader, RECORD, STATE_MAGIC};
-use super::part::parse_header;
-use super::{BakeId, ShardError, FORMAT};
+use super::error::ShardError;
+use super::format::{self, parse_header, Cursor, Reader, SectionError, RECORD, STATE_MAGIC};
+use super::job::{BakeId, FORMAT};
 use crate::bake::{PassResults, Passes};
 use lumel_atlas::Atlas;
 use lumel_scene::Lightmap;
@@ -91,7 +91,7 @@ pub fn read_state(path: &Path, atlas: &Atlas, with_first: bool) -> Result<State,
     if header.pages != sizes {
         return Err(ShardError::file(path, "its pages do not match this scene's layout"));
     }
-    let bad = |m: String| ShardError::file(path, m);
+    let bad = |m: SectionError| ShardError::file(path, m.to_string());
     let bytes = r.section()?;
     let mut c = Cursor::new(&bytes);
     let mut pages = Vec::with_capacity(atlas.pages.len());
@@ -108,7 +108,7 @@ pub fn read_state(path: &Path, atlas: &Atlas, with_first: bool) -> Result<State,
         let mut c = Cursor::new(&bytes);
         let mut first = Vec::with_capacity(atlas.pages.len());
         for p in &atlas.pages {
-            let page: Result<Vec<_>, String> =
+            let page: Result<Vec<_>, SectionError> =
                 (0..p.texel_count()).map(|_| format::get_result(&mut c)).collect();
             first.push(page.map_err(&bad)?);
         }

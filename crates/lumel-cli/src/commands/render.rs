@@ -231,11 +231,8 @@ pub fn render_linear(
 /// Luminance above which a reference pixel shows an emitter: a tenth of the brightest
 /// emissive material's (none: every pixel is a surface).
 pub fn emitter_threshold(scene: &Scene) -> f32 {
-    let brightest = scene
-        .materials
-        .iter()
-        .map(|m| lumel_render::color::luminance(m.emissive.to_array()))
-        .fold(0.0f32, f32::max);
+    let brightest =
+        scene.materials.iter().map(|m| lumel_render::color::luminance(m.emissive)).fold(0.0f32, f32::max);
     if brightest > 0.0 {
         0.1 * brightest
     } else {

@@ -14,10 +14,10 @@ pub const DEFAULT_MAX_MEMORY: u64 = 4 << 30;
 /// How far a scene load may reach.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct LoadOptions {
-    /// Folders besides the scene's own that its URIs may reach (`--allow-dir`).
+    /// Folders besides the scene's own that its URIs may reach.
     pub allow_dirs: Vec<PathBuf>,
     /// Bytes the loader may hold for the scene's data: files read, decoded images, vertex
-    /// arrays (`--max-memory`).
+    /// arrays.
     pub max_memory: u64,
 }
 
@@ -104,6 +104,108 @@ enum Files {
     Memory(MemoryFiles),
 }
 
+/// Why a load's sandbox refused a reference or an allocation, or could not read or decode a
+/// file. The message names the reference as the scene spells it; the caller names the scene.
+#[derive(Debug, thiserror::Error)]
+pub enum Refusal {
+    /// The scene file's own folder cannot be opened.
+    #[error("cannot open the scene's folder {}: {error}", dir.display())]
+    SceneFolder {
+        /// The folder.
+        dir: PathBuf,
+        /// Why.
+        error: std::io::Error,
+    },
+    /// A folder of [`LoadOptions::allow_dirs`] cannot be opened.
+    #[error("allowed folder {} (LoadOptions::allow_dirs): {error}", dir.display())]
+    AllowedFolder {
+        /// The folder.
+        dir: PathBuf,
+        /// Why.
+        error: std::io::Error,
+    },
+    /// A `file:` URI.
+    #[error("\"{uri}\": file: URIs are refused; name files relative to the scene")]
+    FileUri {
+        /// The reference.
+        uri: String,
+    },
+    /// An `http:`, `ftp:` or other network URI.
+    #[error("\"{uri}\": network URIs are refused (lumel reads local files only)")]
+    NetworkUri {
+        /// The reference.
+        uri: String,
+    },
+    /// Another URI scheme.
+    #[error("\"{uri}\": unsupported URI scheme \"{scheme}\"")]
+    Scheme {
+        /// The reference.
+        uri: String,
+        /// Its scheme.
+        scheme: String,
+    },
+    /// An absolute path.
+    #[error("\"{uri}\" is an absolute path; scene files may only name files relative to the scene")]
+    Absolute {
+        /// The reference.
+        uri: String,
+    },
+    /// A path whose `..` leaves the allowed folders.
+    #[error("\"{uri}\" leaves the scene's folder; refused (allow a folder with LoadOptions::allow_dirs)")]
+    Leaves {
+        /// The reference.
+        uri: String,
+    },
+    /// A path that leaves the allowed folders through a symbolic link.
+    #[error("\"{uri}\" leads out of the scene's folder through a symbolic link; refused (allow a folder with LoadOptions::allow_dirs)")]
+    Symlink {
+        /// The reference.
+        uri: String,
+    },
+    /// Not a regular file (a folder, a device).
+    #[error("\"{uri}\" is not a regular file")]
+    NotAFile {
+        /// The reference.
+        uri: String,
+    },
+    /// No such file in a virtual folder.
+    #[error("cannot read \"{uri}\": no such file")]
+    Missing {
+        /// The reference.
+        uri: String,
+    },
+    /// The operating system refused the read.
+    #[error("cannot read \"{uri}\": {error}")]
+    Read {
+        /// The reference.
+        uri: String,
+        /// Why.
+        error: std::io::Error,
+    },
+    /// More memory than [`LoadOptions::max_memory`] allows.
+    #[error("{what} would take the scene past its memory budget of {} (LoadOptions::max_memory; {} used so far)", bytes_text(*max), bytes_text(*used))]
+    OverBudget {
+        /// What asked for it.
+        what: String,
+        /// The budget, bytes.
+        max: u64,
+        /// Used before this request, bytes.
+        used: u64,
+    },
+    /// An image whose header or size is unreadable.
+    #[error("cannot decode: {0}")]
+    Decode(String),
+    /// A decoder failed or panicked on the file (its message).
+    #[error("{0}")]
+    Decoder(String),
+}
+
+impl From<Refusal> for String {
+    fn from(r: Refusal) -> String {
+        r.to_string()
+    }
+}
+
 /// The folders one load may read from and the memory it has used.
 pub(crate) struct Sandbox {
     files: Files,
@@ -113,16 +215,16 @@ pub(crate) struct Sandbox {
 
 impl Sandbox {
     /// The sandbox of the scene file `scene`: its folder and the allowed ones.
-    pub fn new(scene: &Path, opts: &LoadOptions) -> Result<Self, String> {
+    pub fn new(scene: &Path, opts: &LoadOptions) -> Result<Self, Refusal> {
         let dir = match scene.parent() {
             Some(d) if !d.as_os_str().is_empty() => d,
             _ => Path::new("."),
         };
         let mut roots = vec![std::fs::canonicalize(dir)
-            .map_err(|e| format!("cannot open the scene's folder {}: {e}", dir.display()))?];
+            .map_err(|error| Refusal::SceneFolder { dir: dir.to_path_buf(), error })?];
         for d in &opts.allow_dirs {
-            let c = std::fs::canonicalize(d)
-                .map_err(|e| format!("allowed folder {} (LoadOptions::allow_dirs): {e}", d.display()))?;
+            let c =
+                std::fs::canonicalize(d).map_err(|error| Refusal::AllowedFolder { dir: d.clone(), error })?;
             roots.push(c);
         }
         Ok(Sandbox { files: Files::Disk(roots), max: opts.max_memory, used: Cell::new(0) })
@@ -150,27 +252,22 @@ impl Sandbox {
     /// The real path of `name` (a relative reference, already percent-decoded) seen from
     /// `base`, if it stays inside the sandbox and is a regular file. `uri` is the reference as
     /// the file spells it, for messages.
-    pub fn resolve(&self, base: &Path, uri: &str, name: &str) -> Result<PathBuf, String> {
+    pub fn resolve(&self, base: &Path, uri: &str, name: &str) -> Result<PathBuf, Refusal> {
         if let Some(scheme) = uri_scheme(uri) {
+            let uri = uri.to_string();
             return Err(match scheme.to_ascii_lowercase().as_str() {
-                "file" => format!("\"{uri}\": file: URIs are refused; name files relative to the scene"),
+                "file" => Refusal::FileUri { uri },
                 "http" | "https" | "ftp" | "ftps" | "ws" | "wss" | "sftp" | "smb" => {
-                    format!("\"{uri}\": network URIs are refused (lumel reads local files only)")
+                    Refusal::NetworkUri { uri }
                 }
-                _ => format!("\"{uri}\": unsupported URI scheme \"{scheme}\""),
+                _ => Refusal::Scheme { uri, scheme: scheme.to_string() },
             });
         }
         let p = Path::new(name);
         if p.has_root() || name.starts_with(['/', '\\']) || has_drive(name) {
-            return Err(format!(
-                "\"{uri}\" is an absolute path; scene files may only name files relative to the scene"
-            ));
+            return Err(Refusal::Absolute { uri: uri.to_string() });
         }
-        let leaves = || {
-            format!(
-                "\"{uri}\" leaves the scene's folder; refused (allow a folder with LoadOptions::allow_dirs)"
-            )
-        };
+        let leaves = || Refusal::Leaves { uri: uri.to_string() };
         let roots = match &self.files {
             Files::Disk(roots) => roots,
             Files::Memory(m) => {
@@ -190,87 +287,84 @@ impl Sandbox {
                 let key = lexical(base, p);
                 return match m.files.contains_key(&key) {
                     true => Ok(key),
-                    false => Err(format!("cannot read \"{uri}\": no such file")),
+                    false => Err(Refusal::Missing { uri: uri.to_string() }),
                 };
             }
         };
         // Refuse a lexical escape before touching the file system, so nothing outside is probed.
         // An empty base (a scene named without a folder) is the working folder.
         let base = if base.as_os_str().is_empty() { Path::new(".") } else { base };
-        let base = std::fs::canonicalize(base).map_err(|e| format!("cannot read \"{uri}\": {e}"))?;
+        let read = |error| Refusal::Read { uri: uri.to_string(), error };
+        let base = std::fs::canonicalize(base).map_err(read)?;
         let lexical = lexical(&base, p);
         if !inside(roots, &lexical) {
             return Err(leaves());
         }
-        let real = std::fs::canonicalize(&lexical).map_err(|e| format!("cannot read \"{uri}\": {e}"))?;
+        let real = std::fs::canonicalize(&lexical).map_err(read)?;
         if !inside(roots, &real) {
-            return Err(format!(
-                "\"{uri}\" leads out of the scene's folder through a symbolic link; refused (allow a folder with LoadOptions::allow_dirs)"
-            ));
+            return Err(Refusal::Symlink { uri: uri.to_string() });
         }
         if !real.is_file() {
-            return Err(format!("\"{uri}\" is not a regular file"));
+            return Err(Refusal::NotAFile { uri: uri.to_string() });
         }
         Ok(real)
     }
 
     /// Reads the file a reference names, charging its size to the budget first.
-    pub fn read(&self, base: &Path, uri: &str, name: &str) -> Result<Vec<u8>, String> {
+    pub fn read(&self, base: &Path, uri: &str, name: &str) -> Result<Vec<u8>, Refusal> {
         let real = self.resolve(base, uri, name)?;
         self.read_resolved(&real, uri)
     }
 
     /// Reads a file [`Sandbox::resolve`] returned, charging its size first.
-    pub fn read_resolved(&self, real: &Path, uri: &str) -> Result<Vec<u8>, String> {
+    pub fn read_resolved(&self, real: &Path, uri: &str) -> Result<Vec<u8>, Refusal> {
         let memory = match &self.files {
             Files::Disk(_) => None,
             Files::Memory(m) => {
-                Some(m.files.get(real).ok_or_else(|| format!("cannot read \"{uri}\": no such file"))?)
+                Some(m.files.get(real).ok_or_else(|| Refusal::Missing { uri: uri.to_string() })?)
             }
         };
         let len = match memory {
             Some(bytes) => bytes.len() as u64,
-            None => std::fs::metadata(real).map_err(|e| format!("cannot read \"{uri}\": {e}"))?.len(),
+            None => {
+                std::fs::metadata(real).map_err(|error| Refusal::Read { uri: uri.to_string(), error })?.len()
+            }
         };
         self.charge(len, &format!("\"{uri}\" ({})", bytes_text(len)))?;
         match memory {
             Some(bytes) => Ok(bytes.clone()),
-            None => std::fs::read(real).map_err(|e| format!("cannot read \"{uri}\": {e}")),
+            None => std::fs::read(real).map_err(|error| Refusal::Read { uri: uri.to_string(), error }),
         }
     }
 
     /// Counts `bytes` against the budget; fails, naming `what`, when they do not fit.
-    pub fn charge(&self, bytes: u64, what: &str) -> Result<(), String> {
+    pub fn charge(&self, bytes: u64, what: &str) -> Result<(), Refusal> {
         let used = self.used.get().saturating_add(bytes);
         if used > self.max {
-            return Err(format!(
-                "{what} would take the scene past its memory budget of {} (LoadOptions::max_memory; {} used so far)",
-                bytes_text(self.max),
-                bytes_text(self.used.get())
-            ));
+            return Err(Refusal::OverBudget { what: what.to_string(), max: self.max, used: self.used.get() });
         }
         self.used.set(used);
         Ok(())
     }
 
     /// Charges `count` elements of `size` bytes each.
-    pub fn charge_elements(&self, count: usize, size: usize, what: &str) -> Result<(), String> {
+    pub fn charge_elements(&self, count: usize, size: usize, what: &str) -> Result<(), Refusal> {
         let bytes = (count as u64).saturating_mul(size as u64);
         self.charge(bytes, &format!("{what}: {count} elements of {size} bytes"))
     }
 
     /// Decodes an image after checking its declared size against the budget; the decoder may
     /// use no more than what is left.
-    pub fn decode_image(&self, bytes: &[u8]) -> Result<DynamicImage, String> {
+    pub fn decode_image(&self, bytes: &[u8]) -> Result<DynamicImage, Refusal> {
         let reader = || {
             image::ImageReader::new(std::io::Cursor::new(bytes))
                 .with_guessed_format()
-                .map_err(|e| format!("cannot decode: {e}"))
+                .map_err(|e| Refusal::Decode(e.to_string()))
         };
-        let (w, h) = reader()?.into_dimensions().map_err(|e| format!("cannot decode: {e}"))?;
+        let (w, h) = reader()?.into_dimensions().map_err(|e| Refusal::Decode(e.to_string()))?;
         let texels = w as u64 * h as u64;
         if texels == 0 {
-            return Err(format!("cannot decode: the image is {w}x{h}"));
+            return Err(Refusal::Decode(format!("the image is {w}x{h}")));
         }
         self.charge(texels.saturating_mul(4), &format!("a {w}x{h} image"))?;
         let mut limits = image::Limits::default();
@@ -278,6 +372,7 @@ impl Sandbox {
         let mut r = reader()?;
         r.limits(limits);
         guarded("image decoder", || r.decode().map_err(|e| format!("cannot decode: {e}")))
+            .map_err(Refusal::Decoder)
     }
 }
 
@@ -323,7 +418,7 @@ pub struct DecodeError(pub String);
 /// Decodes a texture (PNG, JPEG, Radiance HDR: the format from its first bytes) as every
 /// scene loader does, holding no more than `max_memory` bytes for it.
 pub fn decode_image(bytes: &[u8], max_memory: u64) -> Result<DynamicImage, DecodeError> {
-    Sandbox::budget_only(max_memory).decode_image(bytes).map_err(DecodeError)
+    Sandbox::budget_only(max_memory).decode_image(bytes).map_err(|e| DecodeError(e.to_string()))
 }
 
 /// `base` joined with `p`, `..` and `.` folded away without touching the file system.

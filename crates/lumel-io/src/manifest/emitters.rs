@@ -1,8 +1,9 @@
 //! `[[billboards]]`: an emitter that scatters billboards of one sprite sheet in a box, with
 //! jittered size, rotation and start time (deterministic: a seeded hash per instance).
 
+use super::layers::Loaded;
 use super::raw::RawBillboards;
-use super::{Loaded, Reader};
+use super::reader::Reader;
 use crate::Result;
 use glam::{Vec2, Vec3, Vec4};
 use lumel_builtin::procedural::rand;
@@ -69,7 +70,7 @@ impl Reader<'_> {
         }
         // The instances are a declared size like any other: charged before they are made.
         let bytes = count as u64 * std::mem::size_of::<BillboardInstance>() as u64;
-        self.sandbox.charge(bytes, &format!("{count} billboard instances")).map_err(bad)?;
+        self.sandbox.charge(bytes, &format!("{count} billboard instances")).map_err(|e| bad(e.into()))?;
         let seed = raw.seed.unwrap_or(1);
         let r = |k: u32, c: i32| rand(k as i32, c, seed) * 2.0 - 1.0;
         let instances = (0..count)

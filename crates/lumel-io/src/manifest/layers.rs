@@ -1,7 +1,7 @@
 //! A manifest's material layers: their operation, stage, factor, mask and textures.
 
 use super::raw::{MaskTable, RawLayer, RawMask};
-use super::{Reader, BUILTIN_TEXTURE_SIZE};
+use super::reader::{Reader, BUILTIN_TEXTURE_SIZE};
 use crate::gltf::layers::MASK_SOURCES;
 use crate::Result;
 use glam::{Vec2, Vec3, Vec4};

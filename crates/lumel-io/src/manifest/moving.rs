@@ -1,7 +1,7 @@
 //! `[[probes]]` and `[[motions]]`: what a manifest adds for reflections and moving meshes.
 
 use super::raw::{RawMotion, RawProbe};
-use super::Reader;
+use super::reader::Reader;
 use crate::Result;
 use glam::Vec3;
 use lumel_scene::{Motion, Probe};

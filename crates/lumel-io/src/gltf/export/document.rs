@@ -6,7 +6,6 @@
 //! [`layers::EXTENSION`], KHR_texture_transform on a normal texture) go into the extension
 //! objects' `others` as JSON values; `extras` are built from lumel's extras maps.
 
-use super::{lightmaps::PageHdr, uri_encode, GENERATOR, RGBM_EXTENSION};
 use crate::gltf::{extras, layers, probes};
 use glam::{Mat3, Quat, Vec3};
 use gltf::json::extensions::{self as ext, scene::khr_lights_punctual as punctual};
@@ -15,6 +14,29 @@ use gltf::json::{self, accessor, buffer, camera, material, mesh, scene, texture,
 use lumel_scene::{AlphaMode, LightKind, LightmapFilter, TextureRef, UvTransform};
 use serde_json::{json, Map, Value};
 use std::collections::BTreeMap;
+
+const GENERATOR: &str = concat!("lumel-scene ", env!("CARGO_PKG_VERSION"));
+
+/// The material extension of an RGBM page: `{"index", "texCoord": 1, "range"}`.
+pub const RGBM_EXTENSION: &str = "LUMEL_lightmap_rgbm";
+
+/// What a page adds to the materials that use it.
+pub(super) struct PageHdr {
+    /// The name of the page's file beside the .glb.
+    pub file: Option<String>,
+    /// The RGBM texture and its range.
+    pub rgbm: Option<(Index<texture::Texture>, f32)>,
+}
+
+/// Percent-encodes everything but RFC 3986 unreserved characters.
+pub(super) fn uri_encode(s: &str) -> String {
+    s.bytes()
+        .map(|c| match c {
+            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' => (c as char).to_string(),
+            _ => format!("%{c:02X}"),
+        })
+        .collect()
+}
 
 /// What a lightmap page gives the materials that use it.
 pub(super) struct Page {

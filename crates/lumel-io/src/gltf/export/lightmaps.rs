@@ -6,14 +6,11 @@
 //! multiplier in `extras.lumel_lightmap_scale`), or an RGBM PNG inside it under the material
 //! extension `LUMEL_lightmap_rgbm` ([spec](../../../../docs/LUMEL_lightmap_rgbm.md)).
 
-use super::Builder;
+use super::document::{Builder, PageHdr};
 use crate::{codec::bc6h, codec::hdr, codec::rgbm, fs::output_set, Error, Result};
 use gltf::json::{texture, Index};
 use lumel_scene::Lightmap;
 use std::path::Path;
-
-/// The material extension of an RGBM page: `{"index", "texCoord": 1, "range"}`.
-pub const RGBM_EXTENSION: &str = "LUMEL_lightmap_rgbm";
 
 /// The HDR form of the lightmap pages a .glb carries.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -68,14 +65,6 @@ impl LightmapEncoding {
 pub struct ExportOptions {
     /// How the lightmap pages are stored.
     pub lightmap_encoding: LightmapEncoding,
-}
-
-/// What a page adds to the materials that use it.
-pub(super) struct PageHdr {
-    /// The name of the page's file beside the .glb.
-    pub file: Option<String>,
-    /// The RGBM texture and its range.
-    pub rgbm: Option<(Index<texture::Texture>, f32)>,
 }
 
 /// Encodes page `i` in `encoding`: a file beside the .glb (named

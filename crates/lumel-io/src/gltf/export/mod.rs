@@ -10,7 +10,7 @@
 //! the material's `extras.lumel_lightmap_direction` = `{uri, index, texCoord: 1}`.
 
 use crate::{codec::hdr, fs::output_set, Error, Result};
-use document::{Builder, Page};
+use document::{uri_encode, Builder, Page};
 use gltf::json::texture::{MagFilter, MinFilter, WrappingMode};
 use image::{ExtendedColorType, ImageEncoder};
 use lumel_scene::{Lightmap, LightmapFilter, Scene, Sky};
@@ -22,9 +22,8 @@ mod document;
 mod validate;
 
 mod lightmaps;
-pub use lightmaps::{ExportOptions, LightmapEncoding, RGBM_EXTENSION};
-
-const GENERATOR: &str = concat!("lumel-scene ", env!("CARGO_PKG_VERSION"));
+pub use document::RGBM_EXTENSION;
+pub use lightmaps::{ExportOptions, LightmapEncoding};
 
 /// What [`write_glb`] wrote.
 #[derive(Clone, Debug)]
@@ -210,16 +209,6 @@ fn encode_png(pixels: &[u8], w: u32, h: u32, ty: ExtendedColorType) -> image::Im
     let mut png = Vec::new();
     image::codecs::png::PngEncoder::new(&mut png).write_image(pixels, w, h, ty)?;
     Ok(png)
-}
-
-/// Percent-encodes everything but RFC 3986 unreserved characters.
-fn uri_encode(s: &str) -> String {
-    s.bytes()
-        .map(|c| match c {
-            b'A'..=b'Z' | b'a'..=b'z' | b'0'..=b'9' | b'-' | b'.' | b'_' | b'~' => (c as char).to_string(),
-            _ => format!("%{c:02X}"),
-        })
-        .collect()
 }
 
 /// GLB 2.0 container: header, JSON chunk padded with spaces, BIN chunk padded with zeros.

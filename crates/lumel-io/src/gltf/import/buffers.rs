@@ -97,12 +97,12 @@ pub(crate) fn read_uri(path: &Path, sandbox: &Sandbox, dir: &Path, uri: &str, wh
         if !header.ends_with(";base64") {
             return Err(bad(format!("data URI \"data:{header},…\" is not base64")));
         }
-        sandbox.charge(data.len() as u64 / 4 * 3, "data URI").map_err(bad)?;
+        sandbox.charge(data.len() as u64 / 4 * 3, "data URI").map_err(|e| bad(e.into()))?;
         return base64::engine::general_purpose::STANDARD
             .decode(data.trim())
             .map_err(|e| bad(format!("data URI is not valid base64: {e}")));
     }
-    sandbox.read(dir, uri, &percent_decode(uri)).map_err(bad)
+    sandbox.read(dir, uri, &percent_decode(uri)).map_err(|e| bad(e.into()))
 }
 
 /// Loads every buffer and checks it holds at least its declared `byteLength`.

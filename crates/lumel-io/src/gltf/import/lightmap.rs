@@ -117,7 +117,7 @@ impl MaterialImporter<'_> {
             .map_err(|e| self.bad(format!("{what}: {e}")))?;
         let n = bc6h::ktx2_texels(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?;
         let page = format!("{what} \"{uri}\" ({n} texels)");
-        self.sandbox.charge(n.saturating_mul(13), &page).map_err(|e| self.bad(e))?;
+        self.sandbox.charge(n.saturating_mul(13), &page).map_err(|e| self.bad(e.into()))?;
         Ok(bytes)
     }
 

@@ -73,7 +73,7 @@ impl<'a> MaterialImporter<'a> {
             .map_err(|e| self.bad(format!("{what}: {e}")))?;
         let cost = hdr::exr_cost(&bytes).map_err(|e| self.bad(format!("{what} \"{uri}\": {e}")))?;
         let page = format!("{what} \"{uri}\" ({} texels)", cost.texels);
-        self.sandbox.charge(cost.bytes(texel), &page).map_err(|e| self.bad(e))?;
+        self.sandbox.charge(cost.bytes(texel), &page).map_err(|e| self.bad(e.into()))?;
         Ok(bytes)
     }
 
