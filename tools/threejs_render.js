@@ -1,14 +1,14 @@
-// Renders a lumel .glb with three.js in headless Chromium, lit by its MOZ_lightmap pages the way
-// docs/interop.md tells three.js users to: each material becomes a MeshLambertMaterial (base ×
-// lightMap × lightMapIntensity / π + emissive, lumel's own shading) with `lightMap.channel = 1`
-// and the extension's intensity; no lights, NeutralToneMapping (Khronos PBR Neutral, lumel's
-// tone map) at the given exposure, sRGB output. Used by crates/lumel-cli/tests/threejs.rs.
+// Renders a lumel .glb with three.js in headless Chromium as a user loads it: three's own
+// GLTFLoader and the materials it makes (MeshStandardMaterial), the file's own lights, and only
+// the MOZ_lightmap loader plugin lumel ships (examples/threejs/MOZLightmapExtension.js).
+// NeutralToneMapping (Khronos PBR Neutral, lumel's tone map) at the given exposure, sRGB output.
+// Used by crates/lumel-cli/tests/threejs.rs.
 //
 //   node tools/threejs_render.js GLB WxH EXPOSURE CAMERA VARIANT=OUT.png [VARIANT=OUT.png ...]
 //
-// VARIANT: `lightmap` (as above), `channel0` (the lightmap read through TEXCOORD_0, a wrong
-// setup the test uses as a control) or `none` (no lightmap). npm packages three and
-// playwright-core are found through NODE_PATH; Chromium at $CHROMIUM or /usr/bin/chromium.
+// VARIANT: `lightmap` (as above), `channel0` (the plugin told to read the lightmap through
+// TEXCOORD_0, a wrong setup the test uses as a control) or `none` (no plugin). npm packages three
+// and playwright-core are found through NODE_PATH; Chromium at $CHROMIUM or /usr/bin/chromium.
 const http = require('http');
 const fs = require('fs');
 const path = require('path');
@@ -30,6 +30,7 @@ const page = `<!doctype html><html><body style="margin:0">
 <script type="module">
 import * as THREE from 'three';
 import { GLTFLoader } from 'three/addons/loaders/GLTFLoader.js';
+import { MOZLightmapExtension } from '/examples/threejs/MOZLightmapExtension.js';
 const q = new URLSearchParams(location.search);
 const renderer = new THREE.WebGLRenderer({ canvas: document.getElementById('c'), antialias: false, preserveDrawingBuffer: true });
 renderer.setPixelRatio(1);
@@ -40,27 +41,13 @@ renderer.outputColorSpace = THREE.SRGBColorSpace;
 // lumel's colour where nothing is drawn (a linear display colour, not tone-mapped).
 renderer.setClearColor(new THREE.Color().setRGB(0.18, 0.26, 0.42, THREE.LinearSRGBColorSpace), 1);
 try {
-  const gltf = await new GLTFLoader().loadAsync('/scene/' + q.get('glb'));
-  const meshes = [], lights = [];
-  gltf.scene.traverse((o) => { if (o.isMesh) meshes.push(o); if (o.isLight) lights.push(o); });
-  lights.forEach((l) => l.removeFromParent()); // the light is baked
-  for (const mesh of meshes) {
-    const m = mesh.material;
-    const ext = m.userData.gltfExtensions?.MOZ_lightmap;
-    const lambert = new THREE.MeshLambertMaterial({
-      color: m.color, map: m.map, emissive: m.emissive, emissiveMap: m.emissiveMap,
-      emissiveIntensity: m.emissiveIntensity, side: m.side, transparent: m.transparent,
-      opacity: m.opacity, alphaTest: m.alphaTest,
-    });
-    if (ext && q.get('variant') !== 'none') {
-      const map = await gltf.parser.getDependency('texture', ext.index);
-      map.channel = q.get('variant') === 'channel0' ? 0 : 1; // TEXCOORD_1 is three's uv1
-      map.colorSpace = THREE.SRGBColorSpace; // the page is sRGB-encoded E / intensity
-      lambert.lightMap = map;
-      lambert.lightMapIntensity = ext.intensity;
-    }
-    mesh.material = lambert;
+  const loader = new GLTFLoader();
+  const variant = q.get('variant');
+  if (variant !== 'none') {
+    const options = variant === 'channel0' ? { channel: 0 } : {};
+    loader.register((parser) => new MOZLightmapExtension(parser, options));
   }
+  const gltf = await loader.loadAsync('/scene/' + q.get('glb'));
   const cam = gltf.cameras[Number(q.get('camera'))];
   if (!cam) throw new Error('the .glb has no camera ' + q.get('camera'));
   cam.aspect = ${width} / ${height};
@@ -72,7 +59,11 @@ try {
 </script></body></html>`;
 
 const types = { '.js': 'text/javascript', '.html': 'text/html', '.glb': 'model/gltf-binary', '.png': 'image/png' };
-const roots = { '/three/': three, '/scene/': path.dirname(path.resolve(glb)) };
+const roots = {
+  '/three/': three,
+  '/examples/': path.resolve(__dirname, '..', 'examples'),
+  '/scene/': path.dirname(path.resolve(glb)),
+};
 const server = http.createServer((req, res) => {
   const url = decodeURIComponent(req.url.split('?')[0]);
   if (url === '/favicon.ico') {

@@ -1,11 +1,13 @@
 //! lumel's .glb in three.js looks like `lumel render` of it. The Cornell box, and a room whose
-//! floor has a checker base texture, are baked, then drawn by three.js (tools/threejs_render.js,
-//! headless Chromium, WebGL on SwiftShader) with their MOZ_lightmap pages on `lightMap`
-//! (channel 1, the extension's intensity, MeshLambertMaterial: base × E / π + emissive, as
-//! lumel shades), Khronos PBR Neutral at the same exposure, sRGB out, and by `lumel render` with
-//! the same camera. Controls: the lightmap read through TEXCOORD_0, and no lightmap, must be far
-//! off. Skipped, saying why, without node, the npm packages three and playwright-core (through
-//! NODE_PATH, as .ci/run installs them) or Chromium.
+//! floor has a checker base texture and which a point light lights, are baked, then drawn by
+//! three.js as a user loads them (tools/threejs_render.js, headless Chromium, WebGL on
+//! SwiftShader): three's own GLTFLoader and MeshStandardMaterial, the file's own lights, only the
+//! MOZ_lightmap plugin lumel ships (examples/threejs/MOZLightmapExtension.js); Khronos PBR
+//! Neutral at the same exposure, sRGB out; and by `lumel render` with the same camera. The baked
+//! light must not be left active in the file (the room's would light it twice). Controls: the
+//! lightmap read through TEXCOORD_0, and no lightmap, must be far off. Skipped, saying why,
+//! without node, the npm packages three and playwright-core (through NODE_PATH, as .ci/run
+//! installs them) or Chromium.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

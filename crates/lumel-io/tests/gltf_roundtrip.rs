@@ -247,11 +247,16 @@ fn glb_json_declares_moz_lightmap_and_nearest_sampler() {
     let json: serde_json::Value = serde_json::from_slice(&glb[20..20 + json_len]).unwrap();
     let used: Vec<&str> =
         json["extensionsUsed"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
-    for ext in
-        ["MOZ_lightmap", "KHR_texture_transform", "KHR_lights_punctual", "KHR_materials_emissive_strength"]
-    {
+    for ext in ["MOZ_lightmap", "KHR_texture_transform", "KHR_materials_emissive_strength"] {
         assert!(used.contains(&ext), "{ext} missing from {used:?}");
     }
+    // The lights are baked: none is left active, each node keeps its light in its extras.
+    assert!(!used.contains(&"KHR_lights_punctual"), "baked lights left active: {used:?}");
+    assert!(json["extensions"].get("KHR_lights_punctual").is_none());
+    let baked: Vec<&serde_json::Value> =
+        json["nodes"].as_array().unwrap().iter().filter_map(|n| n["extras"].get("lumel_baked_light")).collect();
+    assert_eq!(baked.len(), 3, "the point, spot and sun lights (the other two are area lights)");
+    assert!(baked.iter().all(|l| l["type"].is_string() && l["intensity"].as_f64().unwrap() > 0.0));
     assert!(json.get("extensionsRequired").is_none());
     let moz = &json["materials"][1]["extensions"]["MOZ_lightmap"];
     assert_eq!(moz["texCoord"], 1);
@@ -323,4 +328,24 @@ fn export_rejects_inconsistent_meshes() {
     assert!(err.contains("bad.glb") && err.contains("mesh 1 \"wall\": normals has 2 entries"), "{err}");
     assert!(!path.exists());
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0, "nothing written on failure");
+}
+
+/// A scene without lightmaps has nothing baked: its lights stay active KHR_lights_punctual lights.
+#[test]
+fn an_unbaked_scene_keeps_its_lights_active() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("unbaked.glb");
+    let mut unbaked = scene();
+    unbaked.lightmaps.clear();
+    for m in &mut unbaked.materials {
+        m.lightmap = None;
+    }
+    write_glb_with(&unbaked, &path, &exr()).unwrap();
+    let glb = std::fs::read(&path).unwrap();
+    let json_len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    let json: serde_json::Value = serde_json::from_slice(&glb[20..20 + json_len]).unwrap();
+    assert_eq!(json["extensions"]["KHR_lights_punctual"]["lights"].as_array().map(Vec::len), Some(3));
+    assert!(json["nodes"].as_array().unwrap().iter().all(|n| n["extras"].get("lumel_baked_light").is_none()));
+    let back = lumel_io::gltf::import::load(&path).unwrap();
+    assert_eq!(back.lights.len(), 5);
 }

@@ -17,6 +17,9 @@ use std::collections::BTreeMap;
 
 const GENERATOR: &str = concat!("lumel-scene ", env!("CARGO_PKG_VERSION"));
 
+/// The node extra that holds a light whose light is baked (KHR_lights_punctual's light object).
+pub const BAKED_LIGHT: &str = "lumel_baked_light";
+
 /// The material extension of an RGBM page: `{"index", "texCoord": 1, "range"}`.
 pub const RGBM_EXTENSION: &str = "LUMEL_lightmap_rgbm";
 
@@ -346,8 +349,10 @@ impl Builder {
     }
 
     /// Light `l` as a KHR_lights_punctual light and the node that places it, or an area light
-    /// as a node whose extras describe it.
-    pub fn push_light(&mut self, l: &lumel_scene::Light) {
+    /// as a node whose extras describe it. A `baked` light (its light is in the lightmaps) is
+    /// not active: its node carries it as `extras.lumel_baked_light`, in KHR_lights_punctual's
+    /// own form, so no viewer lights the scene a second time and lumel reads it back.
+    pub fn push_light(&mut self, l: &lumel_scene::Light, baked: bool) {
         let rotation = Quat::from_rotation_arc(Vec3::NEG_Z, l.direction.normalize_or(Vec3::NEG_Z));
         let (type_, spot) = match l.kind {
             LightKind::Point => (punctual::Type::Point, None),
@@ -365,7 +370,7 @@ impl Builder {
         if l.radius > 0.0 {
             extras.insert("lumel_radius".into(), json!(l.radius));
         }
-        let light = self.root.push(punctual::Light {
+        let light = punctual::Light {
             color: l.color.to_array(),
             extensions: None,
             extras: extras_of(extras),
@@ -374,16 +379,22 @@ impl Builder {
             range: l.range,
             spot,
             type_: Checked::Valid(type_),
-        });
-        self.add_used("KHR_lights_punctual");
-        let khr_lights_punctual = Some(punctual::KhrLightsPunctual { light });
-        self.root.push(scene::Node {
+        };
+        let mut node = scene::Node {
             name: Some(l.name.clone()),
             translation: Some(l.position.to_array()),
             rotation: Some(scene::UnitQuaternion(rotation.normalize().to_array())),
-            extensions: Some(ext::scene::Node { khr_lights_punctual, ..Default::default() }),
             ..Default::default()
-        });
+        };
+        if baked {
+            let light = serde_json::to_value(&light).unwrap_or_default();
+            node.extras = extras_of(Map::from_iter([(BAKED_LIGHT.to_string(), light)]));
+        } else {
+            self.add_used("KHR_lights_punctual");
+            let khr_lights_punctual = Some(punctual::KhrLightsPunctual { light: self.root.push(light) });
+            node.extensions = Some(ext::scene::Node { khr_lights_punctual, ..Default::default() });
+        }
+        self.root.push(node);
     }
 
     /// Probe `p` as an empty node carrying `extras.lumel_probe` ([`probes::probe_node`]).

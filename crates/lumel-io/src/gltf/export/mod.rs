@@ -22,7 +22,7 @@ mod document;
 mod validate;
 
 mod lightmaps;
-pub use document::RGBM_EXTENSION;
+pub use document::{BAKED_LIGHT, RGBM_EXTENSION};
 pub use lightmaps::{ExportOptions, LightmapEncoding};
 
 /// What [`write_glb`] wrote.
@@ -82,8 +82,10 @@ pub fn write_glb_observed(
     for m in &scene.meshes {
         b.push_mesh(m);
     }
+    // A baked light is in the lightmaps: left active, every viewer would light it twice.
+    let baked = !scene.lightmaps.is_empty();
     for l in &scene.lights {
-        b.push_light(l);
+        b.push_light(l, baked);
     }
     for p in &scene.probes {
         b.push_probe(p);

@@ -1,5 +1,6 @@
 //! Lights beyond KHR_lights_punctual, from lumel's extras: a punctual light's
-//! `extras.lumel_radius` (soft shadows) and a node's `extras.lumel_area_light`
+//! `extras.lumel_radius` (soft shadows), a node's `extras.lumel_baked_light` (a punctual light
+//! whose light is in the lightmaps) and a node's `extras.lumel_area_light`
 //! (`{"type": "rect", "width", "height"}` or `{"type": "disk", "radius"}`, with `color` and
 //! `luminance` in cd/m²), emitting along the node's −Z, a rectangle's width along its +X.
 
@@ -52,6 +53,60 @@ pub fn area_light(json: &Value, index: usize, name: &str, world: Mat4) -> Result
         position: world.w_axis.truncate(),
         direction: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
         ..Default::default()
+    }))
+}
+
+/// The light of node `index` whose light is baked, if its extras carry one
+/// (`extras.lumel_baked_light`: a KHR_lights_punctual light object, written by lumel's export so
+/// viewers do not light the scene twice).
+pub fn baked_light(json: &Value, index: usize, name: &str, world: Mat4) -> Result<Option<Light>, String> {
+    let l = &json["nodes"][index]["extras"][crate::gltf::export::BAKED_LIGHT];
+    if l.is_null() {
+        return Ok(None);
+    }
+    let what = format!("node {index} extras.{}", crate::gltf::export::BAKED_LIGHT);
+    let num = |v: &Value, key: &str| {
+        positive(v).ok_or_else(|| format!("{what}.{key} {v} is not a non-negative number"))
+    };
+    let kind = match l["type"].as_str() {
+        Some("point") => LightKind::Point,
+        Some("directional") => LightKind::Directional,
+        Some("spot") => {
+            let spot = &l["spot"];
+            let inner = if spot["innerConeAngle"].is_null() {
+                0.0
+            } else {
+                num(&spot["innerConeAngle"], "spot.innerConeAngle")?
+            };
+            let outer = if spot["outerConeAngle"].is_null() {
+                std::f32::consts::FRAC_PI_4
+            } else {
+                num(&spot["outerConeAngle"], "spot.outerConeAngle")?
+            };
+            LightKind::Spot { inner_cone: inner, outer_cone: outer }
+        }
+        other => return Err(format!("{what}.type {other:?} is not \"point\", \"spot\" or \"directional\"")),
+    };
+    let color = match l["color"].as_array() {
+        None => Vec3::ONE,
+        Some(c) if c.len() == 3 && c.iter().all(|v| positive(v).is_some()) => {
+            Vec3::from_array([0, 1, 2].map(|i| positive(&c[i]).unwrap_or(0.0)))
+        }
+        Some(_) => return Err(format!("{what}.color is not three non-negative numbers")),
+    };
+    let intensity = if l["intensity"].is_null() { 1.0 } else { num(&l["intensity"], "intensity")? };
+    let range = if l["range"].is_null() { None } else { Some(num(&l["range"], "range")?) };
+    let radius = &l["extras"]["lumel_radius"];
+    let radius = if radius.is_null() { 0.0 } else { num(radius, "extras.lumel_radius")? };
+    Ok(Some(Light {
+        name: l["name"].as_str().unwrap_or(name).to_string(),
+        kind,
+        color,
+        intensity,
+        range,
+        position: world.w_axis.truncate(),
+        direction: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
+        radius,
     }))
 }
 

@@ -216,6 +216,10 @@ impl Walk<'_> {
                     .map_err(|m| Error::invalid(self.path, m))?,
             });
         }
+        let baked = lights::baked_light(self.json, node.index(), &node_name, world);
+        if let Some(light) = baked.map_err(|m| Error::invalid(self.path, m))? {
+            scene.lights.push(light);
+        }
         let area = lights::area_light(self.json, node.index(), &node_name, world);
         if let Some(light) = area.map_err(|m| Error::invalid(self.path, m))? {
             scene.lights.push(light);
