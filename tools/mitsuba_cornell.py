@@ -14,6 +14,9 @@ This script builds the same scene in Mitsuba 3 (`scalar_rgb`) and writes linear 
   down); lumel's punctual lights (the 4×4 grid standing in for the area light) are left out.
   Unidirectional path tracer, next-event estimation, `--max-depth` 64, Russian roulette from
   depth 5 (unbiased).
+* ``--mode gi-lights`` (the reference for a scene lit by its own punctual lights, such as a
+  Blender export): as ``gi``, every bounce, with the scene's plain point lights as Mitsuba point
+  emitters of the same intensity (candela) beside its emissive meshes.
 * ``--mode direct-points`` (the sanity check of geometry, camera and units against lumel's
   current direct-only bake): lumel's punctual lights as Mitsuba point emitters of the same
   intensity (candela), one bounce (max_depth 2), plus the emissive meshes seen directly
@@ -111,7 +114,7 @@ def build_scene(mi, dump, tmp, args, part):
         },
         "sampler": {"type": "independent", "sample_count": args.spp},
     }
-    if part == "gi":
+    if part in ("gi", "gi-lights"):
         integrator = {"type": "path", "max_depth": args.max_depth, "rr_depth": args.rr_depth}
     elif part == "points":
         integrator = {"type": "path", "max_depth": 2}
@@ -134,13 +137,13 @@ def build_scene(mi, dump, tmp, args, part):
         }
         if mat["double_sided"]:
             shape["bsdf"] = {"type": "twosided", "bsdf": shape["bsdf"]}
-        if emissive.max() > 0.0 and part in ("gi", "emitters"):
+        if emissive.max() > 0.0 and part in ("gi", "gi-lights", "emitters"):
             shape["emitter"] = {"type": "area", "radiance": rgb(emissive)}
         scene[f"mesh{i}_{m['name']}"] = shape
-    if part == "points":
+    if part in ("points", "gi-lights"):
         for j, l in enumerate(dump["lights"]):
             if l["kind"] != "point" or l["range"] is not None or l["radius"] > 0.0:
-                sys.exit(f"light {l['name']}: only plain point lights are emulated (direct-points mode)")
+                sys.exit(f"light {l['name']}: only plain point lights are emulated ({args.mode} mode)")
             c = np.array(l["color"], dtype=np.float64) * l["intensity"]
             scene[f"light{j}"] = {"type": "point", "position": l["position"], "intensity": rgb(c)}
     elif part == "gi" and args.verbose:
@@ -213,7 +216,7 @@ def main():
     ap.add_argument("--scene", default="builtin:cornell", help="lumel scene spec (dumped with dump_scene)")
     ap.add_argument("--scene-json", help="use this dump_scene JSON instead of running cargo")
     ap.add_argument("--camera", type=int, default=0)
-    ap.add_argument("--mode", choices=["gi", "direct-points"], default="gi")
+    ap.add_argument("--mode", choices=["gi", "gi-lights", "direct-points"], default="gi")
     ap.add_argument("--size", default="256x256")
     ap.add_argument("--spp", type=int, default=512, help="samples per pixel per pass")
     ap.add_argument("--passes", type=int, default=16, help="independent passes (total spp = spp × passes)")
@@ -254,9 +257,9 @@ def main():
             flush=True,
         )
         t0, cpu0 = time.time(), time.process_time()
-        if args.mode == "gi":
-            scene, flipped = build_scene(mi, dump, tmp, args, "gi")
-            img, halves, _ = render_passes(mi, scene, args.passes, args.spp, args.seed, "gi")
+        if args.mode in ("gi", "gi-lights"):
+            scene, flipped = build_scene(mi, dump, tmp, args, args.mode)
+            img, halves, _ = render_passes(mi, scene, args.passes, args.spp, args.seed, args.mode)
         else:
             scene, flipped = build_scene(mi, dump, tmp, args, "points")
             img, halves, _ = render_passes(mi, scene, args.passes, args.spp, args.seed, "point lights")

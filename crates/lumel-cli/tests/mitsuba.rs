@@ -39,7 +39,7 @@ fn direct_light_matches_mitsuba_with_the_same_point_lights() {
 
 /// The global-illumination reference (the area light, 64 bounces): lumel's bake at its defaults
 /// (every bounce, 5.4 mm texels from the texel density's floor) reaches 38 dB and the
-/// reference's mean radiance within 2 % (39.5 dB and 0.986 when recorded); its direct light
+/// reference's mean radiance within 2 % (41.4 dB and 0.996 when recorded); its direct light
 /// alone against Mitsuba's one-bounce render of the same area light checks the light sampling
 /// (39.4 dB).
 #[test]
@@ -51,4 +51,19 @@ fn global_illumination_matches_mitsuba() {
     let j = compare("builtin:cornell", "cornell-mitsuba-area-direct.exr", &direct);
     assert!(f(&j, "psnr_db") >= 38.0, "area light vs Mitsuba: {} dB", f(&j, "psnr_db"));
     assert!((f(&j, "mean_ratio_surfaces") - 1.0).abs() < 0.02, "mean ratio {}", f(&j, "mean_ratio_surfaces"));
+}
+
+/// A closed room as a user brings it: made in Blender and exported by Blender's glTF exporter
+/// (`tools/blender_closed_room.py`; walls of albedo 0.7, two point lights, no area light). Its
+/// reference is Mitsuba's path tracer with the file's own point lights and every bounce
+/// (`--mode gi-lights`, 8192 samples a pixel, its own noise about 49.6 dB). lumel's bake at its
+/// defaults must reach 38 dB and the reference's mean radiance within 2 % (44.1 dB and 0.994
+/// when recorded; 204,578 texels at 2 cm, 19 bounces, 4.9 s on 2 cores in a release build).
+#[test]
+fn a_closed_room_from_blender_matches_mitsuba_at_the_defaults() {
+    let room = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/closed-room.glb");
+    let j = compare(room.to_str().unwrap(), "closed-room-mitsuba.exr", &[]);
+    assert!(f(&j, "psnr_db") >= 38.0, "closed room vs Mitsuba at the defaults: {} dB", f(&j, "psnr_db"));
+    let ratio = f(&j, "mean_ratio_surfaces");
+    assert!((ratio - 1.0).abs() < 0.02, "closed room: lumel/Mitsuba mean radiance {ratio}");
 }
