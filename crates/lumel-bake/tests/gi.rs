@@ -361,5 +361,6 @@ fn a_wall_lit_from_afar_is_smooth_after_denoising_at_the_defaults() {
     assert!(wall.len() > 1000, "{} texels", wall.len());
     let mean = wall.iter().map(|t| t.2).sum::<f64>() / wall.len() as f64;
     let relative = quadratic_residual(&wall) / mean;
+    eprintln!("relative deviation around a quadratic fit: {:.2} %", relative * 100.0);
     assert!(relative <= 0.01, "relative deviation {relative} around a quadratic fit (mean {mean} lux)");
 }

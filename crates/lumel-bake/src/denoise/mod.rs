@@ -10,8 +10,8 @@
 //!   · (nᵢ·nⱼ)^k, 0 when nᵢ·nⱼ < min_normal_dot  normal similarity
 //!   · exp(−½ (nᵢ·Δp / σp)²)                  distance from i's tangent plane
 //!   · exp(−|Δρ|²/2σρ²)                       albedo similarity
-//!   · exp(−max(0, Δv² − (Vᵢ + min(Vᵢ,Vⱼ))) / (strength²·(Vᵢ + Vⱼ)))   value (NL-means style)
-//!   · min(1, 2Vᵢ/(Vᵢ + Vⱼ))                  confidence: quiet texels heed noisy ones less
+//!   · exp(−max(0, Δv² − (Vᵢ + Vⱼ)) / (strength²·(Vᵢ + Vⱼ)))   value (NL-means style)
+//!   · min(1, 8Vᵢ/Vⱼ)                         confidence: quiet texels heed far noisier ones less
 //! ```
 //!
 //! with Δv² the mean over channels of the squared value difference and V the variances. The
@@ -20,6 +20,12 @@
 //! wherever they stand out of the noise, and leaves noise-free texels as they are. Passes widen
 //! the radius twice each (à-trous style); between passes the variance of each filtered mean is
 //! carried on (Σw²V / (Σw)²).
+//!
+//! A texel's variance is estimated from its own few samples, so it is high where those samples
+//! happened to be high: weighing neighbours down by it darkens the mean. The confidence term
+//! therefore only acts on variances 8× apart (a quiet region beside a noisy one), and the value
+//! term allows the full expected difference of two independent means, Vᵢ + Vⱼ. On the Cornell box
+//! at the defaults this took the mean from 0.986 to 0.996 of Mitsuba's (39.5 → 41.4 dB).
 //!
 //! Each output texel depends only on the inputs, summed in a fixed order: the bytes are the
 //! same on any thread count.
@@ -104,6 +110,9 @@ impl Default for DenoiseSettings {
         }
     }
 }
+
+/// How much noisier than a texel a neighbour must be before it weighs less.
+const CONFIDENCE_RATIO: f32 = 8.0;
 
 /// A guided texel as the filter reads it: one cache line.
 #[derive(Clone, Copy, Debug)]
@@ -307,11 +316,12 @@ fn filter(i: usize, pts: &[Point], runs: &[Run], ctx: &Pass) -> Filtered {
             let plane = c.normal.dot(d) * inv_plane;
             let dv = (q.value - c.value).length_squared() / 3.0;
             let v = c.variance + q.variance;
-            let excess = (dv - (c.variance + c.variance.min(q.variance))).max(0.0);
+            let excess = (dv - v).max(0.0);
             let value = if excess > 0.0 { excess / (k2 * v).max(f32::MIN_POSITIVE) } else { 0.0 };
             let exponent =
                 d2 * inv_2ss + 0.5 * plane * plane + (q.albedo - c.albedo).length_squared() * inv_2sa + value;
-            let confidence = if v > 0.0 { (2.0 * c.variance / v).min(1.0) } else { 1.0 };
+            let confidence =
+                if q.variance > 0.0 { (CONFIDENCE_RATIO * c.variance / q.variance).min(1.0) } else { 1.0 };
             let w = (-exponent).exp() * power(cos, s.normal_power) * confidence;
             if w > 0.0 {
                 sum += q.value * w;
