@@ -159,6 +159,8 @@ pub struct Passes {
     pub rays: u64,
     /// Samples of every pass so far.
     pub samples: u64,
+    /// Bounces the indirect cache under the final gather converged in (0 before it).
+    pub cache_bounces: u32,
 }
 
 impl Passes {
@@ -177,7 +179,7 @@ impl Passes {
         let mut pages = direct.clone();
         fill(atlas, &mut pages, &valid, Fill::Darkest);
         let (rays, samples) = tally(&first);
-        Self { first, valid, direct, pages, last: None, done: 1, rays, samples }
+        Self { first, valid, direct, pages, last: None, done: 1, rays, samples, cache_bounces: 0 }
     }
 
     /// Pass 0's results with `pages`, the filled pages of the pass `done − 1` (as a merged
@@ -252,13 +254,12 @@ fn bake_in_pool(
     let mut passes = Passes::after_direct(atlas, run(0, None));
     let mut pass_seconds = vec![t.elapsed().as_secs_f64()];
     // Pass 1: the final gather, over pass 0's pages and the cache of the later bounces.
-    let mut cache_bounces = 0;
     if settings.bounces > 0 {
         let t = Instant::now();
         let cache = IndirectCache::solve(&integrator, &passes.pages, settings.bounces - 1);
-        cache_bounces = cache.bounces;
         let gathered = run(1, Some((&passes.pages, &cache)));
         passes.add_bounce(atlas, gathered);
+        passes.cache_bounces = cache.bounces;
         pass_seconds.push(t.elapsed().as_secs_f64());
     }
     let mut report = BakeReport {
@@ -271,7 +272,6 @@ fn bake_in_pool(
         ..Default::default()
     };
     let pages = finish(atlas, settings, &geo.shading, passes, &mut report)?;
-    report.bounces += cache_bounces;
     report.seconds = start.elapsed().as_secs_f64();
     Ok((pages, report))
 }
@@ -286,7 +286,7 @@ pub fn finish(
     report: &mut BakeReport,
 ) -> Result<Vec<Lightmap>, BakeError> {
     let scene = &atlas.scene;
-    let Passes { first, valid, mut pages, last, rays, samples, direct, .. } = passes;
+    let Passes { first, valid, mut pages, last, rays, samples, direct, cache_bounces, .. } = passes;
     drop(direct);
     report.triangles = scene.triangle_count();
     report.degenerate_triangles = scene.degenerate_triangles;
@@ -294,8 +294,8 @@ pub fn finish(
     report.pages = atlas.pages.len();
     report.texels = atlas.pages.iter().map(|p| p.texel_count() as u64).sum();
     report.threads = rayon::current_num_threads();
-    // The final gather's bounce; a bake that solved the indirect cache adds its bounces.
-    report.bounces = settings.bounces.min(1);
+    // The final gather's bounce and those of the indirect cache under it.
+    report.bounces = settings.bounces.min(1) + cache_bounces;
     (report.rays, report.samples) = (rays, samples);
     report.baked_texels = atlas
         .pages

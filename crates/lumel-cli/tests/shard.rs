@@ -133,6 +133,30 @@ fn one_three_and_eight_shards_give_the_unsharded_bytes() {
     );
 }
 
+/// The merge's report counts the bounces the indirect cache converged in, as a bake in one
+/// process does.
+#[test]
+fn a_merged_bake_reports_the_bounces_of_an_unsharded_one() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path();
+    let json = |args: &[&str]| -> serde_json::Value {
+        let out = lumel(dir, args);
+        assert!(out.status.success(), "lumel {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+        serde_json::from_slice(&out.stdout).unwrap_or_else(|e| panic!("lumel {args:?}: {e}"))
+    };
+    let settings = ["--texel-size", "0.05", "--bounces", "64", "--samples", "1", "--indirect-samples", "2"];
+    let single = json(&[&["bake", "builtin:cornell", "-o", "single.glb", "--json"][..], &settings].concat());
+    let shard = ["bake", "builtin:cornell", "--shard", "0/1"];
+    ok(dir, &[&shard[..], &["--pass", "0", "-o", "p0.lumelpart"], &settings].concat());
+    ok(dir, &["merge", "p0.lumelpart", "-o", "p0.lumelstate"]);
+    let pass1 = ["--pass", "1", "--previous", "p0.lumelstate", "-o", "p1.lumelpart"];
+    ok(dir, &[&shard[..], &pass1, &settings].concat());
+    let merged = json(&["merge", "p1.lumelpart", "-o", "merged.glb", "--json"]);
+    let bounces = single["bounces"].as_u64().unwrap();
+    assert!(bounces > 2, "every bounce until converged: {single}");
+    assert_eq!(merged["bounces"].as_u64(), Some(bounces), "{merged}");
+}
+
 #[test]
 fn a_bake_without_bounces_merges_in_one_step() {
     let root = tempfile::tempdir().unwrap();

@@ -54,6 +54,9 @@ pub struct PartHeader {
     pub cost: u64,
     /// Estimated cost of every tile.
     pub total_cost: u64,
+    /// Bounces the indirect cache under this part's final gather converged in (0 for pass 0).
+    #[serde(default)]
+    pub cache_bounces: u32,
 }
 
 /// Figures of one shard's run, printed by `lumel bake --shard … --json`.
@@ -156,8 +159,9 @@ pub fn bake_shard(
         let pages = previous_pages.map(|(_, s)| s.pages.as_slice()).zip(cache.as_deref());
         let results = run_tiles(&integrator, &work, pass, pages, &tick);
         report.bake_seconds = t.elapsed().as_secs_f64();
-        Ok(results)
+        Ok((results, cache.map_or(0, |c| c.bounces)))
     })?;
+    let (results, cache_bounces) = results;
     let t = Instant::now();
     let mut section =
         Vec::with_capacity(4 + results.iter().map(|r| 4 + r.len() * (1 + RECORD)).sum::<usize>());
@@ -184,6 +188,7 @@ pub fn bake_shard(
         total_tiles: plan.tiles.len(),
         cost: plan.cost_of(shard.index),
         total_cost: plan.total_cost(),
+        cache_bounces,
     };
     let json = serde_json::to_vec_pretty(&header).map_err(|e| ShardError::file(out, e.to_string()))?;
     format::write(out, PART_MAGIC, &json, &[&section])?;
@@ -259,6 +264,7 @@ pub fn merge(
     let mut passes =
         Passes::resume(atlas, first, state.pages, h.pass, state.header.rays, state.header.samples);
     passes.add_bounce(atlas, results);
+    passes.cache_bounces = h.cache_bounces;
     Ok(passes)
 }
 
