@@ -2,10 +2,10 @@
 """lumel against Blender Cycles' bake on the Cornell box: wall time at equal RMSE.
 
 Both tools bake the same lightmap of `builtin:cornell`: lumel's chart atlas (TEXCOORD_1 of the
-.glb that `lumel bake` writes), the same pages (one per material; the white page is 496×495
-at the default `--texel-size 0.0025`, the nearest the layout gets to "one 512² page": lumel
-gives every material its own page), the same light (the ceiling quad, a one-sided diffuse
-emitter of 10 000 cd/m²), the same reflectances, the same number of diffuse bounces.
+.glb that `lumel bake` writes, at lumel's default texel density unless `--texel-size` is
+given), the same pages (lumel gives every material its own page), the same light (the ceiling
+quad, a one-sided diffuse emitter of 10 000 cd/m²), the same reflectances, the same number of
+diffuse bounces (by default every bounce: lumel's default, and 64 in Cycles).
 
 Cycles (PyPI `bpy`) imports that .glb; every material is replaced by a pure Lambertian
 Diffuse BSDF of the glTF base colour (the importer's Principled BSDF would add a specular
@@ -81,12 +81,14 @@ def lumel_bake(args, out_dir, direct, gather, denoise):
     os.makedirs(out_dir, exist_ok=True)
     glb = os.path.join(out_dir, "cornell.glb")
     cmd = [
-        args.lumel, "bake", args.scene, "-o", glb, "--texel-size", str(args.texel_size),
+        args.lumel, "bake", args.scene, "-o", glb,
         "--threads", str(args.threads), "--bounces", str(args.bounces),
         "--samples", str(direct), "--indirect-samples", str(gather), "--json", "-q",
         # Exact f32 EXR pages, which Blender reads (the default BC6H KTX2 it does not).
         "--lightmap-encoding", "exr",
     ]
+    if args.texel_size:
+        cmd += ["--texel-size", str(args.texel_size)]
     if not denoise:
         cmd.append("--no-denoise")
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -290,10 +292,12 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--lumel", default=os.path.join(REPO, "target", "release", "lumel"), help="lumel binary")
     ap.add_argument("--scene", default="builtin:cornell")
-    ap.add_argument("--texel-size", type=float, default=0.0025, help="lumel --texel-size (m)")
-    ap.add_argument("--bounces", type=int, default=2, help="diffuse bounces after direct light, both tools")
+    ap.add_argument("--texel-size", type=float, default=None,
+                    help="lumel --texel-size (m); by default lumel's own, from its texel density")
+    ap.add_argument("--bounces", type=int, default=64,
+                    help="diffuse bounces after direct light, both tools (64: every bounce, lumel's default)")
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--lumel-runs", default="2:2,2:4,4:8,8:16,16:32",
+    ap.add_argument("--lumel-runs", default="2:4,4:8,4:16,8:32,16:64",
                     help="lumel settings, --samples:--indirect-samples, comma-separated")
     ap.add_argument("--lumel-ref", default="32:128",
                     help="lumel's converged setting (no denoising); its noise is estimated from a run at half")
@@ -313,7 +317,7 @@ def main():
     work = args.keep or tempfile.mkdtemp(prefix="lumel-cycles-")
     os.makedirs(work, exist_ok=True)
     load0 = os.getloadavg()
-    print(f"bpy {bpy.app.version_string}, {args.scene}, texel {args.texel_size} m, {args.bounces} bounces, "
+    print(f"bpy {bpy.app.version_string}, {args.scene}, texel {args.texel_size or 'lumel default'} m, {args.bounces} bounces, "
           f"{args.threads} threads; load average {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f}", flush=True)
 
     # lumel's layout and converged result, and a run at half its samples for its noise.

@@ -40,7 +40,11 @@ fn lumel_output_passes_the_khronos_validator() {
     let runs: [(&str, &str, &[&str]); 5] = [
         ("builtin:cornell", "cornell.glb", &["--texel-size", "0.04"]),
         ("builtin:cornell", "rgbm.glb", &["--texel-size", "0.04", "--lightmap-encoding", "rgbm"]),
-        ("builtin:cornell", "grid.glb", &["--atlas", "grid", "--directional", "--ao-distance", "0.5"]),
+        (
+            "builtin:cornell",
+            "grid.glb",
+            &["--atlas", "grid", "--atlas-size", "256", "--directional", "--ao-distance", "0.5"],
+        ),
         ("builtin:cloister", "cloister.glb", &["--texel-size", "0.25"]),
         (room.to_str().unwrap(), "room.glb", &[]),
     ];

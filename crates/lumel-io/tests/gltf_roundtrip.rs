@@ -253,8 +253,12 @@ fn glb_json_declares_moz_lightmap_and_nearest_sampler() {
     // The lights are baked: none is left active, each node keeps its light in its extras.
     assert!(!used.contains(&"KHR_lights_punctual"), "baked lights left active: {used:?}");
     assert!(json["extensions"].get("KHR_lights_punctual").is_none());
-    let baked: Vec<&serde_json::Value> =
-        json["nodes"].as_array().unwrap().iter().filter_map(|n| n["extras"].get("lumel_baked_light")).collect();
+    let baked: Vec<&serde_json::Value> = json["nodes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|n| n["extras"].get("lumel_baked_light"))
+        .collect();
     assert_eq!(baked.len(), 3, "the point, spot and sun lights (the other two are area lights)");
     assert!(baked.iter().all(|l| l["type"].is_string() && l["intensity"].as_f64().unwrap() > 0.0));
     assert!(json.get("extensionsRequired").is_none());
