@@ -328,12 +328,16 @@ def main():
     pages_used = sorted({p for _, _, e, p in mats if p is not None})
     surface_pages = sorted({p for _, _, e, p in mats if p is not None and max(e) == 0.0})
 
-    def lumel_pages(d):
-        return {p: read_image(bpy, os.path.join(d, p)) for p in pages_used}
+    def lumel_pages(glb_k):
+        """The pages of the bake that wrote `glb_k`, keyed by the reference's page names (each
+        bake names its pages by their content, so material by material)."""
+        theirs = materials_of(read_glb_json(glb_k))
+        names = {m[3]: t[3] for m, t in zip(mats, theirs) if m[3] is not None}
+        return {p: read_image(bpy, os.path.join(os.path.dirname(glb_k), names[p])) for p in pages_used}
 
-    lumel_ref = lumel_pages(os.path.dirname(glb))
+    lumel_ref = lumel_pages(glb)
     half_s, _, glb_h, half_cpu = lumel_bake(args, os.path.join(work, "ref-half"), max(1, rd // 2), max(1, rg // 2), False)
-    lumel_half = lumel_pages(os.path.dirname(glb_h))
+    lumel_half = lumel_pages(glb_h)
     page_sizes = {p: (a.shape[1], a.shape[0]) for p, a in lumel_ref.items()}
     print("pages: " + ", ".join(f"{p} {w}×{h}" for p, (w, h) in page_sizes.items()), flush=True)
 
@@ -358,7 +362,7 @@ def main():
         key = "lumel_denoised" if denoise else "lumel"
         for d, g in parse_pairs(args.lumel_runs):
             s, rep, glb_k, cpu = lumel_bake(args, os.path.join(work, f"{key}-{d}-{g}"), d, g, denoise)
-            lumel_runs.append((key, d, g, s, cpu, rep, stack(lumel_pages(os.path.dirname(glb_k)), surface_pages)))
+            lumel_runs.append((key, d, g, s, cpu, rep, stack(lumel_pages(glb_k), surface_pages)))
             print(f"  lumel {'denoised ' if denoise else ''}{d}:{g}: {s:.2f} s", flush=True)
     load1 = os.getloadavg()
 
