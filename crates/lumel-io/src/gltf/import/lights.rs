@@ -38,13 +38,7 @@ pub fn area_light(json: &Value, index: usize, name: &str, world: Mat4) -> Result
         Some("disk") => LightKind::Disk { radius: num("radius")? * x.length() },
         other => return Err(format!("{what}.type {other:?} is not \"rect\" or \"disk\"")),
     };
-    let color = match a["color"].as_array() {
-        None => Vec3::ONE,
-        Some(c) if c.len() == 3 && c.iter().all(|v| positive(v).is_some()) => {
-            Vec3::from_array([0, 1, 2].map(|i| positive(&c[i]).unwrap_or(0.0)))
-        }
-        Some(_) => return Err(format!("{what}.color is not three non-negative numbers")),
-    };
+    let color = color(&a["color"], &what)?;
     Ok(Some(Light {
         name: name.to_string(),
         kind,
@@ -87,13 +81,7 @@ pub fn baked_light(json: &Value, index: usize, name: &str, world: Mat4) -> Resul
         }
         other => return Err(format!("{what}.type {other:?} is not \"point\", \"spot\" or \"directional\"")),
     };
-    let color = match l["color"].as_array() {
-        None => Vec3::ONE,
-        Some(c) if c.len() == 3 && c.iter().all(|v| positive(v).is_some()) => {
-            Vec3::from_array([0, 1, 2].map(|i| positive(&c[i]).unwrap_or(0.0)))
-        }
-        Some(_) => return Err(format!("{what}.color is not three non-negative numbers")),
-    };
+    let color = color(&l["color"], &what)?;
     let intensity = if l["intensity"].is_null() { 1.0 } else { num(&l["intensity"], "intensity")? };
     let range = if l["range"].is_null() { None } else { Some(num(&l["range"], "range")?) };
     let radius = &l["extras"]["lumel_radius"];
@@ -108,6 +96,17 @@ pub fn baked_light(json: &Value, index: usize, name: &str, world: Mat4) -> Resul
         direction: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
         radius,
     }))
+}
+
+/// A light's `color`: white when absent, else three non-negative numbers.
+fn color(v: &Value, what: &str) -> Result<Vec3, String> {
+    match v.as_array() {
+        None => Ok(Vec3::ONE),
+        Some(c) if c.len() == 3 && c.iter().all(|v| positive(v).is_some()) => {
+            Ok(Vec3::from_array([0, 1, 2].map(|i| positive(&c[i]).unwrap_or(0.0))))
+        }
+        Some(_) => Err(format!("{what}.color is not three non-negative numbers")),
+    }
 }
 
 fn positive(v: &Value) -> Option<f32> {
