@@ -7,7 +7,7 @@ mod common;
 
 use common::visible_and_hidden;
 use std::io::{BufRead, BufReader};
-use std::os::unix::process::ExitStatusExt;
+use std::os::unix::process::{CommandExt, ExitStatusExt};
 use std::path::Path;
 use std::process::{Command, Stdio};
 
@@ -38,7 +38,17 @@ fn bake(out: &Path, bounces: &str) {
 
 /// Starts a bake held at `point`, waits until it is there, then sends `signal`.
 fn interrupted(out: &Path, point: &str, signal: i32) {
-    let mut child = lumel(out, "1").env("LUMEL_TEST_STALL", point).stderr(Stdio::piped()).spawn().unwrap();
+    let mut command = lumel(out, "1");
+    // SIGINT's default action, even where this test was started with SIGINT ignored (a
+    // background job of a non-interactive shell), which the child would inherit.
+    // SAFETY: `signal` is async-signal-safe, as `pre_exec` requires.
+    unsafe {
+        command.pre_exec(|| {
+            libc::signal(libc::SIGINT, libc::SIG_DFL);
+            Ok(())
+        });
+    }
+    let mut child = command.env("LUMEL_TEST_STALL", point).stderr(Stdio::piped()).spawn().unwrap();
     let mut said = String::new();
     for line in BufReader::new(child.stderr.take().unwrap()).lines() {
         let line = line.unwrap();
