@@ -145,7 +145,7 @@ pub fn bake_shard(
         cost_share: plan.cost_of(shard.index) as f64 / plan.total_cost().max(1) as f64,
         ..Default::default()
     };
-    let results = in_pool(resources, || {
+    let (results, cache_bounces) = in_pool(resources, || {
         let t = Instant::now();
         let geo = SceneGeometry::new(&atlas.scene, settings.relative_eps);
         report.bvh_seconds = t.elapsed().as_secs_f64();
@@ -161,7 +161,6 @@ pub fn bake_shard(
         report.bake_seconds = t.elapsed().as_secs_f64();
         Ok((results, cache.map_or(0, |c| c.bounces)))
     })?;
-    let (results, cache_bounces) = results;
     let t = Instant::now();
     let mut section =
         Vec::with_capacity(4 + results.iter().map(|r| 4 + r.len() * (1 + RECORD)).sum::<usize>());
