@@ -4,7 +4,7 @@
 use crate::layout::{Atlas, Ownership, Page};
 use crate::AtlasError;
 use glam::Vec2;
-use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Scene};
+use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Provenance, Scene};
 
 /// Settings of the paper's G.L grid atlas ([`crate::AtlasSettings::Grid`]).
 #[derive(Clone, Copy, Debug)]
@@ -57,8 +57,9 @@ pub fn layout(scene: &Scene, settings: &GridSettings) -> Result<Atlas, AtlasErro
     let mut pages = Vec::new();
     let vertices_in = scene.meshes.iter().map(|m| m.positions.len()).sum();
     for (mi, material) in scene.materials.iter().enumerate() {
-        let members: Vec<&Mesh> = scene.meshes.iter().filter(|m| m.material == mi).collect();
-        let triangles: usize = members.iter().map(|m| m.indices.len() / 3).sum();
+        let members: Vec<(usize, &Mesh)> =
+            scene.meshes.iter().enumerate().filter(|(_, m)| m.material == mi).collect();
+        let triangles: usize = members.iter().map(|(_, m)| m.indices.len() / 3).sum();
         if triangles == 0 {
             continue;
         }
@@ -116,7 +117,7 @@ pub fn layout(scene: &Scene, settings: &GridSettings) -> Result<Atlas, AtlasErro
 /// Merges the meshes of one material into one batch mesh, cloning every vertex per triangle
 /// (the paper's answer to shared vertices) and giving each triangle its cell.
 fn clone_into_cells(
-    members: &[&Mesh],
+    members: &[(usize, &Mesh)],
     material: usize,
     k: u32,
     cell: u32,
@@ -124,17 +125,19 @@ fn clone_into_cells(
     inset: f32,
 ) -> (Mesh, Vec<[Vec2; 3]>) {
     let mut mesh = Mesh {
-        name: members.iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join("+"),
+        name: members.iter().map(|(_, m)| m.name.as_str()).collect::<Vec<_>>().join("+"),
         material,
-        uv1: Some(Vec::new()),
-        colors: members.iter().any(|m| m.colors.is_some()).then(Vec::new),
-        tangents: members.iter().any(|m| m.tangents.is_some()).then(Vec::new),
+        colors: members.iter().any(|(_, m)| m.colors.is_some()).then(Vec::new),
+        tangents: members.iter().any(|(_, m)| m.tangents.is_some()).then(Vec::new),
         ..Default::default()
     };
     let mut footprints = Vec::new();
-    let uv1 = mesh.uv1.get_or_insert_with(Vec::new);
-    for m in members {
-        for tri in m.indices.chunks_exact(3) {
+    let mut uv1 = Vec::new();
+    let mut provenance = Provenance::default();
+    for &(input, m) in members {
+        let part = provenance.part(&m.name, m.origin, input);
+        for (j, tri) in m.indices.chunks_exact(3).enumerate() {
+            provenance.triangles.push([part, j as u32]);
             let i = footprints.len() as u32;
             let origin = Vec2::new(((i % k) * cell) as f32, ((i / k) * cell) as f32);
             let p = [0, 1, 2].map(|c| m.positions[tri[c] as usize]);
@@ -156,6 +159,8 @@ fn clone_into_cells(
             footprints.push(fp);
         }
     }
+    mesh.uv1 = Some(uv1);
+    mesh.provenance = Some(Box::new(provenance));
     (mesh, footprints)
 }
 

@@ -217,6 +217,7 @@ impl MeshBuilder {
             tangents: None,
             indices: self.indices,
             texel_size: None,
+            ..Default::default()
         }
     }
 }

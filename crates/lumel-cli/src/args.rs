@@ -170,11 +170,19 @@ pub struct EncodingArgs {
     /// WebGL viewers) or `png` (nothing more). BENCHMARKS.md has each one's size and PSNR.
     #[arg(long, value_name = "ENCODING", default_value = "ktx2", value_parser = parse_encoding)]
     pub lightmap_encoding: lumel_io::gltf::export::LightmapEncoding,
+    /// Write one mesh per draw batch (a material's meshes on one lightmap page, merged in
+    /// world space: the paper's G.L batches) instead of the input's own nodes, names,
+    /// transforms and instances.
+    #[arg(long)]
+    pub merge_batches: bool,
 }
 
 impl EncodingArgs {
     pub fn export(&self) -> lumel_io::gltf::export::ExportOptions {
-        lumel_io::gltf::export::ExportOptions { lightmap_encoding: self.lightmap_encoding }
+        lumel_io::gltf::export::ExportOptions {
+            lightmap_encoding: self.lightmap_encoding,
+            merge_batches: self.merge_batches,
+        }
     }
 }
 

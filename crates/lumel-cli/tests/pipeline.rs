@@ -26,7 +26,11 @@ fn gltf_round_trip_keeps_triangles_uv2_and_texels() {
     let baked = bake_paper();
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("cornell.glb");
-    let exact = gltf_export::ExportOptions { lightmap_encoding: gltf_export::LightmapEncoding::Exr };
+    // The paper's merged batches come back batch for batch.
+    let exact = gltf_export::ExportOptions {
+        lightmap_encoding: gltf_export::LightmapEncoding::Exr,
+        merge_batches: true,
+    };
     gltf_export::write_glb_with(&baked, &path, &exact).unwrap();
     let back = lumel_io::load(path.to_str().unwrap()).unwrap();
     assert_eq!(back.triangle_count(), baked.triangle_count());
@@ -44,6 +48,21 @@ fn gltf_round_trip_keeps_triangles_uv2_and_texels() {
     for (a, b) in baked.lightmaps.iter().zip(&back.lightmaps) {
         assert_eq!((a.width, a.height, a.filter), (b.width, b.height, b.filter));
         assert_eq!(a.texels, b.texels, "HDR texels survive exactly (EXR beside the .glb)");
+    }
+    // Written as the scene's own meshes, every triangle and texel comes back too.
+    let kept = gltf_export::ExportOptions { merge_batches: false, ..exact };
+    gltf_export::write_glb_with(&baked, &path, &kept).unwrap();
+    let back = lumel_io::load(path.to_str().unwrap()).unwrap();
+    assert_eq!(back.triangle_count(), baked.triangle_count());
+    let names = |s: &lumel_scene::Scene| {
+        let mut n: Vec<String> =
+            s.meshes.iter().flat_map(|m| m.name.split('+').map(str::to_string)).collect();
+        n.sort();
+        n
+    };
+    assert_eq!(names(&back), names(&baked), "one mesh per input mesh");
+    for (a, b) in baked.lightmaps.iter().zip(&back.lightmaps) {
+        assert_eq!(a.texels, b.texels);
     }
 }
 

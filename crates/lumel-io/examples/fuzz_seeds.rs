@@ -230,6 +230,7 @@ fn scene(page: &Lightmap, sky: &EnvironmentMap) -> Scene {
         tangents: Some(vec![Vec4::new(1.0, 0.0, 0.0, 1.0); 4]),
         indices: vec![0, 1, 2, 0, 2, 3],
         texel_size: Some(0.5),
+        ..Default::default()
     };
     let texture =
         Texture { name: "t".into(), width: 1, height: 1, srgb: true, rgba8: vec![200, 150, 100, 255] };

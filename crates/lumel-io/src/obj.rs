@@ -99,6 +99,7 @@ fn load_bytes(path: &Path, text: &[u8], sandbox: &Sandbox, dir: &Path) -> Result
         first += count;
     }
     let mut default_material = None;
+    let mut node_of: HashMap<&str, (usize, usize)> = HashMap::new();
     for model in &models {
         let material = match model.mesh.material_id.filter(|&i| i < scene.materials.len()) {
             Some(i) => i,
@@ -107,7 +108,18 @@ fn load_bytes(path: &Path, text: &[u8], sandbox: &Sandbox, dir: &Path) -> Result
                 scene.materials.len() - 1
             }),
         };
-        scene.meshes.push(convert_mesh(path, model, material)?);
+        // Each object or group is a node; tobj splits one by material into models of its name.
+        let node = *node_of.entry(model.name.as_str()).or_insert_with(|| {
+            let (name, mesh) = (Some(model.name.clone()), Some(scene.nodes.len()));
+            let mesh_name = name.clone();
+            scene.nodes.push(lumel_scene::Node { name, mesh, mesh_name, ..Default::default() });
+            (scene.nodes.len() - 1, 0)
+        });
+        let (node, primitive) = node;
+        node_of.insert(model.name.as_str(), (node, primitive + 1));
+        let mut mesh = convert_mesh(path, model, material)?;
+        mesh.origin = Some(lumel_scene::Origin { node, primitive });
+        scene.meshes.push(mesh);
     }
     scene.degenerate_triangles = drop_degenerate(&mut scene);
     Ok(scene)

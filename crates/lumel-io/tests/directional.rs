@@ -49,7 +49,7 @@ fn direction_pages_round_trip_exactly() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("d.glb");
     let s = scene();
-    let exact = ExportOptions { lightmap_encoding: LightmapEncoding::Exr };
+    let exact = ExportOptions { lightmap_encoding: LightmapEncoding::Exr, ..Default::default() };
     let report = write_glb_with(&s, &path, &exact).unwrap();
     // Each EXR is named by its kind and its content's hash.
     let names: Vec<_> = report.files.iter().map(|f| f.file_name().unwrap().to_str().unwrap()).collect();

@@ -38,7 +38,9 @@ fn scene() -> Scene {
 }
 
 fn write(scene: &Scene, path: &Path, encoding: LightmapEncoding) -> Vec<String> {
-    let report = write_glb_with(scene, path, &ExportOptions { lightmap_encoding: encoding }).unwrap();
+    let report =
+        write_glb_with(scene, path, &ExportOptions { lightmap_encoding: encoding, ..Default::default() })
+            .unwrap();
     report.files.iter().map(|f| f.file_name().unwrap().to_string_lossy().into_owned()).collect()
 }
 

@@ -40,6 +40,7 @@ fn scene() -> Scene {
         tangents: None,
         indices: vec![0, 2, 1, 0, 3, 2],
         texel_size: None,
+        ..Default::default()
     };
     let wall = Mesh {
         name: "wall".into(),
@@ -56,6 +57,7 @@ fn scene() -> Scene {
         tangents: None,
         indices: vec![0, 1, 2],
         texel_size: None,
+        ..Default::default()
     };
     let texture = Texture {
         name: "checker".into(),
@@ -138,7 +140,7 @@ fn scene() -> Scene {
 
 /// The exact f32 EXR pages (the default is BC6H KTX2, tested in `encodings_gltf.rs`).
 fn exr() -> ExportOptions {
-    ExportOptions { lightmap_encoding: LightmapEncoding::Exr }
+    ExportOptions { lightmap_encoding: LightmapEncoding::Exr, ..Default::default() }
 }
 
 fn close(a: Vec3, b: Vec3, eps: f32) -> bool {

@@ -73,8 +73,18 @@ impl Renderer {
         Self::with_gpu(Gpu::headless()?, scene)
     }
 
-    /// A renderer on an existing device (e.g. one that can present to a window).
+    /// A renderer on an existing device (e.g. one that can present to a window). The still
+    /// meshes of one material are drawn as one batch ([`lumel_scene::merge_batches`]), so a
+    /// file that keeps its objects apart draws in as few calls as the bake's batches.
     pub fn with_gpu(gpu: Gpu, scene: &Scene) -> Result<Self> {
+        let meshes = lumel_scene::merge_batches(scene);
+        let merged;
+        let scene = if meshes.len() < scene.meshes.len() {
+            merged = Scene { meshes, ..scene.clone() };
+            &merged
+        } else {
+            scene
+        };
         let view_layout = view_layout(&gpu.device);
         let samplers = Samplers::new(&gpu.device);
         let motions = moving_batches(scene);

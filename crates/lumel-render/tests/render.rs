@@ -132,6 +132,30 @@ fn emissive_adds_radiance() {
 }
 
 #[test]
+fn a_files_objects_draw_in_one_call_per_material() {
+    let mut scene = constant_scene(PI);
+    scene.materials.push(lit_material(0));
+    // Three objects of a file (each from a node of its own), two of one material.
+    let object = |m: lumel_scene::Mesh, node: usize| lumel_scene::Mesh {
+        origin: Some(lumel_scene::Origin { node, primitive: 0 }),
+        ..m
+    };
+    scene.meshes = vec![
+        object(quad("a", 0, -1.0, -0.4, -1.0, 1.0, 0.0), 0),
+        object(quad("b", 1, -0.3, 0.3, -1.0, 1.0, 0.0), 1),
+        object(quad("c", 0, 0.4, 1.0, -1.0, 1.0, 0.0), 2),
+    ];
+    let opts = RenderOptions::default();
+    let (merged, s) = renderer(&scene).render_image(&framing_camera(), SIZE, SIZE, &opts).unwrap();
+    assert_eq!((s.draw_calls, s.triangles), (2, 6));
+    // The same picture as drawing each object on its own.
+    scene.meshes.iter_mut().for_each(|m| m.origin = None);
+    let (apart, s) = renderer(&scene).render_image(&framing_camera(), SIZE, SIZE, &opts).unwrap();
+    assert_eq!(s.draw_calls, 3);
+    assert_eq!(merged.as_raw(), apart.as_raw());
+}
+
+#[test]
 fn stats_count_one_draw_and_one_texture_bind_per_batch() {
     let mut scene = constant_scene(PI);
     // Three batches, two of them sharing a material: still one bind per batch.

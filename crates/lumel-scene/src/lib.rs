@@ -24,18 +24,22 @@
 
 #![warn(missing_docs)]
 
+pub mod batches;
 pub mod billboards;
 pub mod color;
 pub mod directional;
 pub mod error;
+pub mod graph;
 pub mod layers;
 pub mod model;
 pub mod tangents;
 mod texture_ref;
 
+pub use batches::merge_batches;
 pub use billboards::*;
 pub use directional::directional_irradiance;
 pub use error::ValidationError;
+pub use graph::{Node, Origin, Part, Provenance};
 pub use layers::*;
 pub use model::*;
 pub use texture_ref::{TextureRef, UvTransform};

@@ -46,6 +46,9 @@ pub struct Scene {
     pub motions: Vec<Motion>,
     /// Billboard sets (smoke, fire, tree cards), drawn after the lightmapped meshes.
     pub billboards: Vec<crate::billboards::BillboardSet>,
+    /// The file's node hierarchy, kept so the baked file gives the user's objects back
+    /// ([`crate::graph`]); empty for a scene built in code.
+    pub nodes: Vec<crate::graph::Node>,
 }
 
 impl Scene {
@@ -154,6 +157,10 @@ pub struct Mesh {
     /// Lightmap texel size (world units per texel) for this mesh, overriding the scene's;
     /// from glTF `extras.lumel_texel_size` on its node, mesh or material.
     pub texel_size: Option<f32>,
+    /// Where in [`Scene::nodes`] this mesh came from; `None` for a mesh built in code or a batch.
+    pub origin: Option<crate::graph::Origin>,
+    /// For a batch of the atlas: which input mesh and triangle each triangle is.
+    pub provenance: Option<Box<crate::graph::Provenance>>,
 }
 
 /// How a material's alpha is used (glTF `alphaMode`).

@@ -10,7 +10,7 @@ pub mod pack;
 use crate::layout::{Atlas, Ownership, Page};
 use crate::AtlasError;
 use glam::{Vec2, Vec3};
-use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Scene};
+use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Provenance, Scene};
 use pack::{ChartRaster, PageBits};
 use std::collections::HashMap;
 
@@ -63,8 +63,12 @@ pub(crate) struct Chart {
 /// The meshes of one material merged: vertex attributes and triangles.
 struct Merged<'a> {
     members: Vec<&'a Mesh>,
-    /// Per merged triangle (mesh, original vertex indices).
+    /// Per member, its index among the scene's meshes.
+    inputs: Vec<usize>,
+    /// Per merged triangle (member, original vertex indices).
     tris: Vec<(usize, [u32; 3])>,
+    /// Per merged triangle, its index in its member.
+    source: Vec<u32>,
     positions: Vec<[Vec3; 3]>,
     /// World units per texel of these meshes.
     texel_size: f32,
@@ -106,8 +110,9 @@ pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasErr
         let mut charts = Vec::new();
         let mut rasters: Vec<[ChartRaster; 2]> = Vec::new();
         for &size in &sizes {
-            let members: Vec<&Mesh> =
-                scene.meshes.iter().filter(|m| m.material == mi && size_of(m) == size).collect();
+            let members: Vec<(usize, &Mesh)> = (scene.meshes.iter().enumerate())
+                .filter(|(_, m)| m.material == mi && size_of(m) == size)
+                .collect();
             let merged = merge(members, size);
             if merged.tris.is_empty() {
                 continue;
@@ -164,16 +169,19 @@ fn tri_area(m: &Mesh, t: &[u32]) -> f32 {
     0.5 * (b - a).cross(c - a).length()
 }
 
-fn merge(members: Vec<&Mesh>, texel_size: f32) -> Merged<'_> {
+fn merge(members: Vec<(usize, &Mesh)>, texel_size: f32) -> Merged<'_> {
     let mut tris = Vec::new();
+    let mut source = Vec::new();
     let mut positions = Vec::new();
-    for (k, m) in members.iter().enumerate() {
-        for t in m.indices.chunks_exact(3) {
+    for (k, (_, m)) in members.iter().enumerate() {
+        for (j, t) in m.indices.chunks_exact(3).enumerate() {
             tris.push((k, [t[0], t[1], t[2]]));
+            source.push(j as u32);
             positions.push([0, 1, 2].map(|i| m.positions[t[i] as usize]));
         }
     }
-    Merged { members, tris, positions, texel_size }
+    let (inputs, members) = members.into_iter().unzip();
+    Merged { members, inputs, tris, source, positions, texel_size }
 }
 
 /// Charts of one material, each flattened within the stretch bound and small enough for a page.
@@ -439,6 +447,7 @@ fn build_batch(
         ..Default::default()
     };
     let mut uv1 = Vec::new();
+    let mut provenance = Provenance::default();
     let mut footprints = Vec::new();
     let mut owner = vec![u32::MAX; (width * height) as usize];
     let mut chart_of = Vec::new();
@@ -459,6 +468,8 @@ fn build_batch(
         for (lt, &t) in chart.triangles.iter().enumerate() {
             let (k, orig) = m.tris[t as usize];
             let src = m.members[k];
+            let part = provenance.part(&src.name, src.origin, m.inputs[k]);
+            provenance.triangles.push([part, m.source[t as usize]]);
             let fp = raster.footprints[lt].map(|p| p + offset);
             for corner in 0..3 {
                 let v = orig[corner];
@@ -491,6 +502,7 @@ fn build_batch(
         }
     }
     mesh.uv1 = Some(uv1);
+    mesh.provenance = Some(Box::new(provenance));
     let page = Page {
         width,
         height,

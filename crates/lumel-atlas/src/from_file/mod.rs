@@ -17,7 +17,7 @@ use crate::layout::{covered_texels, Atlas, Ownership, Page};
 pub use crate::settings::{FromFileSettings, OnInvalid};
 use crate::AtlasError;
 use glam::{Vec2, Vec3};
-use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Scene};
+use lumel_scene::{LightmapFilter, LightmapRef, Mesh, Provenance, Scene};
 use std::collections::BTreeSet;
 use std::iter::repeat;
 
@@ -282,8 +282,11 @@ fn merge(scene: &Scene, members: &[usize], material: usize) -> Mesh {
         out.tangents = Some(Vec::new());
     }
     let mut uv = Vec::new();
+    let mut provenance = Provenance::default();
     for &i in members {
         let m = &scene.meshes[i];
+        let part = provenance.part(&m.name, m.origin, i);
+        provenance.triangles.extend((0..m.indices.len() as u32 / 3).map(|j| [part, j]));
         let (base, n) = (out.positions.len() as u32, m.positions.len());
         out.positions.extend(&m.positions);
         out.normals.extend(m.normals.iter().copied().chain(repeat(Vec3::Z)).take(n));
@@ -298,5 +301,6 @@ fn merge(scene: &Scene, members: &[usize], material: usize) -> Mesh {
         out.indices.extend(m.indices.iter().map(|&v| v + base));
     }
     out.uv1 = Some(uv);
+    out.provenance = Some(Box::new(provenance));
     out
 }

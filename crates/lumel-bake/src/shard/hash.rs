@@ -1,7 +1,6 @@
 //! The content hash of a scene: SHA-256 over everything a bake reads or writes back out
-//! (meshes, materials, textures, lights, cameras, sky, probes, motions, billboards, existing
-//! lightmaps), not the
-//! path it was read from, so the same file under another mount point has the same hash.
+//! (meshes, materials, textures, lights, cameras, sky, probes, motions, billboards, nodes,
+//! existing lightmaps), not the path it was read from, so the same file under another mount point has the same hash.
 
 use lumel_scene::Scene;
 use sha2::{Digest, Sha256};
@@ -38,12 +37,13 @@ pub fn scene_hash(scene: &Scene) -> String {
         probes,
         motions,
         billboards,
+        nodes,
     } = scene;
     // Writing into the hash cannot fail.
     let _ = write!(
         w,
         "{name:?}{meshes:?}{materials:?}{textures:?}{lights:?}{cameras:?}{lightmaps:?}{sky:?}\
-         {degenerate_triangles}/{skipped_primitives}{probes:?}{motions:?}{billboards:?}"
+         {degenerate_triangles}/{skipped_primitives}{probes:?}{motions:?}{billboards:?}{nodes:?}"
     );
     super::format::hex(&w.0.finalize())
 }

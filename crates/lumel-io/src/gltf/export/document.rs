@@ -7,7 +7,7 @@
 //! objects' `others` as JSON values; `extras` are built from lumel's extras maps.
 
 use crate::gltf::{extras, layers, probes};
-use glam::{Mat3, Quat, Vec3};
+use glam::{Mat3, Quat, Vec2, Vec3, Vec4};
 use gltf::json::extensions::{self as ext, scene::khr_lights_punctual as punctual};
 use gltf::json::validation::{Checked, USize64};
 use gltf::json::{self, accessor, buffer, camera, material, mesh, scene, texture, Index};
@@ -22,6 +22,39 @@ pub const BAKED_LIGHT: &str = "lumel_baked_light";
 
 /// The material extension of an RGBM page: `{"index", "texCoord": 1, "range"}`.
 pub const RGBM_EXTENSION: &str = "LUMEL_lightmap_rgbm";
+
+/// A primitive's vertex attributes by semantic.
+pub(super) type Attributes = BTreeMap<Checked<mesh::Semantic>, Index<accessor::Accessor>>;
+
+/// The vertex attributes and triangles of one primitive, in the space of its node.
+pub(super) struct Geometry<'a> {
+    /// Positions (metres).
+    pub positions: &'a [Vec3],
+    /// Unit normals.
+    pub normals: &'a [Vec3],
+    /// TEXCOORD_0.
+    pub uv0: &'a [Vec2],
+    /// TANGENT, if any.
+    pub tangents: Option<&'a [Vec4]>,
+    /// COLOR_0, if any.
+    pub colors: Option<&'a [Vec4]>,
+    /// Three indices a triangle.
+    pub indices: &'a [u32],
+}
+
+impl<'a> Geometry<'a> {
+    /// Mesh `m`'s geometry, as it is.
+    pub fn of(m: &'a lumel_scene::Mesh) -> Self {
+        Geometry {
+            positions: &m.positions,
+            normals: &m.normals,
+            uv0: &m.uv0,
+            tangents: m.tangents.as_deref(),
+            colors: m.colors.as_deref(),
+            indices: &m.indices,
+        }
+    }
+}
 
 /// What a page adds to the materials that use it.
 pub(super) struct PageHdr {
@@ -67,18 +100,18 @@ pub(super) struct Builder {
 }
 
 /// The glTF index `i`.
-fn index<T>(i: usize) -> Index<T> {
+pub(super) fn index<T>(i: usize) -> Index<T> {
     Index::new(i as u32)
 }
 
 /// `extras` holding `map`, none when it is empty.
-fn extras_of(map: Map<String, Value>) -> json::Extras {
+pub(super) fn extras_of(map: Map<String, Value>) -> json::Extras {
     // A JSON object always serialises, so `ok()` drops nothing.
     (!map.is_empty()).then(|| serde_json::value::to_raw_value(&map).ok()).flatten()
 }
 
 /// The little-endian bytes of `items`.
-fn bytes_of<const N: usize>(items: impl IntoIterator<Item = [f32; N]>) -> Vec<u8> {
+pub(super) fn bytes_of<const N: usize>(items: impl IntoIterator<Item = [f32; N]>) -> Vec<u8> {
     items.into_iter().flatten().flat_map(f32::to_le_bytes).collect()
 }
 
@@ -101,7 +134,7 @@ impl Builder {
     }
 
     /// An accessor of `count` elements of type `ty` over `bytes`, in a view of its own.
-    fn push_accessor(
+    pub(super) fn push_accessor(
         &mut self,
         bytes: &[u8],
         count: usize,
@@ -291,6 +324,55 @@ impl Builder {
 
     /// Mesh `m` as a glTF mesh of one triangle list and the node that holds it.
     pub fn push_mesh(&mut self, m: &lumel_scene::Mesh) {
+        let primitive = self.push_primitive(&Geometry::of(m), m.uv1.as_deref(), m.material);
+        let name = Some(m.name.clone());
+        let mesh = self.push_gltf_mesh(name.clone(), vec![primitive]);
+        self.root.push(scene::Node { name, mesh: Some(mesh), ..Default::default() });
+    }
+
+    /// A glTF mesh of `primitives`.
+    pub fn push_gltf_mesh(
+        &mut self,
+        name: Option<String>,
+        primitives: Vec<mesh::Primitive>,
+    ) -> Index<mesh::Mesh> {
+        self.root.push(mesh::Mesh { extensions: None, extras: None, name, primitives, weights: None })
+    }
+
+    /// A triangle-list primitive of `g` with lightmap UVs `uv1`, drawn with `material`.
+    pub fn push_primitive(&mut self, g: &Geometry, uv1: Option<&[Vec2]>, material: usize) -> mesh::Primitive {
+        let (attributes, indices) = self.push_geometry(g);
+        self.primitive(attributes.clone(), indices, uv1, material)
+    }
+
+    /// A primitive on accessors already written ([`Self::push_geometry`]) plus its own
+    /// TEXCOORD_1 of `uv1`: instances share all but their lightmap UVs.
+    pub fn primitive(
+        &mut self,
+        mut attributes: Attributes,
+        indices: Index<accessor::Accessor>,
+        uv1: Option<&[Vec2]>,
+        material: usize,
+    ) -> mesh::Primitive {
+        use accessor::{ComponentType::F32, Type};
+        if let Some(uv1) = uv1 {
+            let bytes = bytes_of(uv1.iter().map(|uv| uv.to_array()));
+            let a = self.push_accessor(&bytes, uv1.len(), Type::Vec2, F32, buffer::Target::ArrayBuffer);
+            attributes.insert(Checked::Valid(mesh::Semantic::TexCoords(1)), a);
+        }
+        mesh::Primitive {
+            attributes,
+            extensions: None,
+            extras: None,
+            indices: Some(indices),
+            material: Some(index(material)),
+            mode: Checked::Valid(mesh::Mode::Triangles),
+            targets: None,
+        }
+    }
+
+    /// The accessors of `g`: its vertex attributes (all but TEXCOORD_1) and its indices.
+    pub fn push_geometry(&mut self, g: &Geometry) -> (Attributes, Index<accessor::Accessor>) {
         use accessor::{ComponentType::F32, Type};
         use mesh::Semantic;
         let mut attributes = BTreeMap::new();
@@ -299,53 +381,31 @@ impl Builder {
             attributes.insert(Checked::Valid(semantic), a);
             a
         };
-        let (lo, hi) = m
+        let (lo, hi) = g
             .positions
             .iter()
             .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), &p| (lo.min(p), hi.max(p)));
-        let positions = bytes_of(m.positions.iter().map(|p| p.to_array()));
-        let pos = attribute(self, Semantic::Positions, positions, m.positions.len(), Type::Vec3);
+        let positions = bytes_of(g.positions.iter().map(|p| p.to_array()));
+        let pos = attribute(self, Semantic::Positions, positions, g.positions.len(), Type::Vec3);
         let accessor = &mut self.root.accessors[pos.value()];
         accessor.min = Some(json!(lo.to_array()));
         accessor.max = Some(json!(hi.to_array()));
-        let normals = bytes_of(m.normals.iter().map(|n| n.to_array()));
-        attribute(self, Semantic::Normals, normals, m.normals.len(), Type::Vec3);
-        let uv0 = bytes_of(m.uv0.iter().map(|uv| uv.to_array()));
-        attribute(self, Semantic::TexCoords(0), uv0, m.uv0.len(), Type::Vec2);
-        if let Some(uv1) = &m.uv1 {
-            let bytes = bytes_of(uv1.iter().map(|uv| uv.to_array()));
-            attribute(self, Semantic::TexCoords(1), bytes, uv1.len(), Type::Vec2);
-        }
-        if let Some(tangents) = &m.tangents {
+        let normals = bytes_of(g.normals.iter().map(|n| n.to_array()));
+        attribute(self, Semantic::Normals, normals, g.normals.len(), Type::Vec3);
+        let uv0 = bytes_of(g.uv0.iter().map(|uv| uv.to_array()));
+        attribute(self, Semantic::TexCoords(0), uv0, g.uv0.len(), Type::Vec2);
+        if let Some(tangents) = g.tangents {
             let bytes = bytes_of(tangents.iter().map(|t| t.to_array()));
             attribute(self, Semantic::Tangents, bytes, tangents.len(), Type::Vec4);
         }
-        if let Some(colors) = &m.colors {
+        if let Some(colors) = g.colors {
             let bytes = bytes_of(colors.iter().map(|c| c.to_array()));
             attribute(self, Semantic::Colors(0), bytes, colors.len(), Type::Vec4);
         }
-        let ix: Vec<u8> = m.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
+        let ix: Vec<u8> = g.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
         let (u32s, target) = (accessor::ComponentType::U32, buffer::Target::ElementArrayBuffer);
-        let indices = self.push_accessor(&ix, m.indices.len(), Type::Scalar, u32s, target);
-        let primitive = mesh::Primitive {
-            attributes,
-            extensions: None,
-            extras: None,
-            indices: Some(indices),
-            material: Some(index(m.material)),
-            mode: Checked::Valid(mesh::Mode::Triangles),
-            targets: None,
-        };
-        let name = Some(m.name.clone());
-        let mesh = mesh::Mesh {
-            extensions: None,
-            extras: None,
-            name: name.clone(),
-            primitives: vec![primitive],
-            weights: None,
-        };
-        let mesh = self.root.push(mesh);
-        self.root.push(scene::Node { name, mesh: Some(mesh), ..Default::default() });
+        let indices = self.push_accessor(&ix, g.indices.len(), Type::Scalar, u32s, target);
+        (attributes, indices)
     }
 
     /// Light `l` as a KHR_lights_punctual light and the node that places it, or an area light
@@ -353,6 +413,12 @@ impl Builder {
     /// not active: its node carries it as `extras.lumel_baked_light`, in KHR_lights_punctual's
     /// own form, so no viewer lights the scene a second time and lumel reads it back.
     pub fn push_light(&mut self, l: &lumel_scene::Light, baked: bool) {
+        let node = self.light_node(l, baked);
+        self.root.push(node);
+    }
+
+    /// The node [`Self::push_light`] pushes (its light registered when active).
+    pub fn light_node(&mut self, l: &lumel_scene::Light, baked: bool) -> scene::Node {
         let rotation = Quat::from_rotation_arc(Vec3::NEG_Z, l.direction.normalize_or(Vec3::NEG_Z));
         let (type_, spot) = match l.kind {
             LightKind::Point => (punctual::Type::Point, None),
@@ -361,10 +427,7 @@ impl Builder {
                 (punctual::Type::Spot, Some(spot))
             }
             LightKind::Directional => (punctual::Type::Directional, None),
-            LightKind::Rect { .. } | LightKind::Disk { .. } => {
-                self.root.push(area_light_node(l, rotation));
-                return;
-            }
+            LightKind::Rect { .. } | LightKind::Disk { .. } => return area_light_node(l, rotation),
         };
         let mut extras = Map::new();
         if l.radius > 0.0 {
@@ -394,22 +457,22 @@ impl Builder {
             let khr_lights_punctual = Some(punctual::KhrLightsPunctual { light: self.root.push(light) });
             node.extensions = Some(ext::scene::Node { khr_lights_punctual, ..Default::default() });
         }
-        self.root.push(node);
+        node
     }
 
     /// Probe `p` as an empty node carrying `extras.lumel_probe` ([`probes::probe_node`]).
     pub fn push_probe(&mut self, p: &lumel_scene::model::Probe) {
-        let extras = Map::from_iter([("lumel_probe".to_string(), probes::probe_extras(p))]);
-        self.root.push(scene::Node {
-            name: Some(p.name.clone()),
-            translation: Some(p.position.to_array()),
-            extras: extras_of(extras),
-            ..Default::default()
-        });
+        self.root.push(probe_node(p));
     }
 
     /// Camera `c` as a perspective camera and the node that places it.
     pub fn push_camera(&mut self, c: &lumel_scene::Camera) {
+        let node = self.camera_node(c);
+        self.root.push(node);
+    }
+
+    /// The node [`Self::push_camera`] pushes (its camera registered).
+    pub fn camera_node(&mut self, c: &lumel_scene::Camera) -> scene::Node {
         let perspective = camera::Perspective {
             aspect_ratio: None,
             yfov: c.yfov,
@@ -426,20 +489,24 @@ impl Builder {
             extensions: None,
             extras: None,
         });
-        self.root.push(scene::Node {
+        scene::Node {
             name: Some(c.name.clone()),
             translation: Some(c.position.to_array()),
             rotation: Some(scene::UnitQuaternion(camera_rotation(c.forward, c.up).to_array())),
             camera: Some(camera),
             ..Default::default()
-        });
+        }
     }
 
-    /// The finished document and BIN chunk: the asset, one scene `name` of every node with the
-    /// scene `extras`, and the buffer the views lie in.
+    /// The finished document and BIN chunk: the asset, one scene `name` of every root node
+    /// with the scene `extras`, and the buffer the views lie in.
     pub fn finish(mut self, name: &str, extras: Map<String, Value>) -> (json::Root, Vec<u8>) {
         self.root.asset = json::Asset { generator: Some(GENERATOR.into()), ..Default::default() };
-        let nodes = (0..self.root.nodes.len()).map(index).collect();
+        let mut child = vec![false; self.root.nodes.len()];
+        for c in self.root.nodes.iter().flat_map(|n| n.children.iter().flatten()) {
+            child[c.value()] = true;
+        }
+        let nodes = (0..self.root.nodes.len()).filter(|&i| !child[i]).map(index).collect();
         let scene = self.root.push(json::Scene {
             extensions: None,
             extras: extras_of(extras),
@@ -467,6 +534,17 @@ fn camera_rotation(forward: Vec3, up: Vec3) -> Quat {
     let right = f.cross(up).try_normalize().unwrap_or_else(|| f.any_orthonormal_vector());
     let up = right.cross(f);
     Quat::from_mat3(&Mat3::from_cols(right, up, -f)).normalize()
+}
+
+/// Probe `p` as an empty node carrying `extras.lumel_probe` ([`probes::probe_extras`]).
+pub(super) fn probe_node(p: &lumel_scene::model::Probe) -> scene::Node {
+    let extras = Map::from_iter([("lumel_probe".to_string(), probes::probe_extras(p))]);
+    scene::Node {
+        name: Some(p.name.clone()),
+        translation: Some(p.position.to_array()),
+        extras: extras_of(extras),
+        ..Default::default()
+    }
 }
 
 /// An area light as a node whose extras describe it (glTF has no area lights): emits along

@@ -60,13 +60,6 @@ impl LightmapEncoding {
     }
 }
 
-/// Settings of [`super::write_glb_with`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct ExportOptions {
-    /// How the lightmap pages are stored.
-    pub lightmap_encoding: LightmapEncoding,
-}
-
 /// Encodes page `i` in `encoding`: a file beside the .glb (named
 /// `<stem>.lightmap<i>.<hash>.<ext>`, [`output_set::sidecar_name`]; returned with its bytes,
 /// for the set) or a texture in `b`.

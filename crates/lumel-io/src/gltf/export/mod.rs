@@ -22,8 +22,19 @@ mod document;
 mod validate;
 
 mod lightmaps;
+mod nodes;
 pub use document::{BAKED_LIGHT, RGBM_EXTENSION};
-pub use lightmaps::{ExportOptions, LightmapEncoding};
+pub use lightmaps::LightmapEncoding;
+
+/// Settings of [`write_glb_with`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ExportOptions {
+    /// How the lightmap pages are stored.
+    pub lightmap_encoding: LightmapEncoding,
+    /// Writes one mesh per draw batch, in world space (the paper's merged G.L batches),
+    /// rather than the scene's own nodes, each with its own meshes.
+    pub merge_batches: bool,
+}
 
 /// What [`write_glb`] wrote.
 #[derive(Clone, Debug)]
@@ -79,18 +90,22 @@ pub fn write_glb_observed(
     for m in &scene.materials {
         b.push_material(m, &pages);
     }
-    for m in &scene.meshes {
-        b.push_mesh(m);
-    }
     // A baked light is in the lightmaps: left active, every viewer would light it twice.
     let baked = !scene.lightmaps.is_empty();
-    for l in &scene.lights {
+    let placed = if opts.merge_batches {
+        scene.meshes.iter().for_each(|m| b.push_mesh(m));
+        nodes::Placed::default()
+    } else {
+        nodes::write(&mut b, scene, baked)
+    };
+    let loose = |flags: &[bool], i: usize| !flags.get(i).copied().unwrap_or(false);
+    for (_, l) in scene.lights.iter().enumerate().filter(|(i, _)| loose(&placed.lights, *i)) {
         b.push_light(l, baked);
     }
-    for p in &scene.probes {
+    for (_, p) in scene.probes.iter().enumerate().filter(|(i, _)| loose(&placed.probes, *i)) {
         b.push_probe(p);
     }
-    for c in &scene.cameras {
+    for (_, c) in scene.cameras.iter().enumerate().filter(|(i, _)| loose(&placed.cameras, *i)) {
         b.push_camera(c);
     }
     let extras = scene_extras(scene, &mut files, (path, &stem))?;

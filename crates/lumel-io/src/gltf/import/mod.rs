@@ -16,7 +16,7 @@ use crate::fs::sandbox::{LoadOptions, MemoryFiles, Sandbox};
 use crate::{Error, Result};
 use buffers::Accessors;
 use geometry::{check_finite, check_indices, drop_degenerate, finish_normals, flip_winding, rgba_colors};
-use glam::{Mat3, Mat4, Vec2, Vec3, Vec4};
+use glam::{Mat3, Mat4, Quat, Vec2, Vec3, Vec4};
 use gltf::accessor::Dimensions;
 use gltf::mesh::Mode;
 use gltf::Semantic;
@@ -158,9 +158,9 @@ impl Walk<'_> {
             }
         };
         let mut visited = vec![false; doc.nodes().len()];
-        let mut stack: Vec<(gltf::Node, Mat4)> =
-            roots.into_iter().rev().map(|n| (n, Mat4::IDENTITY)).collect();
-        while let Some((node, parent)) = stack.pop() {
+        let mut stack: Vec<(gltf::Node, Mat4, Option<usize>)> =
+            roots.into_iter().rev().map(|n| (n, Mat4::IDENTITY, None)).collect();
+        while let Some((node, parent, parent_index)) = stack.pop() {
             if std::mem::replace(&mut visited[node.index()], true) {
                 return Err(Error::invalid(
                     self.path,
@@ -174,13 +174,30 @@ impl Walk<'_> {
                     format!("node {} has a non-finite transform", node.index()),
                 ));
             }
-            self.node(&node, world, scene)?;
-            stack.extend(node.children().collect::<Vec<_>>().into_iter().rev().map(|c| (c, world)));
+            let (translation, rotation, scale) = node.transform().decomposed();
+            let extras = &self.json["nodes"][node.index()]["extras"];
+            scene.nodes.push(lumel_scene::Node {
+                name: node.name().map(str::to_string),
+                parent: parent_index,
+                translation: Vec3::from(translation),
+                rotation: Quat::from_array(rotation),
+                scale: Vec3::from(scale),
+                mesh: node.mesh().map(|m| m.index()),
+                mesh_name: node.mesh().and_then(|m| m.name().map(str::to_string)),
+                extras: (!extras.is_null()).then(|| extras.to_string()),
+                ..Default::default()
+            });
+            let at = scene.nodes.len() - 1;
+            self.node(&node, world, at, scene)?;
+            let children = node.children().collect::<Vec<_>>().into_iter().rev();
+            stack.extend(children.map(|c| (c, world, Some(at))));
         }
         Ok(())
     }
 
-    fn node(&mut self, node: &gltf::Node, world: Mat4, scene: &mut Scene) -> Result<()> {
+    /// Reads node `node` (placed at `world`, kept as `scene.nodes[at]`): its mesh's
+    /// primitives, light, camera and probe.
+    fn node(&mut self, node: &gltf::Node, world: Mat4, at: usize, scene: &mut Scene) -> Result<()> {
         let node_name = node.name().map_or_else(|| format!("node{}", node.index()), str::to_string);
         let position = world.w_axis.truncate();
         if let Some(mesh) = node.mesh() {
@@ -192,10 +209,12 @@ impl Walk<'_> {
                 }
                 if let Some(mut m) = self.primitive(&mesh, &prim, name, world, scene)? {
                     m.texel_size = self.texel_size(node.index(), mesh.index(), prim.material().index())?;
+                    m.origin = Some(lumel_scene::Origin { node: at, primitive: prim.index() });
                     scene.meshes.push(m);
                 }
             }
         }
+        let lights = scene.lights.len();
         if let Some(light) = node.light() {
             let kind = match light.kind() {
                 gltf::khr_lights_punctual::Kind::Point => LightKind::Point,
@@ -224,10 +243,17 @@ impl Walk<'_> {
         if let Some(light) = area.map_err(|m| Error::invalid(self.path, m))? {
             scene.lights.push(light);
         }
+        if scene.lights.len() > lights {
+            scene.nodes[at].light = Some(lights);
+        }
         let probe = crate::gltf::probes::probe_from_node(self.json, node.index(), &node_name, world);
-        scene.probes.extend(probe.map_err(|e| Error::invalid(self.path, e.0))?);
+        if let Some(probe) = probe.map_err(|e| Error::invalid(self.path, e.0))? {
+            scene.nodes[at].probe = Some(scene.probes.len());
+            scene.probes.push(probe);
+        }
         if let Some(camera) = node.camera() {
             if let gltf::camera::Projection::Perspective(p) = camera.projection() {
+                scene.nodes[at].camera = Some(scene.cameras.len());
                 scene.cameras.push(Camera {
                     name: camera.name().map_or_else(|| node_name.clone(), str::to_string),
                     position,
@@ -398,6 +424,7 @@ impl Walk<'_> {
             tangents,
             indices,
             texel_size: None,
+            ..Default::default()
         };
         finish_normals(&mut out);
         Ok(Some(out))
