@@ -37,7 +37,9 @@ fn lumel_output_passes_the_khronos_validator() {
     let dir = tempfile::tempdir().unwrap();
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let room = root.join("examples/blender-room/lumel.toml");
-    let runs: [(&str, &str, &[&str]); 5] = [
+    // A file's own scene graph: nodes under a parent, instances sharing accessors.
+    let arcade = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/arcade.glb");
+    let runs: [(&str, &str, &[&str]); 7] = [
         ("builtin:cornell", "cornell.glb", &["--texel-size", "0.04"]),
         ("builtin:cornell", "rgbm.glb", &["--texel-size", "0.04", "--lightmap-encoding", "rgbm"]),
         (
@@ -47,6 +49,8 @@ fn lumel_output_passes_the_khronos_validator() {
         ),
         ("builtin:cloister", "cloister.glb", &["--texel-size", "0.25"]),
         (room.to_str().unwrap(), "room.glb", &[]),
+        (arcade.to_str().unwrap(), "arcade.glb", &["--texels-per-metre", "8"]),
+        (arcade.to_str().unwrap(), "arcade-merged.glb", &["--texels-per-metre", "8", "--merge-batches"]),
     ];
     let mut files = Vec::new();
     for (scene, name, extra) in runs {

@@ -127,6 +127,26 @@ fn three_js_draws_a_textured_floor_as_lumel_does() {
     check("textured room", compare(&glb, room::EXPOSURE));
 }
 
+#[test]
+fn three_js_draws_the_arcade_from_blender_as_lumel_does() {
+    if let Some(why) = unavailable() {
+        eprintln!("skipped: {why}");
+        return;
+    }
+    // Nodes under a turned parent, six instances of one mesh, a sun and two point lights: the
+    // file's own scene, its lights baked and so not left active.
+    let dir = tempfile::tempdir().unwrap();
+    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/arcade.glb");
+    let glb = dir.path().join("arcade.glb");
+    let settings =
+        ["--texels-per-metre", "10", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
+    lumel(
+        &[&["bake", input.to_str().unwrap(), "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT]
+            .concat(),
+    );
+    check("arcade", compare(&glb, "0.0004"));
+}
+
 /// A corner of a room lit by a point light: a floor with a checker base texture (sRGB PNG,
 /// tiled twice, mipmapped) and two plain walls, and a camera.
 mod room {
