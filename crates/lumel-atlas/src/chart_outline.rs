@@ -101,6 +101,7 @@ mod tests {
             ao: None,
             direction: None,
             encoded: None,
+            shadowmask: None,
         });
         for (x0, u0) in [(0.0, 0.0), (2.0, 0.5)] {
             let p = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];

@@ -341,6 +341,26 @@ pub fn finish(
         fill(atlas, &mut ao, &valid, Fill::Darkest);
         ao
     });
+    // Mixed lighting: the runtime lights' direct light leaves the pages (their bounces stay)
+    // and their visibility goes into the shadowmask.
+    let shadowmask = scene.lights.iter().any(|l| l.runtime.is_some()).then(|| {
+        let mut runtime = to_pages(atlas, |pi, i| first[pi][i].runtime.to_array());
+        fill(atlas, &mut runtime, &valid, Fill::Darkest);
+        for (page, r) in pages.iter_mut().zip(&runtime) {
+            for (t, r) in page.texels.iter_mut().zip(&r.texels) {
+                *t = [0, 1, 2].map(|c| (t[c] - r[c]).max(0.0));
+            }
+        }
+        let mask = |pi: usize, i: usize| first[pi][i].shadowmask;
+        let mut rgb = to_pages(atlas, |pi, i| mask(pi, i).truncate().to_array());
+        let mut alpha = to_pages(atlas, |pi, i| [mask(pi, i).w; 3]);
+        fill(atlas, &mut rgb, &valid, Fill::Mean);
+        fill(atlas, &mut alpha, &valid, Fill::Mean);
+        let rgba = |(c, a): (&Lightmap, &Lightmap)| -> Vec<[f32; 4]> {
+            c.texels.iter().zip(&a.texels).map(|(c, a)| [c[0], c[1], c[2], a[0]]).collect()
+        };
+        rgb.iter().zip(&alpha).map(rgba).collect::<Vec<_>>()
+    });
     // What denoising weighs by; then the per-texel results go before its points are made.
     let per_texel = |v: &dyn Fn(usize, usize) -> f32| -> Vec<Vec<f32>> {
         first.iter().enumerate().map(|(pi, r)| (0..r.len()).map(|i| v(pi, i)).collect()).collect()
@@ -389,6 +409,9 @@ pub fn finish(
     }
     for (lm, dirs) in pages.iter_mut().zip(directions.into_iter().flatten()) {
         lm.direction = dirs;
+    }
+    for (lm, mask) in pages.iter_mut().zip(shadowmask.into_iter().flatten()) {
+        lm.shadowmask = Some(mask);
     }
     Ok(pages)
 }

@@ -33,6 +33,7 @@ mod error;
 mod geometry;
 mod integrator;
 pub mod memory;
+pub mod mixed;
 mod report;
 pub mod resume;
 mod seams;

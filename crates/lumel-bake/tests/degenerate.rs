@@ -22,6 +22,7 @@ fn scene(extra: Vec<Mesh>) -> Scene {
         position: Vec3::new(0.0, 1.0, 0.0),
         direction: Vec3::NEG_Y,
         radius: 0.0,
+        ..Default::default()
     };
     let mut meshes = vec![plane(1.0, 4, 0.0, 0)];
     meshes.extend(extra);

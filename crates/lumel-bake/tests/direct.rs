@@ -18,6 +18,7 @@ fn point_light(position: Vec3, intensity: f32) -> Light {
         position,
         direction: Vec3::NEG_Y,
         radius: 0.0,
+        ..Default::default()
     }
 }
 

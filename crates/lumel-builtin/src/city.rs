@@ -160,6 +160,7 @@ pub fn scene(triangles: u64) -> Scene {
         position: Vec3::ZERO,
         direction: Vec3::new(-az.sin() * el.cos(), -el.sin(), -az.cos() * el.cos()).normalize(),
         radius: 0.0,
+        ..Default::default()
     };
     let side = BLOCKS as f32 * PITCH;
     let mut cameras = vec![

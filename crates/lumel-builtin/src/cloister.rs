@@ -364,6 +364,7 @@ pub fn scene() -> Scene {
         position: Vec3::ZERO,
         direction: v(-az.sin() * el.cos(), -el.sin(), -az.cos() * el.cos()).normalize(),
         radius: 0.0,
+        ..Default::default()
     };
     let lantern = |name: &str, position: Vec3| Light {
         name: name.into(),
@@ -374,6 +375,7 @@ pub fn scene() -> Scene {
         position,
         direction: -Vec3::Y,
         radius: 0.0,
+        ..Default::default()
     };
     let mid = (ARCADE + BACK) / 2.0;
     let lights = vec![
@@ -443,6 +445,7 @@ pub fn night() -> Scene {
             position: p,
             direction: -Vec3::Y,
             radius: 0.05,
+            ..Default::default()
         });
     }
     s

@@ -185,6 +185,7 @@ pub fn scene(n: u32) -> Scene {
                 ),
                 direction: -Vec3::Y,
                 radius: 0.0,
+                ..Default::default()
             });
         }
     }

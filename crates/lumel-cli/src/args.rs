@@ -72,6 +72,12 @@ pub struct BakeOptions {
     /// towards +X), importance-sampled.
     #[arg(long)]
     pub sky: Option<String>,
+    /// What the lightmaps hold: `full`, all of the light; or `indirect`, mixed lighting: the
+    /// direct light of the scene's point, spot and directional lights (at most four) is left to
+    /// the runtime, which draws it from those lights, kept active in the output, shadowed by a
+    /// baked shadowmask (a channel each); the lightmaps hold the rest, their bounces included.
+    #[arg(long = "bake", value_enum, default_value_t = BakeMode::Full)]
+    pub light: BakeMode,
     /// Multiplier of --sky.
     #[arg(long, default_value_t = 1.0)]
     pub sky_intensity: f32,
@@ -102,6 +108,14 @@ pub struct BakeOptions {
     #[arg(skip)]
     #[serde(skip)]
     pub load: lumel_io::LoadOptions,
+}
+
+/// `--bake`: what the lightmaps hold.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BakeMode {
+    Full,
+    Indirect,
 }
 
 /// Where the lightmap UV comes from.

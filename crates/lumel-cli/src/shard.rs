@@ -62,12 +62,14 @@ pub fn resolve(spec: &str, count: Option<u32>, env: &dyn Fn(&str) -> Option<Stri
     Ok(id)
 }
 
-/// The scene as bakes see it: loaded, its sky replaced by --sky.
+/// The scene as bakes see it: loaded, its sky replaced by --sky, its runtime lights marked
+/// (--bake).
 pub(crate) fn prepared(spec: &str, opts: &BakeOptions) -> Result<Scene> {
     let mut scene = load_lit(spec, opts)?;
     if let Some(sky) = &opts.sky {
         scene.sky = lumel_io::parse_sky(sky, opts.sky_intensity).map_err(load_error).context("--sky")?;
     }
+    crate::steps::choose_runtime_lights(&mut scene, opts)?;
     Ok(scene)
 }
 

@@ -239,15 +239,12 @@ pub fn bake_scene(scene: &Scene, opts: &BakeOptions) -> Result<(Scene, BakeRepor
 /// [`bake_scene`], keeping the atlas and the layout's wall time. `--sky` replaces the
 /// scene's sky first.
 pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
-    let with_sky;
-    let scene = match &opts.sky {
-        Some(spec) => {
-            let sky = lumel_io::parse_sky(spec, opts.sky_intensity).map_err(load_error).context("--sky")?;
-            with_sky = Scene { sky, ..scene.clone() };
-            &with_sky
-        }
-        None => scene,
-    };
+    let mut prepared = scene.clone();
+    if let Some(spec) = &opts.sky {
+        prepared.sky = lumel_io::parse_sky(spec, opts.sky_intensity).map_err(load_error).context("--sky")?;
+    }
+    choose_runtime_lights(&mut prepared, opts)?;
+    let scene = &prepared;
     let t = std::time::Instant::now();
     let atlas = layout(scene, opts)?;
     let layout_seconds = t.elapsed().as_secs_f64();
@@ -258,6 +255,17 @@ pub fn bake_atlas(scene: &Scene, opts: &BakeOptions) -> Result<Baked> {
     let result = opts.baker(&tick)?.with_resources(resources).bake_atlas(atlas);
     progress.finish();
     Ok(Baked { layout_seconds, ..result.map_err(flag_error)? })
+}
+
+/// `--bake`: marks the lights whose direct light the runtime draws (`indirect`), or none.
+pub fn choose_runtime_lights(scene: &mut Scene, opts: &BakeOptions) -> Result<()> {
+    match opts.light {
+        crate::args::BakeMode::Full => scene.lights.iter_mut().for_each(|l| l.runtime = None),
+        crate::args::BakeMode::Indirect => {
+            lumel_bake::mixed::runtime_lights(scene).context("--bake indirect")?;
+        }
+    }
+    Ok(())
 }
 
 /// A bake's error as the command line says it: the memory budget is `--max-memory`.

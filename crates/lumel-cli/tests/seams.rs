@@ -73,6 +73,7 @@ fn plane(split: Split) -> Scene {
         position: Vec3::new(0.5, 0.5, 0.3),
         direction: Vec3::NEG_Y,
         radius: 0.0,
+        ..Default::default()
     };
     Scene { name: format!("plane {split:?}"), meshes, materials, lights: vec![light], ..Default::default() }
 }

@@ -251,6 +251,7 @@ fn scene(page: &Lightmap, sky: &EnvironmentMap) -> Scene {
         position: Vec3::new(0.5, 0.5, 1.0),
         direction: Vec3::NEG_Z,
         radius: 0.1,
+        ..Default::default()
     };
     let rect = Light {
         name: "panel".into(),

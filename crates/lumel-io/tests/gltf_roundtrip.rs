@@ -99,6 +99,7 @@ fn scene() -> Scene {
         position,
         direction: direction.normalize(),
         radius: 0.0,
+        ..Default::default()
     };
     let mut point = light("bulb", LightKind::Point, 120.0, Vec3::new(0.0, 1.5, 0.0), Vec3::NEG_Z);
     point.range = Some(10.0);

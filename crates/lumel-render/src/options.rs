@@ -19,6 +19,9 @@ pub struct RenderOptions {
     /// Lights shaded per fragment on top of the lightmap (unshadowed; normal-mapped by Dot3):
     /// the first four point, spot or directional ones.
     pub dynamic_lights: Vec<lumel_scene::Light>,
+    /// `false`: the scene's runtime lights (mixed lighting, [`lumel_scene::Light::runtime`]) are
+    /// not drawn, leaving the lightmaps' bounced light alone.
+    pub runtime_lights: bool,
     /// Scene time in seconds: poses the scene's moving meshes ([`lumel_scene::Motion`]) and
     /// scrolls animated normal maps.
     pub time: f32,
@@ -84,6 +87,7 @@ impl Default for RenderOptions {
             clear_color: [0.0, 0.0, 0.0, 1.0],
             ao_strength: 0.0,
             dynamic_lights: Vec::new(),
+            runtime_lights: true,
             time: 0.0,
             reflections: true,
             billboards: true,

@@ -43,6 +43,8 @@ pub struct Renderer {
     probes_at_rest: Vec<glam::Vec3>,
     /// The switches static probes were last captured with (at upload: the defaults).
     static_switches: CaptureSwitches,
+    /// The scene's runtime lights of mixed lighting, drawn per fragment with the shadowmask.
+    runtime_lights: Vec<lumel_scene::Light>,
 }
 
 /// Uploads `scene` and captures its probes once, with the default switches (static probes keep
@@ -56,6 +58,18 @@ fn upload(
     let scene = GpuScene::upload(gpu, scene, view_layout, samplers)?;
     scene.capture_all_probes(gpu);
     Ok(scene)
+}
+
+/// The scene as it is drawn, when that is not the scene itself: a file's objects merged per
+/// material ([`lumel_scene::merge_batches`]).
+fn drawn(scene: &Scene) -> Option<Scene> {
+    let meshes = lumel_scene::merge_batches(scene);
+    (meshes.len() < scene.meshes.len()).then(|| Scene { meshes, ..scene.clone() })
+}
+
+/// The scene's runtime lights of mixed lighting ([`lumel_scene::Light::runtime`]).
+fn runtime_lights(scene: &Scene) -> Vec<lumel_scene::Light> {
+    scene.lights.iter().filter(|l| l.runtime.is_some()).cloned().collect()
 }
 
 /// The scene's moving meshes by batch (batches are the meshes with triangles, in order).
@@ -77,17 +91,12 @@ impl Renderer {
     /// meshes of one material are drawn as one batch ([`lumel_scene::merge_batches`]), so a
     /// file that keeps its objects apart draws in as few calls as the bake's batches.
     pub fn with_gpu(gpu: Gpu, scene: &Scene) -> Result<Self> {
-        let meshes = lumel_scene::merge_batches(scene);
-        let merged;
-        let scene = if meshes.len() < scene.meshes.len() {
-            merged = Scene { meshes, ..scene.clone() };
-            &merged
-        } else {
-            scene
-        };
+        let merged = drawn(scene);
+        let scene = merged.as_ref().unwrap_or(scene);
         let view_layout = view_layout(&gpu.device);
         let samplers = Samplers::new(&gpu.device);
         let motions = moving_batches(scene);
+        let runtime_lights = runtime_lights(scene);
         let (scene, view, frame) = gpu.checked("renderer setup", || -> Result<_> {
             let scene = upload(&gpu, scene, &view_layout, &samplers)?;
             let view = GpuView::new(&gpu.device, &view_layout);
@@ -108,6 +117,7 @@ impl Renderer {
             posed_at: 0.0,
             probes_at_rest: scene.probes.iter().map(|p| p.probe.position).collect(),
             static_switches: CaptureSwitches::of(&RenderOptions::default()),
+            runtime_lights,
             scene,
             view,
             frame,
@@ -140,6 +150,9 @@ impl Renderer {
 
     /// Replaces the uploaded scene (e.g. after a re-bake).
     pub fn set_scene(&mut self, scene: &Scene) -> Result<()> {
+        let merged = drawn(scene);
+        let scene = merged.as_ref().unwrap_or(scene);
+        self.runtime_lights = runtime_lights(scene);
         let gpu = &self.gpu;
         self.scene =
             gpu.checked("scene upload", || upload(gpu, scene, &self.view_layout, &self.samplers))??;
@@ -259,7 +272,10 @@ impl Renderer {
         }
         let targets = self.targets.as_ref().expect("just created");
         let aspect = width as f32 / height as f32;
-        let mut view = ViewUniform::new(camera, aspect, opts.view_flags(), &opts.dynamic_lights);
+        // The scene's runtime lights (mixed lighting) first, then the view's own.
+        let runtime = self.runtime_lights.iter().filter(|_| opts.runtime_lights);
+        let lights: Vec<lumel_scene::Light> = runtime.chain(&opts.dynamic_lights).cloned().collect();
+        let mut view = ViewUniform::new(camera, aspect, opts.view_flags(), &lights);
         view.modes = opts.view_modes();
         self.view.update(&self.gpu.queue, &view);
 

@@ -18,7 +18,7 @@ pub struct DynamicLight {
     pub direction: [f32; 4],
     /// rgb colour × intensity; w: cos of the inner cone.
     pub color: [f32; 4],
-    /// x: range (0 infinite).
+    /// x: range (0 infinite); y: the shadowmask channel of a runtime light, −1 for none.
     pub params: [f32; 4],
 }
 
@@ -36,7 +36,7 @@ impl DynamicLight {
             position: l.position.extend(kind).to_array(),
             direction: l.direction.normalize_or(glam::Vec3::NEG_Z).extend(cos_outer).to_array(),
             color: c.extend(cos_inner).to_array(),
-            params: [l.range.unwrap_or(0.0), 0.0, 0.0, 0.0],
+            params: [l.range.unwrap_or(0.0), l.runtime.map_or(-1.0, f32::from), 0.0, 0.0],
         })
     }
 }

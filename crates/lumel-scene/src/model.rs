@@ -309,6 +309,10 @@ pub struct Light {
     /// sphere (a sphere light, intensity still in candela); directional: angular radius in
     /// radians of the source disc (the sun's is 0.0047). Unused by area lights.
     pub radius: f32,
+    /// Mixed lighting: `Some(c)` when the light's direct light is drawn at run time rather
+    /// than baked (the lightmaps hold its bounced light only) and channel `c` (0..4) of each
+    /// page's [`Lightmap::shadowmask`] holds its baked visibility. `None`: fully baked.
+    pub runtime: Option<u8>,
 }
 
 impl Default for Light {
@@ -322,6 +326,7 @@ impl Default for Light {
             position: Vec3::ZERO,
             direction: Vec3::NEG_Z,
             radius: 0.0,
+            runtime: None,
         }
     }
 }
@@ -479,6 +484,9 @@ pub struct Lightmap {
     /// then hold its decode, so CPU readers see the same values the renderer samples. `None`
     /// for baked pages. Whoever changes `texels` must drop it.
     pub encoded: Option<EncodedPage>,
+    /// Mixed lighting's shadowmask, when baked: per texel the visibility (0 shadowed, 1 lit)
+    /// of the runtime lights, channel [`Light::runtime`] each; same layout as `texels`.
+    pub shadowmask: Option<Vec<[f32; 4]>>,
 }
 
 /// A lightmap page in a compact encoding the renderer can upload as it is.
@@ -500,7 +508,7 @@ impl Lightmap {
     /// A black `width` × `height` page.
     pub fn new(width: u32, height: u32, filter: LightmapFilter) -> Self {
         let texels = vec![[0.0; 3]; (width * height) as usize];
-        Self { width, height, texels, filter, ao: None, direction: None, encoded: None }
+        Self { width, height, texels, filter, ao: None, direction: None, encoded: None, shadowmask: None }
     }
 
     /// The irradiance (lux) of texel (`x`, `y`), row 0 at the top.

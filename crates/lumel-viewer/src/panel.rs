@@ -23,6 +23,8 @@ pub struct Controls {
     /// The lights the dynamic-lights switch turns on: those given, else the scene's punctual
     /// ones (shaded per fragment on top of the lightmap, which already holds them).
     pub scene_lights: Vec<lumel_scene::Light>,
+    /// The scene has runtime lights (mixed lighting): the panel switches them.
+    pub mixed: bool,
     /// The density view's reference: the scene's mean, texels per metre.
     pub density_ref: u32,
     /// The exposure the viewer started with; the slider moves in stops about it.
@@ -35,9 +37,11 @@ pub struct Controls {
     pub presets: Option<crate::presets::PresetSwitch>,
 }
 
-/// The lights the dynamic-lights switch can shade per fragment: the punctual ones.
+/// The lights the dynamic-lights switch can shade per fragment: the punctual ones but the
+/// runtime lights of mixed lighting (the renderer draws those already).
 pub fn punctual_lights(scene: &Scene) -> Vec<lumel_scene::Light> {
-    let punctual = |l: &&lumel_scene::Light| lumel_render::view::DynamicLight::new(l).is_some();
+    let punctual =
+        |l: &&lumel_scene::Light| lumel_render::view::DynamicLight::new(l).is_some() && l.runtime.is_none();
     scene.lights.iter().filter(punctual).cloned().collect()
 }
 
@@ -63,6 +67,7 @@ impl Controls {
             } else {
                 opts.dynamic_lights.clone()
             },
+            mixed: scene.lights.iter().any(|l| l.runtime.is_some()),
             density_ref: mean_texel_density(scene).map_or(1, |d| d.round().max(1.0) as u32),
             base_exposure: if opts.exposure.is_finite() && opts.exposure > 0.0 { opts.exposure } else { 1.0 },
             layered: scene
@@ -148,6 +153,9 @@ fn contents(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats
         ui.checkbox(&mut opts.reflections, "Reflections");
         ui.checkbox(&mut opts.billboards, "Billboards");
         ui.checkbox(&mut opts.normal_maps, "Normal maps");
+        if c.mixed {
+            ui.checkbox(&mut opts.runtime_lights, "Runtime lights (mixed)");
+        }
         if !c.scene_lights.is_empty() {
             let mut on = !opts.dynamic_lights.is_empty();
             if ui.checkbox(&mut on, "Dynamic lights").changed() {
@@ -236,6 +244,7 @@ mod tests {
             ao: None,
             direction: None,
             encoded: None,
+            shadowmask: None,
         });
         let p = [[0.0, 0.0], [2.0, 0.0], [2.0, 2.0], [0.0, 2.0]];
         scene.meshes.push(lumel_scene::Mesh {

@@ -316,6 +316,7 @@ impl State {
         opts.exposure = c.base_exposure * stops;
         opts.clear_color = start.clear_color;
         c.scene_lights = crate::panel::punctual_lights(scene);
+        c.mixed = scene.lights.iter().any(|l| l.runtime.is_some());
         if !opts.dynamic_lights.is_empty() {
             opts.dynamic_lights = c.scene_lights.clone();
         }

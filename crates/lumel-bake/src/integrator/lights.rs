@@ -77,10 +77,10 @@ impl<'a> DirectLight<'a> {
         Self { geo, lights: &scene.lights, emitters, sky: scene.sky.as_ref(), sky_distribution }
     }
 
-    /// Irradiance at `sp` from one sample (`i` of `n`) of every light, its directions (xyz:
-    /// Σ luminance · unit direction towards the light over the contributions, w: Σ luminance)
-    /// and the rays cast.
-    pub fn sample(&self, sp: &SurfacePoint, s: &TexelSampler, i: u32, n: u32) -> (Vec3, Vec4, u32) {
+    /// One sample (`i` of `n`) of every light at `sp`.
+    pub fn sample(&self, sp: &SurfacePoint, s: &TexelSampler, i: u32, n: u32) -> DirectSample {
+        let mut runtime = Vec3::ZERO;
+        let mut mask = [(0.0, 0.0); 4];
         let mut e = Vec3::ZERO;
         let mut directions = Vec4::ZERO;
         let mut add = |e: &mut Vec3, c: Vec3, dir: Vec3| {
@@ -91,8 +91,14 @@ impl<'a> DirectLight<'a> {
         for (k, light) in self.lights.iter().enumerate() {
             let u = s.get2(DIM_LIGHTS + k as u32, i, n);
             if let Some((dir, dist, irradiance)) = self.light(light, sp, u) {
-                add(&mut e, irradiance * self.visible(sp, dir, dist), dir);
+                let arriving = irradiance * self.visible(sp, dir, dist);
+                add(&mut e, arriving, dir);
                 rays += 1;
+                if let Some(c) = light.runtime.filter(|&c| c < 4) {
+                    runtime += arriving;
+                    let m = &mut mask[c as usize];
+                    (m.0, m.1) = (m.0 + luminance(arriving), m.1 + luminance(irradiance));
+                }
             }
         }
         let dim = DIM_LIGHTS + self.lights.len() as u32;
@@ -157,7 +163,7 @@ impl<'a> DirectLight<'a> {
                 }
             }
         }
-        (e, directions, rays)
+        DirectSample { irradiance: e, directions, rays, runtime, mask }
     }
 
     /// Transmittance from `sp` along unit `dir` for `dist` (short of the light by ε).
@@ -255,6 +261,47 @@ impl<'a> DirectLight<'a> {
         let (l, d, e) = self.area_point(sp, q, n, area / em.pmf[k], radiance, facing)?;
         let pdf = em.pmf[k] / area * d * d / n.dot(-l);
         Some((l, d, e, pdf))
+    }
+}
+
+/// One sample of every light at a point.
+pub struct DirectSample {
+    /// Irradiance (lux).
+    pub irradiance: Vec3,
+    /// xyz: Σ luminance · unit direction towards the light over the contributions, w: Σ
+    /// luminance.
+    pub directions: Vec4,
+    /// Rays cast.
+    pub rays: u32,
+    /// The part of `irradiance` from runtime lights.
+    pub runtime: Vec3,
+    /// Per shadowmask channel: the luminance of its runtime light's sample as it arrives, and
+    /// unshadowed.
+    pub mask: [(f32, f32); 4],
+}
+
+/// A texel's runtime light and shadowmask over its samples.
+#[derive(Default)]
+pub struct MixedSums {
+    runtime: Vec3,
+    mask: [(f32, f32); 4],
+}
+
+impl MixedSums {
+    /// Adds one sample.
+    pub fn add(&mut self, d: &DirectSample) {
+        self.runtime += d.runtime;
+        for (m, s) in self.mask.iter_mut().zip(d.mask) {
+            (m.0, m.1) = (m.0 + s.0, m.1 + s.1);
+        }
+    }
+
+    /// The mean runtime irradiance over `n` samples and each channel's visibility (1 where
+    /// its light sends none: the runtime shading gives that 0 by itself).
+    pub fn finish(&self, n: u32) -> (Vec3, Vec4) {
+        let visibility =
+            self.mask.map(|(lit, open)| if open > 0.0 { (lit / open).clamp(0.0, 1.0) } else { 1.0 });
+        (self.runtime / n.max(1) as f32, Vec4::from_array(visibility))
     }
 }
 

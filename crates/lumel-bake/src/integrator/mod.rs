@@ -78,6 +78,12 @@ pub struct TexelResult {
     pub direction: Vec4,
     /// The texel centre's shading normal (a direction for texels no light reaches).
     pub normal: Vec3,
+    /// The part of the direct irradiance from runtime lights ([`lumel_scene::Light::runtime`]):
+    /// drawn at run time, so taken out of the stored page.
+    pub runtime: Vec3,
+    /// Per shadowmask channel, the runtime light's visibility over the texel's samples (1
+    /// where it sends no light).
+    pub shadowmask: Vec4,
     /// Rays cast for the texel in this pass.
     pub rays: u32,
     /// Samples taken (points for direct light, rays for a bounce).
@@ -187,6 +193,7 @@ impl<'a> Integrator<'a> {
             return Some(out);
         }
         let mut acc = Accumulator::default();
+        let mut mixed = lights::MixedSums::default();
         let n = self.direct_samples.min.max(1);
         let mut i = 0;
         loop {
@@ -197,15 +204,17 @@ impl<'a> Integrator<'a> {
                 i += 1;
                 out.rays += 1;
                 let Some(sp) = sp else { continue };
-                let (e, directions, rays) = self.direct.sample(&sp, &s, i - 1, n);
-                acc.add(e);
-                acc.directions += directions;
-                out.rays += rays;
+                let d = self.direct.sample(&sp, &s, i - 1, n);
+                mixed.add(&d);
+                acc.add(d.irradiance);
+                acc.directions += d.directions;
+                out.rays += d.rays;
             }
             if acc.n == 0 && i >= self.direct_samples.max.max(n) {
-                let (e, directions, _) = self.direct.sample(&centre, &s, 0, 1);
-                acc.add(e);
-                acc.directions += directions;
+                let d = self.direct.sample(&centre, &s, 0, 1);
+                mixed.add(&d);
+                acc.add(d.irradiance);
+                acc.directions += d.directions;
             }
             if acc.converged(&self.direct_samples) || i >= self.direct_samples.max.max(n) {
                 break;
@@ -218,6 +227,7 @@ impl<'a> Integrator<'a> {
         out.variance = acc.variance();
         out.direction = acc.mean_directions();
         out.samples = acc.n;
+        (out.runtime, out.shadowmask) = mixed.finish(acc.n);
         Some(out)
     }
 

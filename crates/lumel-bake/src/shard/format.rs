@@ -20,8 +20,8 @@ use std::path::Path;
 
 pub const PART_MAGIC: &[u8; 8] = b"LUMELPRT";
 pub const STATE_MAGIC: &[u8; 8] = b"LUMELSTA";
-/// Bytes of one [`TexelResult`]: 13 f32, 2 u32, the valid flag.
-pub const RECORD: usize = 13 * 4 + 2 * 4 + 1;
+/// Bytes of one [`TexelResult`]: 20 f32, 2 u32, the valid flag.
+pub const RECORD: usize = 20 * 4 + 2 * 4 + 1;
 /// Headers longer than this are not a lumel file.
 const MAX_HEADER: u32 = 64 << 20;
 
@@ -45,6 +45,13 @@ pub fn put_result(out: &mut Vec<u8>, r: &TexelResult) {
         r.normal.x,
         r.normal.y,
         r.normal.z,
+        r.runtime.x,
+        r.runtime.y,
+        r.runtime.z,
+        r.shadowmask.x,
+        r.shadowmask.y,
+        r.shadowmask.z,
+        r.shadowmask.w,
     ];
     for f in floats {
         out.extend_from_slice(&f.to_le_bytes());
@@ -66,9 +73,11 @@ pub fn get_result(c: &mut Cursor) -> Result<TexelResult, SectionError> {
         ao_variance: f(5),
         direction: Vec4::new(f(6), f(7), f(8), f(9)),
         normal: Vec3::new(f(10), f(11), f(12)),
-        rays: u(13),
-        samples: u(14),
-        valid: match b[60] {
+        runtime: Vec3::new(f(13), f(14), f(15)),
+        shadowmask: Vec4::new(f(16), f(17), f(18), f(19)),
+        rays: u(20),
+        samples: u(21),
+        valid: match b[88] {
             0 => false,
             1 => true,
             v => return Err(SectionError::BadFlag(v)),

@@ -3,8 +3,8 @@
 use lumel_atlas::Atlas;
 use serde::{Deserialize, Serialize};
 
-/// Version of the part and state layout.
-pub const FORMAT: u32 = 1;
+/// Version of the part and state layout (2: texel records carry runtime light and shadowmask).
+pub const FORMAT: u32 = 2;
 
 /// What every shard of one bake shares: the layout, the settings, the resources of this
 /// process and the bake's identity.

@@ -148,6 +148,7 @@ fn bake_throughput(scenes: Vec<String>, threads: Option<usize>, load: &LoadOptio
         ao_distance: None,
         sky: None,
         sky_intensity: 1.0,
+        light: crate::args::BakeMode::Full,
         no_denoise: true,
         denoiser: crate::DenoiserChoice::Builtin,
         directional: false,

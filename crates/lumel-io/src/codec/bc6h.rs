@@ -233,6 +233,7 @@ fn decode_bc6h_ktx2(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
         ao: None,
         direction: None,
         encoded: Some(EncodedPage::Bc6h(blocks)),
+        shadowmask: None,
     })
 }
 

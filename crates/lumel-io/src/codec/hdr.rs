@@ -146,6 +146,7 @@ fn decode_rgb_exr(bytes: &[u8]) -> std::result::Result<Lightmap, String> {
                     ao: None,
                     direction: None,
                     encoded: None,
+                    shadowmask: None,
                 }
             },
             |lm: &mut Lightmap, pos, (r, g, b): (f32, f32, f32)| {

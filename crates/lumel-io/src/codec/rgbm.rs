@@ -70,6 +70,7 @@ pub fn rgbm_page(width: u32, height: u32, rgba8: Vec<u8>, range: f32, filter: Li
         ao: None,
         direction: None,
         encoded: Some(EncodedPage::Rgbm { rgba8, range }),
+        shadowmask: None,
     }
 }
 

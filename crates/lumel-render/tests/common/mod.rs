@@ -42,7 +42,7 @@ pub fn full_quad() -> Mesh {
 }
 
 pub fn lightmap(width: u32, height: u32, texels: Vec<[f32; 3]>, filter: LightmapFilter) -> Lightmap {
-    Lightmap { width, height, texels, filter, ao: None, direction: None, encoded: None }
+    Lightmap { width, height, texels, filter, ao: None, direction: None, encoded: None, shadowmask: None }
 }
 
 pub fn lit_material(page: usize) -> Material {

@@ -88,6 +88,8 @@ pub(super) struct Page {
     pub hdr: PageHdr,
     /// `extras.lumel_lightmap_direction` of a page with a directional lightmap.
     pub direction: Option<Value>,
+    /// The page's shadowmask (an RGBA8 PNG, linear), for `extras.lumel_shadowmask`.
+    pub shadowmask: Option<Index<texture::Texture>>,
 }
 
 /// The document being built and its BIN chunk.
@@ -319,6 +321,9 @@ impl Builder {
         if let Some(d) = &page.direction {
             extras.insert("lumel_lightmap_direction".into(), d.clone());
         }
+        if let Some(mask) = page.shadowmask {
+            extras.insert("lumel_shadowmask".into(), json!({ "index": mask, "texCoord": 1 }));
+        }
         extras
     }
 
@@ -409,8 +414,9 @@ impl Builder {
     }
 
     /// Light `l` as a KHR_lights_punctual light and the node that places it, or an area light
-    /// as a node whose extras describe it. A `baked` light (its light is in the lightmaps) is
-    /// not active: its node carries it as `extras.lumel_baked_light`, in KHR_lights_punctual's
+    /// as a node whose extras describe it. A runtime light of mixed lighting stays active with
+    /// its shadowmask channel in `extras.lumel_shadowmask_channel`. A `baked` light (its light
+    /// is in the lightmaps) is not active: its node carries it as `extras.lumel_baked_light`, in KHR_lights_punctual's
     /// own form, so no viewer lights the scene a second time and lumel reads it back.
     pub fn push_light(&mut self, l: &lumel_scene::Light, baked: bool) {
         let node = self.light_node(l, baked);
@@ -419,6 +425,7 @@ impl Builder {
 
     /// The node [`Self::push_light`] pushes (its light registered when active).
     pub fn light_node(&mut self, l: &lumel_scene::Light, baked: bool) -> scene::Node {
+        let baked = baked && l.runtime.is_none();
         let rotation = Quat::from_rotation_arc(Vec3::NEG_Z, l.direction.normalize_or(Vec3::NEG_Z));
         let (type_, spot) = match l.kind {
             LightKind::Point => (punctual::Type::Point, None),
@@ -432,6 +439,9 @@ impl Builder {
         let mut extras = Map::new();
         if l.radius > 0.0 {
             extras.insert("lumel_radius".into(), json!(l.radius));
+        }
+        if let Some(c) = l.runtime {
+            extras.insert("lumel_shadowmask_channel".into(), json!(c));
         }
         let light = punctual::Light {
             color: l.color.to_array(),

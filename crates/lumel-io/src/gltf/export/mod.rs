@@ -184,7 +184,19 @@ fn encode_page(
         }
         None => None,
     };
-    Ok(Page { texture, ao, intensity, filter: lm.filter, hdr, direction })
+    // Mixed lighting's shadowmask: the runtime lights' visibility, RGBA8, linear.
+    let shadowmask = match &lm.shadowmask {
+        Some(mask) => {
+            let bytes: Vec<u8> =
+                mask.iter().flat_map(|m| m.map(|v| (v.clamp(0.0, 1.0) * 255.0).round() as u8)).collect();
+            let png = encode_png(&bytes, lm.width, lm.height, ExtendedColorType::Rgba8).map_err(|e| {
+                Error::invalid(path, format!("lightmap {i} shadowmask: cannot encode PNG: {e}"))
+            })?;
+            Some(b.push_texture(&png, &format!("shadowmask{i}"), sampler))
+        }
+        None => None,
+    };
+    Ok(Page { texture, ao, intensity, filter: lm.filter, hdr, direction, shadowmask })
 }
 
 /// The scene extras: `lumel_sky` (an environment map as an EXR beside the .glb, added to

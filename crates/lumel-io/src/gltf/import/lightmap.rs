@@ -51,7 +51,7 @@ impl MaterialImporter<'_> {
                     self.push_page(scene, key, lm)
                 }
             };
-            self.direction(scene, index, page)?;
+            self.page_extras(scene, index, page)?;
             let scale = self.number(
                 &extras["lumel_lightmap_scale"],
                 &format!("material {index} extras.lumel_lightmap_scale"),
@@ -64,7 +64,7 @@ impl MaterialImporter<'_> {
         let rgbm = &raw["extensions"][RGBM_EXTENSION];
         if !rgbm.is_null() {
             let page = self.rgbm_page(scene, index, rgbm, filter)?;
-            self.direction(scene, index, page)?;
+            self.page_extras(scene, index, page)?;
             return Ok(Some(LightmapRef { page, intensity: 1.0 }));
         }
         let key = PageKey::Png(texture, intensity.to_bits(), bilinear);
@@ -77,7 +77,7 @@ impl MaterialImporter<'_> {
                 self.push_page(scene, key, lm)
             }
         };
-        self.direction(scene, index, page)?;
+        self.page_extras(scene, index, page)?;
         Ok(Some(LightmapRef { page, intensity: 1.0 }))
     }
 
@@ -154,9 +154,40 @@ impl MaterialImporter<'_> {
         Ok(self.push_page(scene, key, lm))
     }
 
+    /// What material `index`'s extras add to its page: its directional lightmap and its
+    /// shadowmask.
+    fn page_extras(&mut self, scene: &mut Scene, index: usize, page: usize) -> Result<()> {
+        self.direction(scene, index, page)?;
+        self.shadowmask(scene, index, page)
+    }
+
+    /// The shadowmask of material `index`'s page, from `extras.lumel_shadowmask` =
+    /// `{index, texCoord: 1}`: an RGBA8 texture, linear, one runtime light a channel.
+    fn shadowmask(&mut self, scene: &mut Scene, index: usize, page: usize) -> Result<()> {
+        let d = &self.json["materials"][index]["extras"]["lumel_shadowmask"];
+        if d.is_null() || scene.lightmaps[page].shadowmask.is_some() {
+            return Ok(());
+        }
+        let what = format!("material {index} extras.lumel_shadowmask");
+        let texture =
+            d["index"].as_u64().ok_or_else(|| self.bad(format!("{what} has no texture \"index\"")))?;
+        let Some(t) = self.doc.textures().nth(texture as usize) else {
+            return Err(self.bad(format!("{what}: texture {texture} is out of range")));
+        };
+        let rgba = self.image(&t.source())?;
+        let lm = &mut scene.lightmaps[page];
+        if (rgba.width(), rgba.height()) != (lm.width, lm.height) {
+            let (w, h) = (rgba.width(), rgba.height());
+            return Err(self.bad(format!("{what} is {w}x{h} but the lightmap is {}x{}", lm.width, lm.height)));
+        }
+        let mask = rgba.as_raw().chunks_exact(4).map(|p| [0, 1, 2, 3].map(|c| p[c] as f32 / 255.0)).collect();
+        lm.shadowmask = Some(mask);
+        Ok(())
+    }
+
     /// The directional lightmap of material `index`'s page, from `extras.lumel_lightmap_direction`:
     /// its EXR (exact) when it names one, else its 8-bit texture.
-    pub(super) fn direction(&mut self, scene: &mut Scene, index: usize, page: usize) -> Result<()> {
+    fn direction(&mut self, scene: &mut Scene, index: usize, page: usize) -> Result<()> {
         let d = &self.json["materials"][index]["extras"]["lumel_lightmap_direction"];
         if d.is_null() || scene.lightmaps[page].direction.is_some() {
             return Ok(());

@@ -17,6 +17,19 @@ pub fn punctual_radius(json: &Value, index: usize) -> Result<f32, String> {
     positive(v).ok_or_else(|| format!("light {index} extras.lumel_radius {v} is not a non-negative number"))
 }
 
+/// `extras.lumel_shadowmask_channel` of KHR light `index`: the shadowmask channel (0..4) of a
+/// runtime light of mixed lighting, `None` for a light that is not one.
+pub fn shadowmask_channel(json: &Value, index: usize) -> Result<Option<u8>, String> {
+    let v = &json["extensions"]["KHR_lights_punctual"]["lights"][index]["extras"]["lumel_shadowmask_channel"];
+    match v {
+        Value::Null => Ok(None),
+        _ => match v.as_u64() {
+            Some(c) if c < 4 => Ok(Some(c as u8)),
+            _ => Err(format!("light {index} extras.lumel_shadowmask_channel {v} is not 0, 1, 2 or 3")),
+        },
+    }
+}
+
 /// The area light of node `index`, if its extras declare one.
 pub fn area_light(json: &Value, index: usize, name: &str, world: Mat4) -> Result<Option<Light>, String> {
     let a = &json["nodes"][index]["extras"]["lumel_area_light"];
@@ -95,6 +108,7 @@ pub fn baked_light(json: &Value, index: usize, name: &str, world: Mat4) -> Resul
         position: world.w_axis.truncate(),
         direction: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
         radius,
+        ..Default::default()
     }))
 }
 

@@ -233,6 +233,8 @@ impl Walk<'_> {
                 direction: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
                 radius: lights::punctual_radius(self.json, light.index())
                     .map_err(|m| Error::invalid(self.path, m))?,
+                runtime: lights::shadowmask_channel(self.json, light.index())
+                    .map_err(|m| Error::invalid(self.path, m))?,
             });
         }
         let baked = lights::baked_light(self.json, node.index(), &node_name, world);

@@ -41,10 +41,28 @@ pub enum TextureSlot {
     LightmapDirection,
     /// The lightmap page's AO channel, when the page texture has no alpha for it.
     LightmapAo,
+    /// The lightmap page's shadowmask (mixed lighting).
+    Shadowmask,
 }
 
-/// The `//@LIGHTMAP` stage: `let lm = …`.
-fn lightmap_code(fetch: LightmapFetch, textures: &mut Vec<TextureSlot>) -> Result<String, LayerError> {
+/// The `//@LIGHTMAP` stage: `let lm = …` and the shadowmask, `let mask = …` (all lit without one).
+fn lightmap_code(
+    fetch: LightmapFetch,
+    shadowmask: bool,
+    textures: &mut Vec<TextureSlot>,
+) -> Result<String, LayerError> {
+    let mask = match shadowmask {
+        true => format!(
+            "    let mask = textureSample(layer_tex_{}, lightmap_sampler, in.uv1);\n",
+            slot(TextureSlot::Shadowmask, textures)?
+        ),
+        false => "    let mask = vec4<f32>(1.0);\n".into(),
+    };
+    Ok(lightmap_fetch(fetch, textures)? + &mask)
+}
+
+/// `let lm = …`: the page as `fetch` reads it.
+fn lightmap_fetch(fetch: LightmapFetch, textures: &mut Vec<TextureSlot>) -> Result<String, LayerError> {
     let ao = |on: bool, textures: &mut Vec<TextureSlot>| -> Result<String, LayerError> {
         Ok(match on {
             true => format!(
@@ -107,22 +125,23 @@ pub enum LayerError {
 /// page's directional data when `directional`, its layer stack, its reflection when it has
 /// reflectivity and `probe` (one is bound). Fails on more stages or textures than it holds.
 pub fn compile(material: &Material, directional: bool, probe: bool) -> Result<LayerProgram, LayerError> {
-    compile_with(material, directional, probe, LightmapFetch::Float)
+    compile_with(material, directional, probe, LightmapFetch::Float, false)
 }
 
-/// [`compile`] for a lightmap page read as `fetch` says.
+/// [`compile`] for a lightmap page read as `fetch` says, with a `shadowmask` or not.
 pub fn compile_with(
     material: &Material,
     directional: bool,
     probe: bool,
     fetch: LightmapFetch,
+    shadowmask: bool,
 ) -> Result<LayerProgram, LayerError> {
     let layers = &material.layers;
     if layers.len() > MAX_LAYERS {
         return Err(LayerError::TooManyLayers { layers: layers.len(), max: MAX_LAYERS });
     }
     let mut program = LayerProgram::default();
-    let lightmap = lightmap_code(fetch, &mut program.textures)?;
+    let lightmap = lightmap_code(fetch, shadowmask, &mut program.textures)?;
     let mut normal = String::new();
     if let Some(t) = &material.normal_texture {
         let k = slot(TextureSlot::Scene(t.texture), &mut program.textures)?;

@@ -135,8 +135,10 @@ fn upload_material(
     let fetch = page.map_or(LightmapFetch::Float, |p| p.fetch);
     let direction = page.and_then(|p| p.direction.as_ref());
     let probe = (m.reflectivity > 0.0).then(|| nearest_probe(s.scene, mi, inputs.probes)).flatten();
-    let program = material_shader::compile_with(m, direction.is_some(), probe.is_some(), fetch)
-        .map_err(|e| bad(format!("layers: {e}")))?;
+    let shadowmask = page.and_then(|p| p.shadowmask.as_ref());
+    let program =
+        material_shader::compile_with(m, direction.is_some(), probe.is_some(), fetch, shadowmask.is_some())
+            .map_err(|e| bad(format!("layers: {e}")))?;
     let layer_views: Vec<&wgpu::TextureView> = program
         .textures
         .iter()
@@ -145,6 +147,7 @@ fn upload_material(
                 inputs.textures.get(t).ok_or_else(|| bad(format!("texture {t} does not exist")))
             }
             TextureSlot::LightmapDirection => Ok(direction.expect("compiled only with one")),
+            TextureSlot::Shadowmask => Ok(shadowmask.expect("compiled only with one")),
             TextureSlot::LightmapAo => {
                 page.and_then(|p| p.ao.as_ref()).ok_or_else(|| bad("lightmap AO texture missing".into()))
             }

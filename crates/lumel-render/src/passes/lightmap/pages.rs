@@ -17,6 +17,8 @@ pub(crate) struct PageViews {
     pub(crate) ao: Option<wgpu::TextureView>,
     /// The dominant-direction page of a directional lightmap.
     pub(crate) direction: Option<wgpu::TextureView>,
+    /// Mixed lighting's shadowmask (Rgba8Unorm).
+    pub(crate) shadowmask: Option<wgpu::TextureView>,
     pub(crate) fetch: LightmapFetch,
     pub(crate) uv_scale: [f32; 2],
     /// Factor on the material's multiplier (an RGBM page's range).
@@ -36,6 +38,7 @@ pub(crate) fn upload_pages(gpu: &Gpu, scene: &Scene) -> Result<Vec<PageViews>> {
                 view: view(&t.texture),
                 ao: t.ao.as_ref().map(view),
                 direction: None,
+                shadowmask: None,
                 fetch: t.fetch,
                 uv_scale: t.uv_scale,
                 scale: page_scale(lm, t.fetch),
@@ -45,6 +48,8 @@ pub(crate) fn upload_pages(gpu: &Gpu, scene: &Scene) -> Result<Vec<PageViews>> {
     for (i, (page, lm)) in pages.iter_mut().zip(&scene.lightmaps).enumerate() {
         page.direction =
             upload_direction(gpu, &format!("lightmap page {i} direction"), lm)?.map(|t| view(&t));
+        page.shadowmask =
+            upload_shadowmask(gpu, &format!("lightmap page {i} shadowmask"), lm)?.map(|t| view(&t));
     }
     Ok(pages)
 }
@@ -137,4 +142,20 @@ pub(crate) fn upload_direction(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<
     let data: Vec<u8> = dir.iter().flat_map(|d| d.map(snorm)).collect();
     let size = extent(lm.width, lm.height);
     Ok(Some(sampled_texture(gpu, label, size, 1, wgpu::TextureFormat::Rgba8Snorm, &data)))
+}
+
+/// Uploads a page's shadowmask as Rgba8Unorm; `None` when it has none.
+fn upload_shadowmask(gpu: &Gpu, label: &str, lm: &Lightmap) -> Result<Option<wgpu::Texture>> {
+    let Some(mask) = &lm.shadowmask else { return Ok(None) };
+    if mask.len() != lm.texels.len() {
+        return Err(RenderError::InvalidScene(format!(
+            "lightmap {label} holds {} shadowmask texels for {} texels",
+            mask.len(),
+            lm.texels.len()
+        )));
+    }
+    let unorm = |v: f32| (if v.is_finite() { v.clamp(0.0, 1.0) } else { 1.0 } * 255.0).round() as u8;
+    let data: Vec<u8> = mask.iter().flat_map(|m| m.map(unorm)).collect();
+    let size = extent(lm.width, lm.height);
+    Ok(Some(sampled_texture(gpu, label, size, 1, wgpu::TextureFormat::Rgba8Unorm, &data)))
 }

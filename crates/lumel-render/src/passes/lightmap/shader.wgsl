@@ -17,7 +17,7 @@ struct DynamicLight {
     direction: vec4<f32>,
     // rgb: colour × intensity (cd, or lux for directional); w: cos of the inner cone.
     color: vec4<f32>,
-    // x: range (0 infinite).
+    // x: range (0 infinite); y: shadowmask channel of a runtime light, −1 none.
     params: vec4<f32>,
 };
 
@@ -126,8 +126,9 @@ fn dot3(l: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, nt: vec3<f32>) 
     return max(dot(nt, vec3<f32>(dot(l, t), dot(l, b), dot(l, ng))), 0.0);
 }
 
-// Irradiance from the view's dynamic lights (glTF punctual falloff, no shadows).
-fn dynamic_irradiance(p: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, nt: vec3<f32>) -> vec3<f32> {
+// Irradiance from the view's dynamic lights (glTF punctual falloff); a runtime light of mixed
+// lighting is shadowed by its channel of the baked shadowmask `mask`.
+fn dynamic_irradiance(p: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, nt: vec3<f32>, mask: vec4<f32>) -> vec3<f32> {
     var e = vec3<f32>(0.0);
     for (var i = 0u; i < u32(view.flags.z); i++) {
         let light = view.lights[i];
@@ -146,6 +147,9 @@ fn dynamic_irradiance(p: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, n
                 let k = clamp((cd - light.direction.w) / max(light.color.w - light.direction.w, 1e-3), 0.0, 1.0);
                 scale *= k * k;
             }
+        }
+        if light.params.y >= 0.0 {
+            scale *= mask[min(u32(light.params.y), 3u)];
         }
         e += light.color.rgb * scale * dot3(l, t, b, ng, nt);
     }
@@ -170,7 +174,7 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     let ao = 1.0 - view.flags.y * (1.0 - lm.a);
     var e = lm.rgb * material.lightmap_intensity * ao;
     //@DIRECTIONAL
-    e = select(vec3<f32>(PI), e, view.flags.x > 0.5) + dynamic_irradiance(in.world, t, b, ng, nt);
+    e = select(vec3<f32>(PI), e, view.flags.x > 0.5) + dynamic_irradiance(in.world, t, b, ng, nt, mask);
     c = c * e / PI;
     //@LIT_LAYERS
     //@REFLECTION
