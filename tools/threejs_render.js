@@ -9,11 +9,8 @@
 // VARIANT: `lightmap` (as above), `channel0` (the plugin told to read the lightmap through
 // TEXCOORD_0, a wrong setup the test uses as a control) or `none` (no plugin). npm packages three
 // and playwright-core are found through NODE_PATH; Chromium at $CHROMIUM or /usr/bin/chromium.
-const http = require('http');
-const fs = require('fs');
 const path = require('path');
-const os = require('os');
-const { chromium } = require('playwright-core');
+const { main } = require('./headless_render.js');
 
 const [glb, size, exposure, camera, ...variants] = process.argv.slice(2);
 if (!glb || !/^\d+x\d+$/.test(size || '') || !(Number(exposure) > 0) || !/^\d+$/.test(camera || '') || !variants.length) {
@@ -58,70 +55,15 @@ try {
 } catch (e) { window.failed = String(e && e.stack || e); }
 </script></body></html>`;
 
-const types = { '.js': 'text/javascript', '.html': 'text/html', '.glb': 'model/gltf-binary', '.png': 'image/png' };
-const roots = {
-  '/three/': three,
-  '/examples/': path.resolve(__dirname, '..', 'examples'),
-  '/scene/': path.dirname(path.resolve(glb)),
-};
-const server = http.createServer((req, res) => {
-  const url = decodeURIComponent(req.url.split('?')[0]);
-  if (url === '/favicon.ico') {
-    res.writeHead(204);
-    return res.end();
-  }
-  if (url === '/') {
-    res.writeHead(200, { 'content-type': 'text/html' });
-    return res.end(page);
-  }
-  for (const [prefix, dir] of Object.entries(roots)) {
-    const file = path.resolve(dir, '.' + url.slice(prefix.length - 1));
-    if (url.startsWith(prefix) && file.startsWith(dir + path.sep) && fs.existsSync(file)) {
-      res.writeHead(200, { 'content-type': types[path.extname(file)] || 'application/octet-stream' });
-      return fs.createReadStream(file).pipe(res);
-    }
-  }
-  res.writeHead(404);
-  res.end();
+main({
+  page,
+  roots: {
+    '/three/': three,
+    '/examples/': path.resolve(__dirname, '..', 'examples'),
+    '/scene/': path.dirname(path.resolve(glb)),
+  },
+  width,
+  height,
+  query: { glb: path.basename(glb), exposure, camera },
+  variants,
 });
-
-(async () => {
-  await new Promise((ok) => server.listen(0, '127.0.0.1', ok));
-  const port = server.address().port;
-  const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'lumel-chromium-'));
-  // A fresh profile (--user-data-dir, which playwright passes for a persistent context).
-  const browser = await chromium.launchPersistentContext(profile, {
-    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
-    headless: true,
-    viewport: { width, height },
-    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-      '--disable-background-networking', '--disable-component-update', '--disable-sync',
-      '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-  });
-  let failed = 0;
-  try {
-    for (const v of variants) {
-      const [variant, out] = v.split('=');
-      const p = await browser.newPage();
-      p.on('console', (m) => { if (m.type() === 'error') console.error('page:', m.text()); });
-      const query = new URLSearchParams({ glb: path.basename(glb), exposure, camera, variant });
-      await p.goto(`http://127.0.0.1:${port}/?${query}`);
-      await p.waitForFunction(() => window.done || window.failed, null, { timeout: 120000 });
-      const why = await p.evaluate(() => window.failed);
-      if (why) {
-        console.error(`${variant}: ${why}`);
-        failed++;
-      } else {
-        const url = await p.evaluate(() => window.done);
-        fs.writeFileSync(out, Buffer.from(url.split(',')[1], 'base64'));
-        console.log(`${variant}: wrote ${out}`);
-      }
-      await p.close();
-    }
-  } finally {
-    await browser.close();
-    server.close();
-    fs.rmSync(profile, { recursive: true, force: true });
-  }
-  process.exit(failed ? 1 : 0);
-})().catch((e) => { console.error(e); process.exit(1); });

@@ -9,97 +9,19 @@
 //! without node, the npm packages three and playwright-core (through NODE_PATH, as .ci/run
 //! installs them) or Chromium.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
+
+use common::web::{check, compare, lumel, unavailable, EXACT};
+use std::path::Path;
 
 /// The image size both renderers use, and the Cornell box's exposure.
 const SIZE: &str = "320x240";
 const EXPOSURE: &str = "0.0025";
-/// The agreement the test asserts (measured: see docs/interop.md) and how far the controls must
-/// fall below it.
-const MIN_PSNR: f64 = 40.0;
-const MAX_CONTROL_PSNR: f64 = 25.0;
-
-fn chromium() -> PathBuf {
-    std::env::var_os("CHROMIUM").map_or_else(|| PathBuf::from("/usr/bin/chromium"), PathBuf::from)
-}
-
-/// Why three.js cannot run here, if it cannot.
-fn unavailable() -> Option<String> {
-    if !chromium().is_file() {
-        return Some(format!(
-            "{} not found (apt-get install chromium; .ci/run installs it)",
-            chromium().display()
-        ));
-    }
-    let probe = Command::new("node").args(["-e", "require('three'); require('playwright-core')"]).output();
-    match probe {
-        Err(e) => Some(format!("node not found ({e})")),
-        Ok(o) if !o.status.success() => Some(format!(
-            "npm packages three and playwright-core not found (NODE_PATH={:?}; .ci/run installs them)",
-            std::env::var("NODE_PATH").unwrap_or_default()
-        )),
-        Ok(_) => None,
-    }
-}
-
-/// lumel renders from the exact f32 page, so the comparison measures the three.js recipe
-/// alone; three.js draws the 8-bit MOZ_lightmap PNG, the same in every encoding. (With the
-/// default BC6H page lumel's own render differs from the f32 one by the encoding's error too.)
-const EXACT: [&str; 2] = ["--lightmap-encoding", "exr"];
-
-fn lumel(args: &[&str]) {
-    let o = Command::new(env!("CARGO_BIN_EXE_lumel")).args(args).output().unwrap();
-    assert!(o.status.success(), "lumel {args:?}: {}", String::from_utf8_lossy(&o.stderr));
-}
-
-fn read(p: &Path) -> image::RgbaImage {
-    image::open(p).unwrap_or_else(|e| panic!("{}: {e}", p.display())).to_rgba8()
-}
-
-/// Renders `glb` with lumel and with three.js (the lightmap as documented, and the two
-/// controls); returns the PSNRs of three.js against lumel: (as documented, channel 0, none).
-fn compare(glb: &Path, exposure: &str) -> (f64, f64, f64) {
-    let dir = glb.parent().unwrap();
-    let f = |name: &str| dir.join(name).to_str().unwrap().to_string();
-    let g = glb.to_str().unwrap();
-    lumel(&["render", g, "--camera", "0", "--size", SIZE, "--exposure", exposure, "-o", &f("lumel.png")]);
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let variants = [
-        format!("lightmap={}", f("three.png")),
-        format!("channel0={}", f("uv0.png")),
-        format!("none={}", f("none.png")),
-    ];
-    let o = Command::new("node")
-        .arg(root.join("tools/threejs_render.js"))
-        .args([g, SIZE, exposure, "0"])
-        .args(&variants)
-        .output()
-        .unwrap();
-    let log = String::from_utf8_lossy(&o.stdout).into_owned() + &String::from_utf8_lossy(&o.stderr);
-    assert!(o.status.success(), "tools/threejs_render.js: {log}");
-    let lumel = read(&dir.join("lumel.png"));
-    // The picture is not flat: the test compares something.
-    let lum: Vec<u32> = lumel.pixels().map(|p| p[0] as u32 + p[1] as u32 + p[2] as u32).collect();
-    assert!(lum.iter().max().unwrap() - lum.iter().min().unwrap() > 300, "lumel's render is flat");
-    let psnr = |name: &str| {
-        let three = read(&dir.join(name));
-        assert_eq!(three.dimensions(), lumel.dimensions(), "{name}");
-        lumel_render::compare::psnr(&lumel, &three)
-    };
-    (psnr("three.png"), psnr("uv0.png"), psnr("none.png"))
-}
-
-fn check(what: &str, (same, uv0, none): (f64, f64, f64)) {
-    println!("{what}: three.js vs lumel render {same:.2} dB; controls: channel 0 {uv0:.2} dB, no lightmap {none:.2} dB");
-    assert!(same >= MIN_PSNR, "{what}: three.js vs lumel: {same:.2} dB < {MIN_PSNR}");
-    assert!(uv0 <= MAX_CONTROL_PSNR, "{what}: the lightmap on TEXCOORD_0 should be far off: {uv0:.2} dB");
-    assert!(none <= MAX_CONTROL_PSNR, "{what}: no lightmap should be far off: {none:.2} dB");
-}
+const PACKAGES: [&str; 2] = ["three", "playwright-core"];
 
 #[test]
 fn three_js_draws_the_lightmaps_as_lumel_does() {
-    if let Some(why) = unavailable() {
+    if let Some(why) = unavailable(&PACKAGES) {
         eprintln!("skipped: {why}");
         return;
     }
@@ -107,12 +29,12 @@ fn three_js_draws_the_lightmaps_as_lumel_does() {
     let glb = dir.path().join("cornell.glb");
     let settings = ["--texel-size", "0.02", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
     lumel(&[&["bake", "builtin:cornell", "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT].concat());
-    check("Cornell box", compare(&glb, EXPOSURE));
+    check("three.js", "Cornell box", compare("threejs_render.js", &glb, SIZE, EXPOSURE));
 }
 
 #[test]
 fn three_js_draws_a_textured_floor_as_lumel_does() {
-    if let Some(why) = unavailable() {
+    if let Some(why) = unavailable(&PACKAGES) {
         eprintln!("skipped: {why}");
         return;
     }
@@ -124,12 +46,12 @@ fn three_js_draws_a_textured_floor_as_lumel_does() {
         &[&["bake", gltf.to_str().unwrap(), "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT]
             .concat(),
     );
-    check("textured room", compare(&glb, room::EXPOSURE));
+    check("three.js", "textured room", compare("threejs_render.js", &glb, SIZE, room::EXPOSURE));
 }
 
 #[test]
 fn three_js_draws_the_arcade_from_blender_as_lumel_does() {
-    if let Some(why) = unavailable() {
+    if let Some(why) = unavailable(&PACKAGES) {
         eprintln!("skipped: {why}");
         return;
     }
@@ -144,7 +66,7 @@ fn three_js_draws_the_arcade_from_blender_as_lumel_does() {
         &[&["bake", input.to_str().unwrap(), "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT]
             .concat(),
     );
-    check("arcade", compare(&glb, "0.0004"));
+    check("three.js", "arcade", compare("threejs_render.js", &glb, SIZE, "0.0004"));
 }
 
 /// A corner of a room lit by a point light: a floor with a checker base texture (sRGB PNG,

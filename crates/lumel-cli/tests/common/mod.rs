@@ -3,6 +3,8 @@
 
 use std::path::Path;
 
+pub mod web;
+
 /// The names in folder `dir`, sorted.
 pub fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)
