@@ -10,19 +10,20 @@ pub const MAX_RUNTIME_LIGHTS: usize = 4;
 
 /// Why the scene's lights cannot be drawn at run time.
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
-#[error("{lights} punctual lights, but a shadowmask holds {max}: bake the rest fully")]
+#[error("{lights} runtime lights, but a shadowmask holds {max}: mark at most {max} (extras.lumel_runtime)")]
 pub struct TooManyRuntimeLights {
-    /// The punctual lights of the scene.
+    /// The lights chosen: the marked punctual lights, or all of them.
     pub lights: usize,
     /// [`MAX_RUNTIME_LIGHTS`].
     pub max: usize,
 }
 
-/// Marks every punctual light of `scene` (point, spot, directional) as a runtime light, a
-/// shadowmask channel each in scene order ([`lumel_scene::Light::runtime`]): a bake of the
-/// scene then keeps only their bounced light in the pages and their visibility in the
-/// shadowmask. Area lights, emissive surfaces and the sky stay baked. Returns the lights
-/// marked.
+/// Marks the runtime lights of `scene`, a shadowmask channel each in scene order
+/// ([`lumel_scene::Light::runtime`]): the punctual lights (point, spot, directional) already
+/// marked (`runtime` set, by a file's `lumel_runtime` or an earlier mixed bake), or, when none
+/// is, every punctual light. A bake of the scene then keeps only their bounced light in the
+/// pages and their visibility in the shadowmask. Area lights, emissive surfaces and the sky
+/// stay baked. Returns the lights marked.
 ///
 /// ```
 /// let mut scene = lumel_builtin::load("cornell").unwrap();
@@ -33,17 +34,17 @@ pub struct TooManyRuntimeLights {
 pub fn runtime_lights(scene: &mut Scene) -> Result<usize, TooManyRuntimeLights> {
     let punctual =
         |k: &LightKind| matches!(k, LightKind::Point | LightKind::Spot { .. } | LightKind::Directional);
-    let count = scene.lights.iter().filter(|l| punctual(&l.kind)).count();
+    let any_marked = scene.lights.iter().any(|l| punctual(&l.kind) && l.runtime.is_some());
+    let chosen = |l: &lumel_scene::Light| punctual(&l.kind) && (!any_marked || l.runtime.is_some());
+    let count = scene.lights.iter().filter(|l| chosen(l)).count();
     if count > MAX_RUNTIME_LIGHTS {
         return Err(TooManyRuntimeLights { lights: count, max: MAX_RUNTIME_LIGHTS });
     }
     let mut channel = 0;
     for l in &mut scene.lights {
-        l.runtime = None;
-        if punctual(&l.kind) {
-            l.runtime = Some(channel);
-            channel += 1;
-        }
+        let runtime = chosen(l).then_some(channel);
+        l.runtime = runtime;
+        channel += runtime.is_some() as u8;
     }
     Ok(count)
 }
@@ -61,6 +62,10 @@ mod tests {
         assert_eq!(runtime_lights(&mut scene), Ok(2));
         let channels: Vec<Option<u8>> = scene.lights.iter().map(|l| l.runtime).collect();
         assert_eq!(channels, [Some(0), None, Some(1)]);
+        // Marked lights alone, when some are.
+        scene.lights[0].runtime = None;
+        assert_eq!(runtime_lights(&mut scene), Ok(1));
+        assert_eq!(scene.lights.iter().map(|l| l.runtime).collect::<Vec<_>>(), [None, None, Some(0)]);
         scene.lights = vec![Light::default(); 5];
         assert_eq!(runtime_lights(&mut scene), Err(TooManyRuntimeLights { lights: 5, max: 4 }));
     }

@@ -73,9 +73,11 @@ pub struct BakeOptions {
     #[arg(long)]
     pub sky: Option<String>,
     /// What the lightmaps hold: `full`, all of the light; or `indirect`, mixed lighting: the
-    /// direct light of the scene's point, spot and directional lights (at most four) is left to
-    /// the runtime, which draws it from those lights, kept active in the output, shadowed by a
-    /// baked shadowmask (a channel each); the lightmaps hold the rest, their bounces included.
+    /// direct light of the scene's point, spot and directional lights (those marked
+    /// `extras.lumel_runtime: true` or `runtime = true` in a manifest, else all; at most four)
+    /// is left to the runtime, which draws it from those lights, kept active in the output,
+    /// shadowed by a baked shadowmask (a channel each); the lightmaps hold the rest, their
+    /// bounces included.
     #[arg(long = "bake", value_enum, default_value_t = BakeMode::Full)]
     pub light: BakeMode,
     /// Multiplier of --sky.

@@ -133,3 +133,35 @@ fn billboards_round_trip_through_glb_with_their_sheet() {
         .to_string();
     assert!(e.contains("instances[0]"), "{e}");
 }
+
+#[test]
+fn a_light_marked_lumel_runtime_is_read_as_a_runtime_light() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("marked.gltf");
+    let doc = serde_json::json!({
+        "asset": { "version": "2.0" },
+        "extensionsUsed": ["KHR_lights_punctual"],
+        "extensions": { "KHR_lights_punctual": { "lights": [
+            { "type": "point", "intensity": 10.0, "extras": { "lumel_runtime": true } },
+            { "type": "point", "intensity": 10.0 },
+            { "type": "directional", "intensity": 10.0 },
+            { "type": "point", "intensity": 10.0, "extras": { "lumel_runtime": 1 } }
+        ] } },
+        "nodes": [
+            { "name": "a", "extensions": { "KHR_lights_punctual": { "light": 0 } } },
+            { "name": "b", "extensions": { "KHR_lights_punctual": { "light": 1 } } },
+            { "name": "c", "extensions": { "KHR_lights_punctual": { "light": 2 } }, "extras": { "lumel_runtime": true } }
+        ],
+        "scenes": [{ "nodes": [0, 1, 2] }]
+    });
+    std::fs::write(&path, doc.to_string()).unwrap();
+    let scene = lumel_io::gltf::import::load(&path).unwrap();
+    let marked: Vec<bool> = scene.lights.iter().map(|l| l.runtime.is_some()).collect();
+    assert_eq!(marked, [true, false, true]);
+    // Anything but a boolean is an error naming the place.
+    let mut bad = doc.clone();
+    bad["nodes"][1]["extensions"]["KHR_lights_punctual"]["light"] = serde_json::json!(3);
+    std::fs::write(&path, bad.to_string()).unwrap();
+    let e = lumel_io::gltf::import::load(&path).unwrap_err().to_string();
+    assert!(e.contains("light 3 extras.lumel_runtime 1 is not true or false"), "{e}");
+}

@@ -131,6 +131,8 @@ pub(super) struct RawLight {
     pub(super) right: Option<Spanned<[f32; 3]>>,
     pub(super) inner_cone_deg: Option<f32>,
     pub(super) outer_cone_deg: Option<f32>,
+    /// Mixed lighting: the light is one `--bake indirect` leaves to the runtime.
+    pub(super) runtime: Option<bool>,
 }
 
 #[derive(Deserialize)]

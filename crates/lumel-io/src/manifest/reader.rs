@@ -234,7 +234,8 @@ impl Reader<'_> {
             position: l.position.map_or(Vec3::ZERO, Vec3::from_array),
             direction,
             radius: if matches!(kind, LightKind::Disk { .. }) { 0.0 } else { l.radius.unwrap_or(0.0) },
-            ..Default::default()
+            // Marked for the runtime; the bake assigns the shadowmask channel.
+            runtime: l.runtime.unwrap_or(false).then_some(0),
         })
     }
 }

@@ -19,10 +19,20 @@ pub fn punctual_radius(json: &Value, index: usize) -> Result<f32, String> {
 
 /// `extras.lumel_shadowmask_channel` of KHR light `index`: the shadowmask channel (0..4) of a
 /// runtime light of mixed lighting, `None` for a light that is not one.
-pub fn shadowmask_channel(json: &Value, index: usize) -> Result<Option<u8>, String> {
-    let v = &json["extensions"]["KHR_lights_punctual"]["lights"][index]["extras"]["lumel_shadowmask_channel"];
+/// Also `Some` (channel 0, until a bake assigns one) for a light marked `extras.lumel_runtime:
+/// true` on the light or on its node `node`: one `--bake indirect` leaves to the runtime.
+pub fn shadowmask_channel(json: &Value, index: usize, node: usize) -> Result<Option<u8>, String> {
+    let extras = &json["extensions"]["KHR_lights_punctual"]["lights"][index]["extras"];
+    let v = &extras["lumel_shadowmask_channel"];
+    let marked = |e: &Value, what: &str| match &e["lumel_runtime"] {
+        Value::Null => Ok(false),
+        Value::Bool(b) => Ok(*b),
+        other => Err(format!("{what} extras.lumel_runtime {other} is not true or false")),
+    };
+    let marked = marked(extras, &format!("light {index}"))?
+        | marked(&json["nodes"][node]["extras"], &format!("node {node}"))?;
     match v {
-        Value::Null => Ok(None),
+        Value::Null => Ok(marked.then_some(0)),
         _ => match v.as_u64() {
             Some(c) if c < 4 => Ok(Some(c as u8)),
             _ => Err(format!("light {index} extras.lumel_shadowmask_channel {v} is not 0, 1, 2 or 3")),

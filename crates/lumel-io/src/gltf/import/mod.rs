@@ -233,7 +233,7 @@ impl Walk<'_> {
                 direction: world.transform_vector3(Vec3::NEG_Z).normalize_or(Vec3::NEG_Z),
                 radius: lights::punctual_radius(self.json, light.index())
                     .map_err(|m| Error::invalid(self.path, m))?,
-                runtime: lights::shadowmask_channel(self.json, light.index())
+                runtime: lights::shadowmask_channel(self.json, light.index(), node.index())
                     .map_err(|m| Error::invalid(self.path, m))?,
             });
         }
