@@ -270,3 +270,72 @@ fn obj_objects_and_groups_come_out_as_nodes() {
         .collect();
     assert_eq!(named, [("floor_left", true), ("floor_right", true)]);
 }
+
+/// A mirrored instance: one mesh on two nodes, the second scaled by −1 along x. Each written
+/// vertex must carry the lightmap UV its own batch gave that point.
+#[test]
+fn a_mirrored_instance_keeps_its_own_lightmap_uvs() {
+    let dir = tempfile::tempdir().unwrap();
+    let gltf = dir.path().join("mirror.gltf");
+    // An L of three quads in the xz plane, facing up.
+    let p: [[f32; 3]; 8] = [
+        [0.0, 0.0, 0.0],
+        [1.0, 0.0, 0.0],
+        [2.0, 0.0, 0.0],
+        [0.0, 0.0, -1.0],
+        [1.0, 0.0, -1.0],
+        [2.0, 0.0, -1.0],
+        [0.0, 0.0, -2.0],
+        [1.0, 0.0, -2.0],
+    ];
+    let ix: [u16; 18] = [0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4, 3, 4, 7, 3, 7, 6];
+    let mut bin: Vec<u8> = p.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+    bin.extend([0.0f32, 1.0, 0.0].repeat(8).iter().flat_map(|v| v.to_le_bytes()));
+    bin.extend(ix.iter().flat_map(|v| v.to_le_bytes()));
+    std::fs::write(dir.path().join("mirror.bin"), &bin).unwrap();
+    let doc = serde_json::json!({
+        "asset": { "version": "2.0" },
+        "buffers": [{ "uri": "mirror.bin", "byteLength": bin.len() }],
+        "bufferViews": [
+            { "buffer": 0, "byteOffset": 0, "byteLength": 96 },
+            { "buffer": 0, "byteOffset": 96, "byteLength": 96 },
+            { "buffer": 0, "byteOffset": 192, "byteLength": 36 }
+        ],
+        "accessors": [
+            { "bufferView": 0, "componentType": 5126, "count": 8, "type": "VEC3", "min": [0, 0, -2], "max": [2, 0, 0] },
+            { "bufferView": 1, "componentType": 5126, "count": 8, "type": "VEC3" },
+            { "bufferView": 2, "componentType": 5123, "count": 18, "type": "SCALAR" }
+        ],
+        "meshes": [{ "name": "Tile", "primitives": [{ "attributes": { "POSITION": 0, "NORMAL": 1 }, "indices": 2 }] }],
+        "nodes": [
+            { "name": "left", "mesh": 0, "translation": [-3, 0, 0] },
+            { "name": "right", "mesh": 0, "translation": [3, 0, 0], "scale": [-1, 1, 1] }
+        ],
+        "scenes": [{ "nodes": [0, 1] }]
+    });
+    std::fs::write(&gltf, doc.to_string()).unwrap();
+    let scene = lumel_io::gltf::import::load(&gltf).unwrap();
+    let settings = lumel_atlas::AtlasSettings::Charts(lumel_atlas::ChartSettings {
+        texel_size: Some(0.1),
+        ..Default::default()
+    });
+    let atlas = lumel_atlas::layout(&scene, &settings).unwrap();
+    let pages = atlas.pages.iter().map(|p| lumel_scene::Lightmap::new(p.width, p.height, p.filter)).collect();
+    let baked = lumel_bake::baked_scene(&atlas, pages);
+    let out = dir.path().join("mirror.glb");
+    lumel_io::gltf::export::write_glb(&baked, &out).unwrap();
+    let back = lumel_io::gltf::import::load(&out).unwrap();
+    assert_eq!(back.meshes.len(), 2);
+    for m in &back.meshes {
+        let node = back.nodes[m.origin.unwrap().node].name.clone().unwrap();
+        let uv1 = m.uv1.as_ref().unwrap();
+        for (v, (p, uv)) in m.positions.iter().zip(uv1).enumerate() {
+            // The batch vertices at this point (several where charts meet): one has this UV.
+            let found = baked.meshes.iter().any(|b| {
+                let buv = b.uv1.as_ref().unwrap();
+                b.positions.iter().zip(buv).any(|(q, w)| q.distance(*p) < 1e-5 && w.distance(*uv) < 1e-6)
+            });
+            assert!(found, "{node}: vertex {v} at {p} has UV {uv}, which no batch vertex there has");
+        }
+    }
+}

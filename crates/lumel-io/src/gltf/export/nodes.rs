@@ -227,7 +227,8 @@ fn primitives(b: &mut Builder, scene: &Scene, instances: &[Instance]) -> Vec<Vec
     }
     for (material, mut lists) in by_material {
         lists.iter_mut().for_each(|l| l.sort_unstable_by_key(|&(_, _, t)| t));
-        let (shared, uv1) = split(scene, &lists, instances[0].1);
+        let worlds: Vec<Mat4> = instances.iter().map(|i| i.1).collect();
+        let (shared, uv1) = split(scene, &lists, &worlds);
         let geometry = Geometry {
             positions: &shared.positions,
             normals: &shared.normals,
@@ -245,9 +246,11 @@ fn primitives(b: &mut Builder, scene: &Scene, instances: &[Instance]) -> Vec<Vec
 }
 
 /// One vertex list for all instances (`lists`: per instance its triangles, in the same input
-/// order), in the space of `world`: corners share a vertex where every instance's batch does.
-/// Returns it with each instance's lightmap UVs.
-fn split(scene: &Scene, lists: &[Pieces], world: Mat4) -> (Shared, Vec<Option<Vec<Vec2>>>) {
+/// order; `worlds`: per instance its node's world transform), in the space of the first's
+/// node: corners share a vertex where every instance's batch does. Returns it with each
+/// instance's lightmap UVs.
+fn split(scene: &Scene, lists: &[Pieces], worlds: &[Mat4]) -> (Shared, Vec<Option<Vec<Vec2>>>) {
+    let world = worlds[0];
     let inverse = world.inverse();
     let linear = Mat3::from_mat4(world);
     let mirrored = linear.determinant() < 0.0;
@@ -267,10 +270,11 @@ fn split(scene: &Scene, lists: &[Pieces], world: Mat4) -> (Shared, Vec<Option<Ve
         .collect();
     let mut vertex: HashMap<Vec<u32>, u32> = HashMap::new();
     for c in 0..first.len() * 3 {
-        // glTF winding in the node's space: a mirroring node flipped it on import.
-        let corner = if mirrored { [0, 2, 1][c % 3] } else { c % 3 };
-        let ids: Vec<u32> =
-            lists.iter().map(|l| scene.meshes[l[c / 3].0].indices[3 * l[c / 3].1 + corner]).collect();
+        // glTF winding in the node's space: the import flipped it under a mirroring node.
+        let corner = |world: &Mat4| if world.determinant() < 0.0 { [0, 2, 1][c % 3] } else { c % 3 };
+        let ids: Vec<u32> = (lists.iter().zip(worlds))
+            .map(|(l, w)| scene.meshes[l[c / 3].0].indices[3 * l[c / 3].1 + corner(w)])
+            .collect();
         let next = vertex.len() as u32;
         let id = *vertex.entry(ids.clone()).or_insert(next);
         if id == next {
