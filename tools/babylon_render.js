@@ -10,15 +10,11 @@
 // TEXCOORD_0, a wrong setup the test uses as a control) or `none` (no extension). npm packages
 // @babylonjs/core, @babylonjs/loaders and playwright-core are found through NODE_PATH.
 const path = require('path');
-const { main } = require('./headless_render.js');
+const { args, main } = require('./headless_render.js');
 
-const [glb, size, exposure, camera, ...variants] = process.argv.slice(2);
-if (!glb || !/^\d+x\d+$/.test(size || '') || !(Number(exposure) > 0) || !/^\d+$/.test(camera || '') || !variants.length) {
-  console.error('usage: babylon_render.js GLB WxH EXPOSURE CAMERA VARIANT=OUT.png ...');
-  process.exit(2);
-}
+const cli = args('babylon_render.js');
+const { width, height } = cli;
 const pkg = (name) => path.dirname(require.resolve(`${name}/package.json`));
-const [width, height] = size.split('x').map(Number);
 
 const page = `<!doctype html><html><body style="margin:0">
 <canvas id="c" width="${width}" height="${height}"></canvas>
@@ -63,10 +59,5 @@ main({
     '/babylon/core/': pkg('@babylonjs/core'),
     '/babylon/loaders/': pkg('@babylonjs/loaders'),
     '/examples/': path.resolve(__dirname, '..', 'examples'),
-    '/scene/': path.dirname(path.resolve(glb)),
   },
-  width,
-  height,
-  query: { glb: path.basename(glb), exposure, camera },
-  variants,
-});
+}, cli);

@@ -76,9 +76,26 @@ async function render({ page, roots, width, height, query, variants }) {
   return failed;
 }
 
-// Runs `render` and exits with its status.
-function main(options) {
-  render(options).then((failed) => process.exit(failed ? 1 : 0)).catch((e) => { console.error(e); process.exit(1); });
+// The command line every harness takes: GLB WxH EXPOSURE CAMERA VARIANT=OUT.png...; exits
+// with a usage line naming `script` when it is wrong.
+function args(script) {
+  const [glb, size, exposure, camera, ...variants] = process.argv.slice(2);
+  if (!glb || !/^\d+x\d+$/.test(size || '') || !(Number(exposure) > 0) || !/^\d+$/.test(camera || '') || !variants.length) {
+    console.error(`usage: ${script} GLB WxH EXPOSURE CAMERA VARIANT=OUT.png ...`);
+    process.exit(2);
+  }
+  const [width, height] = size.split('x').map(Number);
+  return { glb, exposure, camera, variants, width, height };
 }
 
-module.exports = { render, main };
+// Renders the harness's `page` for the command line's file (served under /scene/) and
+// exits with the result.
+function main(options, { glb, exposure, camera, variants, width, height }) {
+  const roots = { ...options.roots, '/scene/': path.dirname(path.resolve(glb)) };
+  const query = { glb: path.basename(glb), exposure, camera };
+  render({ ...options, roots, width, height, query, variants })
+    .then((failed) => process.exit(failed ? 1 : 0))
+    .catch((e) => { console.error(e); process.exit(1); });
+}
+
+module.exports = { args, render, main };

@@ -10,16 +10,12 @@
 // TEXCOORD_0, a wrong setup the test uses as a control) or `none` (no plugin). npm packages three
 // and playwright-core are found through NODE_PATH; Chromium at $CHROMIUM or /usr/bin/chromium.
 const path = require('path');
-const { main } = require('./headless_render.js');
+const { args, main } = require('./headless_render.js');
 
-const [glb, size, exposure, camera, ...variants] = process.argv.slice(2);
-if (!glb || !/^\d+x\d+$/.test(size || '') || !(Number(exposure) > 0) || !/^\d+$/.test(camera || '') || !variants.length) {
-  console.error('usage: threejs_render.js GLB WxH EXPOSURE CAMERA VARIANT=OUT.png ...');
-  process.exit(2);
-}
+const cli = args('threejs_render.js');
+const { width, height } = cli;
 // three's root (its package exports no package.json): the folder above build/three.cjs.
 const three = path.resolve(path.dirname(require.resolve('three')), '..');
-const [width, height] = size.split('x').map(Number);
 
 const page = `<!doctype html><html><body style="margin:0">
 <canvas id="c" width="${width}" height="${height}"></canvas>
@@ -60,10 +56,5 @@ main({
   roots: {
     '/three/': three,
     '/examples/': path.resolve(__dirname, '..', 'examples'),
-    '/scene/': path.dirname(path.resolve(glb)),
   },
-  width,
-  height,
-  query: { glb: path.basename(glb), exposure, camera },
-  variants,
-});
+}, cli);

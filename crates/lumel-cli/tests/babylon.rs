@@ -11,39 +11,24 @@
 
 mod common;
 
-use common::web::{check, compare, lumel, unavailable, EXACT};
-use std::path::Path;
+use common::web::{arcade, Client};
 
-const PACKAGES: [&str; 3] = ["@babylonjs/core", "@babylonjs/loaders", "playwright-core"];
+const BABYLON: Client = Client {
+    name: "Babylon.js",
+    harness: "babylon_render.js",
+    packages: &["@babylonjs/core", "@babylonjs/loaders", "playwright-core"],
+};
 const SIZE: &str = "320x240";
+const QUICK: [&str; 6] = ["--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
 
 #[test]
 fn babylon_draws_the_lightmaps_as_lumel_does() {
-    if let Some(why) = unavailable(&PACKAGES) {
-        eprintln!("skipped: {why}");
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let glb = dir.path().join("cornell.glb");
-    let settings = ["--texel-size", "0.02", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
-    lumel(&[&["bake", "builtin:cornell", "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT].concat());
-    check("Babylon.js", "Cornell box", compare("babylon_render.js", &glb, SIZE, "0.0025"));
+    let settings = [&["--texel-size", "0.02"][..], &QUICK].concat();
+    BABYLON.draws("Cornell box", "builtin:cornell", &settings, SIZE, "0.0025");
 }
 
 #[test]
 fn babylon_draws_the_arcade_from_blender_as_lumel_does() {
-    if let Some(why) = unavailable(&PACKAGES) {
-        eprintln!("skipped: {why}");
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/arcade.glb");
-    let glb = dir.path().join("arcade.glb");
-    let settings =
-        ["--texels-per-metre", "10", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
-    lumel(
-        &[&["bake", input.to_str().unwrap(), "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT]
-            .concat(),
-    );
-    check("Babylon.js", "arcade", compare("babylon_render.js", &glb, SIZE, "0.0004"));
+    let settings = [&["--texels-per-metre", "10"][..], &QUICK].concat();
+    BABYLON.draws("arcade", &arcade(), &settings, SIZE, "0.0004");
 }

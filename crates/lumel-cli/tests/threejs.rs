@@ -1,5 +1,6 @@
-//! lumel's .glb in three.js looks like `lumel render` of it. The Cornell box, and a room whose
-//! floor has a checker base texture and which a point light lights, are baked, then drawn by
+//! lumel's .glb in three.js looks like `lumel render` of it. The Cornell box, a room whose floor
+//! has a checker base texture and which a point light lights, and the arcade from Blender (its
+//! own nodes and instances, a sun and two point lights) are baked, then drawn by
 //! three.js as a user loads them (tools/threejs_render.js, headless Chromium, WebGL on
 //! SwiftShader): three's own GLTFLoader and MeshStandardMaterial, the file's own lights, only the
 //! MOZ_lightmap plugin lumel ships (examples/threejs/MOZLightmapExtension.js); Khronos PBR
@@ -11,62 +12,34 @@
 
 mod common;
 
-use common::web::{check, compare, lumel, unavailable, EXACT};
-use std::path::Path;
+use common::web::{arcade, Client};
 
-/// The image size both renderers use, and the Cornell box's exposure.
+const THREE: Client =
+    Client { name: "three.js", harness: "threejs_render.js", packages: &["three", "playwright-core"] };
+/// The image size both renderers use.
 const SIZE: &str = "320x240";
-const EXPOSURE: &str = "0.0025";
-const PACKAGES: [&str; 2] = ["three", "playwright-core"];
+const QUICK: [&str; 6] = ["--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
 
 #[test]
 fn three_js_draws_the_lightmaps_as_lumel_does() {
-    if let Some(why) = unavailable(&PACKAGES) {
-        eprintln!("skipped: {why}");
-        return;
-    }
-    let dir = tempfile::tempdir().unwrap();
-    let glb = dir.path().join("cornell.glb");
-    let settings = ["--texel-size", "0.02", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
-    lumel(&[&["bake", "builtin:cornell", "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT].concat());
-    check("three.js", "Cornell box", compare("threejs_render.js", &glb, SIZE, EXPOSURE));
+    let settings = [&["--texel-size", "0.02"][..], &QUICK].concat();
+    THREE.draws("Cornell box", "builtin:cornell", &settings, SIZE, "0.0025");
 }
 
 #[test]
 fn three_js_draws_a_textured_floor_as_lumel_does() {
-    if let Some(why) = unavailable(&PACKAGES) {
-        eprintln!("skipped: {why}");
-        return;
-    }
     let dir = tempfile::tempdir().unwrap();
     let gltf = room::write(dir.path());
-    let glb = dir.path().join("room.glb");
-    let settings = ["--texel-size", "0.05", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
-    lumel(
-        &[&["bake", gltf.to_str().unwrap(), "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT]
-            .concat(),
-    );
-    check("three.js", "textured room", compare("threejs_render.js", &glb, SIZE, room::EXPOSURE));
+    let settings = [&["--texel-size", "0.05"][..], &QUICK].concat();
+    THREE.draws("textured room", gltf.to_str().unwrap(), &settings, SIZE, room::EXPOSURE);
 }
 
 #[test]
 fn three_js_draws_the_arcade_from_blender_as_lumel_does() {
-    if let Some(why) = unavailable(&PACKAGES) {
-        eprintln!("skipped: {why}");
-        return;
-    }
     // Nodes under a turned parent, six instances of one mesh, a sun and two point lights: the
     // file's own scene, its lights baked and so not left active.
-    let dir = tempfile::tempdir().unwrap();
-    let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/arcade.glb");
-    let glb = dir.path().join("arcade.glb");
-    let settings =
-        ["--texels-per-metre", "10", "--samples", "1", "--indirect-samples", "2", "--bounces", "1"];
-    lumel(
-        &[&["bake", input.to_str().unwrap(), "-o", glb.to_str().unwrap(), "-q"][..], &settings, &EXACT]
-            .concat(),
-    );
-    check("three.js", "arcade", compare("threejs_render.js", &glb, SIZE, "0.0004"));
+    let settings = [&["--texels-per-metre", "10"][..], &QUICK].concat();
+    THREE.draws("arcade", &arcade(), &settings, SIZE, "0.0004");
 }
 
 /// A corner of a room lit by a point light: a floor with a checker base texture (sRGB PNG,

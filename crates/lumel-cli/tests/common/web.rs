@@ -21,7 +21,7 @@ fn chromium() -> PathBuf {
 
 /// Why the client cannot run here, if it cannot: Chromium, node and the npm `packages`
 /// (through NODE_PATH, as .ci/run installs them).
-pub fn unavailable(packages: &[&str]) -> Option<String> {
+fn unavailable(packages: &[&str]) -> Option<String> {
     if !chromium().is_file() {
         return Some(format!(
             "{} not found (apt-get install chromium; .ci/run installs it)",
@@ -59,7 +59,7 @@ fn read(p: &Path) -> image::RgbaImage {
 /// Renders `glb`'s camera 0 at `size` with lumel and with the client's `harness`
 /// (tools/<harness>: the lightmap as documented, and the two controls); returns the PSNRs of
 /// the client against lumel: (as documented, channel 0, none).
-pub fn compare(harness: &str, glb: &Path, size: &str, exposure: &str) -> (f64, f64, f64) {
+fn compare(harness: &str, glb: &Path, size: &str, exposure: &str) -> (f64, f64, f64) {
     let dir = glb.parent().unwrap();
     let f = |name: &str| dir.join(name).to_str().unwrap().to_string();
     let g = glb.to_str().unwrap();
@@ -91,9 +91,40 @@ pub fn compare(harness: &str, glb: &Path, size: &str, exposure: &str) -> (f64, f
 }
 
 /// Asserts the agreement and the controls' disagreement; prints all three.
-pub fn check(client: &str, what: &str, (same, uv0, none): (f64, f64, f64)) {
+fn check(client: &str, what: &str, (same, uv0, none): (f64, f64, f64)) {
     println!("{what}: {client} vs lumel render {same:.2} dB; controls: channel 0 {uv0:.2} dB, no lightmap {none:.2} dB");
     assert!(same >= MIN_PSNR, "{what}: {client} vs lumel: {same:.2} dB < {MIN_PSNR}");
     assert!(uv0 <= MAX_CONTROL_PSNR, "{what}: the lightmap on TEXCOORD_0 should be far off: {uv0:.2} dB");
     assert!(none <= MAX_CONTROL_PSNR, "{what}: no lightmap should be far off: {none:.2} dB");
+}
+
+/// A web client as its test drives it.
+pub struct Client {
+    /// Its name, for messages.
+    pub name: &'static str,
+    /// Its harness in tools/.
+    pub harness: &'static str,
+    /// The npm packages it needs.
+    pub packages: &'static [&'static str],
+}
+
+impl Client {
+    /// Bakes `scene` with `settings` (and the exact page) and checks the client's drawing of
+    /// it against `lumel render` at `size` and `exposure`; skipped, saying why, where the
+    /// client cannot run.
+    pub fn draws(&self, what: &str, scene: &str, settings: &[&str], size: &str, exposure: &str) {
+        if let Some(why) = unavailable(self.packages) {
+            eprintln!("skipped: {why}");
+            return;
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let glb = dir.path().join("baked.glb");
+        lumel(&[&["bake", scene, "-o", glb.to_str().unwrap(), "-q"][..], settings, &EXACT].concat());
+        check(self.name, what, compare(self.harness, &glb, size, exposure));
+    }
+}
+
+/// The arcade from Blender (tests/fixtures/arcade.glb).
+pub fn arcade() -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/arcade.glb").to_string_lossy().into_owned()
 }
