@@ -12,6 +12,7 @@ use crate::passes::lightmap::pages::upload_pages;
 use crate::passes::lightmap::pipelines::MaterialPipelines;
 use crate::passes::probe::filter::ProbeKit;
 use crate::passes::probe::gpu_probe::{sky_radiance, upload_probes, GpuProbe, ProbeMode};
+use crate::passes::shadow::map::ShadowMap;
 use crate::texture::Samplers;
 use glam::Vec3;
 use lumel_scene::Scene;
@@ -36,6 +37,11 @@ pub struct GpuScene {
     pub billboards: Vec<GpuBillboardSet>,
     /// What the billboard sets share (layouts, pipelines); `None` without sets.
     pub billboard_kit: Option<BillboardKit>,
+    /// The runtime sun's shadow map (mixed lighting), bound in every view.
+    pub shadow: ShadowMap,
+    /// A sphere (centre, radius) round everything drawn, wherever it moves: what the shadow
+    /// map covers.
+    pub bounds: (Vec3, f32),
 }
 
 impl GpuScene {
@@ -48,10 +54,11 @@ impl GpuScene {
         samplers: &Samplers,
     ) -> Result<Self> {
         let dev = &gpu.device;
+        let shadow = ShadowMap::new(dev);
         let textures = upload_textures(gpu, scene)?;
         let pages = upload_pages(gpu, scene)?;
         // Probes before materials: reflective materials bind their cubes.
-        let (probe_kit, probes) = upload_probes(dev, scene, view_layout);
+        let (probe_kit, probes) = upload_probes(dev, scene, view_layout, &shadow);
         let mut pipelines = MaterialPipelines::default();
         pipelines.with_mirrored = probe_kit.is_some();
         let inputs = MaterialInputs {
@@ -74,6 +81,8 @@ impl GpuScene {
             sky_radiance: sky_radiance(scene),
             billboards,
             billboard_kit,
+            shadow,
+            bounds: bounds(scene),
         })
     }
 
@@ -140,4 +149,24 @@ impl GpuScene {
     pub fn triangle_count(&self) -> u64 {
         self.batches.iter().map(|b| b.index_count as u64 / 3).sum()
     }
+}
+
+/// A sphere round every mesh of `scene` wherever it moves: the box of the still ones, grown by
+/// each moving one's reach from its pivot.
+fn bounds(scene: &Scene) -> (Vec3, f32) {
+    let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for m in &scene.meshes {
+        let reach = scene.motion_of(&m.name).map(|mo| {
+            let r = m.positions.iter().map(|p| p.distance(mo.pivot)).fold(0.0, f32::max);
+            (mo.pivot, r)
+        });
+        match reach {
+            Some((pivot, r)) => (lo, hi) = (lo.min(pivot - r), hi.max(pivot + r)),
+            None => m.positions.iter().for_each(|&p| (lo, hi) = (lo.min(p), hi.max(p))),
+        }
+    }
+    if !lo.is_finite() || !hi.is_finite() {
+        return (Vec3::ZERO, 1.0);
+    }
+    ((lo + hi) * 0.5, ((hi - lo) * 0.5).length().max(1e-3))
 }

@@ -13,6 +13,7 @@ use crate::passes::probe::capture::CaptureSwitches;
 use crate::passes::probe::filter::ProbeCube;
 use crate::passes::probe::gpu_probe::ProbeMode;
 use crate::passes::probe::ProbePass;
+use crate::passes::shadow::ShadowPass;
 use crate::passes::tonemap::TonemapPass;
 use crate::readback::OffscreenTarget;
 use crate::stats::{FrameStats, GpuTimer};
@@ -60,6 +61,9 @@ fn upload(
     Ok(scene)
 }
 
+/// Depth offset (of the shadow map's 0..1 range) below which a receiver counts as lit.
+const SHADOW_BIAS: f32 = 0.002;
+
 /// The scene as it is drawn, when that is not the scene itself: a file's objects merged per
 /// material ([`lumel_scene::merge_batches`]).
 fn drawn(scene: &Scene) -> Option<Scene> {
@@ -99,8 +103,9 @@ impl Renderer {
         let runtime_lights = runtime_lights(scene);
         let (scene, view, frame) = gpu.checked("renderer setup", || -> Result<_> {
             let scene = upload(&gpu, scene, &view_layout, &samplers)?;
-            let view = GpuView::new(&gpu.device, &view_layout);
+            let view = GpuView::new(&gpu.device, &view_layout, &scene.shadow);
             let frame = Frame::new(vec![
+                Box::new(ShadowPass),
                 Box::new(ProbePass),
                 Box::new(LightmapPass::new()),
                 Box::new(BillboardPass::default()),
@@ -156,6 +161,8 @@ impl Renderer {
         let gpu = &self.gpu;
         self.scene =
             gpu.checked("scene upload", || upload(gpu, scene, &self.view_layout, &self.samplers))??;
+        // The view binds the new scene's shadow map.
+        self.view = GpuView::new(&self.gpu.device, &self.view_layout, &self.scene.shadow);
         self.motions = moving_batches(scene);
         self.posed_at = 0.0;
         self.probes_at_rest = self.scene.probes.iter().map(|p| p.probe.position).collect();
@@ -276,6 +283,17 @@ impl Renderer {
         let runtime = self.runtime_lights.iter().filter(|_| opts.runtime_lights);
         let lights: Vec<lumel_scene::Light> = runtime.chain(&opts.dynamic_lights).cloned().collect();
         let mut view = ViewUniform::new(camera, aspect, opts.view_flags(), &lights);
+        // The first runtime sun casts the shadows of what moves (its shadow map, every frame).
+        let sun = self.runtime_lights.iter().position(|l| l.kind == lumel_scene::LightKind::Directional);
+        let sun = sun.filter(|_| opts.runtime_lights && !self.motions.is_empty());
+        let shadow = sun.map(|i| {
+            let (centre, radius) = self.scene.bounds;
+            let m = crate::passes::shadow::light_view_proj(self.runtime_lights[i].direction, centre, radius);
+            view.shadow_view_proj = m.to_cols_array_2d();
+            view.shadow = [i as f32, SHADOW_BIAS, 0.0, 0.0];
+            m
+        });
+        self.scene.shadow.set_light(&self.gpu.queue, shadow);
         view.modes = opts.view_modes();
         self.view.update(&self.gpu.queue, &view);
 

@@ -58,6 +58,10 @@ pub struct ViewUniform {
     /// x: 1 = probe reflections on; y: surface view (0 shaded, 1 lightmap page hue, 2 texel
     /// density); z: the density view's reference in texels per metre; w: 1 = normal maps on.
     pub modes: [f32; 4],
+    /// Columns of the shadowed light's world → shadow-map clip transform.
+    pub shadow_view_proj: [[f32; 4]; 4],
+    /// x: index in `lights` of the light the shadow map is for, −1 for none; y: depth bias.
+    pub shadow: [f32; 4],
 }
 
 impl ViewUniform {
@@ -71,6 +75,8 @@ impl ViewUniform {
             flags,
             lights: Default::default(),
             modes: [1.0, 0.0, 0.0, 1.0],
+            shadow_view_proj: glam::Mat4::IDENTITY.to_cols_array_2d(),
+            shadow: [-1.0, 0.0, 0.0, 0.0],
         };
         let mut n = 0;
         for l in lights.iter().filter_map(DynamicLight::new).take(MAX_DYNAMIC_LIGHTS) {
@@ -82,20 +88,38 @@ impl ViewUniform {
     }
 }
 
-/// Layout of bind group 0: the [`ViewUniform`], seen by both stages.
+/// Layout of bind group 0: the [`ViewUniform`], seen by both stages, and the shadow map with its
+/// comparison sampler.
 pub(crate) fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
+    let fragment = |binding, ty| wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::FRAGMENT,
+        ty,
+        count: None,
+    };
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("view"),
-        entries: &[wgpu::BindGroupLayoutEntry {
-            binding: 0,
-            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-            ty: wgpu::BindingType::Buffer {
-                ty: wgpu::BufferBindingType::Uniform,
-                has_dynamic_offset: false,
-                min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<ViewUniform>() as u64),
+        entries: &[
+            wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(std::mem::size_of::<ViewUniform>() as u64),
+                },
+                count: None,
             },
-            count: None,
-        }],
+            fragment(
+                1,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Depth,
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
+                },
+            ),
+            fragment(2, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)),
+        ],
     })
 }
 
@@ -108,8 +132,12 @@ pub struct GpuView {
 }
 
 impl GpuView {
-    /// A view of a placeholder camera; [`Self::update`] before drawing.
-    pub fn new(device: &wgpu::Device, layout: &wgpu::BindGroupLayout) -> Self {
+    /// A view of a placeholder camera, reading `shadow`; [`Self::update`] before drawing.
+    pub fn new(
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        shadow: &crate::passes::shadow::map::ShadowMap,
+    ) -> Self {
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("view"),
             contents: bytemuck::bytes_of(&ViewUniform::new(
@@ -123,7 +151,17 @@ impl GpuView {
         let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("view"),
             layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() }],
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: buffer.as_entire_binding() },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: wgpu::BindingResource::TextureView(&shadow.view),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::Sampler(&shadow.sampler),
+                },
+            ],
         });
         Self { buffer, bind_group }
     }

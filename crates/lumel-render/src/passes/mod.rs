@@ -1,9 +1,11 @@
-//! The frame's passes, each a folder with its shader: `probe` (reflection probes), `lightmap`
-//! (the scene, base × lightmap), `billboard`, `tonemap`.
+//! The frame's passes, each a folder with its shader: `shadow` (the runtime sun's depth map,
+//! mixed lighting), `probe` (reflection probes), `lightmap` (the scene, base × lightmap),
+//! `billboard`, `tonemap`.
 
 pub mod billboard;
 pub mod lightmap;
 pub mod probe;
+pub mod shadow;
 pub mod tonemap;
 
 /// A full-screen triangle pass: `module`'s `vs_main` (no vertex buffers, no depth) and its

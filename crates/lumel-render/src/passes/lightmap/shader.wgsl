@@ -31,6 +31,10 @@ struct View {
     // x: 1 = reflections on; y: surface view (0 shaded, 1 page hue, 2 texel density);
     // z: the density view's reference (texels per metre); w: 1 = normal maps on.
     modes: vec4<f32>,
+    // World → shadow-map clip of the shadowed runtime light.
+    shadow_view_proj: mat4x4<f32>,
+    // x: index in `lights` of the light the shadow map is for, −1 none; y: depth bias.
+    shadow: vec4<f32>,
 };
 
 // Mirrors LayerUniform in material_shader.rs.
@@ -69,6 +73,8 @@ struct Material {
 };
 
 @group(0) @binding(0) var<uniform> view: View;
+@group(0) @binding(1) var shadow_map: texture_depth_2d;
+@group(0) @binding(2) var shadow_sampler: sampler_comparison;
 @group(1) @binding(0) var<uniform> material: Material;
 @group(1) @binding(1) var base_tex: texture_2d<f32>;
 @group(1) @binding(2) var base_sampler: sampler;
@@ -126,6 +132,18 @@ fn dot3(l: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, nt: vec3<f32>) 
     return max(dot(nt, vec3<f32>(dot(l, t), dot(l, b), dot(l, ng))), 0.0);
 }
 
+// The shadow map's visibility of world point `p` (2×2 PCF through the comparison sampler); 1
+// outside the map.
+fn shadow_visibility(p: vec3<f32>) -> f32 {
+    let c = view.shadow_view_proj * vec4<f32>(p, 1.0);
+    let ndc = c.xyz / c.w;
+    let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
+    if any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z > 1.0 {
+        return 1.0;
+    }
+    return textureSampleCompareLevel(shadow_map, shadow_sampler, uv, ndc.z - view.shadow.y);
+}
+
 // Irradiance from the view's dynamic lights (glTF punctual falloff); a runtime light of mixed
 // lighting is shadowed by its channel of the baked shadowmask `mask`.
 fn dynamic_irradiance(p: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, nt: vec3<f32>, mask: vec4<f32>) -> vec3<f32> {
@@ -149,7 +167,12 @@ fn dynamic_irradiance(p: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, n
             }
         }
         if light.params.y >= 0.0 {
-            scale *= mask[min(u32(light.params.y), 3u)];
+            var visible = mask[min(u32(light.params.y), 3u)];
+            if i32(view.shadow.x) == i32(i) {
+                // What moves shadows everything and is shadowed: the lower of mask and map.
+                visible = min(visible, shadow_visibility(p));
+            }
+            scale *= visible;
         }
         e += light.color.rgb * scale * dot3(l, t, b, ng, nt);
     }
