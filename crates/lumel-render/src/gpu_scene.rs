@@ -37,7 +37,8 @@ pub struct GpuScene {
     pub billboards: Vec<GpuBillboardSet>,
     /// What the billboard sets share (layouts, pipelines); `None` without sets.
     pub billboard_kit: Option<BillboardKit>,
-    /// The runtime sun's shadow map (mixed lighting), bound in every view.
+    /// The runtime lights' shadow maps (mixed lighting, when something moves), bound in every
+    /// view.
     pub shadow: ShadowMap,
     /// A sphere (centre, radius) round everything drawn, wherever it moves: what the shadow
     /// map covers.
@@ -54,7 +55,7 @@ impl GpuScene {
         samplers: &Samplers,
     ) -> Result<Self> {
         let dev = &gpu.device;
-        let shadow = ShadowMap::new(dev);
+        let shadow = ShadowMap::new(dev, scene);
         let textures = upload_textures(gpu, scene)?;
         let pages = upload_pages(gpu, scene)?;
         // Probes before materials: reflective materials bind their cubes.

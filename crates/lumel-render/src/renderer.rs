@@ -13,7 +13,7 @@ use crate::passes::probe::capture::CaptureSwitches;
 use crate::passes::probe::filter::ProbeCube;
 use crate::passes::probe::gpu_probe::ProbeMode;
 use crate::passes::probe::ProbePass;
-use crate::passes::shadow::ShadowPass;
+use crate::passes::shadow::{light_layers, ShadowPass};
 use crate::passes::tonemap::TonemapPass;
 use crate::readback::OffscreenTarget;
 use crate::stats::{FrameStats, GpuTimer};
@@ -61,7 +61,8 @@ fn upload(
     Ok(scene)
 }
 
-/// Depth offset (of the shadow map's 0..1 range) below which a receiver counts as lit.
+/// Depth offset (of a shadow map's 0..1 depth: clip depth, or distance / far) below which a
+/// receiver counts as lit.
 const SHADOW_BIAS: f32 = 0.002;
 
 /// The scene as it is drawn, when that is not the scene itself: a file's objects merged per
@@ -283,17 +284,21 @@ impl Renderer {
         let runtime = self.runtime_lights.iter().filter(|_| opts.runtime_lights);
         let lights: Vec<lumel_scene::Light> = runtime.chain(&opts.dynamic_lights).cloned().collect();
         let mut view = ViewUniform::new(camera, aspect, opts.view_flags(), &lights);
-        // The first runtime sun casts the shadows of what moves (its shadow map, every frame).
-        let sun = self.runtime_lights.iter().position(|l| l.kind == lumel_scene::LightKind::Directional);
-        let sun = sun.filter(|_| opts.runtime_lights && !self.motions.is_empty());
-        let shadow = sun.map(|i| {
+        // With something moving, each runtime light casts the shadows of what moves.
+        let shadow = &self.scene.shadow;
+        let mut layers = Vec::new();
+        for slot in shadow.slots.iter().filter(|_| opts.runtime_lights) {
             let (centre, radius) = self.scene.bounds;
-            let m = crate::passes::shadow::light_view_proj(self.runtime_lights[i].direction, centre, radius);
-            view.shadow_view_proj = m.to_cols_array_2d();
-            view.shadow = [i as f32, SHADOW_BIAS, 0.0, 0.0];
-            m
-        });
-        self.scene.shadow.set_light(&self.gpu.queue, shadow);
+            let light = &self.runtime_lights[slot.light];
+            for (k, layer) in light_layers(light, centre, radius).into_iter().enumerate().take(slot.faces) {
+                view.shadow_layers[slot.layer + k] = layer;
+                layers.push(layer);
+            }
+            view.lights[slot.light].params[2] = slot.layer as f32;
+            view.lights[slot.light].params[3] = slot.faces as f32;
+        }
+        view.shadow[0] = SHADOW_BIAS;
+        shadow.set_layers(&self.gpu.queue, (!layers.is_empty()).then_some(layers.as_slice()));
         view.modes = opts.view_modes();
         self.view.update(&self.gpu.queue, &view);
 

@@ -1,6 +1,7 @@
 //! Per-view constants (bind group 0): camera matrices and view-wide switches. A pass that
 //! renders the scene from another viewpoint (e.g. a probe face) owns its own [`GpuView`].
 
+use crate::passes::shadow::map::{LayerUniform, MAX_SHADOW_LAYERS};
 use glam::Mat4;
 use lumel_scene::{Camera, Light, LightKind};
 use wgpu::util::DeviceExt;
@@ -18,7 +19,8 @@ pub struct DynamicLight {
     pub direction: [f32; 4],
     /// rgb colour × intensity; w: cos of the inner cone.
     pub color: [f32; 4],
-    /// x: range (0 infinite); y: the shadowmask channel of a runtime light, −1 for none.
+    /// x: range (0 infinite); y: the shadowmask channel of a runtime light, −1 for none; z: its
+    /// first shadow-map layer, −1 for none; w: its shadow-map layers (1, or 6 for a point light).
     pub params: [f32; 4],
 }
 
@@ -36,7 +38,7 @@ impl DynamicLight {
             position: l.position.extend(kind).to_array(),
             direction: l.direction.normalize_or(glam::Vec3::NEG_Z).extend(cos_outer).to_array(),
             color: c.extend(cos_inner).to_array(),
-            params: [l.range.unwrap_or(0.0), l.runtime.map_or(-1.0, f32::from), 0.0, 0.0],
+            params: [l.range.unwrap_or(0.0), l.runtime.map_or(-1.0, f32::from), -1.0, 0.0],
         })
     }
 }
@@ -58,11 +60,14 @@ pub struct ViewUniform {
     /// x: 1 = probe reflections on; y: surface view (0 shaded, 1 lightmap page hue, 2 texel
     /// density); z: the density view's reference in texels per metre; w: 1 = normal maps on.
     pub modes: [f32; 4],
-    /// Columns of the shadowed light's world → shadow-map clip transform.
-    pub shadow_view_proj: [[f32; 4]; 4],
-    /// x: index in `lights` of the light the shadow map is for, −1 for none; y: depth bias.
+    /// Per shadow-map layer, the world → layer clip transform and (w) far of a distance map
+    /// (0: an orthographic one), the light's position in xyz ([`LayerUniform`]).
+    pub shadow_layers: [LayerUniform; MAX_SHADOW_LAYERS],
+    /// x: the depth bias of the comparison.
     pub shadow: [f32; 4],
 }
+
+const _: () = assert!(MAX_SHADOW_LAYERS == 6 * MAX_DYNAMIC_LIGHTS);
 
 impl ViewUniform {
     /// `flags` x and y as above; the light count is set from `lights` (the first
@@ -75,8 +80,9 @@ impl ViewUniform {
             flags,
             lights: Default::default(),
             modes: [1.0, 0.0, 0.0, 1.0],
-            shadow_view_proj: glam::Mat4::IDENTITY.to_cols_array_2d(),
-            shadow: [-1.0, 0.0, 0.0, 0.0],
+            shadow_layers: [LayerUniform { view_proj: Mat4::IDENTITY.to_cols_array_2d(), light: [0.0; 4] };
+                MAX_SHADOW_LAYERS],
+            shadow: [0.0; 4],
         };
         let mut n = 0;
         for l in lights.iter().filter_map(DynamicLight::new).take(MAX_DYNAMIC_LIGHTS) {
@@ -114,7 +120,7 @@ pub(crate) fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
                 1,
                 wgpu::BindingType::Texture {
                     sample_type: wgpu::TextureSampleType::Depth,
-                    view_dimension: wgpu::TextureViewDimension::D2,
+                    view_dimension: wgpu::TextureViewDimension::D2Array,
                     multisampled: false,
                 },
             ),

@@ -17,7 +17,8 @@ struct DynamicLight {
     direction: vec4<f32>,
     // rgb: colour × intensity (cd, or lux for directional); w: cos of the inner cone.
     color: vec4<f32>,
-    // x: range (0 infinite); y: shadowmask channel of a runtime light, −1 none.
+    // x: range (0 infinite); y: shadowmask channel of a runtime light, −1 none; z: its first
+    // shadow-map layer, −1 none; w: its layers (1, or 6 for a point light's cube).
     params: vec4<f32>,
 };
 
@@ -31,10 +32,16 @@ struct View {
     // x: 1 = reflections on; y: surface view (0 shaded, 1 page hue, 2 texel density);
     // z: the density view's reference (texels per metre); w: 1 = normal maps on.
     modes: vec4<f32>,
-    // World → shadow-map clip of the shadowed runtime light.
-    shadow_view_proj: mat4x4<f32>,
-    // x: index in `lights` of the light the shadow map is for, −1 none; y: depth bias.
+    shadow_layers: array<ShadowLayer, 24>,
+    // x: the comparison's depth bias.
     shadow: vec4<f32>,
+};
+
+// Mirrors LayerUniform in passes/shadow/map.rs: world → the layer's clip, and (w) the far of a
+// distance map (0: orthographic, clip depth).
+struct ShadowLayer {
+    view_proj: mat4x4<f32>,
+    light: vec4<f32>,
 };
 
 // Mirrors LayerUniform in material_shader.rs.
@@ -73,7 +80,7 @@ struct Material {
 };
 
 @group(0) @binding(0) var<uniform> view: View;
-@group(0) @binding(1) var shadow_map: texture_depth_2d;
+@group(0) @binding(1) var shadow_map: texture_depth_2d_array;
 @group(0) @binding(2) var shadow_sampler: sampler_comparison;
 @group(1) @binding(0) var<uniform> material: Material;
 @group(1) @binding(1) var base_tex: texture_2d<f32>;
@@ -132,16 +139,30 @@ fn dot3(l: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, nt: vec3<f32>) 
     return max(dot(nt, vec3<f32>(dot(l, t), dot(l, b), dot(l, ng))), 0.0);
 }
 
-// The shadow map's visibility of world point `p` (2×2 PCF through the comparison sampler); 1
-// outside the map.
-fn shadow_visibility(p: vec3<f32>) -> f32 {
-    let c = view.shadow_view_proj * vec4<f32>(p, 1.0);
+// Light `light`'s shadow-map visibility of world point `p` (2×2 PCF through the comparison
+// sampler): a point light reads the cube face its direction falls in. 1 outside the map.
+fn shadow_visibility(p: vec3<f32>, light: DynamicLight) -> f32 {
+    var layer = u32(light.params.z);
+    if light.params.w > 1.5 {
+        let d = p - light.position.xyz;
+        let a = abs(d);
+        var face = select(1u, 0u, d.x > 0.0);
+        if a.y > a.x && a.y >= a.z {
+            face = select(3u, 2u, d.y > 0.0);
+        } else if a.z > a.x && a.z > a.y {
+            face = select(5u, 4u, d.z > 0.0);
+        }
+        layer += face;
+    }
+    let l = view.shadow_layers[min(layer, 23u)];
+    let c = l.view_proj * vec4<f32>(p, 1.0);
     let ndc = c.xyz / c.w;
     let uv = vec2<f32>(ndc.x * 0.5 + 0.5, 0.5 - ndc.y * 0.5);
-    if any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z > 1.0 {
+    if c.w <= 0.0 || any(uv < vec2<f32>(0.0)) || any(uv > vec2<f32>(1.0)) || ndc.z > 1.0 {
         return 1.0;
     }
-    return textureSampleCompareLevel(shadow_map, shadow_sampler, uv, ndc.z - view.shadow.y);
+    let depth = select(ndc.z, distance(p, l.light.xyz) / l.light.w, l.light.w > 0.0);
+    return textureSampleCompareLevel(shadow_map, shadow_sampler, uv, layer, depth - view.shadow.x);
 }
 
 // Irradiance from the view's dynamic lights (glTF punctual falloff); a runtime light of mixed
@@ -168,9 +189,9 @@ fn dynamic_irradiance(p: vec3<f32>, t: vec3<f32>, b: vec3<f32>, ng: vec3<f32>, n
         }
         if light.params.y >= 0.0 {
             var visible = mask[min(u32(light.params.y), 3u)];
-            if i32(view.shadow.x) == i32(i) {
+            if light.params.z >= 0.0 {
                 // What moves shadows everything and is shadowed: the lower of mask and map.
-                visible = min(visible, shadow_visibility(p));
+                visible = min(visible, shadow_visibility(p, light));
             }
             scale *= visible;
         }
