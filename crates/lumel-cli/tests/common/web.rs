@@ -10,6 +10,17 @@ use std::process::Command;
 pub const MIN_PSNR: f64 = 40.0;
 pub const MAX_CONTROL_PSNR: f64 = 25.0;
 
+/// How far the client's mean radiance may be from lumel's (relative).
+pub const MAX_MEAN_ERROR: f64 = 0.03;
+
+/// The mean linear luminance of an sRGB picture (the tone-mapped radiance, 0..1).
+fn mean_radiance(img: &image::RgbaImage) -> f64 {
+    let lin = |c: u8| lumel_scene::color::srgb_to_linear(c as f32 / 255.0);
+    let sum: f64 =
+        img.pixels().map(|p| lumel_scene::color::luminance([lin(p[0]), lin(p[1]), lin(p[2])]) as f64).sum();
+    sum / (img.width() * img.height()) as f64
+}
+
 /// lumel renders from the exact f32 page, so the comparison measures the client's recipe
 /// alone; the client draws the 8-bit MOZ_lightmap PNG, the same in every encoding. (With the
 /// default BC6H page lumel's own render differs from the f32 one by the encoding's error too.)
@@ -87,6 +98,10 @@ fn compare(harness: &str, glb: &Path, size: &str, exposure: &str) -> (f64, f64, 
         assert_eq!(client.dimensions(), lumel.dimensions(), "{name}");
         lumel_render::compare::psnr(&lumel, &client)
     };
+    // The mean of the two pictures (tone-mapped, decoded from sRGB to linear) agrees too.
+    let (a, b) = (mean_radiance(&lumel), mean_radiance(&read(&dir.join("client.png"))));
+    println!("{harness}: mean {b:.4} against lumel's {a:.4} ({:+.2} %)", 100.0 * (b / a - 1.0));
+    assert!((b / a - 1.0).abs() < MAX_MEAN_ERROR, "{harness}: mean radiance {b:.4} against lumel's {a:.4}");
     (psnr("client.png"), psnr("uv0.png"), psnr("none.png"))
 }
 
