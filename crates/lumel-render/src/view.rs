@@ -97,12 +97,8 @@ impl ViewUniform {
 /// Layout of bind group 0: the [`ViewUniform`], seen by both stages, and the shadow map with its
 /// comparison sampler.
 pub(crate) fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
-    let fragment = |binding, ty| wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::FRAGMENT,
-        ty,
-        count: None,
-    };
+    let depth_array =
+        crate::texture::texture_entry(1, wgpu::TextureViewDimension::D2Array, wgpu::TextureSampleType::Depth);
     device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
         label: Some("view"),
         entries: &[
@@ -116,15 +112,13 @@ pub(crate) fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
                 },
                 count: None,
             },
-            fragment(
-                1,
-                wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Depth,
-                    view_dimension: wgpu::TextureViewDimension::D2Array,
-                    multisampled: false,
-                },
-            ),
-            fragment(2, wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison)),
+            depth_array,
+            wgpu::BindGroupLayoutEntry {
+                binding: 2,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
+                count: None,
+            },
         ],
     })
 }

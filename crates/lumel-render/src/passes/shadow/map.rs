@@ -54,7 +54,8 @@ pub struct ShadowMap {
     pub slots: Vec<ShadowSlot>,
     /// Per layer its attachment view, uniform and bind group.
     pub(super) layers: Vec<(wgpu::TextureView, wgpu::Buffer, wgpu::BindGroup)>,
-    pub(super) pipeline: wgpu::RenderPipeline,
+    /// The depth pipeline; built only when there are maps to draw.
+    pub(super) pipeline: Option<wgpu::RenderPipeline>,
 }
 
 /// The runtime lights of `scene` that get maps: all of them (up to four) when
@@ -88,7 +89,10 @@ impl ShadowMap {
         let size = if count == 0 { 1 } else { SHADOW_MAP_SIZE };
         let texture = device.create_texture(&wgpu::TextureDescriptor {
             label: Some("shadow maps"),
-            size: wgpu::Extent3d { width: size, height: size, depth_or_array_layers: count.max(1) as u32 },
+            size: wgpu::Extent3d {
+                depth_or_array_layers: count.max(1) as u32,
+                ..crate::texture::extent(size, size)
+            },
             mip_level_count: 1,
             sample_count: 1,
             dimension: wgpu::TextureDimension::D2,
@@ -109,16 +113,7 @@ impl ShadowMap {
         });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("shadow layer"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Uniform,
-                    has_dynamic_offset: false,
-                    min_binding_size: None,
-                },
-                count: None,
-            }],
+            entries: &[crate::texture::uniform_entry(0)],
         });
         let layers = (0..count)
             .map(|i| {
@@ -144,7 +139,7 @@ impl ShadowMap {
                 (attachment, uniform, bind_group)
             })
             .collect();
-        let pipeline = depth_pipeline(device, &layout);
+        let pipeline = (count > 0).then(|| depth_pipeline(device, &layout));
         Self { view, sampler, active: AtomicBool::new(false), slots, layers, pipeline }
     }
 

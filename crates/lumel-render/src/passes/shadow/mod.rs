@@ -33,9 +33,10 @@ impl Pass for ShadowPass {
     fn record(&mut self, ctx: &mut PassContext<'_>, encoder: &mut wgpu::CommandEncoder) -> Result<()> {
         let scene = ctx.scene;
         let shadow = &scene.shadow;
-        if !shadow.active.load(Ordering::Relaxed) {
+        let Some(pipeline) = shadow.pipeline.as_ref().filter(|_| shadow.active.load(Ordering::Relaxed))
+        else {
             return Ok(());
-        }
+        };
         for (attachment, _, bind_group) in &shadow.layers {
             let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("shadow"),
@@ -52,7 +53,7 @@ impl Pass for ShadowPass {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            rp.set_pipeline(&shadow.pipeline);
+            rp.set_pipeline(pipeline);
             rp.set_bind_group(0, bind_group, &[]);
             for batch in &scene.batches {
                 rp.set_vertex_buffer(0, batch.vertices.slice(..));
