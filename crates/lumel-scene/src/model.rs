@@ -49,6 +49,14 @@ pub struct Scene {
     /// The file's node hierarchy, kept so the baked file gives the user's objects back
     /// ([`crate::graph`]); empty for a scene built in code.
     pub nodes: Vec<crate::graph::Node>,
+    /// Boxes the bake fills with irradiance probes ([`crate::light_probes`]); empty: the
+    /// bake's default volume over the scene.
+    pub probe_volumes: Vec<crate::light_probes::ProbeVolume>,
+    /// Irradiance probes placed by hand.
+    pub probe_points: Vec<crate::light_probes::ProbePoint>,
+    /// Baked irradiance probes, for what the lightmaps do not light (moving meshes, materials
+    /// without a page).
+    pub light_probes: Option<crate::light_probes::LightProbes>,
 }
 
 impl Scene {

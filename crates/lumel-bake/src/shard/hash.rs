@@ -38,12 +38,16 @@ pub fn scene_hash(scene: &Scene) -> String {
         motions,
         billboards,
         nodes,
+        probe_volumes,
+        probe_points,
+        light_probes,
     } = scene;
     // Writing into the hash cannot fail.
     let _ = write!(
         w,
         "{name:?}{meshes:?}{materials:?}{textures:?}{lights:?}{cameras:?}{lightmaps:?}{sky:?}\
-         {degenerate_triangles}/{skipped_primitives}{probes:?}{motions:?}{billboards:?}{nodes:?}"
+         {degenerate_triangles}/{skipped_primitives}{probes:?}{motions:?}{billboards:?}{nodes:?}\
+         {probe_volumes:?}{probe_points:?}{light_probes:?}"
     );
     super::format::hex(&w.0.finalize())
 }
