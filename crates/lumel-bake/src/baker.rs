@@ -104,19 +104,37 @@ impl<'p> Baker<'p> {
 
     fn bake_on(&self, atlas: Atlas, resources: &Resources) -> Result<Baked, BakeError> {
         let (pages, report) = crate::bake::bake_with(&atlas, &self.settings, resources, self.progress)?;
-        let (scene, report) = finish_scene(&atlas, pages, report);
+        let (scene, report) = finish_scene(&atlas, pages, report, &self.settings);
         Ok(Baked { scene, report, atlas, layout_seconds: 0.0 })
     }
 }
 
-/// The last step of every bake: the atlas's scene with `pages` filled in and its billboards
-/// lit by them ([`crate::baked_scene`], [`crate::light_billboards`]); the report gains the
-/// atlas's vertex counts and the process's peak memory.
-pub fn finish_scene(atlas: &Atlas, pages: Vec<Lightmap>, mut report: BakeReport) -> (Scene, BakeReport) {
+/// The last step of every bake: the atlas's scene with `pages` filled in, its billboards lit
+/// by them ([`crate::baked_scene`], [`crate::light_billboards`]) and, when `settings` ask, its
+/// irradiance probes baked from them ([`crate::probes`]); the report gains the atlas's vertex
+/// counts, the probes' figures and the process's peak memory.
+pub fn finish_scene(
+    atlas: &Atlas,
+    pages: Vec<Lightmap>,
+    mut report: BakeReport,
+    settings: &BakeSettings,
+) -> (Scene, BakeReport) {
     report.vertices_in = atlas.vertices_in;
     report.vertices_out = atlas.vertices_out;
     let mut scene = crate::baked_scene(atlas, pages);
     crate::light_billboards(&mut scene);
+    if let Some(probe_settings) = &settings.probes {
+        let still = scene.meshes.len() - atlas.moving.len();
+        let (probes, figures) = crate::probes::bake_probes(
+            &scene,
+            still,
+            probe_settings,
+            settings.relative_eps,
+            settings.emissive_lights,
+        );
+        scene.light_probes = Some(probes);
+        report.probes = Some(figures);
+    }
     report.peak_rss_bytes = crate::memory::peak_rss().unwrap_or(0);
     (scene, report)
 }

@@ -5,8 +5,8 @@
 
 use crate::bvh::Ray;
 use crate::geometry::SceneGeometry;
-use crate::integrator::sample_page;
-use glam::{Vec2, Vec3};
+use crate::integrator::baked_irradiance;
+use glam::Vec3;
 use lumel_scene::{Orientation, Scene};
 
 /// Fills `light` of every instance of every lit set of `scene` (a baked scene: materials
@@ -54,11 +54,5 @@ fn below(geo: &SceneGeometry, p: Vec3) -> Option<Vec3> {
     let lift = geo.eps * 100.0;
     let ray = Ray { origin: p + Vec3::Y * lift, dir: Vec3::NEG_Y, tmax: geo.far };
     let hit = geo.intersect(&ray)?;
-    let scene = geo.scene;
-    let m = &scene.meshes[hit.mesh];
-    let lm = scene.materials[m.material].lightmap?;
-    let uv1 = m.uv1.as_deref()?;
-    let page = scene.lightmaps.get(lm.page)?;
-    let uv: Vec2 = (0..3).map(|c| uv1[m.indices[3 * hit.triangle + c] as usize] * hit.bary[c]).sum();
-    Some(sample_page(page, uv * Vec2::new(page.width as f32, page.height as f32)) * lm.intensity)
+    baked_irradiance(geo.scene, hit.mesh, hit.triangle, hit.bary)
 }

@@ -69,13 +69,20 @@ pub struct SceneGeometry<'a> {
 
 impl<'a> SceneGeometry<'a> {
     pub fn new(scene: &'a Scene, relative_eps: f32) -> Self {
-        let bvh = Bvh::build(&world_triangles(scene));
-        let mut first = Vec::with_capacity(scene.meshes.len());
-        let n_prims = scene.triangle_count();
+        Self::of_first(scene, relative_eps, scene.meshes.len())
+    }
+
+    /// The geometry of the scene's first `meshes` meshes only (a baked scene's still ones,
+    /// before its moving meshes); ray offsets still scale with the whole scene.
+    pub fn of_first(scene: &'a Scene, relative_eps: f32, meshes: usize) -> Self {
+        let meshes = &scene.meshes[..meshes.min(scene.meshes.len())];
+        let bvh = Bvh::build(&world_triangles(meshes));
+        let mut first = Vec::with_capacity(meshes.len());
+        let n_prims: usize = meshes.iter().map(|m| m.indices.len() / 3).sum();
         let mut see_through = vec![0u64; n_prims.div_ceil(64)];
         let (mut any_mask, mut any_blend) = (false, false);
         let mut n = 0u32;
-        for m in &scene.meshes {
+        for m in meshes {
             first.push(n);
             let tris = (m.indices.len() / 3) as u32;
             let mat = &scene.materials[m.material];
@@ -207,10 +214,9 @@ pub fn blend_transmittance(mode: BlendShadows, alpha: f32, color: Vec3) -> Vec3 
     }
 }
 
-/// Every triangle of the scene in world space, mesh by mesh.
-pub(crate) fn world_triangles(scene: &Scene) -> Vec<[Vec3; 3]> {
-    scene
-        .meshes
+/// Every triangle of `meshes` in world space, mesh by mesh.
+pub(crate) fn world_triangles(meshes: &[lumel_scene::Mesh]) -> Vec<[Vec3; 3]> {
+    meshes
         .iter()
         .flat_map(|m| m.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|c| m.positions[t[c] as usize])))
         .collect()

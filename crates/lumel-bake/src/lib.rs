@@ -34,6 +34,7 @@ mod geometry;
 mod integrator;
 pub mod memory;
 pub mod mixed;
+pub mod probes;
 mod report;
 pub mod resume;
 mod seams;
@@ -50,6 +51,7 @@ pub use billboard_light::light_billboards;
 pub use denoise::{denoise, DenoiseReport, DenoiseSettings, Denoiser, DenoiserError, Guide};
 pub use error::BakeError;
 pub use integrator::cache::TOLERANCE as BOUNCE_TOLERANCE;
+pub use probes::{ProbeReport, ProbeSettings};
 pub use report::BakeReport;
 pub use settings::{AoSettings, BakeSettings, Resources, Samples};
 

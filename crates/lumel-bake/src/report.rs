@@ -52,6 +52,8 @@ pub struct BakeReport {
     /// The process's peak resident memory at the end of the command (Linux VmHWM; 0 when
     /// unknown), filled by the caller.
     pub peak_rss_bytes: u64,
+    /// The irradiance probes baked after the pages; `None` when probes are off.
+    pub probes: Option<crate::probes::ProbeReport>,
     /// Wall time of the whole bake (BVH build included).
     pub seconds: f64,
 }

@@ -36,6 +36,9 @@ pub struct BakeSettings {
     /// Bake a directional lightmap too ([`Lightmap::direction`]): per texel the dominant
     /// direction of the incident light and its directionality, for normal-mapped surfaces.
     pub directional: bool,
+    /// Bake irradiance probes after the pages ([`crate::probes`]): for moving meshes and
+    /// materials without a page. `None`: no probes.
+    pub probes: Option<crate::ProbeSettings>,
 }
 
 impl Default for BakeSettings {
@@ -53,6 +56,7 @@ impl Default for BakeSettings {
             denoise: Some(DenoiseSettings::default()),
             denoiser: Denoiser::Builtin,
             directional: false,
+            probes: Some(crate::ProbeSettings::default()),
         }
     }
 }
@@ -80,6 +84,7 @@ impl BakeSettings {
             leak_probes: 0,
             emissive_lights: false,
             denoise: None,
+            probes: None,
             ..Default::default()
         }
     }

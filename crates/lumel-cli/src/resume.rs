@@ -43,7 +43,7 @@ pub fn bake(
     let result = resume::bake(&atlas, &settings, &opts.resources(), &bake, &dir, &tick);
     progress.finish();
     let (pages, report, counts) = result?;
-    let (scene, mut report) = lumel_bake::finish_scene(&atlas, pages, report);
+    let (scene, mut report) = lumel_bake::finish_scene(&atlas, pages, report, &settings);
     gltf_export::write_glb_with(&scene, out, export)?;
     std::fs::remove_dir_all(&dir).with_context(|| format!("{}: cannot remove", dir.display()))?;
     report.seconds = start.elapsed().as_secs_f64();

@@ -245,7 +245,7 @@ pub fn merge(a: MergeArgs, load: &lumel_io::LoadOptions) -> Result<()> {
         return Ok(());
     }
     let (pages, report) = shard::finish(&atlas, &settings, &opts.resources(), passes)?;
-    let (baked, mut report) = lumel_bake::finish_scene(&atlas, pages, report);
+    let (baked, mut report) = lumel_bake::finish_scene(&atlas, pages, report, &settings);
     if let Some(dir) = &a.dump_atlas {
         dump_atlas(&baked, dir)?;
     }

@@ -300,8 +300,12 @@ mod tests {
 
     #[test]
     fn octahedral_round_trip_and_texels() {
-        for d in [Vec3::X, Vec3::NEG_Y, Vec3::new(0.3, -0.5, -0.8).normalize(), Vec3::new(-1.0, 2.0, 0.5).normalize()]
-        {
+        for d in [
+            Vec3::X,
+            Vec3::NEG_Y,
+            Vec3::new(0.3, -0.5, -0.8).normalize(),
+            Vec3::new(-1.0, 2.0, 0.5).normalize(),
+        ] {
             assert!(octahedral_decode(octahedral_encode(d)).distance(d) < 1e-5, "{d}");
         }
         for i in 0..64 {

@@ -175,73 +175,84 @@ impl<'a> DirectLight<'a> {
 
     /// Direction, distance and unshadowed irradiance of one sample of a light, if it faces `sp`.
     fn light(&self, light: &Light, sp: &SurfacePoint, u: Vec2) -> Option<(Vec3, f32, Vec3)> {
-        let p = sp.position;
         let facing = |l: Vec3| {
             let cos = sp.normal.dot(l);
             (cos > 0.0 && sp.geometric_normal.dot(l) > 0.0).then_some(cos)
         };
-        let colour = light.color * light.intensity;
-        match light.kind {
-            LightKind::Directional => {
-                let axis = -light.direction.normalize();
-                let l = if light.radius > 0.0 { uniform_cone(axis, light.radius.cos(), u) } else { axis };
-                Some((l, f32::INFINITY, colour * facing(l)?))
+        light_sample(light, sp.position, u, facing)
+    }
+}
+
+/// Direction, distance and unshadowed irradiance at `p` of one sample `u` of a light, the
+/// receiver's cosine given by `facing(direction)` (`None`: the receiver faces away).
+pub fn light_sample(
+    light: &Light,
+    p: Vec3,
+    u: Vec2,
+    facing: impl Fn(Vec3) -> Option<f32>,
+) -> Option<(Vec3, f32, Vec3)> {
+    let colour = light.color * light.intensity;
+    match light.kind {
+        LightKind::Directional => {
+            let axis = -light.direction.normalize();
+            let l = if light.radius > 0.0 { uniform_cone(axis, light.radius.cos(), u) } else { axis };
+            Some((l, f32::INFINITY, colour * facing(l)?))
+        }
+        LightKind::Point | LightKind::Spot { .. } => {
+            let (to, d, scale) = incidence(light, p)?;
+            if scale <= 0.0 {
+                return None;
             }
-            LightKind::Point | LightKind::Spot { .. } => {
-                let (to, d, scale) = incidence(light, p)?;
-                if scale <= 0.0 {
-                    return None;
-                }
-                if light.radius <= 0.0 || d <= light.radius * 1.001 {
-                    return Some((to, d, colour * (scale * facing(to)?)));
-                }
-                // A sphere of radiance I / (π r²): uniform over the cone it subtends.
-                let sin2 = (light.radius / d).powi(2);
-                let cos_max = (1.0 - sin2).max(0.0).sqrt();
-                let l = uniform_cone(to, cos_max, u);
-                let solid = std::f32::consts::TAU * (1.0 - cos_max);
-                let radiance = scale * d * d / (std::f32::consts::PI * light.radius * light.radius);
-                Some((l, d - light.radius, colour * (radiance * solid * facing(l)?)))
+            if light.radius <= 0.0 || d <= light.radius * 1.001 {
+                return Some((to, d, colour * (scale * facing(to)?)));
             }
-            LightKind::Rect { width, height, right } => {
-                let up = light.direction.normalize().cross(right);
-                let q = light.position + right * ((u.x - 0.5) * width) + up * ((u.y - 0.5) * height);
-                self.area_point(sp, q, light.direction.normalize(), width * height, colour, facing)
-            }
-            LightKind::Disk { radius } => {
-                let n = light.direction.normalize();
-                let (t, b) = super::sampling::basis(n);
-                let d = concentric_disk(u) * radius;
-                let q = light.position + t * d.x + b * d.y;
-                self.area_point(sp, q, n, std::f32::consts::PI * radius * radius, colour, facing)
-            }
+            // A sphere of radiance I / (π r²): uniform over the cone it subtends.
+            let sin2 = (light.radius / d).powi(2);
+            let cos_max = (1.0 - sin2).max(0.0).sqrt();
+            let l = uniform_cone(to, cos_max, u);
+            let solid = std::f32::consts::TAU * (1.0 - cos_max);
+            let radiance = scale * d * d / (std::f32::consts::PI * light.radius * light.radius);
+            Some((l, d - light.radius, colour * (radiance * solid * facing(l)?)))
+        }
+        LightKind::Rect { width, height, right } => {
+            let up = light.direction.normalize().cross(right);
+            let q = light.position + right * ((u.x - 0.5) * width) + up * ((u.y - 0.5) * height);
+            area_point(p, q, light.direction.normalize(), width * height, colour, facing)
+        }
+        LightKind::Disk { radius } => {
+            let n = light.direction.normalize();
+            let (t, b) = super::sampling::basis(n);
+            let d = concentric_disk(u) * radius;
+            let q = light.position + t * d.x + b * d.y;
+            area_point(p, q, n, std::f32::consts::PI * radius * radius, colour, facing)
         }
     }
+}
 
-    /// One area sample at `q` of a one-sided emitter facing `n`, of total `area`, radiance `l`.
-    fn area_point(
-        &self,
-        sp: &SurfacePoint,
-        q: Vec3,
-        n: Vec3,
-        area: f32,
-        radiance: Vec3,
-        facing: impl Fn(Vec3) -> Option<f32>,
-    ) -> Option<(Vec3, f32, Vec3)> {
-        let to = q - sp.position;
-        let d2 = to.length_squared();
-        if d2 <= 0.0 {
-            return None;
-        }
-        let d = d2.sqrt();
-        let l = to / d;
-        let cos_light = n.dot(-l);
-        if cos_light <= 0.0 {
-            return None;
-        }
-        Some((l, d, radiance * (facing(l)? * cos_light * area / d2)))
+/// One area sample at `q` of a one-sided emitter facing `n`, of total `area`, radiance `l`.
+fn area_point(
+    p: Vec3,
+    q: Vec3,
+    n: Vec3,
+    area: f32,
+    radiance: Vec3,
+    facing: impl Fn(Vec3) -> Option<f32>,
+) -> Option<(Vec3, f32, Vec3)> {
+    let to = q - p;
+    let d2 = to.length_squared();
+    if d2 <= 0.0 {
+        return None;
     }
+    let d = d2.sqrt();
+    let l = to / d;
+    let cos_light = n.dot(-l);
+    if cos_light <= 0.0 {
+        return None;
+    }
+    Some((l, d, radiance * (facing(l)? * cos_light * area / d2)))
+}
 
+impl DirectLight<'_> {
     /// One sample of the emissive triangles: one chosen by power, a uniform point on it; with
     /// its density in solid angle.
     fn emitter(&self, sp: &SurfacePoint, pick: f32, u: Vec2) -> Option<(Vec3, f32, Vec3, f32)> {
@@ -258,7 +269,7 @@ impl<'a> DirectLight<'a> {
             let cos = sp.normal.dot(l);
             (cos > 0.0 && sp.geometric_normal.dot(l) > 0.0).then_some(cos)
         };
-        let (l, d, e) = self.area_point(sp, q, n, area / em.pmf[k], radiance, facing)?;
+        let (l, d, e) = area_point(sp.position, q, n, area / em.pmf[k], radiance, facing)?;
         let pdf = em.pmf[k] / area * d * d / n.dot(-l);
         Some((l, d, e, pdf))
     }

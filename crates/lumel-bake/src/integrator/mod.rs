@@ -302,6 +302,22 @@ impl<'a> Integrator<'a> {
     }
 }
 
+/// The baked irradiance at barycentrics `bary` of triangle `triangle` of mesh `mesh` of a baked
+/// scene (materials point at their pages), as the renderer reads it; `None` off the pages.
+pub fn baked_irradiance(
+    scene: &lumel_scene::Scene,
+    mesh: usize,
+    triangle: usize,
+    bary: [f32; 3],
+) -> Option<Vec3> {
+    let m = &scene.meshes[mesh];
+    let lm = scene.materials[m.material].lightmap?;
+    let uv1 = m.uv1.as_deref()?;
+    let page = scene.lightmaps.get(lm.page)?;
+    let uv: Vec2 = (0..3).map(|c| uv1[m.indices[3 * triangle + c] as usize] * bary[c]).sum();
+    Some(sample_page(page, uv * Vec2::new(page.width as f32, page.height as f32)) * lm.intensity)
+}
+
 /// Bilinear or nearest read of a page at texel-space point `p`, as the renderer samples it.
 pub fn sample_page(lm: &Lightmap, p: Vec2) -> Vec3 {
     let at = |x: i32, y: i32| {
