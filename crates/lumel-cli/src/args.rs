@@ -94,6 +94,13 @@ pub struct BakeOptions {
     /// texel, for normal-mapped surfaces).
     #[arg(long)]
     pub directional: bool,
+    /// Distance between irradiance probes (metres) in volumes that give none, and in the
+    /// default volume over the scene; at most 2048 probes, spaced wider where that is more.
+    #[arg(long, default_value_t = 1.0)]
+    pub probe_spacing: f32,
+    /// No irradiance probes (they light what moves and what has no lightmap).
+    #[arg(long)]
+    pub no_probes: bool,
     /// The paper's bake: one point per texel, direct light from the scene's lights only (no
     /// emissive surfaces, bounces or denoising); overrides the sampling flags.
     #[arg(long)]

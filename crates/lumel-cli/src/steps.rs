@@ -6,7 +6,8 @@ use crate::{BakeOptions, DenoiserChoice, Uv2Invalid, Uv2Source};
 use anyhow::{bail, Context, Result};
 use lumel_atlas::{Atlas, AtlasSettings, ChartSettings, FromFileSettings, GridSettings, OnInvalid};
 use lumel_bake::{
-    AoSettings, BakeError, BakeReport, BakeSettings, Baked, Baker, Denoiser, Resources, Samples,
+    AoSettings, BakeError, BakeReport, BakeSettings, Baked, Baker, Denoiser, ProbeSettings, Resources,
+    Samples,
 };
 use lumel_io::{codec::hdr, fs::atomic, LoadOptions};
 use lumel_scene::Scene;
@@ -130,6 +131,11 @@ impl BakeOptions {
         if let Some(a) = self.ao_distance.filter(|a| !(a.is_finite() && *a > 0.0)) {
             bail!("--ao-distance {a}: expected a positive number of metres");
         }
+        if !(self.probe_spacing.is_finite() && self.probe_spacing > 0.0) {
+            bail!("--probe-spacing {}: expected a positive number of metres", self.probe_spacing);
+        }
+        let probes =
+            (!self.no_probes).then(|| ProbeSettings { spacing: self.probe_spacing, ..Default::default() });
         let samples = |n: u32, s: Samples| Samples { min: n, max: if n == 1 { 1 } else { 4 * n }, ..s };
         let settings = BakeSettings {
             bounces: self.bounces,
@@ -143,6 +149,7 @@ impl BakeOptions {
             },
             directional: self.directional,
             tile_size,
+            probes,
             ..d
         };
         // Before the scene is loaded: can the denoiser run in this build, on this machine?
@@ -346,7 +353,14 @@ pub fn dump_atlas(scene: &Scene, dir: &Path) -> Result<Vec<PathBuf>> {
 }
 
 pub fn summary(r: &BakeReport) -> String {
-    format!(
+    let probes = match &r.probes {
+        Some(p) => format!(
+            "; {} irradiance probes ({} moved out of geometry, {} invalid) in {:.2} s",
+            p.probes, p.moved, p.invalid, p.seconds
+        ),
+        None => String::new(),
+    };
+    let bake = format!(
         "{} triangles ({} degenerate skipped), {} batches, {} pages, {} texels ({} baked), {} rays, \
          {} → {} vertices, {:.2} s on {} threads",
         r.triangles,
@@ -360,5 +374,6 @@ pub fn summary(r: &BakeReport) -> String {
         r.vertices_out,
         r.seconds,
         r.threads
-    )
+    );
+    bake + &probes
 }

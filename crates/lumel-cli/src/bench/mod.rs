@@ -152,6 +152,8 @@ fn bake_throughput(scenes: Vec<String>, threads: Option<usize>, load: &LoadOptio
         no_denoise: true,
         denoiser: crate::DenoiserChoice::Builtin,
         directional: false,
+        probe_spacing: 1.0,
+        no_probes: true,
         paper_bake: false,
         preset: None,
         quiet: true,

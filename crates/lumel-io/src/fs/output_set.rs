@@ -1,5 +1,5 @@
-//! A .glb and the sidecar files it names (EXR pages, the sky map), written as one set: a run
-//! killed at any point leaves either the previous set or the new one, whole.
+//! A .glb and the sidecar files it names (lightmap pages, the sky map, irradiance volumes),
+//! written as one set: a run killed at any point leaves either the previous set or the new one, whole.
 //!
 //! Why this order: the .glb's rename is the only commit point. Sidecars are named by their
 //! content (`out.lightmap0.<hash>.ktx2`), so writing the new ones never touches a file the
@@ -45,7 +45,7 @@ pub fn sidecar_name(stem: &str, kind: &str, ext: &str, bytes: &[u8]) -> String {
 }
 
 /// Whether `name` is a sidecar name [`sidecar_name`] gives for `stem` (kinds `lightmapN`,
-/// `lightmapN.dir`, `sky`).
+/// `lightmapN.dir`, `sky`, `irradianceN`).
 fn is_sidecar(stem: &str, name: &str) -> bool {
     let Some(rest) = name.strip_prefix(stem).and_then(|r| r.strip_prefix('.')) else {
         return false;
@@ -55,10 +55,12 @@ fn is_sidecar(stem: &str, name: &str) -> bool {
         return false;
     };
     let hex = hash.len() == HASH_DIGITS && hash.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'));
-    let page = |k: &str| {
-        k.strip_prefix("lightmap").is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+    let numbered = |k: &str, prefix: &str| {
+        k.strip_prefix(prefix).is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
     };
-    hex && (kind == "sky" || page(kind) || kind.strip_suffix(".dir").is_some_and(page))
+    let page = |k: &str| numbered(k, "lightmap");
+    let volume = ext == "ktx2" && numbered(kind, "irradiance");
+    hex && (kind == "sky" || page(kind) || kind.strip_suffix(".dir").is_some_and(page) || volume)
 }
 
 /// Writes `glb` to `path` and `sidecars` (names, bytes) beside it as one set; `observe` is
@@ -142,7 +144,8 @@ fn sweep_temporaries(dir: &Path, stem: &str, glb_name: &str) {
     }
 }
 
-/// The sidecars beside it that the .glb now at `path` names (its EXR pages and sky), if it is
+/// The sidecars beside it that the .glb now at `path` names (its pages, sky and irradiance
+/// volumes), if it is
 /// one lumel wrote: names in the same folder that start with `<stem>.` and end in `.exr` or
 /// `.ktx2`.
 fn previous_sidecars(path: &Path, stem: &str) -> Vec<String> {
@@ -155,6 +158,10 @@ fn previous_sidecars(path: &Path, stem: &str) -> Vec<String> {
     }
     for s in json["scenes"].as_array().into_iter().flatten() {
         uris.extend(s["extras"]["lumel_sky"]["uri"].as_str());
+    }
+    let probes = &json["extensions"][crate::gltf::light_probes::EXTENSION];
+    for g in probes["grids"].as_array().into_iter().flatten() {
+        uris.extend(g["bevy"]["uri"].as_str());
     }
     let prefix = format!("{stem}.");
     let mut names: Vec<String> = uris
@@ -221,5 +228,8 @@ mod tests {
         assert!(!is_sidecar("out", "out.lightmapx.ba7816bf8f01cfea.exr"));
         assert!(!is_sidecar("out", "out.sky.BA7816BF8F01CFEA.exr"));
         assert!(!is_sidecar("out", "out.glb"));
+        assert!(is_sidecar("out", &sidecar_name("out", "irradiance2", "ktx2", b"x")));
+        assert!(!is_sidecar("out", &sidecar_name("out", "irradiance2", "exr", b"x")));
+        assert!(!is_sidecar("out", &sidecar_name("out", "irradiance", "ktx2", b"x")));
     }
 }

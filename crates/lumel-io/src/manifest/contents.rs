@@ -52,6 +52,10 @@ pub struct Manifest {
     pub billboards: Vec<lumel_scene::BillboardSet>,
     /// `[[presets]]`: lightings of the scene; the first is the default.
     pub presets: Vec<LightingPreset>,
+    /// `[[probe_volume]]`: boxes the bake fills with irradiance probes, added to the scene's.
+    pub probe_volumes: Vec<lumel_scene::ProbeVolume>,
+    /// `[[light_probe]]`: irradiance probes placed by hand, added to the scene's.
+    pub probe_points: Vec<lumel_scene::ProbePoint>,
 }
 
 /// `[bake]`: each set key overrides the bake flag of the same name the command line left out.
@@ -121,7 +125,7 @@ pub struct MaterialLayers {
 }
 
 impl Manifest {
-    /// Appends the manifest's textures, layers and lights to `scene`. Fails on a material
+    /// Appends the manifest's textures, layers, lights, probes and probe placement to `scene`. Fails on a material
     /// name the scene does not have, or on a stack that grows past [`MAX_LAYERS`].
     pub fn apply(&self, scene: &mut Scene) -> Result<()> {
         let at = |m: &MaterialLayers, msg: String| {
@@ -163,6 +167,8 @@ impl Manifest {
             scene.sky = sky.clone();
         }
         scene.probes.extend(self.probes.iter().cloned());
+        scene.probe_volumes.extend(self.probe_volumes.iter().cloned());
+        scene.probe_points.extend(self.probe_points.iter().cloned());
         if let Some(m) = self.motions.iter().find(|m| !scene.meshes.iter().any(|x| x.name == m.mesh)) {
             return Err(Error::invalid(
                 &self.path,

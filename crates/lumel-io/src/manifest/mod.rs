@@ -14,6 +14,7 @@ use std::path::Path;
 mod contents;
 mod emitters;
 mod layers;
+mod light_probes;
 mod moving;
 mod presets;
 mod raw;
@@ -99,6 +100,10 @@ fn read_text(path: &Path, text: &str, sandbox: &Sandbox, dir: &Path) -> Result<M
         .map(|(i, b)| r.billboards(i, b, &mut textures))
         .collect::<Result<Vec<_>>>()?;
     let presets = r.presets(&raw.presets)?;
+    let probe_volumes =
+        raw.probe_volume.iter().enumerate().map(|(i, v)| r.probe_volume(i, v)).collect::<Result<Vec<_>>>()?;
+    let probe_points =
+        raw.light_probe.iter().enumerate().map(|(i, p)| r.light_probe(i, p)).collect::<Result<Vec<_>>>()?;
     Ok(Manifest {
         path: path.to_path_buf(),
         scene,
@@ -111,5 +116,7 @@ fn read_text(path: &Path, text: &str, sandbox: &Sandbox, dir: &Path) -> Result<M
         motions,
         billboards,
         presets,
+        probe_volumes,
+        probe_points,
     })
 }

@@ -24,6 +24,28 @@ pub(super) struct RawManifest {
     pub(super) billboards: Vec<Spanned<RawBillboards>>,
     #[serde(default)]
     pub(super) presets: Vec<Spanned<RawPreset>>,
+    #[serde(default)]
+    pub(super) probe_volume: Vec<Spanned<RawProbeVolume>>,
+    #[serde(default)]
+    pub(super) light_probe: Vec<Spanned<RawLightProbe>>,
+}
+
+/// One `[[probe_volume]]` table: a box the bake fills with irradiance probes.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawProbeVolume {
+    pub(super) name: Option<String>,
+    pub(super) min: Spanned<[f32; 3]>,
+    pub(super) max: Spanned<[f32; 3]>,
+    pub(super) spacing: Option<Spanned<f32>>,
+}
+
+/// One `[[light_probe]]` table: an irradiance probe placed by hand.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawLightProbe {
+    pub(super) name: Option<String>,
+    pub(super) position: Spanned<[f32; 3]>,
 }
 
 /// One `[[presets]]` table: a lighting of the scene (day, night) baked on demand.

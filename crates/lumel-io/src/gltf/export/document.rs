@@ -119,7 +119,7 @@ pub(super) fn bytes_of<const N: usize>(items: impl IntoIterator<Item = [f32; N]>
 
 impl Builder {
     /// A buffer view of `bytes`, appended to the BIN chunk at the next 4-byte boundary.
-    fn push_view(&mut self, bytes: &[u8], target: Option<buffer::Target>) -> Index<buffer::View> {
+    pub(super) fn push_view(&mut self, bytes: &[u8], target: Option<buffer::Target>) -> Index<buffer::View> {
         self.bin.resize(self.bin.len().next_multiple_of(4), 0);
         let view = buffer::View {
             buffer: Index::new(0),

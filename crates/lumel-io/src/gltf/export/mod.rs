@@ -8,6 +8,8 @@
 //! ([`lumel_scene::Lightmap::direction`]) travels the same way: an RGBA f32 EXR (RGB the unit
 //! direction, A the directionality k) and an RGBA8 PNG (RGB = d·½ + ½, A = k), both named in
 //! the material's `extras.lumel_lightmap_direction` = `{uri, index, texCoord: 1}`.
+//! Baked irradiance probes travel as the root extension `LUMEL_light_probes`, each grid also
+//! as a Bevy irradiance volume KTX2 beside the .glb ([`crate::gltf::light_probes`]).
 
 use crate::{codec::hdr, fs::output_set, Error, Result};
 use document::{uri_encode, Builder, Page};
@@ -21,6 +23,7 @@ use validate::validate;
 mod document;
 mod validate;
 
+mod light_probes;
 mod lightmaps;
 mod nodes;
 pub use document::{BAKED_LIGHT, RGBM_EXTENSION};
@@ -41,8 +44,8 @@ pub struct ExportOptions {
 pub struct ExportReport {
     /// Bytes written over all files.
     pub bytes: u64,
-    /// The .glb first, then the files beside it (lightmap pages, their direction pages, then
-    /// the sky map if any).
+    /// The .glb first, then the files beside it (lightmap pages, their direction pages, the
+    /// sky map if any, then the Bevy irradiance volume of each probe grid).
     pub files: Vec<PathBuf>,
 }
 
@@ -54,9 +57,10 @@ pub fn write_glb(scene: &Scene, path: &Path) -> Result<ExportReport> {
 /// Writes `scene` as one .glb plus, per lightmap page, its HDR file beside it in the encoding
 /// `opts` asks for (`<stem>.lightmap<i>.<hash>.ktx2` or `.exr`; none for RGBM, inside the
 /// .glb, or PNG), a `<stem>.lightmap<i>.dir.<hash>.exr` for a page with a directional
-/// lightmap and `<stem>.sky.<hash>.exr` for an environment-map sky (`<hash>` is the file's
-/// content hash), as one set ([`output_set`]): an interrupted export leaves the previous set
-/// or the new one, whole.
+/// lightmap, `<stem>.sky.<hash>.exr` for an environment-map sky and
+/// `<stem>.irradiance<k>.<hash>.ktx2` for grid k of the baked light probes (a Bevy irradiance
+/// volume, [`crate::codec::irradiance_volume`]; `<hash>` is the file's content hash), as one
+/// set ([`output_set`]): an interrupted export leaves the previous set or the new one, whole.
 pub fn write_glb_with(scene: &Scene, path: &Path, opts: &ExportOptions) -> Result<ExportReport> {
     write_glb_observed(scene, path, opts, &mut |_| {})
 }
@@ -108,7 +112,9 @@ pub fn write_glb_observed(
     for (_, c) in scene.cameras.iter().enumerate().filter(|(i, _)| loose(&placed.cameras, *i)) {
         b.push_camera(c);
     }
+    light_probes::placement_nodes(&mut b, scene, !opts.merge_batches);
     let extras = scene_extras(scene, &mut files, (path, &stem))?;
+    light_probes::write(&mut b, scene, &mut files, (path, &stem))?;
     let (root, bin) = b.finish(&scene.name, extras);
 
     let json = gltf::json::serialize::to_vec(&root)
@@ -129,8 +135,8 @@ pub fn write_glb_observed(
 struct Files {
     /// (name, bytes) of every sidecar, written with the .glb as one set.
     sidecars: Vec<output_set::Sidecar>,
-    /// The names of the HDR pages, then (once the pages are done) of the direction pages and
-    /// the sky map: [`ExportReport::files`] after the .glb.
+    /// The names of the HDR pages, then (once the pages are done) of the direction pages, the
+    /// sky map and the irradiance volumes: [`ExportReport::files`] after the .glb.
     hdr: Vec<String>,
     /// The names of the direction pages, while the pages are encoded.
     direction: Vec<String>,

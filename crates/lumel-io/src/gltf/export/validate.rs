@@ -99,5 +99,23 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<()> {
             _ => {}
         }
     }
+    for (i, v) in scene.probe_volumes.iter().enumerate() {
+        if !(v.min.is_finite() && v.max.is_finite() && v.min.cmplt(v.max).all()) {
+            return bad(format!(
+                "probe volume {i} \"{}\": box {} .. {} is not finite with min < max",
+                v.name, v.min, v.max
+            ));
+        }
+        if v.spacing.is_some_and(|s| !(s.is_finite() && s > 0.0)) {
+            return bad(format!("probe volume {i} \"{}\": spacing is not a positive number", v.name));
+        }
+    }
+    if let Some(p) = scene.probe_points.iter().find(|p| !p.position.is_finite()) {
+        return bad(format!("light probe \"{}\" has a non-finite position", p.name));
+    }
+    if let Some(lp) = scene.light_probes.as_ref().filter(|lp| !lp.probes.is_empty()) {
+        crate::gltf::light_probes::check(lp)
+            .map_err(|m| Error::invalid(path, format!("light probes: {m}")))?;
+    }
     Ok(())
 }

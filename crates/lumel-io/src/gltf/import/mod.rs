@@ -5,6 +5,7 @@
 
 mod buffers;
 pub(crate) mod geometry;
+mod light_probes;
 mod lightmap;
 mod lights;
 mod materials;
@@ -95,6 +96,8 @@ fn load_bytes(path: &Path, bytes: &[u8], sandbox: &Sandbox, dir: &Path) -> Resul
         }
         scene.billboards = sets;
     }
+    let accessors = Accessors { path, buffers: &buffers, sandbox };
+    scene.light_probes = light_probes::read(&json, &doc, &accessors)?;
     scene.degenerate_triangles = drop_degenerate(&mut scene);
     lumel_scene::tangents::generate_missing(&mut scene);
     Ok(scene)
@@ -196,7 +199,7 @@ impl Walk<'_> {
     }
 
     /// Reads node `node` (placed at `world`, kept as `scene.nodes[at]`): its mesh's
-    /// primitives, light, camera and probe.
+    /// primitives, light, camera, reflection probe and irradiance probe placement.
     fn node(&mut self, node: &gltf::Node, world: Mat4, at: usize, scene: &mut Scene) -> Result<()> {
         let node_name = node.name().map_or_else(|| format!("node{}", node.index()), str::to_string);
         let position = world.w_axis.truncate();
@@ -253,6 +256,10 @@ impl Walk<'_> {
             scene.nodes[at].probe = Some(scene.probes.len());
             scene.probes.push(probe);
         }
+        let volume = crate::gltf::light_probes::volume_from_node(self.json, node.index(), &node_name, world);
+        scene.probe_volumes.extend(volume.map_err(|e| Error::invalid(self.path, e.0))?);
+        let point = crate::gltf::light_probes::point_from_node(self.json, node.index(), &node_name, world);
+        scene.probe_points.extend(point.map_err(|e| Error::invalid(self.path, e.0))?);
         if let Some(camera) = node.camera() {
             if let gltf::camera::Projection::Perspective(p) = camera.projection() {
                 scene.nodes[at].camera = Some(scene.cameras.len());
