@@ -6,6 +6,7 @@
 use crate::context::Gpu;
 use crate::error::{RenderError, Result};
 use crate::passes::billboard::sets::{upload_billboards, BillboardKit, GpuBillboardSet};
+use crate::passes::light_probes::data::GpuLightProbes;
 use crate::passes::lightmap::geometry::{gpu_batch, upload_batches, GpuBatch};
 use crate::passes::lightmap::materials::{upload_materials, upload_textures, GpuMaterial, MaterialInputs};
 use crate::passes::lightmap::pages::upload_pages;
@@ -40,6 +41,8 @@ pub struct GpuScene {
     /// The runtime lights' shadow maps (mixed lighting, when something moves), bound in every
     /// view.
     pub shadow: ShadowMap,
+    /// The baked irradiance probes, bound in every view.
+    pub light_probes: GpuLightProbes,
     /// A sphere (centre, radius) round everything drawn, wherever it moves: what the shadow
     /// map covers.
     pub bounds: (Vec3, f32),
@@ -59,7 +62,8 @@ impl GpuScene {
         let textures = upload_textures(gpu, scene)?;
         let pages = upload_pages(gpu, scene)?;
         // Probes before materials: reflective materials bind their cubes.
-        let (probe_kit, probes) = upload_probes(dev, scene, view_layout, &shadow);
+        let light_probes = GpuLightProbes::new(dev, scene.light_probes.as_ref());
+        let (probe_kit, probes) = upload_probes(dev, scene, view_layout, (&shadow, &light_probes));
         let mut pipelines = MaterialPipelines::default();
         pipelines.with_mirrored = probe_kit.is_some();
         let inputs = MaterialInputs {
@@ -83,6 +87,7 @@ impl GpuScene {
             billboards,
             billboard_kit,
             shadow,
+            light_probes,
             bounds: bounds(scene),
         })
     }

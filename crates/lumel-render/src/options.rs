@@ -36,6 +36,11 @@ pub struct RenderOptions {
     /// Material layers switched off, as (material, layer) indices: each renders as if its
     /// strength were 0, i.e. as the stack without it.
     pub layers_off: Vec<(usize, usize)>,
+    /// `false`: surfaces without a lightmap page (moving meshes) ignore the baked irradiance
+    /// probes and show their base colour, as before a bake.
+    pub light_probes: bool,
+    /// Draws each irradiance probe as a small sphere lit by its own light (invalid ones red).
+    pub show_light_probes: bool,
 }
 
 /// False-colour views of the lightmap atlas; both keep the lightmap's shading.
@@ -94,6 +99,8 @@ impl Default for RenderOptions {
             normal_maps: true,
             surface_view: SurfaceView::Shaded,
             layers_off: Vec::new(),
+            light_probes: true,
+            show_light_probes: false,
         }
     }
 }

@@ -8,6 +8,7 @@ use crate::gpu_scene::GpuScene;
 use crate::hdr_image::HdrImage;
 use crate::options::RenderOptions;
 use crate::passes::billboard::BillboardPass;
+use crate::passes::light_probes::LightProbePass;
 use crate::passes::lightmap::LightmapPass;
 use crate::passes::probe::capture::CaptureSwitches;
 use crate::passes::probe::filter::ProbeCube;
@@ -24,8 +25,8 @@ use lumel_scene::{Camera, Scene};
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 
-/// A GPU context, an uploaded scene and the frame's passes (probes → lightmap → billboards →
-/// tone map), with the targets of the last view size.
+/// A GPU context, an uploaded scene and the frame's passes (probes → lightmap → light probe
+/// view → billboards → tone map), with the targets of the last view size.
 pub struct Renderer {
     gpu: Gpu,
     view_layout: wgpu::BindGroupLayout,
@@ -104,11 +105,12 @@ impl Renderer {
         let runtime_lights = runtime_lights(scene);
         let (scene, view, frame) = gpu.checked("renderer setup", || -> Result<_> {
             let scene = upload(&gpu, scene, &view_layout, &samplers)?;
-            let view = GpuView::new(&gpu.device, &view_layout, &scene.shadow);
+            let view = GpuView::new(&gpu.device, &view_layout, (&scene.shadow, &scene.light_probes));
             let frame = Frame::new(vec![
                 Box::new(ShadowPass),
                 Box::new(ProbePass),
                 Box::new(LightmapPass::new()),
+                Box::new(LightProbePass::new(&gpu.device, &view_layout)),
                 Box::new(BillboardPass::default()),
                 Box::new(TonemapPass::new(&gpu)),
             ])?;
@@ -163,7 +165,8 @@ impl Renderer {
         self.scene =
             gpu.checked("scene upload", || upload(gpu, scene, &self.view_layout, &self.samplers))??;
         // The view binds the new scene's shadow map.
-        self.view = GpuView::new(&self.gpu.device, &self.view_layout, &self.scene.shadow);
+        self.view =
+            GpuView::new(&self.gpu.device, &self.view_layout, (&self.scene.shadow, &self.scene.light_probes));
         self.motions = moving_batches(scene);
         self.posed_at = 0.0;
         self.probes_at_rest = self.scene.probes.iter().map(|p| p.probe.position).collect();
@@ -301,6 +304,7 @@ impl Renderer {
         shadow.set_layers(&self.gpu.queue, (!layers.is_empty()).then_some(layers.as_slice()));
         view.modes = opts.view_modes();
         self.view.update(&self.gpu.queue, &view);
+        self.scene.light_probes.set_switches(&self.gpu.queue, opts.light_probes, opts.show_light_probes);
 
         let gpu = &self.gpu;
         let (frame, scene, view, timer) = (&mut self.frame, &self.scene, &self.view, self.timer.as_ref());

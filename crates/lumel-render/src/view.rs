@@ -94,8 +94,9 @@ impl ViewUniform {
     }
 }
 
-/// Layout of bind group 0: the [`ViewUniform`], seen by both stages, and the shadow map with its
-/// comparison sampler.
+/// Layout of bind group 0: the [`ViewUniform`], seen by both stages, the shadow map with its
+/// comparison sampler, and the irradiance probes' two storage buffers
+/// ([`GpuLightProbes`](crate::passes::light_probes::data::GpuLightProbes)).
 pub(crate) fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
     let depth_array =
         crate::texture::texture_entry(1, wgpu::TextureViewDimension::D2Array, wgpu::TextureSampleType::Depth);
@@ -119,9 +120,29 @@ pub(crate) fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
                 ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
                 count: None,
             },
+            storage_entry(3),
+            storage_entry(4),
         ],
     })
 }
+
+/// A read-only storage buffer at `binding`, seen by both stages.
+fn storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+        ty: wgpu::BindingType::Buffer {
+            ty: wgpu::BufferBindingType::Storage { read_only: true },
+            has_dynamic_offset: false,
+            min_binding_size: None,
+        },
+        count: None,
+    }
+}
+
+/// What every view binds besides its uniform: the shadow maps and the irradiance probes.
+pub type ViewInputs<'a> =
+    (&'a crate::passes::shadow::map::ShadowMap, &'a crate::passes::light_probes::data::GpuLightProbes);
 
 /// A view uniform buffer and its bind group.
 pub struct GpuView {
@@ -132,11 +153,12 @@ pub struct GpuView {
 }
 
 impl GpuView {
-    /// A view of a placeholder camera, reading `shadow`; [`Self::update`] before drawing.
+    /// A view of a placeholder camera, reading `shadow` and `probes`; [`Self::update`] before
+    /// drawing.
     pub fn new(
         device: &wgpu::Device,
         layout: &wgpu::BindGroupLayout,
-        shadow: &crate::passes::shadow::map::ShadowMap,
+        (shadow, probes): ViewInputs<'_>,
     ) -> Self {
         let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
             label: Some("view"),
@@ -161,6 +183,8 @@ impl GpuView {
                     binding: 2,
                     resource: wgpu::BindingResource::Sampler(&shadow.sampler),
                 },
+                wgpu::BindGroupEntry { binding: 3, resource: probes.data.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 4, resource: probes.visibility.as_entire_binding() },
             ],
         });
         Self { buffer, bind_group }

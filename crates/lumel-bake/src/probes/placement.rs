@@ -6,7 +6,8 @@ use glam::{UVec3, Vec3};
 use lumel_scene::{ProbeGrid, ProbeVolume};
 
 /// The grids of `volumes`; with none and `default` set, one over `bounds` (the still
-/// geometry's box, a flat axis given one spacing of height upwards or thickness about it).
+/// geometry's box) of at least [`MIN_CELLS`] cells along its longest side, a flat axis given
+/// one spacing of height upwards or of thickness about it.
 /// Every grid has at least one cell per axis; together they hold at most
 /// `settings.max_probes` probes (or one per grid, if there are more grids than that).
 pub fn grids(
@@ -21,7 +22,8 @@ pub fn grids(
         .collect();
     if volumes.is_empty() && default {
         if let Some((mut lo, mut hi)) = bounds {
-            let s = settings.spacing;
+            let longest = (hi - lo).max_element();
+            let s = if longest > 0.0 { settings.spacing.min(longest / MIN_CELLS) } else { settings.spacing };
             for a in 0..3 {
                 if hi[a] - lo[a] < s {
                     if a == 1 {
@@ -63,6 +65,10 @@ pub fn grids(
         .collect()
 }
 
+/// Cells along the longest side of the default volume, at the least: a scene smaller than
+/// the spacing still gets probes about it.
+pub const MIN_CELLS: f32 = 4.0;
+
 /// Cells along an axis of `n` spacings (at least 1; NaN and overflow clamp).
 fn axis(n: f32) -> u32 {
     if n.is_finite() {
@@ -86,7 +92,9 @@ mod tests {
         let n = city[0].len();
         assert!(n <= s.max_probes && n > s.max_probes / 3, "{n}");
         let floor = grids(&[], true, Some((Vec3::ZERO, Vec3::new(2.0, 0.0, 2.0))), &s);
-        assert_eq!((floor[0].min.y, floor[0].max.y, floor[0].counts.y), (0.0, 1.0, 1));
+        assert_eq!((floor[0].min.y, floor[0].max.y, floor[0].counts.y), (0.0, 0.5, 1));
+        let cornell = grids(&[], true, Some((Vec3::ZERO, Vec3::splat(0.55))), &s);
+        assert_eq!(cornell[0].counts, UVec3::splat(4));
         assert!(grids(&[], false, Some((Vec3::ZERO, Vec3::ONE)), &s).is_empty());
     }
 }

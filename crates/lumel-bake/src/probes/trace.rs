@@ -26,8 +26,9 @@ pub struct Tracer<'a> {
     direct: &'a DirectLight<'a>,
     /// The ray directions (spherical Fibonacci).
     dirs: Vec<Vec3>,
-    /// The visibility texels' directions.
-    texels: Vec<Vec3>,
+    /// Per visibility texel, the rays in its cosine lobe and their weights (the rest weigh
+    /// under 1e-4 of the lobe's peak), normalised to sum to 1.
+    lobes: Vec<Vec<(u32, f32)>>,
     /// Lights baked into the probes (not drawn at run time).
     lights: Vec<&'a Light>,
     /// Some lights are drawn at run time: the pages lack their direct light, which a ray's
@@ -35,9 +36,6 @@ pub struct Tracer<'a> {
     runtime: bool,
     emissive: bool,
     light_samples: u32,
-    /// Exponent of the cosine lobe each visibility texel averages distances over: a lobe
-    /// about a texel wide (DDGI's 50 at 8 × 8 texels and below).
-    sharpness: i32,
 }
 
 /// A baked probe before it joins the set.
@@ -68,7 +66,7 @@ impl<'a> Tracer<'a> {
     ) -> Self {
         let n = settings.rays.max(1);
         let golden = PI * (3.0 - 5f32.sqrt());
-        let dirs = (0..n)
+        let dirs: Vec<Vec3> = (0..n)
             .map(|i| {
                 let z = 1.0 - (2 * i + 1) as f32 / n as f32;
                 let r = (1.0 - z * z).max(0.0).sqrt();
@@ -77,18 +75,17 @@ impl<'a> Tracer<'a> {
             })
             .collect();
         let r = settings.resolution.max(1);
-        let texels = (0..(r * r) as usize).map(|i| octahedral_texel_direction(i, r)).collect();
+        let lobes = (0..(r * r) as usize).map(|i| lobe(octahedral_texel_direction(i, r), r, &dirs)).collect();
         let scene = geo.scene;
         Self {
             geo,
             direct,
             dirs,
-            texels,
+            lobes,
             lights: scene.lights.iter().filter(|l| l.runtime.is_none()).collect(),
             runtime: scene.lights.iter().any(|l| l.runtime.is_some()),
             emissive,
             light_samples: settings.light_samples.max(1),
-            sharpness: (0.44 * (r * r) as f32).max(50.0) as i32,
         }
     }
 
@@ -223,23 +220,36 @@ impl<'a> Tracer<'a> {
 
     /// Per visibility texel, the cosine-lobe means of the distance and its square.
     fn visibility(&self, distance: &[f32]) -> Vec<[f32; 2]> {
-        self.texels
+        self.lobes
             .iter()
-            .map(|t| {
-                let (mut sum, mut sum2, mut total) = (0.0f32, 0.0f32, 0.0f32);
-                for (d, &r) in self.dirs.iter().zip(distance) {
-                    let c = t.dot(*d);
-                    if c > 0.0 {
-                        let w = c.powi(self.sharpness);
-                        (sum, sum2, total) = (sum + w * r, sum2 + w * r * r, total + w);
-                    }
-                }
-                if total > 0.0 {
-                    [sum / total, sum2 / total]
-                } else {
-                    [0.0, 0.0]
-                }
+            .map(|lobe| {
+                lobe.iter().fold([0.0, 0.0], |[m, m2], &(k, w)| {
+                    let r = distance[k as usize];
+                    [m + w * r, m2 + w * r * r]
+                })
             })
             .collect()
     }
+}
+
+/// The rays of `dirs` in the cosine lobe about texel direction `t` of a `resolution`² map,
+/// weighted: cos^k with a lobe about a texel wide (DDGI's k = 50 at 8 × 8 texels and below),
+/// the nearest ray alone if none falls in it.
+fn lobe(t: Vec3, resolution: u32, dirs: &[Vec3]) -> Vec<(u32, f32)> {
+    let k = (0.44 * (resolution * resolution) as f32).max(50.0) as i32;
+    let mut lobe: Vec<(u32, f32)> = dirs
+        .iter()
+        .enumerate()
+        .filter_map(|(i, d)| {
+            let w = t.dot(*d).max(0.0).powi(k);
+            (w > 1e-4).then_some((i as u32, w))
+        })
+        .collect();
+    if lobe.is_empty() {
+        let nearest = (0..dirs.len()).max_by(|&a, &b| t.dot(dirs[a]).total_cmp(&t.dot(dirs[b]))).unwrap_or(0);
+        lobe.push((nearest as u32, 1.0));
+    }
+    let total: f32 = lobe.iter().map(|(_, w)| w).sum();
+    lobe.iter_mut().for_each(|(_, w)| *w /= total);
+    lobe
 }

@@ -1,8 +1,10 @@
 //! The frame's passes, each a folder with its shader: `shadow` (the runtime sun's depth map,
-//! mixed lighting), `probe` (reflection probes), `lightmap` (the scene, base × lightmap),
-//! `billboard`, `tonemap`.
+//! mixed lighting), `probe` (reflection probes), `lightmap` (the scene, base × lightmap, or
+//! the irradiance probes' light without a page), `light_probes` (the probes' buffers and their
+//! view), `billboard`, `tonemap`.
 
 pub mod billboard;
+pub mod light_probes;
 pub mod lightmap;
 pub mod probe;
 pub mod shadow;

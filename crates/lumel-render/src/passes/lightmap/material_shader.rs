@@ -13,7 +13,7 @@ use crate::passes::lightmap::interface::{
 use lumel_scene::{LayerOp, LayerStage, MaskSource, Material, MaterialLayer, TextureRef, MAX_LAYERS};
 use std::fmt::Write;
 
-const TEMPLATE: &str = include_str!("shader.wgsl");
+const TEMPLATE: &str = concat!(include_str!("shader.wgsl"), include_str!("../light_probes/sample.wgsl"));
 
 /// The reflection stage: r = reflect(−v, n), box-projected when the probe has a box, the cube
 /// read at mip roughness × last mip, mixed in by Schlick's Fresnel with F0 = reflectivity.
@@ -357,7 +357,7 @@ mod tests {
         assert_eq!(compile(&shiny, false, false).unwrap().source, plain.source);
         let p = compile(&shiny, false, true).unwrap();
         assert!(p.reflective && p.source.contains("texture_cube") && !p.source.contains("//@"));
-        assert!(!plain.source.contains("probe"));
+        assert!(!plain.source.contains("probe_cube"));
     }
 
     #[test]

@@ -5,6 +5,7 @@
 // lightmap, turned towards the normal-mapped normal; E_dynamic: unshadowed dynamic lights with
 // Dot3 bump mapping (the light vector in tangent space · the normal map). The stages are
 // written in per material (material_shader.rs); without them this is base × lightmap.
+// Without a page, E comes from the irradiance probes (passes/light_probes/sample.wgsl, appended).
 // Writes scene-referred radiance into the HDR target; exposure and tone map come later.
 
 const PI: f32 = 3.14159265358979;
@@ -217,6 +218,10 @@ fn fs_main(in: VsOut) -> @location(0) vec4<f32> {
     //@SURFACE_LAYERS
     let ao = 1.0 - view.flags.y * (1.0 - lm.a);
     var e = lm.rgb * material.lightmap_intensity * ao;
+    // No page (a moving mesh, a material left out of the atlas): the baked probes' light.
+    if material.emissive.w < 0.0 && probe_lighting_on() {
+        e = probe_irradiance(in.world, n);
+    }
     //@DIRECTIONAL
     e = select(vec3<f32>(PI), e, view.flags.x > 0.5) + dynamic_irradiance(in.world, t, b, ng, nt, mask);
     c = c * e / PI;

@@ -4,10 +4,10 @@
 
 use crate::passes::probe::faces::{ZFAR, ZNEAR};
 use crate::passes::probe::filter::{ProbeCubes, ProbeKit};
-use crate::passes::shadow::map::ShadowMap;
 use crate::targets::DEPTH_FORMAT;
 use crate::texture::extent;
 use crate::view::GpuView;
+use crate::view::ViewInputs;
 use glam::Vec3;
 use lumel_scene::Scene;
 use std::sync::atomic::{AtomicBool, AtomicU32};
@@ -98,11 +98,11 @@ pub struct GpuProbe {
 
 impl GpuProbe {
     /// The probe's cubes, depth buffer and face views (bind group 0 laid out as
-    /// `view_layout`, with the scene's `shadow` map), not yet captured.
+    /// `view_layout`, with the scene's shadow map and irradiance probes), not yet captured.
     pub fn new(
         device: &wgpu::Device,
         kit: &ProbeKit,
-        (view_layout, shadow): (&wgpu::BindGroupLayout, &ShadowMap),
+        (view_layout, inputs): (&wgpu::BindGroupLayout, ViewInputs<'_>),
         probe: ReflectionProbe,
     ) -> Self {
         let size = probe.size;
@@ -126,7 +126,7 @@ impl GpuProbe {
             depth_view: depth.create_view(&Default::default()),
             depth,
             clip,
-            faces: (0..6).map(|_| GpuView::new(device, view_layout, shadow)).collect(),
+            faces: (0..6).map(|_| GpuView::new(device, view_layout, inputs)).collect(),
             next_face: AtomicU32::new(0),
             changed: AtomicBool::new(false),
             probe,
@@ -140,7 +140,7 @@ pub(crate) fn upload_probes(
     dev: &wgpu::Device,
     scene: &Scene,
     view_layout: &wgpu::BindGroupLayout,
-    shadow: &ShadowMap,
+    inputs: ViewInputs<'_>,
 ) -> (Option<ProbeKit>, Vec<GpuProbe>) {
     if scene.probes.is_empty() {
         return (None, Vec::new());
@@ -153,7 +153,7 @@ pub(crate) fn upload_probes(
         .probes
         .iter()
         .map(|p| {
-            GpuProbe::new(dev, &kit, (view_layout, shadow), ReflectionProbe::from_scene(p, &names, max_size))
+            GpuProbe::new(dev, &kit, (view_layout, inputs), ReflectionProbe::from_scene(p, &names, max_size))
         })
         .collect();
     (Some(kit), probes)
