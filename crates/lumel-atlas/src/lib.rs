@@ -27,14 +27,16 @@ pub use settings::{AtlasSettings, FromFileSettings, OnInvalid};
 use lumel_scene::Scene;
 
 /// Lays out the lightmap UVs of a scene's meshes; moving ones are set aside in
-/// [`Atlas::moving`]; shadow-casting billboards add caster-only cards at the end
+/// [`Atlas::moving`]; probe-lit ones ([`Scene::probe_lit`]) follow the batches with no page,
+/// casting shadows only; shadow-casting billboards add caster-only cards at the end
 /// ([`Atlas::shadow_cards`]).
 pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasError> {
     check_finite(scene)?;
     let (moving, still): (Vec<_>, Vec<_>) =
         scene.meshes.iter().cloned().partition(|m| scene.motion_of(&m.name).is_some());
+    let (probe_lit, still): (Vec<_>, Vec<_>) = still.into_iter().partition(|m| scene.is_probe_lit(&m.name));
     let fixed;
-    let scene = if moving.is_empty() {
+    let scene = if moving.is_empty() && probe_lit.is_empty() {
         scene
     } else {
         fixed = Scene { meshes: still, ..scene.clone() };
@@ -46,11 +48,26 @@ pub fn layout(scene: &Scene, settings: &AtlasSettings) -> Result<Atlas, AtlasErr
         AtlasSettings::FromFile(f) => from_file_or_fallback(scene, f),
     }?;
     atlas.moving = moving;
+    for m in probe_lit {
+        let m = unpaged(&mut atlas.scene.materials, m);
+        atlas.scene.meshes.push(m);
+    }
     let (cards, card_materials) = cards::shadow_cards(&atlas.scene);
     atlas.shadow_cards = cards.len();
     atlas.scene.meshes.extend(cards);
     atlas.scene.materials.extend(card_materials);
     Ok(atlas)
+}
+
+/// `mesh` on a material without a page: its own, or a copy of it when a batch's page took it.
+pub fn unpaged(materials: &mut Vec<lumel_scene::Material>, mut mesh: lumel_scene::Mesh) -> lumel_scene::Mesh {
+    if materials[mesh.material].lightmap.is_some() {
+        let mut m = materials[mesh.material].clone();
+        m.lightmap = None;
+        materials.push(m);
+        mesh.material = materials.len() - 1;
+    }
+    mesh
 }
 
 /// The file's own UV2, or the generated layout `on_invalid` names when it fails the check.

@@ -473,6 +473,9 @@ pub fn baked_scene(atlas: &Atlas, pages: Vec<Lightmap>) -> Scene {
     scene.lightmaps = pages;
     scene.meshes.truncate(scene.meshes.len() - atlas.shadow_cards);
     scene.materials.truncate(scene.materials.len() - atlas.shadow_cards);
-    scene.meshes.extend(atlas.moving.iter().cloned());
+    for m in &atlas.moving {
+        let m = lumel_atlas::unpaged(&mut scene.materials, m.clone());
+        scene.meshes.push(m);
+    }
     scene
 }

@@ -1,6 +1,8 @@
 //! The cloister's reflective objects (the paper's figure 20): water in the fountain's basin
 //! under an animated normal map, a glossy car in the courtyard with its own static probe, and
-//! a chrome ball rolling round the fountain with a dynamic probe that rides with it.
+//! a chrome ball rolling round the fountain with a dynamic probe that rides with it. The
+//! moving balls and the car take their diffuse light from the irradiance probes; a matte stone
+//! ball rolls in and out of the south parapet's shadow to show it.
 //!
 //! Probes: the courtyard's (static, box-projected onto the courtyard's walls, for the water),
 //! the car's (static, at its centre) and the ball's (dynamic, two faces a frame).
@@ -20,6 +22,17 @@ const CAR_HALF: Vec2 = Vec2::new(1.25, 0.62);
 pub const BALL_RADIUS: f32 = 0.3;
 /// Radius of the circle the ball rolls on round the fountain, metres.
 pub const BALL_ORBIT: f32 = 2.3;
+/// The stone ball rolling round the south of the courtyard, in and out of the parapet's
+/// shadow (lit by the irradiance probes): the circle's centre, radius, the ball's radius and
+/// seconds per turn. At t = 0 it is at the circle's north point, in the sun.
+pub const STONE_BALL_PIVOT: Vec3 = Vec3::new(2.6, 0.0, 3.5);
+/// See [`STONE_BALL_PIVOT`].
+pub const STONE_BALL_ORBIT: f32 = 2.0;
+/// See [`STONE_BALL_PIVOT`].
+pub const STONE_BALL_RADIUS: f32 = 0.3;
+/// See [`STONE_BALL_PIVOT`].
+pub const STONE_BALL_PERIOD: f32 = 20.0;
+
 /// Seconds per turn round the fountain.
 pub const BALL_PERIOD: f32 = 16.0;
 
@@ -154,17 +167,20 @@ pub fn add(scene: &mut Scene, fountain: Vec3, inner: f32, courtyard: (Vec3, Vec3
         plain("car_glass", [0.01, 0.01, 0.012], 0.5, 0.0),
         plain("tyres", [0.03, 0.03, 0.03], 0.0, 1.0),
         plain("chrome", [0.04, 0.04, 0.04], 0.9, 0.05),
+        plain("stone_ball", [0.7, 0.68, 0.62], 0.0, 1.0),
     ]);
     let mut surface = MeshBuilder::default();
     surface.disc(fountain + Vec3::Y * WATER_LEVEL, inner, 8, FRAC_PI_8, true);
     let (body, glass, tyres) = car();
     let orbit_start = fountain + Vec3::new(BALL_ORBIT, BALL_RADIUS, 0.0);
-    let meshes: [Mesh; 5] = [
+    let stone_start = STONE_BALL_PIVOT + Vec3::new(0.0, STONE_BALL_RADIUS, -STONE_BALL_ORBIT);
+    let meshes: [Mesh; 6] = [
         surface.finish("water", m0),
         body.finish("car_body", m0 + 1),
         glass.finish("car_glass", m0 + 2),
         tyres.finish("car_tyres", m0 + 3),
         ball(orbit_start, BALL_RADIUS).finish("ball", m0 + 4),
+        ball(stone_start, STONE_BALL_RADIUS).finish("stone_ball", m0 + 5),
     ];
     scene.meshes.extend(meshes);
     let (lo, hi) = courtyard;
@@ -195,4 +211,9 @@ pub fn add(scene: &mut Scene, fountain: Vec3, inner: f32, courtyard: (Vec3, Vec3
         },
     ]);
     scene.motions.push(Motion { mesh: "ball".into(), pivot: fountain, axis: Vec3::Y, period: BALL_PERIOD });
+    let (pivot, period) = (STONE_BALL_PIVOT, STONE_BALL_PERIOD);
+    scene.motions.push(Motion { mesh: "stone_ball".into(), pivot, axis: Vec3::Y, period });
+    // The car casts its baked shadow but takes its light from the irradiance probes, as a
+    // vehicle of a simulator does: no lightmap page of its own.
+    scene.probe_lit.extend(["car_body", "car_glass", "car_tyres"].map(String::from));
 }

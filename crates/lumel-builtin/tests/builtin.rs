@@ -238,6 +238,7 @@ fn cloister_materials_lights_cameras() {
             "car_glass",
             "tyres",
             "chrome",
+            "stone_ball",
             "iron"
         ]
     );

@@ -10,6 +10,7 @@
 //! | `fig18-*.png` | fig. 18 | lumel's lightmapped render, a path-traced reference, their difference |
 //! | `fig19-night.png` | fig. 19 | a night exterior lit by many lamps |
 //! | `fig20-reflections.png` | fig. 20 | water and a vehicle reflecting static cube maps |
+//! | `probes-sun.png`, `probes-shade.png` | — | a moving ball lit by the irradiance probes, in the sun and in the parapet's shadow |
 
 use crate::commands::render::{self, render_options, render_to_png, write_png};
 use crate::steps::{self, bake_scene};
@@ -139,6 +140,15 @@ fn figures(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene) -
         camera(cloister, "brazier")?,
         2.0,
     )?;
+    // The stone ball in the sun by the fountain, then in the south parapet's shadow: the
+    // irradiance probes light it as the floor round it.
+    let probes = look("probes", Vec3::new(5.6, 2.6, 6.0), Vec3::new(1.8, 0.3, 2.6));
+    for (name, time, title) in [
+        ("probes-sun", 3.0, "A moving ball lit by the baked irradiance probes: in the sun"),
+        ("probes-shade", 8.0, "The same ball five seconds later, in the parapet's shadow"),
+    ] {
+        g.figure(name, "—", title, cloister, &probes, time)?;
+    }
     g.figure("fig20-reflections", "figure 20", "Water under an animated normal map and a glossy car reflecting static cube maps; a chrome ball with a dynamic one", cloister, camera(cloister, "fountain")?, 0.0)?;
 
     let lights = bake_scene(&steps::load("builtin:cornell-points", &bake.load)?, bake)?.0;

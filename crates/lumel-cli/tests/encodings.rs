@@ -42,7 +42,14 @@ fn each_encoding_writes_its_files_and_info_reads_them_back() {
                     "{files:?}"
                 );
             }
-            None => assert_eq!(files, ["c.glb"], "{encoding}: one file"),
+            // Pages inside the .glb: beside it only the probes' Bevy irradiance volume.
+            None => {
+                assert_eq!(files.len(), 2, "{encoding}: {files:?}");
+                assert!(
+                    files[0] == "c.glb" && files[1].starts_with("c.irradiance0."),
+                    "{encoding}: {files:?}"
+                );
+            }
         }
         let info = lumel(&["info", out.to_str().unwrap(), "--json"]);
         assert!(info.status.success(), "{encoding}: {}", String::from_utf8_lossy(&info.stderr));

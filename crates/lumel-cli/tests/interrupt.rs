@@ -65,7 +65,8 @@ fn interrupted(out: &Path, point: &str, signal: i32) {
     assert_eq!(status.signal(), Some(signal), "{point}: {status:?}");
 }
 
-/// The sidecar files a .glb names (its KTX2 pages and EXR direction pages).
+/// The sidecar files a .glb names (its KTX2 pages, EXR direction pages and the probes' Bevy
+/// irradiance volumes).
 fn referenced(glb: &Path) -> Vec<String> {
     let b = std::fs::read(glb).unwrap();
     let len = u32::from_le_bytes(b[12..16].try_into().unwrap()) as usize;
@@ -74,6 +75,9 @@ fn referenced(glb: &Path) -> Vec<String> {
     for m in json["materials"].as_array().unwrap() {
         v.extend(m["extras"]["lumel_lightmap_hdr"].as_str().map(str::to_string));
         v.extend(m["extras"]["lumel_lightmap_direction"]["uri"].as_str().map(str::to_string));
+    }
+    for g in json["extensions"]["LUMEL_light_probes"]["grids"].as_array().into_iter().flatten() {
+        v.extend(g["bevy"]["uri"].as_str().map(str::to_string));
     }
     v.sort();
     v.dedup();
@@ -180,8 +184,10 @@ fn a_first_bake_killed_mid_write_leaves_no_glb() {
         // Unreferenced pages at most (after the renames), named by content, never a .glb.
         let want = if point == "written" { 0 } else { visible.len() };
         assert_eq!(visible.len(), want, "{point}: {visible:?}");
-        let page =
-            |n: &String| n.starts_with("out.lightmap") && (n.ends_with(".ktx2") || n.ends_with(".exr"));
+        let page = |n: &String| {
+            n.starts_with("out.lightmap") && (n.ends_with(".ktx2") || n.ends_with(".exr"))
+                || n.starts_with("out.irradiance") && n.ends_with(".ktx2")
+        };
         assert!(visible.iter().all(page), "{visible:?}");
         assert!(!hidden.is_empty());
         bake(&dir.join("out.glb"), "1");

@@ -115,7 +115,13 @@ fn assert_same(a: &[(String, Vec<u8>)], b: &[(String, Vec<u8>)], what: &str) {
 fn one_three_and_eight_shards_give_the_unsharded_bytes() {
     let root = tempfile::tempdir().unwrap();
     let single = unsharded(root.path(), "builtin:cornell", SETTINGS);
-    assert!(single.len() == 9, "a .glb, 4 lightmaps and 4 direction pages: {:?}", single.len());
+    // The probes are baked from the merged pages: their extension in the .glb and their Bevy
+    // volume beside it are the same bytes too.
+    assert!(
+        single.len() == 10,
+        "a .glb, 4 lightmaps, 4 direction pages, 1 irradiance volume: {:?}",
+        single.len()
+    );
     for n in [1, 3, 8] {
         let merged = sharded(root.path(), "builtin:cornell", SETTINGS, n);
         assert_same(&single, &merged, &format!("{n} shards"));

@@ -50,7 +50,10 @@ fn scene() -> Scene {
     Scene {
         name: "probes".into(),
         meshes: vec![full_quad()],
-        materials: vec![Material { base_color: Vec4::new(ALBEDO, ALBEDO, ALBEDO, 1.0), ..Default::default() }],
+        materials: vec![Material {
+            base_color: Vec4::new(ALBEDO, ALBEDO, ALBEDO, 1.0),
+            ..Default::default()
+        }],
         light_probes: Some(probes()),
         ..Default::default()
     }

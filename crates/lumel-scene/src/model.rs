@@ -54,12 +54,21 @@ pub struct Scene {
     pub probe_volumes: Vec<crate::light_probes::ProbeVolume>,
     /// Irradiance probes placed by hand.
     pub probe_points: Vec<crate::light_probes::ProbePoint>,
+    /// Names of still meshes lit by the irradiance probes instead of a lightmap page (small or
+    /// detailed objects, Unity's "receive GI from light probes"): they cast baked shadows but
+    /// get no page.
+    pub probe_lit: Vec<String>,
     /// Baked irradiance probes, for what the lightmaps do not light (moving meshes, materials
     /// without a page).
     pub light_probes: Option<crate::light_probes::LightProbes>,
 }
 
 impl Scene {
+    /// Whether the mesh named `name` is lit by the probes instead of a page.
+    pub fn is_probe_lit(&self, name: &str) -> bool {
+        self.probe_lit.iter().any(|n| n == name)
+    }
+
     /// The motion of the mesh named `name`, if it moves.
     pub fn motion_of(&self, name: &str) -> Option<&Motion> {
         self.motions.iter().find(|m| m.mesh == name)

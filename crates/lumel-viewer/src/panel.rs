@@ -25,6 +25,8 @@ pub struct Controls {
     pub scene_lights: Vec<lumel_scene::Light>,
     /// The scene has runtime lights (mixed lighting): the panel switches them.
     pub mixed: bool,
+    /// Baked irradiance probes: (probes, invalid ones); `None` without.
+    pub light_probes: Option<(usize, usize)>,
     /// The density view's reference: the scene's mean, texels per metre.
     pub density_ref: u32,
     /// The exposure the viewer started with; the slider moves in stops about it.
@@ -68,6 +70,10 @@ impl Controls {
                 opts.dynamic_lights.clone()
             },
             mixed: scene.lights.iter().any(|l| l.runtime.is_some()),
+            light_probes: scene
+                .light_probes
+                .as_ref()
+                .map(|p| (p.probes.len(), p.probes.iter().filter(|p| !p.valid).count())),
             density_ref: mean_texel_density(scene).map_or(1, |d| d.round().max(1.0) as u32),
             base_exposure: if opts.exposure.is_finite() && opts.exposure > 0.0 { opts.exposure } else { 1.0 },
             layered: scene
@@ -155,6 +161,13 @@ fn contents(ui: &mut egui::Ui, opts: &mut RenderOptions, c: &mut Controls, stats
         ui.checkbox(&mut opts.normal_maps, "Normal maps");
         if c.mixed {
             ui.checkbox(&mut opts.runtime_lights, "Runtime lights (mixed)");
+        }
+        if let Some((probes, invalid)) = c.light_probes {
+            ui.checkbox(&mut opts.light_probes, "Light probes (what moves)");
+            ui.checkbox(
+                &mut opts.show_light_probes,
+                format!("Show {probes} probes ({invalid} invalid, red)"),
+            );
         }
         if !c.scene_lights.is_empty() {
             let mut on = !opts.dynamic_lights.is_empty();

@@ -40,6 +40,7 @@ pub fn scene_hash(scene: &Scene) -> String {
         nodes,
         probe_volumes,
         probe_points,
+        probe_lit,
         light_probes,
     } = scene;
     // Writing into the hash cannot fail.
@@ -47,7 +48,7 @@ pub fn scene_hash(scene: &Scene) -> String {
         w,
         "{name:?}{meshes:?}{materials:?}{textures:?}{lights:?}{cameras:?}{lightmaps:?}{sky:?}\
          {degenerate_triangles}/{skipped_primitives}{probes:?}{motions:?}{billboards:?}{nodes:?}\
-         {probe_volumes:?}{probe_points:?}{light_probes:?}"
+         {probe_volumes:?}{probe_points:?}{probe_lit:?}{light_probes:?}"
     );
     super::format::hex(&w.0.finalize())
 }

@@ -85,6 +85,19 @@ pub fn point_from_node(
     }
 }
 
+/// Whether node `index`'s extras ask for its meshes to be lit by the probes instead of a
+/// lightmap page (`lumel_probe_lit: true`).
+pub fn probe_lit(json: &Value, index: usize) -> Result<bool, ExtrasError> {
+    match &json["nodes"][index]["extras"][PROBE_LIT_KEY] {
+        Value::Null => Ok(false),
+        Value::Bool(b) => Ok(*b),
+        other => Err(format!("node {index} extras.{PROBE_LIT_KEY} {other} is not true or false").into()),
+    }
+}
+
+/// The node extras key of a probe-lit node's meshes.
+pub const PROBE_LIT_KEY: &str = "lumel_probe_lit";
+
 /// The world AABB of the cube [−1, 1]³ under `world`.
 pub fn world_box(world: Mat4) -> (Vec3, Vec3) {
     (0..8).fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), k| {

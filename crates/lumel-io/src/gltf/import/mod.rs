@@ -203,6 +203,7 @@ impl Walk<'_> {
     fn node(&mut self, node: &gltf::Node, world: Mat4, at: usize, scene: &mut Scene) -> Result<()> {
         let node_name = node.name().map_or_else(|| format!("node{}", node.index()), str::to_string);
         let position = world.w_axis.truncate();
+        let first_mesh = scene.meshes.len();
         if let Some(mesh) = node.mesh() {
             let many = mesh.primitives().len() > 1;
             for prim in mesh.primitives() {
@@ -255,6 +256,12 @@ impl Walk<'_> {
         if let Some(probe) = probe.map_err(|e| Error::invalid(self.path, e.0))? {
             scene.nodes[at].probe = Some(scene.probes.len());
             scene.probes.push(probe);
+        }
+        if crate::gltf::light_probes::probe_lit(self.json, node.index())
+            .map_err(|e| Error::invalid(self.path, e.0))?
+        {
+            let names = scene.meshes[first_mesh..].iter().map(|m| m.name.clone()).collect::<Vec<_>>();
+            scene.probe_lit.extend(names);
         }
         let volume = crate::gltf::light_probes::volume_from_node(self.json, node.index(), &node_name, world);
         scene.probe_volumes.extend(volume.map_err(|e| Error::invalid(self.path, e.0))?);
