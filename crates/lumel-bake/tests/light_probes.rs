@@ -195,3 +195,32 @@ fn a_ball_rolling_from_sun_into_shade_darkens_monotonically() {
     }
     assert!(path[60] < 0.3 * sunlit, "in the shade {} against {sunlit} in the sun", path[60]);
 }
+
+#[test]
+fn a_probe_lit_mesh_casts_its_baked_shadow_but_gets_no_page() {
+    // A 1 m box on the ground under a high sun, lit by the probes instead of a page.
+    let mut scene = canopy();
+    scene.meshes[1] = cuboid(Vec3::new(-0.5, 0.0, -0.5), Vec3::new(0.5, 1.0, 0.5), 1);
+    scene.meshes[1].name = "crate".into();
+    scene.materials.push(grey(0.5));
+    scene.probe_lit = vec!["crate".into()];
+    scene.probe_volumes.clear();
+    let baked = Baker::new(BakeSettings::default()).with_atlas(charts(0.25)).bake(&scene).unwrap();
+    let s = &baked.scene;
+    let m = s.meshes.iter().find(|m| m.name == "crate").expect("the crate is kept");
+    assert!(s.materials[m.material].lightmap.is_none(), "no page for a probe-lit mesh");
+    assert!(s
+        .meshes
+        .iter()
+        .filter(|m| m.name != "crate")
+        .all(|m| s.materials[m.material].lightmap.is_some()));
+    // Its shadow on the ground (the sun leans towards +x and +z): the ground beside it is lit.
+    let at =
+        |x: f32, z: f32| lumel_bake::probes::page_irradiance(s, Vec3::new(x, 0.01, z), Vec3::NEG_Y).unwrap();
+    let (shade, sun) = (at(0.6, 0.25), at(-1.5, 0.0));
+    assert!(shade.x < 0.5 * sun.x, "under the crate's shadow {shade}, in the sun {sun}");
+    // And the probes light it: its top sees the sun and the sky.
+    let probes = s.light_probes.as_ref().unwrap();
+    let top = probes.sample(Vec3::new(0.0, 1.0, 0.0), Vec3::Y).unwrap();
+    assert!(top.x > 0.5 * sun.x, "the crate's top {top} against the sunlit ground's {sun}");
+}

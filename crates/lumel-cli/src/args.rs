@@ -95,9 +95,10 @@ pub struct BakeOptions {
     #[arg(long)]
     pub directional: bool,
     /// Distance between irradiance probes (metres) in volumes that give none, and in the
-    /// default volume over the scene; at most 2048 probes, spaced wider where that is more.
-    #[arg(long, default_value_t = 1.0)]
-    pub probe_spacing: f32,
+    /// default volume over the scene (by default 1 m, and at least 4 probes along a scene's
+    /// longest side); at most 2048 probes, spaced wider where that is more.
+    #[arg(long)]
+    pub probe_spacing: Option<f32>,
     /// No irradiance probes (they light what moves and what has no lightmap).
     #[arg(long)]
     pub no_probes: bool,

@@ -131,8 +131,8 @@ impl BakeOptions {
         if let Some(a) = self.ao_distance.filter(|a| !(a.is_finite() && *a > 0.0)) {
             bail!("--ao-distance {a}: expected a positive number of metres");
         }
-        if !(self.probe_spacing.is_finite() && self.probe_spacing > 0.0) {
-            bail!("--probe-spacing {}: expected a positive number of metres", self.probe_spacing);
+        if let Some(s) = self.probe_spacing.filter(|s| !(s.is_finite() && *s > 0.0)) {
+            bail!("--probe-spacing {s}: expected a positive number of metres");
         }
         let probes =
             (!self.no_probes).then(|| ProbeSettings { spacing: self.probe_spacing, ..Default::default() });

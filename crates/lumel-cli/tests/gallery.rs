@@ -40,6 +40,13 @@ fn the_gallery_writes_every_figure_with_its_settings() {
         assert!(json["bake"].is_object() && json["scene"].is_string(), "{f}: settings missing");
         assert!(index.contains(&format!("({f}.png)")), "index.md does not show {f}");
     }
+    // The irradiance probes' figures: the stone ball in the sun and in the shade.
+    for f in ["probes-sun", "probes-shade"] {
+        let png = image::open(gallery.join(format!("{f}.png"))).unwrap().to_rgba8();
+        let lum: Vec<u8> = png.pixels().map(|p| p[1]).collect();
+        assert!(lum.iter().max().unwrap() - lum.iter().min().unwrap() > 40, "{f}: flat image");
+        assert!(index.contains(&format!("({f}.png)")), "index.md does not show {f}");
+    }
     // Made in a staging folder and moved into place: nothing of it is left.
     let left: Vec<_> = std::fs::read_dir(&gallery).unwrap().map(|e| e.unwrap().file_name()).collect();
     assert!(left.iter().all(|f| !f.to_string_lossy().starts_with(".lumel-gallery")), "{left:?}");

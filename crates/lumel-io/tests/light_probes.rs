@@ -435,3 +435,20 @@ fn manifest_places_probes() {
         assert!(e.contains("lumel.toml") && e.contains(wanted), "expected \"{wanted}\" in: {e}");
     }
 }
+
+#[test]
+fn a_probe_lit_node_names_its_meshes_and_a_bad_flag_is_an_error() {
+    let mut d = wall();
+    let quad = [[0.0, 0.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 1.0], [0.0, 1.0, 1.0]];
+    let m = d.mesh("crate", &quad, Some(&[[0.0, 0.0, 1.0]; 4]), &[0, 1, 2, 0, 2, 3]);
+    d.node(json!({ "name": "crate", "mesh": m, "extras": { "lumel_probe_lit": true } }), true);
+    let dir = tempfile::tempdir().unwrap();
+    let scene = gltf_import::load(&d.write_glb(dir.path(), "lit")).unwrap();
+    assert_eq!(scene.probe_lit, ["crate"]);
+    assert!(scene.is_probe_lit("crate") && !scene.is_probe_lit("wall"));
+
+    let mut d = wall();
+    d.node(json!({ "name": "odd", "extras": { "lumel_probe_lit": "yes" } }), true);
+    let e = err_text(gltf_import::load(&d.write_glb(dir.path(), "odd")), "odd.glb");
+    assert!(e.contains("extras.lumel_probe_lit") && e.contains("not true or false"), "{e}");
+}

@@ -12,7 +12,7 @@
 //! probe's direct light, as they are out of the pages: the runtime adds them. Their bounce off
 //! the surfaces is kept.
 
-mod placement;
+pub mod placement;
 mod trace;
 
 pub use placement::grids;
@@ -28,8 +28,9 @@ use trace::Tracer;
 #[derive(Clone, Debug, PartialEq)]
 pub struct ProbeSettings {
     /// Distance between probes (metres) of a volume that gives none, and of the default volume
-    /// over the scene when the scene places no probes.
-    pub spacing: f32,
+    /// over the scene when the scene places no probes. `None`: [`DEFAULT_SPACING`], and the
+    /// default volume at least [`placement::MIN_CELLS`] cells along its longest side.
+    pub spacing: Option<f32>,
     /// Most probes over all volumes: a volume too fine for it is spaced wider, evenly.
     pub max_probes: usize,
     /// Rays per probe (a spherical Fibonacci set).
@@ -42,9 +43,12 @@ pub struct ProbeSettings {
 
 impl Default for ProbeSettings {
     fn default() -> Self {
-        Self { spacing: 1.0, max_probes: 2048, rays: 1024, resolution: 16, light_samples: 16 }
+        Self { spacing: None, max_probes: 2048, rays: 1024, resolution: 16, light_samples: 16 }
     }
 }
+
+/// Probe spacing when the settings give none, metres: rooms get a probe a metre.
+pub const DEFAULT_SPACING: f32 = 1.0;
 
 /// Figures of a probe bake.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]
@@ -87,7 +91,7 @@ pub fn bake_probes(
         }
     }
     let first_point = sites.len();
-    let point_reach = 1.5 * settings.spacing * 3f32.sqrt();
+    let point_reach = 1.5 * settings.spacing.unwrap_or(DEFAULT_SPACING) * 3f32.sqrt();
     sites.extend(scene.probe_points.iter().map(|p| (p.position, point_reach)));
     let direct = DirectLight::new(&geo, emissive);
     let tracer = Tracer::new(&geo, &direct, settings, emissive);

@@ -1,13 +1,13 @@
 //! Where the probes go: each volume cut into cells of about its spacing, a probe at each
 //! cell's centre; all volumes spaced wider together when they would hold too many.
 
-use super::ProbeSettings;
+use super::{ProbeSettings, DEFAULT_SPACING};
 use glam::{UVec3, Vec3};
 use lumel_scene::{ProbeGrid, ProbeVolume};
 
 /// The grids of `volumes`; with none and `default` set, one over `bounds` (the still
-/// geometry's box) of at least [`MIN_CELLS`] cells along its longest side, a flat axis given
-/// one spacing of height upwards or of thickness about it.
+/// geometry's box; without a spacing in `settings`, of at least [`MIN_CELLS`] cells along its
+/// longest side), a flat axis given one spacing of height upwards or of thickness about it.
 /// Every grid has at least one cell per axis; together they hold at most
 /// `settings.max_probes` probes (or one per grid, if there are more grids than that).
 pub fn grids(
@@ -18,12 +18,16 @@ pub fn grids(
 ) -> Vec<ProbeGrid> {
     let mut boxes: Vec<(String, Vec3, Vec3, f32)> = volumes
         .iter()
-        .map(|v| (v.name.clone(), v.min, v.max, v.spacing.unwrap_or(settings.spacing)))
+        .map(|v| (v.name.clone(), v.min, v.max, v.spacing.or(settings.spacing).unwrap_or(DEFAULT_SPACING)))
         .collect();
     if volumes.is_empty() && default {
         if let Some((mut lo, mut hi)) = bounds {
             let longest = (hi - lo).max_element();
-            let s = if longest > 0.0 { settings.spacing.min(longest / MIN_CELLS) } else { settings.spacing };
+            let s = match settings.spacing {
+                Some(s) => s,
+                None if longest > 0.0 => DEFAULT_SPACING.min(longest / MIN_CELLS),
+                None => DEFAULT_SPACING,
+            };
             for a in 0..3 {
                 if hi[a] - lo[a] < s {
                     if a == 1 {
@@ -91,6 +95,11 @@ mod tests {
         let city = grids(&[], true, Some((Vec3::ZERO, Vec3::new(500.0, 50.0, 500.0))), &s);
         let n = city[0].len();
         assert!(n <= s.max_probes && n > s.max_probes / 3, "{n}");
+        let given = ProbeSettings { spacing: Some(0.3), ..Default::default() };
+        assert_eq!(
+            grids(&[], true, Some((Vec3::ZERO, Vec3::splat(0.55))), &given)[0].counts,
+            UVec3::splat(2)
+        );
         let floor = grids(&[], true, Some((Vec3::ZERO, Vec3::new(2.0, 0.0, 2.0))), &s);
         assert_eq!((floor[0].min.y, floor[0].max.y, floor[0].counts.y), (0.0, 0.5, 1));
         let cornell = grids(&[], true, Some((Vec3::ZERO, Vec3::splat(0.55))), &s);

@@ -4,6 +4,7 @@
 mod atlas;
 mod billboards;
 mod encodings;
+mod light_probes;
 mod probes;
 
 use crate::commands;
@@ -45,6 +46,25 @@ pub enum BenchCommand {
         /// Mesh that becomes the probe's mirror (excluded from its capture).
         #[arg(long, default_value = "short_block")]
         object: String,
+        #[arg(long, default_value_t = 60)]
+        frames: usize,
+        #[arg(long, default_value_t = 640)]
+        width: u32,
+        #[arg(long, default_value_t = 480)]
+        height: u32,
+    },
+    /// Irradiance probes: bake seconds per thousand probes at several spacings, and the frame
+    /// with probe lighting as a ratio to the frame without, in one run.
+    LightProbes {
+        /// Scene (builtin:NAME or a file) with a camera and something without a page.
+        #[arg(long, default_value = "builtin:cloister")]
+        scene: String,
+        /// Camera to time (the scene's first when it has none of that name).
+        #[arg(long, default_value = "fountain")]
+        camera: String,
+        /// Probe spacings to bake, metres (comma-separated).
+        #[arg(long, value_delimiter = ',', default_value = "2,1,0.5")]
+        spacings: Vec<f32>,
         #[arg(long, default_value_t = 60)]
         frames: usize,
         #[arg(long, default_value_t = 640)]
@@ -99,6 +119,10 @@ pub fn run(which: BenchCommand, load: &LoadOptions) -> Result<()> {
         BenchCommand::Probes { scene, object, frames, width, height } => {
             probes::run(&probes::ProbeBench { scene, object, frames, width, height }, load)
         }
+        BenchCommand::LightProbes { scene, camera, spacings, frames, width, height } => {
+            let b = light_probes::LightProbeBench { scene, camera, spacings, frames, size: (width, height) };
+            light_probes::run(&b, load)
+        }
         BenchCommand::Rays { mesh, rays, threads } => ray_throughput(&mesh, &rays, threads),
         BenchCommand::Bake { threads, scenes } => bake_throughput(scenes, threads, load),
         BenchCommand::Atlas(b) => atlas::run(b, load),
@@ -152,7 +176,7 @@ fn bake_throughput(scenes: Vec<String>, threads: Option<usize>, load: &LoadOptio
         no_denoise: true,
         denoiser: crate::DenoiserChoice::Builtin,
         directional: false,
-        probe_spacing: 1.0,
+        probe_spacing: None,
         no_probes: true,
         paper_bake: false,
         preset: None,

@@ -118,6 +118,18 @@ pub fn info(a: InfoArgs) -> Result<()> {
         map.insert("uv2_check".into(), r.summary().into());
         map.insert("uv2_problems".into(), r.lines().into());
     }
+    if let (Some(p), Some(map)) = (&scene.light_probes, info.as_object_mut()) {
+        let invalid = p.probes.iter().filter(|p| !p.valid).count();
+        let grids: Vec<String> = p
+            .grids
+            .iter()
+            .map(|g| format!("{}: {}×{}×{}", g.name, g.counts.x, g.counts.y, g.counts.z))
+            .collect();
+        map.insert(
+            "light_probes".into(),
+            serde_json::json!({ "probes": p.probes.len(), "invalid": invalid, "grids": grids }),
+        );
+    }
     let presets = preset_names(&a.scene, &a.bake.load)?;
     if let (false, Some(map)) = (presets.is_empty(), info.as_object_mut()) {
         map.insert("presets".into(), presets.into());
