@@ -147,7 +147,7 @@ fn figures(dir: &Path, size: (u32, u32), bake: &BakeOptions, cloister: &Scene) -
         ("probes-sun", 3.0, "A moving ball lit by the baked irradiance probes: in the sun"),
         ("probes-shade", 8.0, "The same ball five seconds later, in the parapet's shadow"),
     ] {
-        g.figure(name, "—", title, cloister, &probes, time)?;
+        g.figure(name, "light probes", title, cloister, &probes, time)?;
     }
     g.figure("fig20-reflections", "figure 20", "Water under an animated normal map and a glossy car reflecting static cube maps; a chrome ball with a dynamic one", cloister, camera(cloister, "fountain")?, 0.0)?;
 

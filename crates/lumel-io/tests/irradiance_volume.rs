@@ -2,29 +2,16 @@
 //! bevy_pbr 0.19's irradiance_volume.wgsl), and the .glb with `LUMEL_light_probes` passing the
 //! Khronos glTF-Validator.
 
-use glam::{UVec3, Vec2, Vec3};
+mod common;
+
+use common::triangle_scene;
+use glam::{UVec3, Vec3};
 use lumel_io::codec::irradiance_volume::{bevy_voxels, texel, SIDES};
 use lumel_io::gltf::export::write_glb;
 use lumel_scene::light_probes::{LightProbe, LightProbes, ProbeGrid};
 use lumel_scene::*;
 use std::path::Path;
 use std::process::Command;
-
-fn triangle_scene() -> Scene {
-    Scene {
-        name: "volume".into(),
-        meshes: vec![Mesh {
-            name: "floor".into(),
-            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Z],
-            normals: vec![Vec3::Y; 3],
-            uv0: vec![Vec2::ZERO; 3],
-            indices: vec![0, 2, 1],
-            ..Default::default()
-        }],
-        materials: vec![Material::default()],
-        ..Default::default()
-    }
-}
 
 /// One grid of `counts` over [0, 3] × [0, 2] × [0, 4] whose probes each have their own
 /// constant, x, y and z terms (and a little of band 2), plus one hand-placed probe.
@@ -52,7 +39,7 @@ fn grid(counts: UVec3) -> LightProbes {
 
 /// The .ktx2 the export writes for `lp`'s grid 0, read back: (header, level 0 as f32 RGBA).
 fn exported(dir: &Path, lp: &LightProbes) -> (ktx2::Header, Vec<[f32; 4]>) {
-    let mut scene = triangle_scene();
+    let mut scene = triangle_scene("volume");
     scene.light_probes = Some(lp.clone());
     let path = dir.join("volume.glb");
     let report = write_glb(&scene, &path).unwrap();
@@ -171,7 +158,7 @@ fn probes_pass_the_khronos_validator() {
         }
     };
     let dir = tempfile::tempdir().unwrap();
-    let mut scene = triangle_scene();
+    let mut scene = triangle_scene("volume");
     let mut lp = grid(UVec3::new(3, 2, 4));
     lp.probes[5].valid = false;
     lp.resolution = 2;

@@ -4,8 +4,8 @@
 
 mod common;
 
-use common::{err_text, glb_bytes, wall};
-use glam::{Mat4, Quat, UVec3, Vec2, Vec3};
+use common::{err_text, glb_bytes, triangle_scene, wall};
+use glam::{Mat4, Quat, UVec3, Vec3};
 use lumel_io::gltf::export::write_glb;
 use lumel_io::gltf::import as gltf_import;
 use lumel_io::gltf::light_probes::{point_from_node, volume_from_node};
@@ -93,23 +93,6 @@ fn bad_placement_extras_name_the_node_and_key() {
     assert!(text.contains("node 1 extras.lumel_light_probe 2"), "{text}");
 }
 
-/// A triangle, for a scene the exporter accepts.
-fn triangle_scene() -> Scene {
-    Scene {
-        name: "probes".into(),
-        meshes: vec![Mesh {
-            name: "floor".into(),
-            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Z],
-            normals: vec![Vec3::Y; 3],
-            uv0: vec![Vec2::ZERO; 3],
-            indices: vec![0, 2, 1],
-            ..Default::default()
-        }],
-        materials: vec![Material::default()],
-        ..Default::default()
-    }
-}
-
 /// Values no two probes share and no decimal prints exactly.
 fn odd(i: usize, k: usize) -> f32 {
     ((i * 37 + k * 11) as f32 * 0.173_205_08).sin() * 3.0 + 1.0 / 3.0
@@ -148,7 +131,7 @@ fn baked() -> LightProbes {
 fn light_probes_round_trip_exactly() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("baked.glb");
-    let mut scene = triangle_scene();
+    let mut scene = triangle_scene("probes");
     scene.light_probes = Some(baked());
     let report = write_glb(&scene, &path).unwrap();
     let back = gltf_import::load(&path).unwrap();
@@ -193,7 +176,7 @@ fn light_probes_round_trip_exactly() {
 #[test]
 fn placement_requests_survive_an_export() {
     let dir = tempfile::tempdir().unwrap();
-    let mut scene = triangle_scene();
+    let mut scene = triangle_scene("probes");
     scene.probe_volumes = vec![ProbeVolume {
         name: "room".into(),
         min: Vec3::new(-1.0, 0.0, -2.0),
@@ -227,7 +210,7 @@ fn glb_json(b: &[u8]) -> (Value, Vec<u8>) {
 
 /// The error loading `baked.glb` with its JSON changed by `damage`.
 fn damaged(dir: &Path, name: &str, damage: impl FnOnce(&mut Value, &mut Vec<u8>)) -> String {
-    let mut scene = triangle_scene();
+    let mut scene = triangle_scene("probes");
     scene.light_probes = Some(baked());
     let good = dir.join("good.glb");
     write_glb(&scene, &good).unwrap();
@@ -347,7 +330,7 @@ fn a_damaged_extension_names_the_place() {
 fn an_inconsistent_set_is_refused_before_writing() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("bad.glb");
-    let mut scene = triangle_scene();
+    let mut scene = triangle_scene("probes");
     let mut lp = baked();
     lp.visibility.pop();
     scene.light_probes = Some(lp);
@@ -384,7 +367,7 @@ position = [2, 0.5, 2]
 #[test]
 fn manifest_places_probes() {
     let dir = tempfile::tempdir().unwrap();
-    write_glb(&triangle_scene(), &dir.path().join("room.glb")).unwrap();
+    write_glb(&triangle_scene("probes"), &dir.path().join("room.glb")).unwrap();
     let toml = dir.path().join("lumel.toml");
     std::fs::write(&toml, ROOM).unwrap();
     let scene = lumel_io::load(toml.to_str().unwrap()).unwrap();

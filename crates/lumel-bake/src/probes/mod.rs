@@ -11,11 +11,28 @@
 //! Lights drawn at run time (mixed lighting, [`lumel_scene::Light::runtime`]) are left out of a
 //! probe's direct light, as they are out of the pages: the runtime adds them. Their bounce off
 //! the surfaces is kept.
+//!
+//! ```
+//! use glam::Vec3;
+//! use lumel_bake::probes::bake_probes;
+//! use lumel_bake::ProbeSettings;
+//! use lumel_scene::{ProbePoint, Scene, Sky};
+//!
+//! // One probe under an open sky of radiance 1 cd/m²: E = π lux for every normal.
+//! let probe = ProbePoint { name: "p".into(), position: Vec3::ZERO };
+//! let scene = Scene { sky: Some(Sky::Uniform(Vec3::ONE)), probe_points: vec![probe], ..Default::default() };
+//! let (probes, report) = bake_probes(&scene, 0, &ProbeSettings::default(), 1e-4, true);
+//! assert_eq!((report.probes, report.invalid), (1, 0));
+//! assert!((probes.irradiance(0, Vec3::Y).x - std::f32::consts::PI).abs() < 0.01);
+//! assert!((probes.sample(Vec3::ONE, Vec3::NEG_X).unwrap().x - std::f32::consts::PI).abs() < 0.01);
+//! ```
 
 pub mod placement;
+mod settings;
 mod trace;
 
 pub use placement::grids;
+pub use settings::{ProbeSettings, DEFAULT_SPACING};
 
 use crate::geometry::SceneGeometry;
 use crate::integrator::lights::DirectLight;
@@ -23,32 +40,6 @@ use lumel_scene::{LightProbe, LightProbes, Scene};
 use rayon::prelude::*;
 use std::time::Instant;
 use trace::Tracer;
-
-/// Where probes go and how each is baked.
-#[derive(Clone, Debug, PartialEq)]
-pub struct ProbeSettings {
-    /// Distance between probes (metres) of a volume that gives none, and of the default volume
-    /// over the scene when the scene places no probes. `None`: [`DEFAULT_SPACING`], and the
-    /// default volume at least [`placement::MIN_CELLS`] cells along its longest side.
-    pub spacing: Option<f32>,
-    /// Most probes over all volumes: a volume too fine for it is spaced wider, evenly.
-    pub max_probes: usize,
-    /// Rays per probe (a spherical Fibonacci set).
-    pub rays: u32,
-    /// Side of each probe's octahedral visibility map, texels.
-    pub resolution: u32,
-    /// Samples of each area light, sphere light or sun disc from each probe.
-    pub light_samples: u32,
-}
-
-impl Default for ProbeSettings {
-    fn default() -> Self {
-        Self { spacing: None, max_probes: 2048, rays: 1024, resolution: 16, light_samples: 16 }
-    }
-}
-
-/// Probe spacing when the settings give none, metres: rooms get a probe a metre.
-pub const DEFAULT_SPACING: f32 = 1.0;
 
 /// Figures of a probe bake.
 #[derive(Clone, Debug, Default, PartialEq, serde::Serialize)]

@@ -1,7 +1,7 @@
 //! Where the probes go: each volume cut into cells of about its spacing, a probe at each
 //! cell's centre; all volumes spaced wider together when they would hold too many.
 
-use super::{ProbeSettings, DEFAULT_SPACING};
+use super::settings::{ProbeSettings, DEFAULT_SPACING};
 use glam::{UVec3, Vec3};
 use lumel_scene::{ProbeGrid, ProbeVolume};
 

@@ -1,7 +1,7 @@
 //! One probe: its rays, the radiance each brings back, the lights it sees, its SH projection,
 //! its visibility map, and moving it out of geometry it was placed in.
 
-use super::ProbeSettings;
+use super::settings::ProbeSettings;
 use crate::bvh::Ray;
 use crate::geometry::SceneGeometry;
 use crate::integrator::baked_irradiance;

@@ -202,3 +202,21 @@ pub fn names(dir: &Path) -> Vec<String> {
     v.sort();
     v
 }
+
+/// A scene of one triangle named `name`: the least the exporter accepts.
+pub fn triangle_scene(name: &str) -> lumel_scene::Scene {
+    use glam::{Vec2, Vec3};
+    lumel_scene::Scene {
+        name: name.into(),
+        meshes: vec![lumel_scene::Mesh {
+            name: "floor".into(),
+            positions: vec![Vec3::ZERO, Vec3::X, Vec3::Z],
+            normals: vec![Vec3::Y; 3],
+            uv0: vec![Vec2::ZERO; 3],
+            indices: vec![0, 2, 1],
+            ..Default::default()
+        }],
+        materials: vec![lumel_scene::Material::default()],
+        ..Default::default()
+    }
+}

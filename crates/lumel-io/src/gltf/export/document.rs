@@ -135,16 +135,17 @@ impl Builder {
         self.root.push(view)
     }
 
-    /// An accessor of `count` elements of type `ty` over `bytes`, in a view of its own.
+    /// An accessor of `count` elements of type `ty` over `bytes`, in a view of its own (bound as
+    /// `target`, or read by an extension when `None`).
     pub(super) fn push_accessor(
         &mut self,
         bytes: &[u8],
         count: usize,
         ty: accessor::Type,
         component: accessor::ComponentType,
-        target: buffer::Target,
+        target: Option<buffer::Target>,
     ) -> Index<accessor::Accessor> {
-        let view = self.push_view(bytes, Some(target));
+        let view = self.push_view(bytes, target);
         self.root.push(accessor::Accessor {
             buffer_view: Some(view),
             byte_offset: None,
@@ -362,7 +363,7 @@ impl Builder {
         use accessor::{ComponentType::F32, Type};
         if let Some(uv1) = uv1 {
             let bytes = bytes_of(uv1.iter().map(|uv| uv.to_array()));
-            let a = self.push_accessor(&bytes, uv1.len(), Type::Vec2, F32, buffer::Target::ArrayBuffer);
+            let a = self.push_accessor(&bytes, uv1.len(), Type::Vec2, F32, Some(buffer::Target::ArrayBuffer));
             attributes.insert(Checked::Valid(mesh::Semantic::TexCoords(1)), a);
         }
         mesh::Primitive {
@@ -382,7 +383,7 @@ impl Builder {
         use mesh::Semantic;
         let mut attributes = BTreeMap::new();
         let mut attribute = |b: &mut Self, semantic, bytes: Vec<u8>, count, ty| {
-            let a = b.push_accessor(&bytes, count, ty, F32, buffer::Target::ArrayBuffer);
+            let a = b.push_accessor(&bytes, count, ty, F32, Some(buffer::Target::ArrayBuffer));
             attributes.insert(Checked::Valid(semantic), a);
             a
         };
@@ -409,7 +410,7 @@ impl Builder {
         }
         let ix: Vec<u8> = g.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
         let (u32s, target) = (accessor::ComponentType::U32, buffer::Target::ElementArrayBuffer);
-        let indices = self.push_accessor(&ix, g.indices.len(), Type::Scalar, u32s, target);
+        let indices = self.push_accessor(&ix, g.indices.len(), Type::Scalar, u32s, Some(target));
         (attributes, indices)
     }
 

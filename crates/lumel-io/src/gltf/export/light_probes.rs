@@ -4,42 +4,15 @@
 //! carries as empty nodes with `extras.lumel_probe_volume` / `extras.lumel_light_probe`.
 
 use super::document::{extras_of, uri_encode, Builder};
-use super::Files;
+use super::files::Files;
 use crate::codec::irradiance_volume;
 use crate::fs::output_set;
 use crate::gltf::light_probes::{EXTENSION, POINT_KEY, VOLUME_KEY};
 use crate::{Error, Result};
-use gltf::json::validation::{Checked, USize64};
-use gltf::json::{accessor, scene, Index};
+use gltf::json::{accessor, scene};
 use lumel_scene::Scene;
 use serde_json::{json, Map, Value};
 use std::path::Path;
-
-/// An accessor of `count` elements over `bytes`, in a view of its own with no target (it is
-/// no vertex data).
-fn push_data(
-    b: &mut Builder,
-    bytes: &[u8],
-    count: usize,
-    ty: accessor::Type,
-    component: accessor::ComponentType,
-) -> Index<accessor::Accessor> {
-    let view = b.push_view(bytes, None);
-    b.root.push(accessor::Accessor {
-        buffer_view: Some(view),
-        byte_offset: None,
-        count: USize64::from(count),
-        component_type: Checked::Valid(accessor::GenericComponentType(component)),
-        extensions: None,
-        extras: None,
-        type_: Checked::Valid(ty),
-        min: None,
-        max: None,
-        name: None,
-        normalized: false,
-        sparse: None,
-    })
-}
 
 /// Writes `scene.light_probes` (when it holds a probe) as [`EXTENSION`] and its grids' Bevy
 /// volumes into `files`.
@@ -56,13 +29,13 @@ pub(super) fn write(
     let f32s = |v: &mut dyn Iterator<Item = f32>| -> Vec<u8> { v.flat_map(f32::to_le_bytes).collect() };
     let n = lp.probes.len();
     let positions = f32s(&mut lp.probes.iter().flat_map(|p| p.position.to_array()));
-    let positions = push_data(b, &positions, n, Type::Vec3, F32);
+    let positions = b.push_accessor(&positions, n, Type::Vec3, F32, None);
     let irradiance = f32s(&mut lp.probes.iter().flat_map(|p| p.sh.iter().flat_map(|c| c.to_array())));
-    let irradiance = push_data(b, &irradiance, 9 * n, Type::Vec3, F32);
+    let irradiance = b.push_accessor(&irradiance, 9 * n, Type::Vec3, F32, None);
     let validity: Vec<u8> = lp.probes.iter().map(|p| p.valid as u8).collect();
-    let validity = push_data(b, &validity, n, Type::Scalar, U8);
+    let validity = b.push_accessor(&validity, n, Type::Scalar, U8, None);
     let visibility = f32s(&mut lp.visibility.iter().flatten().copied());
-    let visibility = push_data(b, &visibility, lp.visibility.len(), Type::Vec2, F32);
+    let visibility = b.push_accessor(&visibility, lp.visibility.len(), Type::Vec2, F32, None);
     let mut grids = Vec::new();
     for (k, g) in lp.grids.iter().enumerate() {
         let ktx2 = irradiance_volume::encode_ktx2(lp, g)

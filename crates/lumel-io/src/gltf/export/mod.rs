@@ -13,6 +13,7 @@
 
 use crate::{codec::hdr, fs::output_set, Error, Result};
 use document::{uri_encode, Builder, Page};
+use files::Files;
 use gltf::json::texture::{MagFilter, MinFilter, WrappingMode};
 use image::{ExtendedColorType, ImageEncoder};
 use lumel_scene::{Lightmap, LightmapFilter, Scene, Sky};
@@ -23,6 +24,7 @@ use validate::validate;
 mod document;
 mod validate;
 
+mod files;
 mod light_probes;
 mod lightmaps;
 mod nodes;
@@ -128,18 +130,6 @@ pub fn write_glb_observed(
     let files = std::iter::once(path.to_path_buf()).chain(files.hdr.iter().map(|n| dir.join(n))).collect();
     let bytes = glb.len() as u64 + sidecars.iter().map(|(_, b)| b.len() as u64).sum::<u64>();
     Ok(ExportReport { bytes, files })
-}
-
-/// The files an export writes beside the .glb.
-#[derive(Default)]
-struct Files {
-    /// (name, bytes) of every sidecar, written with the .glb as one set.
-    sidecars: Vec<output_set::Sidecar>,
-    /// The names of the HDR pages, then (once the pages are done) of the direction pages, the
-    /// sky map and the irradiance volumes: [`ExportReport::files`] after the .glb.
-    hdr: Vec<String>,
-    /// The names of the direction pages, while the pages are encoded.
-    direction: Vec<String>,
 }
 
 /// Lightmap page `i` as textures in `b` (the MOZ_lightmap PNG, its AO and direction pages,

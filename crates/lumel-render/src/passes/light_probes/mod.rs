@@ -83,30 +83,7 @@ impl Pass for LightProbePass {
         if !ctx.opts.show_light_probes || probes.count == 0 {
             return Ok(());
         }
-        let timestamp_writes = ctx.timestamp_writes();
-        let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("light probes"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &ctx.targets.hdr_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: ctx.load_op(Slot::Hdr, wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &ctx.targets.depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: ctx.load_op(Slot::Depth, 1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut rp = crate::passes::hdr_depth_pass(ctx, encoder, "light probes");
         rp.set_pipeline(&self.pipeline);
         rp.set_bind_group(0, &ctx.view.bind_group, &[]);
         rp.draw(0..4, 0..probes.count as u32);

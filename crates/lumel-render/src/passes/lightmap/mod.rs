@@ -55,30 +55,7 @@ impl Pass for LightmapPass {
             d(b).total_cmp(&d(a))
         });
 
-        let timestamp_writes = ctx.timestamp_writes();
-        let mut rp = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-            label: Some("lightmap"),
-            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &ctx.targets.hdr_view,
-                depth_slice: None,
-                resolve_target: None,
-                ops: wgpu::Operations {
-                    load: ctx.load_op(Slot::Hdr, wgpu::Color::TRANSPARENT),
-                    store: wgpu::StoreOp::Store,
-                },
-            })],
-            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-                view: &ctx.targets.depth_view,
-                depth_ops: Some(wgpu::Operations {
-                    load: ctx.load_op(Slot::Depth, 1.0),
-                    store: wgpu::StoreOp::Store,
-                }),
-                stencil_ops: None,
-            }),
-            timestamp_writes,
-            occlusion_query_set: None,
-            multiview_mask: None,
-        });
+        let mut rp = crate::passes::hdr_depth_pass(ctx, encoder, "lightmap");
         rp.set_bind_group(0, &ctx.view.bind_group, &[]);
         let mut bound_pipeline = usize::MAX;
         for &b in &self.order {
