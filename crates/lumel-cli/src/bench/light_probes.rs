@@ -20,7 +20,11 @@ pub struct LightProbeBench {
 }
 
 pub fn run(b: &LightProbeBench, load: &lumel_io::LoadOptions) -> Result<()> {
-    if b.frames == 0 || b.size.0 == 0 || b.size.1 == 0 || b.spacings.iter().any(|s| !s.is_finite() || *s <= 0.0) {
+    if b.frames == 0
+        || b.size.0 == 0
+        || b.size.1 == 0
+        || b.spacings.iter().any(|s| !s.is_finite() || *s <= 0.0)
+    {
         bail!("--frames, the size and every spacing must be positive");
     }
     let scene = steps::load(&b.scene, load)?;
