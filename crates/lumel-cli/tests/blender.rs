@@ -5,6 +5,8 @@
 //! (the baked lights come back as empties). Skipped, saying why, where `import bpy` fails
 //! (.ci/run installs bpy and puts it on PYTHONPATH).
 
+mod common;
+
 use serde_json::Value;
 use std::path::Path;
 use std::process::Command;
@@ -34,7 +36,7 @@ fn blender_objects(files: &[&Path]) -> Value {
 #[test]
 fn blender_imports_the_baked_arcade_as_the_objects_it_exported() {
     if let Some(why) = bpy_missing() {
-        eprintln!("skipped: {why}");
+        common::skip(&why);
         return;
     }
     let input = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/arcade.glb");

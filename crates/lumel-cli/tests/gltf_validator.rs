@@ -2,6 +2,8 @@
 //! `tools/gltf_validate.js` with node; skipped, saying why, when node or the npm package
 //! gltf-validator (found through NODE_PATH, as .ci/run installs it) is missing.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -31,7 +33,7 @@ fn bake(scene: &str, out: &Path, extra: &[&str]) {
 #[test]
 fn lumel_output_passes_the_khronos_validator() {
     if let Some(why) = unavailable() {
-        eprintln!("skipped: {why}");
+        common::skip(&why);
         return;
     }
     let dir = tempfile::tempdir().unwrap();

@@ -2,6 +2,8 @@
 //! naming the manifest and writes nothing; `lumel view --preset night` under Xvfb shows what
 //! `lumel render --preset night` renders.
 
+mod common;
+
 use std::path::Path;
 use std::process::{Command, Output};
 
@@ -80,7 +82,7 @@ fn presets_render_their_own_lighting_and_bad_names_fail() {
 fn the_viewer_starts_at_the_chosen_preset() {
     let xvfb = Command::new("sh").args(["-c", "command -v xvfb-run && command -v Xvfb"]).output();
     if !xvfb.is_ok_and(|o| o.status.success()) {
-        eprintln!("skipped: xvfb-run/Xvfb not installed (apt-get install -y xvfb)");
+        common::skip("xvfb-run/Xvfb not installed (apt-get install -y xvfb)");
         return;
     }
     let dir = tempfile::tempdir().unwrap();

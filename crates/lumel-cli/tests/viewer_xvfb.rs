@@ -3,6 +3,8 @@
 //! lightmap off and save a screenshot that matches `lumel render --unlit`. Skips, saying why,
 //! where `xvfb-run` (or, for the keys, `xdotool`) is missing.
 
+mod common;
+
 use std::path::Path;
 use std::process::Command;
 
@@ -33,7 +35,7 @@ fn read(p: &Path) -> image::RgbaImage {
 #[test]
 fn viewer_screenshot_under_xvfb_matches_the_headless_render() {
     if !has_xvfb() {
-        eprintln!("skipped: xvfb-run/Xvfb not installed (apt-get install -y xvfb)");
+        common::skip("xvfb-run/Xvfb not installed (apt-get install -y xvfb)");
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -87,7 +89,7 @@ exit $status
 #[test]
 fn keys_typed_into_the_viewer_switch_the_lightmap_off_and_save_a_screenshot() {
     if !has_xvfb() || !has("xdotool") {
-        eprintln!("skipped: xvfb-run/Xvfb or xdotool not installed (apt-get install -y xvfb xdotool)");
+        common::skip("xvfb-run/Xvfb or xdotool not installed (apt-get install -y xvfb xdotool)");
         return;
     }
     let dir = tempfile::tempdir().unwrap();

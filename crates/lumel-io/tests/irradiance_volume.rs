@@ -153,7 +153,7 @@ fn probes_pass_the_khronos_validator() {
     let node_path = match validator() {
         Ok(p) => p,
         Err(why) => {
-            eprintln!("skipped: {why}");
+            common::skip(&why);
             return;
         }
     };

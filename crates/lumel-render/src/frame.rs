@@ -61,6 +61,39 @@ impl<'a> PassContext<'a> {
         }
     }
 
+    /// A render pass drawing into the frame's `Hdr` target with its `Depth` (each cleared on
+    /// its first write of the frame, loaded after), labelled `label`.
+    pub fn hdr_depth_pass<'e>(
+        &mut self,
+        encoder: &'e mut wgpu::CommandEncoder,
+        label: &str,
+    ) -> wgpu::RenderPass<'e> {
+        let timestamp_writes = self.timestamp_writes();
+        encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some(label),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view: &self.targets.hdr_view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: self.load_op(Slot::Hdr, wgpu::Color::TRANSPARENT),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &self.targets.depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: self.load_op(Slot::Depth, 1.0),
+                    store: wgpu::StoreOp::Store,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        })
+    }
+
     /// Timestamp writes for a render pass being begun now: the frame's first render pass
     /// writes the start, every render pass of the last pass writes the end (last one wins).
     pub fn timestamp_writes(&mut self) -> Option<wgpu::RenderPassTimestampWrites<'a>> {

@@ -129,7 +129,7 @@ impl Client {
     /// client cannot run.
     pub fn draws(&self, what: &str, scene: &str, settings: &[&str], size: &str, exposure: &str) {
         if let Some(why) = unavailable(self.packages) {
-            eprintln!("skipped: {why}");
+            super::skip(&why);
             return;
         }
         let dir = tempfile::tempdir().unwrap();

@@ -10,40 +10,6 @@ pub mod probe;
 pub mod shadow;
 pub mod tonemap;
 
-/// A render pass drawing into the frame's `Hdr` target with its `Depth` (each cleared on its
-/// first write of the frame, loaded after), labelled `label`.
-pub(crate) fn hdr_depth_pass<'e>(
-    ctx: &mut crate::frame::PassContext<'_>,
-    encoder: &'e mut wgpu::CommandEncoder,
-    label: &str,
-) -> wgpu::RenderPass<'e> {
-    use crate::frame::Slot;
-    let timestamp_writes = ctx.timestamp_writes();
-    encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-        label: Some(label),
-        color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-            view: &ctx.targets.hdr_view,
-            depth_slice: None,
-            resolve_target: None,
-            ops: wgpu::Operations {
-                load: ctx.load_op(Slot::Hdr, wgpu::Color::TRANSPARENT),
-                store: wgpu::StoreOp::Store,
-            },
-        })],
-        depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
-            view: &ctx.targets.depth_view,
-            depth_ops: Some(wgpu::Operations {
-                load: ctx.load_op(Slot::Depth, 1.0),
-                store: wgpu::StoreOp::Store,
-            }),
-            stencil_ops: None,
-        }),
-        timestamp_writes,
-        occlusion_query_set: None,
-        multiview_mask: None,
-    })
-}
-
 /// A full-screen triangle pass: `module`'s `vs_main` (no vertex buffers, no depth) and its
 /// fragment entry `fs`, writing one `format` target without blending.
 pub(crate) fn fullscreen_pipeline(

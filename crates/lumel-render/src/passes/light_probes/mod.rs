@@ -83,7 +83,7 @@ impl Pass for LightProbePass {
         if !ctx.opts.show_light_probes || probes.count == 0 {
             return Ok(());
         }
-        let mut rp = crate::passes::hdr_depth_pass(ctx, encoder, "light probes");
+        let mut rp = ctx.hdr_depth_pass(encoder, "light probes");
         rp.set_pipeline(&self.pipeline);
         rp.set_bind_group(0, &ctx.view.bind_group, &[]);
         rp.draw(0..4, 0..probes.count as u32);

@@ -55,7 +55,7 @@ impl Pass for LightmapPass {
             d(b).total_cmp(&d(a))
         });
 
-        let mut rp = crate::passes::hdr_depth_pass(ctx, encoder, "lightmap");
+        let mut rp = ctx.hdr_depth_pass(encoder, "lightmap");
         rp.set_bind_group(0, &ctx.view.bind_group, &[]);
         let mut bound_pipeline = usize::MAX;
         for &b in &self.order {
