@@ -55,13 +55,16 @@ pub enum AtlasError {
         /// Pages allowed.
         max: u32,
     },
-    /// One triangle is larger, at the texel size, than the largest page.
-    #[error("a triangle needs {need} texels but pages are at most {max}; raise the texel size (ChartSettings::texel_size)")]
+    /// One triangle (or chart) is larger, at its texel size, than the largest page: only a
+    /// texel size the scene or the settings give can do that.
+    #[error("{place} needs {need} texels but pages are at most {max}; give it a larger texel size (a node's, mesh's or material's extras.lumel_texel_size, or ChartSettings::texel_size) or larger pages (ChartSettings::max_page_size)")]
     ChartTooLarge {
-        /// Texels per side the triangle needs.
+        /// Texels per side it needs.
         need: u32,
         /// The largest page side ([`crate::ChartSettings::max_page_size`]).
         max: u32,
+        /// Which triangle of which mesh, or which chart.
+        place: String,
     },
     /// The file's TEXCOORD_1 failed the check ([`crate::AtlasSettings::FromFile`] with
     /// [`crate::OnInvalid::Error`]); the report names the file, the meshes and their problems.

@@ -258,3 +258,43 @@ fn charts_use_fewer_texels_than_the_grid_at_equal_density() {
     );
     assert!(texels(&charts) * 2 < texels(&grid));
 }
+
+/// A single triangle of `a`, `b`, `c`, facing +y.
+fn triangle(a: Vec3, b: Vec3, c: Vec3) -> Mesh {
+    Mesh {
+        name: "sliver".into(),
+        positions: vec![a, b, c],
+        normals: vec![Vec3::Y; 3],
+        uv0: vec![Vec2::ZERO; 3],
+        indices: vec![0, 2, 1],
+        ..Default::default()
+    }
+}
+
+#[test]
+fn the_automatic_texel_size_fits_every_triangle_in_a_page() {
+    // A 10 m × 1 cm sliver is the scene's only surface (0.05 m²): the density that gives it
+    // 65 536 texels would make it 11 000 texels long.
+    let sliver = triangle(Vec3::ZERO, Vec3::new(10.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 0.01));
+    for page in [2048, 256] {
+        let s = ChartSettings { max_page_size: page, ..Default::default() };
+        let atlas = charts(&scene(vec![sliver.clone()]), s);
+        assert!(atlas.pages.iter().all(|p| p.width <= page && p.height <= page));
+        assert!(atlas.covered_texels > 0);
+    }
+    // A 1 m right triangle, and one with a zero-length edge beside it (dropped at import, but
+    // a scene built in code may hold it): laid out at the defaults.
+    let one = triangle(Vec3::ZERO, Vec3::X, Vec3::Z);
+    let zero_edge = triangle(Vec3::X, Vec3::X, Vec3::new(1.0, 0.0, 1.0));
+    assert!(layout(&scene(vec![one, zero_edge]), &AtlasSettings::default()).is_ok());
+}
+
+#[test]
+fn a_texel_size_too_fine_for_a_page_names_the_mesh_and_the_triangle() {
+    let mut sliver = triangle(Vec3::ZERO, Vec3::new(10.0, 0.0, 0.0), Vec3::new(0.0, 0.0, 1.0));
+    sliver.texel_size = Some(0.001);
+    let e = layout(&scene(vec![sliver]), &AtlasSettings::Charts(ChartSettings::default())).unwrap_err();
+    let text = e.to_string();
+    assert!(text.starts_with("triangle 0 of mesh \"sliver\" (at 0.001 m a texel) needs"), "{text}");
+    assert!(text.contains("lumel_texel_size"), "{text}");
+}

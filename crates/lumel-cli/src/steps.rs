@@ -205,9 +205,10 @@ pub(crate) fn atlas_error(e: lumel_atlas::AtlasError) -> anyhow::Error {
             "the layout needs {pages} pages, more than the {max} allowed; raise --max-pages, --max-page-size \
              or --texel-size"
         ),
-        E::ChartTooLarge { need, max } => {
-            anyhow::anyhow!("a triangle needs {need} texels but pages are at most {max}; raise --texel-size")
-        }
+        E::ChartTooLarge { need, max, place } => anyhow::anyhow!(
+            "{place} needs {need} texels but pages are at most {max}; give it a larger texel size \
+             (extras.lumel_texel_size, or --texel-size) or larger pages (--max-page-size)"
+        ),
         E::InvalidUv2(r) => anyhow::anyhow!(
             "{}: TEXCOORD_1 cannot be used as the lightmap UV (--uv2 from-file): {}; fix the UVs (e.g. \
              Blender's Lightmap Pack), or pass --uv2-invalid fallback or --uv2 generate",

@@ -60,6 +60,21 @@ pub(crate) struct Chart {
     pub local: Vec<[u32; 3]>,
 }
 
+/// The smallest texel size at which every triangle of the meshes without a texel size of
+/// their own fits a page of `max_page_size` texels (its flattened extent is at most its
+/// longest edge).
+fn fitting_texel_size(scene: &Scene, max_page_size: u32) -> f32 {
+    let longest = scene
+        .meshes
+        .iter()
+        .filter(|m| m.texel_size.is_none())
+        .flat_map(|m| m.indices.chunks_exact(3).map(|t| [0, 1, 2].map(|c| m.positions[t[c] as usize])))
+        .map(|[a, b, c]| a.distance(b).max(b.distance(c)).max(c.distance(a)))
+        .filter(|l| l.is_finite())
+        .fold(0.0f32, f32::max);
+    longest / (max_page_size as f32 - 4.0).max(1.0) * 1.001
+}
+
 /// The meshes of one material merged: vertex attributes and triangles.
 struct Merged<'a> {
     members: Vec<&'a Mesh>,
@@ -80,7 +95,11 @@ pub const MAX_TEXELS: u64 = 1 << 28;
 /// Lays out the scene as a chart atlas: one batch per (material, page), pages bilinear.
 pub fn layout(scene: &Scene, settings: &ChartSettings) -> Result<Atlas, AtlasError> {
     let area: f32 = scene.meshes.iter().map(mesh_area).sum();
-    let texel_size = settings.texel_size.unwrap_or_else(|| settings.density.texel_size(area));
+    let texel_size = settings.texel_size.unwrap_or_else(|| {
+        // The automatic size follows the scene, and is never so fine that a triangle outgrows
+        // a page (a 10 m sliver of a scene with little surface).
+        settings.density.texel_size(area).max(fitting_texel_size(scene, settings.max_page_size))
+    });
     let size_of = |m: &Mesh| m.texel_size.unwrap_or(texel_size);
     if let Some(bad) = std::iter::once(texel_size)
         .chain(scene.meshes.iter().map(size_of))
@@ -227,7 +246,12 @@ fn chart_material(m: &Merged, s: &ChartSettings, texel_size: f32) -> Result<Vec<
             match uv {
                 Some(uv) if triangles.len() == 1 && extent(&uv).max_element() > fits => {
                     let need = (extent(&uv).max_element() / texel_size) as u32 + 4;
-                    return Err(AtlasError::ChartTooLarge { need, max: s.max_page_size });
+                    let (member, _) = m.tris[triangles[0] as usize];
+                    let place = format!(
+                        "triangle {} of mesh \"{}\" (at {texel_size} m a texel)",
+                        m.source[triangles[0] as usize], m.members[member].name
+                    );
+                    return Err(AtlasError::ChartTooLarge { need, max: s.max_page_size, place });
                 }
                 Some(uv) => halves(Chart { triangles, vertices, uv, local }, fits, last, &mut out),
                 None => todo.push((triangles, deg * 0.5)),
@@ -415,7 +439,8 @@ fn place_on(rasters: &[[ChartRaster; 2]], max: u32, padding: u32) -> Result<Vec<
         if !done {
             let mut page = PageBits::new(max);
             let r = (0..2).find(|&r| page.fit(&rasters[c][r]).is_some()).ok_or_else(|| {
-                AtlasError::ChartTooLarge { need: rasters[c][0].width.max(rasters[c][0].height), max }
+                let need = rasters[c][0].width.max(rasters[c][0].height);
+                AtlasError::ChartTooLarge { need, max, place: format!("chart {c}") }
             })?;
             page.place(&rasters[c][r], 0, 0, padding);
             pages.push(page);

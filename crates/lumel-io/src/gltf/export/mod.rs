@@ -121,6 +121,7 @@ pub fn write_glb_observed(
 
     let json = gltf::json::serialize::to_vec(&root)
         .map_err(|e| Error::invalid(path, format!("cannot serialise the glTF JSON: {e}")))?;
+    validate::finite_json(&json).map_err(|m| Error::invalid(path, m))?;
     let glb = assemble_glb(json, &bin);
     if glb.len() > u32::MAX as usize {
         return Err(Error::invalid(path, format!("{} bytes exceed the 4 GiB a GLB can hold", glb.len())));

@@ -76,7 +76,29 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<()> {
             ));
         }
     }
+    for (i, l) in scene.lights.iter().enumerate() {
+        let ok = l.intensity.is_finite()
+            && l.intensity >= 0.0
+            && l.color.is_finite()
+            && l.color.min_element() >= 0.0;
+        if !ok
+            || !l.position.is_finite()
+            || !l.direction.is_finite()
+            || l.range.is_some_and(|r| !(r.is_finite() && r > 0.0))
+        {
+            return bad(format!(
+                "light {i} \"{}\": intensity {}, colour {}, position {}, direction {} or range {:?} is not finite and in range",
+                l.name, l.intensity, l.color, l.position, l.direction, l.range
+            ));
+        }
+    }
     for (i, lm) in scene.lightmaps.iter().enumerate() {
+        if let Some((k, t)) =
+            lm.texels.iter().enumerate().find(|(_, t)| !t.iter().all(|c| c.is_finite() && *c >= 0.0))
+        {
+            let (x, y) = (k as u32 % lm.width.max(1), k as u32 / lm.width.max(1));
+            return bad(format!("lightmap {i}: texel ({x}, {y}) is {t:?}, not finite and ≥ 0"));
+        }
         if lm.width == 0 || lm.height == 0 || lm.texels.len() != lm.width as usize * lm.height as usize {
             return bad(format!(
                 "lightmap {i} is {}x{} but holds {} texels",
@@ -118,4 +140,37 @@ pub(super) fn validate(scene: &Scene, path: &Path) -> Result<()> {
             .map_err(|m| Error::invalid(path, format!("light probes: {m}")))?;
     }
     Ok(())
+}
+
+/// Fails when the serialised glTF JSON holds a `null`: serde writes a non-finite number as
+/// `null`, and glTF has no `null` anywhere, so this is the last guard against NaN or infinity
+/// reaching a file.
+pub(super) fn finite_json(json: &[u8]) -> std::result::Result<(), String> {
+    let v: serde_json::Value =
+        serde_json::from_slice(json).map_err(|e| format!("the glTF JSON does not read back: {e}"))?;
+    match null_at(&v, String::new()) {
+        Some(at) => Err(format!("the glTF JSON would hold a non-finite number at {at}")),
+        None => Ok(()),
+    }
+}
+
+/// The JSON pointer of the first `null` in `v`.
+fn null_at(v: &serde_json::Value, at: String) -> Option<String> {
+    use serde_json::Value;
+    match v {
+        Value::Null => Some(if at.is_empty() { "/".into() } else { at }),
+        Value::Array(a) => a.iter().enumerate().find_map(|(i, x)| null_at(x, format!("{at}/{i}"))),
+        Value::Object(o) => o.iter().find_map(|(k, x)| null_at(x, format!("{at}/{k}"))),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn a_null_in_the_json_names_its_pointer() {
+        assert!(super::finite_json(br#"{"a":[1,{"b":2}]}"#).is_ok());
+        let e = super::finite_json(br#"{"a":[1,{"b":null}]}"#).unwrap_err();
+        assert!(e.ends_with("at /a/1/b"), "{e}");
+    }
 }

@@ -8,6 +8,47 @@ use glam::{Mat4, Vec3};
 use lumel_scene::{Light, LightKind};
 use serde_json::Value;
 
+/// Checks the numbers of KHR light `index` against the extension's ranges: intensity finite
+/// and ≥ 0, colour channels in [0, 1], range finite and > 0, spot cones 0 ≤ inner < outer ≤
+/// π/2. The error names the JSON pointer, the value and the range.
+pub fn check_punctual(json: &Value, index: usize) -> Result<(), String> {
+    let at = format!("/extensions/KHR_lights_punctual/lights/{index}");
+    let light = &json["extensions"]["KHR_lights_punctual"]["lights"][index];
+    let number = |v: &Value, key: &str| -> Result<Option<f64>, String> {
+        match v {
+            Value::Null => Ok(None),
+            v => match v.as_f64().filter(|x| (*x as f32).is_finite()) {
+                Some(x) => Ok(Some(x)),
+                None => Err(format!("{at}/{key}: {v} is not a finite number")),
+            },
+        }
+    };
+    if let Some(x) = number(&light["intensity"], "intensity")?.filter(|x| *x < 0.0) {
+        return Err(format!("{at}/intensity: {x} is negative (expected ≥ 0 candela or lux)"));
+    }
+    if let Some(x) = number(&light["range"], "range")?.filter(|x| *x <= 0.0) {
+        return Err(format!("{at}/range: {x} is not > 0 metres"));
+    }
+    if let Some(c) = light["color"].as_array() {
+        for (k, v) in c.iter().enumerate() {
+            let key = format!("color/{k}");
+            if number(v, &key)?.is_none_or(|x| !(0.0..=1.0).contains(&x)) {
+                return Err(format!("{at}/{key}: {v} is not in [0, 1]"));
+            }
+        }
+    }
+    let spot = &light["spot"];
+    let inner = number(&spot["innerConeAngle"], "spot/innerConeAngle")?.unwrap_or(0.0);
+    let outer =
+        number(&spot["outerConeAngle"], "spot/outerConeAngle")?.unwrap_or(std::f64::consts::FRAC_PI_4);
+    if spot.is_object() && !(0.0 <= inner && inner < outer && outer <= std::f64::consts::FRAC_PI_2) {
+        return Err(format!(
+            "{at}/spot: innerConeAngle {inner} and outerConeAngle {outer} are not 0 ≤ inner < outer ≤ π/2"
+        ));
+    }
+    Ok(())
+}
+
 /// `extras.lumel_radius` of KHR light `index`: metres, or radians for a directional light.
 pub fn punctual_radius(json: &Value, index: usize) -> Result<f32, String> {
     let v = &json["extensions"]["KHR_lights_punctual"]["lights"][index]["extras"]["lumel_radius"];

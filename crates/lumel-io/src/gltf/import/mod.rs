@@ -227,6 +227,7 @@ impl Walk<'_> {
                     LightKind::Spot { inner_cone: inner_cone_angle, outer_cone: outer_cone_angle }
                 }
             };
+            lights::check_punctual(self.json, light.index()).map_err(|m| Error::invalid(self.path, m))?;
             scene.lights.push(Light {
                 name: light.name().map_or_else(|| node_name.clone(), str::to_string),
                 kind,
