@@ -198,8 +198,13 @@ fn texel_size_extras_of_node_mesh_and_material_in_that_order() {
     let sizes: Vec<_> = gltf_import::load(&path).unwrap().meshes.iter().map(|m| m.texel_size).collect();
     assert_eq!(sizes, [Some(0.1), Some(0.05)]);
 
-    d.json["nodes"][1]["extras"] = json!({ "lumel_texel_size": "fine" });
-    let path = d.write_glb(dir.path(), "extras");
-    let e = gltf_import::load(&path).unwrap_err().to_string();
-    assert!(e.contains("extras.glb") && e.contains("node 1 extras.lumel_texel_size"), "{e}");
+    // Not a number, or a size no lightmap can have (1 nm): the file, the place and the range.
+    for bad in [json!("fine"), json!(1e-9), json!(-0.1)] {
+        d.json["nodes"][1]["extras"] = json!({ "lumel_texel_size": bad });
+        let path = d.write_glb(dir.path(), "extras");
+        let e = gltf_import::load(&path).unwrap_err().to_string();
+        let want =
+            format!("/nodes/1/extras/lumel_texel_size: {bad} is not a texel size in [0.00001, 1000] metres");
+        assert!(e.contains("extras.glb") && e.contains(&want), "{e}");
+    }
 }

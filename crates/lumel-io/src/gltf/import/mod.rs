@@ -27,6 +27,9 @@ use std::path::Path;
 /// glTF cameras may have an infinite far plane; the renderer needs a finite one.
 const INFINITE_ZFAR: f32 = 1000.0;
 
+/// Texel sizes a file may ask for, metres: from a hundredth of a millimetre to a kilometre.
+const TEXEL_SIZES: std::ops::RangeInclusive<f64> = 1e-5..=1e3;
+
 /// Loads a `.gltf` or `.glb` file into a world-space [`Scene`], its URIs confined to its folder.
 pub fn load(path: &Path) -> Result<Scene> {
     load_with(path, &LoadOptions::default())
@@ -289,10 +292,12 @@ impl Walk<'_> {
     /// else of its mesh, else of its material.
     fn texel_size(&self, node: usize, mesh: usize, material: Option<usize>) -> Result<Option<f32>> {
         let j = self.json;
-        let mut places =
-            vec![(&j["nodes"][node], format!("node {node}")), (&j["meshes"][mesh], format!("mesh {mesh}"))];
+        let mut places = vec![
+            (&j["nodes"][node], format!("nodes/{node}")),
+            (&j["meshes"][mesh], format!("meshes/{mesh}")),
+        ];
         if let Some(m) = material {
-            places.push((&j["materials"][m], format!("material {m}")));
+            places.push((&j["materials"][m], format!("materials/{m}")));
         }
         for (value, what) in places {
             let v = &value["extras"]["lumel_texel_size"];
@@ -300,11 +305,13 @@ impl Walk<'_> {
                 continue;
             }
             return match v.as_f64() {
-                Some(t) if t.is_finite() && t > 0.0 && (t as f32) > 0.0 => Ok(Some(t as f32)),
+                Some(t) if TEXEL_SIZES.contains(&t) => Ok(Some(t as f32)),
                 _ => Err(Error::invalid(
                     self.path,
                     format!(
-                        "{what} extras.lumel_texel_size {v} is not a positive number of metres per texel"
+                        "/{what}/extras/lumel_texel_size: {v} is not a texel size in [{}, {}] metres",
+                        TEXEL_SIZES.start(),
+                        TEXEL_SIZES.end()
                     ),
                 )),
             };
