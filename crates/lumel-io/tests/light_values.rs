@@ -84,3 +84,20 @@ fn a_page_or_light_that_is_not_finite_and_non_negative_is_never_written() {
         assert_eq!(common::names(dir.path()), before, "{what}: the previous set stays as it was");
     }
 }
+
+#[test]
+fn material_and_transform_values_out_of_range_name_the_pointer() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut d = wall();
+    d.json["materials"] = json!([{ "pbrMetallicRoughness": { "baseColorFactor": [0.5, 0.5, 1.5, 1] } }]);
+    d.json["meshes"][0]["primitives"][0]["material"] = json!(0);
+    let text = err_text(lumel_io::gltf::import::load(&d.write_glb(dir.path(), "paint")), "paint.glb");
+    assert!(
+        text.contains("/materials/0/pbrMetallicRoughness/baseColorFactor/2: 1.5 is not in [0, 1]"),
+        "{text}"
+    );
+    let mut d = wall();
+    d.json["nodes"][0]["scale"] = json!([1, 1e39, 1]);
+    let text = err_text(lumel_io::gltf::import::load(&d.write_glb(dir.path(), "huge")), "huge.glb");
+    assert!(text.contains("/nodes/0/scale/1: 1e+39 is not a finite number"), "{text}");
+}

@@ -80,6 +80,8 @@ impl<'a> MaterialImporter<'a> {
     /// Converts every material in file order, so glTF material i is `scene.materials[i]`.
     pub fn load_all(&mut self, scene: &mut Scene) -> Result<()> {
         for m in self.doc.materials() {
+            super::values::check_material(self.json, m.index().unwrap_or(0))
+                .map_err(|e| Error::invalid(self.path, e))?;
             let material = self.material(scene, &m)?;
             scene.materials.push(material);
         }

@@ -10,6 +10,7 @@ mod lightmap;
 mod lights;
 mod materials;
 mod sky;
+mod values;
 
 pub(crate) use buffers::percent_decode;
 
@@ -173,11 +174,15 @@ impl Walk<'_> {
                     format!("node {} is reached twice (the node hierarchy must be trees)", node.index()),
                 ));
             }
+            values::check_node(self.json, node.index()).map_err(|m| Error::invalid(self.path, m))?;
             let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
             if !world.is_finite() {
                 return Err(Error::invalid(
                     self.path,
-                    format!("node {} has a non-finite transform", node.index()),
+                    format!(
+                        "node {}: its world transform (its parents' times its own) is not finite",
+                        node.index()
+                    ),
                 ));
             }
             let (translation, rotation, scale) = node.transform().decomposed();

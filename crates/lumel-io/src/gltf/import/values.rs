@@ -1,0 +1,107 @@
+//! The numbers of a glTF file checked against the spec's ranges where they are read: an
+//! error names the JSON pointer, the value and the range. The `gltf` crate reads them as f32,
+//! so a value that overflows (`1e39`) counts as not finite.
+
+use serde_json::Value;
+use std::ops::RangeInclusive;
+
+/// `v` (absent: fine) as a finite f32 within `range`, else the error for pointer `at`.
+fn number(v: &Value, at: &str, range: &RangeInclusive<f64>) -> Result<(), String> {
+    if v.is_null() {
+        return Ok(());
+    }
+    match v.as_f64().filter(|x| (*x as f32).is_finite()) {
+        Some(x) if range.contains(&x) => Ok(()),
+        Some(_) => Err(format!("{at}: {v} is not in [{}, {}]", range.start(), range.end())),
+        None => Err(format!("{at}: {v} is not a finite number")),
+    }
+}
+
+/// Every element of array `v` (absent: fine) by [`number`].
+fn numbers(v: &Value, at: &str, range: &RangeInclusive<f64>) -> Result<(), String> {
+    for (k, x) in v.as_array().into_iter().flatten().enumerate() {
+        number(x, &format!("{at}/{k}"), range)?;
+    }
+    Ok(())
+}
+
+const UNIT: RangeInclusive<f64> = 0.0..=1.0;
+const ANY: RangeInclusive<f64> = f64::MIN..=f64::MAX;
+const NON_NEGATIVE: RangeInclusive<f64> = 0.0..=f64::MAX;
+
+/// A texture reference's numbers: its KHR_texture_transform finite.
+fn texture_info(v: &Value, at: &str) -> Result<(), String> {
+    let t = &v["extensions"]["KHR_texture_transform"];
+    let at = format!("{at}/extensions/KHR_texture_transform");
+    numbers(&t["offset"], &format!("{at}/offset"), &ANY)?;
+    numbers(&t["scale"], &format!("{at}/scale"), &ANY)?;
+    number(&t["rotation"], &format!("{at}/rotation"), &ANY)
+}
+
+/// Material `index`'s factors: base colour, metallic, roughness, emissive and occlusion
+/// strength in [0, 1], emissive strength and alpha cutoff finite and ≥ 0, normal scale and
+/// texture transforms finite.
+pub fn check_material(json: &Value, index: usize) -> Result<(), String> {
+    let m = &json["materials"][index];
+    let at = format!("/materials/{index}");
+    let pbr = &m["pbrMetallicRoughness"];
+    let p = format!("{at}/pbrMetallicRoughness");
+    numbers(&pbr["baseColorFactor"], &format!("{p}/baseColorFactor"), &UNIT)?;
+    number(&pbr["metallicFactor"], &format!("{p}/metallicFactor"), &UNIT)?;
+    number(&pbr["roughnessFactor"], &format!("{p}/roughnessFactor"), &UNIT)?;
+    numbers(&m["emissiveFactor"], &format!("{at}/emissiveFactor"), &UNIT)?;
+    number(&m["alphaCutoff"], &format!("{at}/alphaCutoff"), &NON_NEGATIVE)?;
+    let strength = &m["extensions"]["KHR_materials_emissive_strength"]["emissiveStrength"];
+    number(
+        strength,
+        &format!("{at}/extensions/KHR_materials_emissive_strength/emissiveStrength"),
+        &NON_NEGATIVE,
+    )?;
+    number(&m["normalTexture"]["scale"], &format!("{at}/normalTexture/scale"), &ANY)?;
+    number(&m["occlusionTexture"]["strength"], &format!("{at}/occlusionTexture/strength"), &UNIT)?;
+    for (v, key) in [
+        (&pbr["baseColorTexture"], format!("{p}/baseColorTexture")),
+        (&pbr["metallicRoughnessTexture"], format!("{p}/metallicRoughnessTexture")),
+        (&m["normalTexture"], format!("{at}/normalTexture")),
+        (&m["occlusionTexture"], format!("{at}/occlusionTexture")),
+        (&m["emissiveTexture"], format!("{at}/emissiveTexture")),
+    ] {
+        texture_info(v, &key)?;
+    }
+    Ok(())
+}
+
+/// Node `index`'s transform: translation, rotation, scale and matrix finite.
+pub fn check_node(json: &Value, index: usize) -> Result<(), String> {
+    let n = &json["nodes"][index];
+    for key in ["translation", "rotation", "scale", "matrix"] {
+        numbers(&n[key], &format!("/nodes/{index}/{key}"), &ANY)?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use serde_json::json;
+
+    #[test]
+    fn out_of_range_numbers_name_their_pointer() {
+        let doc = |m: Value| json!({ "materials": [m], "nodes": [{ "translation": [0, 1e39, 0] }] });
+        let ok =
+            doc(json!({ "pbrMetallicRoughness": { "baseColorFactor": [1, 0.5, 0, 1] }, "alphaCutoff": 0.5 }));
+        assert!(check_material(&ok, 0).is_ok());
+        for (m, want) in [
+            (json!({ "pbrMetallicRoughness": { "baseColorFactor": [1, 2, 0, 1] } }), "/materials/0/pbrMetallicRoughness/baseColorFactor/1: 2 is not in [0, 1]"),
+            (json!({ "emissiveFactor": [0, -1, 0] }), "/materials/0/emissiveFactor/1: -1 is not in [0, 1]"),
+            (json!({ "alphaCutoff": -0.5 }), "/materials/0/alphaCutoff: -0.5 is not in [0, "),
+            (json!({ "extensions": { "KHR_materials_emissive_strength": { "emissiveStrength": 1e40 } } }), "emissiveStrength: 1e+40 is not a finite number"),
+            (json!({ "emissiveTexture": { "index": 0, "extensions": { "KHR_texture_transform": { "scale": [1, 1e39] } } } }), "/materials/0/emissiveTexture/extensions/KHR_texture_transform/scale/1: 1e+39 is not a finite number"),
+        ] {
+            let e = check_material(&doc(m.clone()), 0).unwrap_err();
+            assert!(e.starts_with(want) || e.contains(want), "{m}: {e}");
+        }
+        let e = check_node(&doc(json!({})), 0).unwrap_err();
+        assert_eq!(e, "/nodes/0/translation/1: 1e+39 is not a finite number");
+    }
+}
