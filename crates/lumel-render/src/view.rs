@@ -120,24 +120,10 @@ pub(crate) fn view_layout(device: &wgpu::Device) -> wgpu::BindGroupLayout {
                 ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Comparison),
                 count: None,
             },
-            storage_entry(3),
-            storage_entry(4),
+            crate::texture::storage_entry(3),
+            crate::texture::storage_entry(4),
         ],
     })
-}
-
-/// A read-only storage buffer at `binding`, seen by both stages.
-fn storage_entry(binding: u32) -> wgpu::BindGroupLayoutEntry {
-    wgpu::BindGroupLayoutEntry {
-        binding,
-        visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
-        ty: wgpu::BindingType::Buffer {
-            ty: wgpu::BufferBindingType::Storage { read_only: true },
-            has_dynamic_offset: false,
-            min_binding_size: None,
-        },
-        count: None,
-    }
 }
 
 /// What every view binds besides its uniform: the shadow maps and the irradiance probes.
