@@ -71,11 +71,25 @@ pub fn check_material(json: &Value, index: usize) -> Result<(), String> {
     Ok(())
 }
 
-/// Node `index`'s transform: translation, rotation, scale and matrix finite.
+/// How far from 1 a rotation's length may be: the spec asks for a unit quaternion, and
+/// exporters round (the glTF-Validator allows 5e-6); lumel normalises what it keeps.
+const UNIT_QUATERNION: f64 = 1e-3;
+
+/// Node `index`'s transform: translation, rotation, scale and matrix finite, and the rotation
+/// a unit quaternion.
 pub fn check_node(json: &Value, index: usize) -> Result<(), String> {
     let n = &json["nodes"][index];
     for key in ["translation", "rotation", "scale", "matrix"] {
         numbers(&n[key], &format!("/nodes/{index}/{key}"), &ANY)?;
+    }
+    if let Some(q) = n["rotation"].as_array() {
+        let length = q.iter().filter_map(Value::as_f64).map(|x| x * x).sum::<f64>().sqrt();
+        if (length - 1.0).abs() > UNIT_QUATERNION {
+            return Err(format!(
+                "/nodes/{index}/rotation: {} has length {length:.6}, not a unit quaternion",
+                n["rotation"]
+            ));
+        }
     }
     Ok(())
 }
@@ -103,5 +117,8 @@ mod tests {
         }
         let e = check_node(&doc(json!({})), 0).unwrap_err();
         assert_eq!(e, "/nodes/0/translation/1: 1e+39 is not a finite number");
+        let e = check_node(&json!({ "nodes": [{ "rotation": [0, 0, 0, 0] }] }), 0).unwrap_err();
+        assert_eq!(e, "/nodes/0/rotation: [0,0,0,0] has length 0.000000, not a unit quaternion");
+        assert!(check_node(&json!({ "nodes": [{ "rotation": [0, 0.6, 0, 0.8] }] }), 0).is_ok());
     }
 }
