@@ -484,3 +484,12 @@ fn normal_mapped_builtin_meshes_have_tangents() {
         assert!((t.truncate().length() - 1.0).abs() < 1e-3 && t.truncate().dot(*n).abs() < 1e-3, "{t}");
     }
 }
+
+#[test]
+fn no_builtin_scene_has_an_odd_value() {
+    for name in lumel_builtin::NAMES {
+        let scene = lumel_builtin::load(name).unwrap();
+        let odd: Vec<String> = lumel_scene::lint::oddities(&scene).iter().map(|o| o.to_string()).collect();
+        assert!(odd.is_empty(), "{name}: {odd:?}");
+    }
+}

@@ -221,12 +221,23 @@ pub(crate) fn atlas_error(e: lumel_atlas::AtlasError) -> anyhow::Error {
 
 /// Loads a scene file or built-in scene.
 pub fn load(spec: &str, load: &LoadOptions) -> Result<Scene> {
-    lumel_io::load_with(spec, load).map_err(load_error)
+    lumel_io::load_with(spec, load).map_err(load_error).inspect(|s| warn_oddities(spec, s, false))
 }
 
 /// Loads a scene as a bake lights it: a manifest as its `--preset` (default: its first).
 pub fn load_lit(spec: &str, opts: &BakeOptions) -> Result<Scene> {
-    lumel_io::load_preset(spec, &opts.load, opts.preset.as_deref()).map_err(load_error)
+    let scene = lumel_io::load_preset(spec, &opts.load, opts.preset.as_deref()).map_err(load_error)?;
+    warn_oddities(spec, &scene, opts.sky.as_deref().is_some_and(|s| s != "none"));
+    Ok(scene)
+}
+
+/// Prints a warning for each legal but odd value of the scene `spec` names; `sky_given`: a
+/// `--sky` will light it.
+fn warn_oddities(spec: &str, scene: &Scene, sky_given: bool) {
+    use lumel_scene::lint::{oddities, Oddity};
+    for odd in oddities(scene).into_iter().filter(|o| !(sky_given && *o == Oddity::NoLight)) {
+        eprintln!("warning: {spec}: {odd}");
+    }
 }
 
 /// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.

@@ -117,3 +117,34 @@ fn a_scene_named_without_a_folder_finds_its_pages() {
     let info: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(info["pages"], 4, "{info}");
 }
+
+#[test]
+fn legal_but_odd_values_are_warnings() {
+    let dir = tempfile::tempdir().unwrap();
+    let obj = dir.path().join("tri.obj");
+    std::fs::write(&obj, format!("mtllib white.mtl\nusemtl white\n{TRIANGLE}")).unwrap();
+    std::fs::write(dir.path().join("white.mtl"), "newmtl white\nKd 1 1 1\n").unwrap();
+    let (ok, err) = lumel(&["info", obj.to_str().unwrap()]);
+    assert!(ok, "{err}");
+    let name = obj.display();
+    assert!(err.contains(&format!("warning: {name}: material 'white' reflects 100 % of the light")), "{err}");
+    assert!(
+        err.contains(&format!("warning: {name}: the scene has no light, no emissive surface and no sky")),
+        "{err}"
+    );
+    // A sky on the command line lights it.
+    let out = dir.path().join("out.glb");
+    let (ok, err) = lumel(&[
+        "bake",
+        obj.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "-q",
+        "--samples",
+        "1",
+        "--sky",
+        "1,1,1",
+    ]);
+    assert!(ok, "{err}");
+    assert!(!err.contains("no light"), "{err}");
+}

@@ -32,6 +32,7 @@ pub mod error;
 pub mod graph;
 pub mod layers;
 pub mod light_probes;
+pub mod lint;
 pub mod model;
 pub mod tangents;
 mod texture_ref;
