@@ -276,15 +276,35 @@ fn convert_material(
     })
 }
 
-/// Rejects the MTL lines tobj cannot read safely: a colour (`Ka`, `Kd`, `Ks`, `Ke`) with fewer
-/// than three numbers makes it panic.
+/// Rejects the MTL lines tobj cannot read safely, a colour (`Ka`, `Kd`, `Ks`, `Ke`) with
+/// fewer than three numbers makes it panic, and numbers out of their range: `Kd` in [0, 1];
+/// `Ka`, `Ks`, `Ke` and `Ns` finite and ≥ 0; `d` and `Tr` in [0, 1]; `Ni` finite. The error
+/// names the line, the key, the value and the range.
 fn check_mtl(text: &[u8]) -> std::result::Result<(), String> {
+    const UNIT: (f32, f32, &str) = (0.0, 1.0, "in [0, 1]");
+    const NON_NEGATIVE: (f32, f32, &str) = (0.0, f32::MAX, "a finite number ≥ 0");
+    const FINITE: (f32, f32, &str) = (f32::MIN, f32::MAX, "a finite number");
     for (no, line) in String::from_utf8_lossy(text).lines().enumerate() {
         let mut words = line.split_whitespace();
-        if let Some(key @ ("Ka" | "Kd" | "Ks" | "Ke")) = words.next() {
-            let n = words.count();
-            if n < 3 {
-                return Err(format!("line {}: \"{key}\" has {n} values, expected r g b", no + 1));
+        let Some(key) = words.next() else { continue };
+        let values: Vec<&str> = words.collect();
+        let (count, (lo, hi, range)) = match key {
+            "Kd" => (3, UNIT),
+            "Ka" | "Ks" | "Ke" => (3, NON_NEGATIVE),
+            "d" | "Tr" => (1, UNIT),
+            "Ns" => (1, NON_NEGATIVE),
+            "Ni" => (1, FINITE),
+            _ => continue,
+        };
+        if count == 3 && values.len() < 3 {
+            return Err(format!("line {}: \"{key}\" has {} values, expected r g b", no + 1, values.len()));
+        }
+        // tobj reads the first `count` words as numbers (a word that is none fails there).
+        for w in values.iter().take(count) {
+            if let Ok(x) = w.parse::<f32>() {
+                if !(x.is_finite() && (lo..=hi).contains(&x)) {
+                    return Err(format!("line {}: \"{key}\" value \"{w}\" is not {range}", no + 1));
+                }
             }
         }
     }
@@ -302,7 +322,10 @@ fn check_finite_lines(path: &Path, text: &[u8]) -> Result<()> {
             if w.parse::<f32>().is_ok_and(|x| !x.is_finite()) {
                 return Err(Error::invalid(
                     path,
-                    format!("line {}: \"{key}\" has a non-finite value \"{w}\"", no + 1),
+                    format!(
+                        "line {}: \"{key}\" has a non-finite value \"{w}\" (expected a finite number)",
+                        no + 1
+                    ),
                 ));
             }
         }

@@ -142,6 +142,50 @@ fn obj_nan_position() {
 }
 
 #[test]
+fn obj_numbers_that_overflow_name_the_line() {
+    let dir = tempfile::tempdir().unwrap();
+    for (obj, want) in [
+        ("v 0 0 0\nv 1e39 0 0\nv 0 1 0\nf 1 2 3\n", "line 2: \"v\" has a non-finite value \"1e39\""),
+        (
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 inf 0\nf 1//1 2//1 3//1\n",
+            "line 4: \"vn\" has a non-finite value \"inf\"",
+        ),
+        (
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 -1e40\nf 1/1 2/1 3/1\n",
+            "line 4: \"vt\" has a non-finite value \"-1e40\"",
+        ),
+    ] {
+        let text = err(&write(dir.path(), obj, None, false));
+        assert!(text.contains(want) && text.contains("(expected a finite number)"), "{obj}: {text}");
+    }
+}
+
+#[test]
+fn mtl_numbers_out_of_range_name_the_library_line_and_range() {
+    let dir = tempfile::tempdir().unwrap();
+    for (line, want) in [
+        ("Kd 0.5 2 0", "line 2: \"Kd\" value \"2\" is not in [0, 1]"),
+        ("Kd 0.5 1e39 0", "line 2: \"Kd\" value \"1e39\" is not in [0, 1]"),
+        ("Ks 0 -1 0", "line 2: \"Ks\" value \"-1\" is not a finite number ≥ 0"),
+        ("Ke 0 nan 0", "line 2: \"Ke\" value \"nan\" is not a finite number ≥ 0"),
+        ("d 1.5", "line 2: \"d\" value \"1.5\" is not in [0, 1]"),
+        ("Tr -0.25", "line 2: \"Tr\" value \"-0.25\" is not in [0, 1]"),
+        ("Ns inf", "line 2: \"Ns\" value \"inf\" is not a finite number ≥ 0"),
+        ("Ni 1e39", "line 2: \"Ni\" value \"1e39\" is not a finite number"),
+    ] {
+        let mtl = format!("newmtl checker\n{line}\nnewmtl glass\n");
+        let text = err(&write(dir.path(), OBJ, Some(&mtl), true));
+        assert!(
+            text.contains("material library \"mats/room.mtl\": ") && text.contains(want),
+            "{line}: {text}"
+        );
+    }
+    // In range: loads.
+    let mtl = "newmtl checker\nKd 1 0 0.5\nKs 4 4 4\nKe 0 20 0\nd 0\nTr 1\nNs 250\nnewmtl glass\n";
+    obj::load(&write(dir.path(), OBJ, Some(mtl), true)).unwrap();
+}
+
+#[test]
 fn obj_missing_mtl() {
     let dir = tempfile::tempdir().unwrap();
     let path = write(dir.path(), OBJ, None, true);
