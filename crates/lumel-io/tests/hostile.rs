@@ -263,7 +263,7 @@ fn billboard_counts_are_charged_to_the_budget() {
     assert_has(&e, "lumel.toml: line ");
     assert_has(
         &e,
-        "billboards 1: 1000000 billboard instances would take the scene past its memory budget of 64.0 MiB",
+        "billboards[1]: 1000000 billboard instances would take the scene past its memory budget of 64.0 MiB",
     );
     // One entry fits.
     std::fs::write(&path, format!("scene = \"builtin:cornell\"\n{entry}")).unwrap();

@@ -397,19 +397,19 @@ fn manifest_places_probes() {
     );
 
     for (text, wanted) in [
-        ("[[probe_volume]]\nmin = [0, 0, 0]\nmax = [1, 0, 1]\n", "line 5, column 7: probe_volume 0: min"),
+        ("[[probe_volume]]\nmin = [0, 0, 0]\nmax = [1, 0, 1]\n", "line 5, column 7: probe_volume[0]: min"),
         (
             "[[probe_volume]]\nmin = [0, 0, 0]\nmax = [1, 1, 1]\nspacing = 0\n",
-            "line 6, column 11: probe_volume 0: spacing 0",
+            "line 6, column 11: probe_volume[0].spacing 0 is not a finite number > 0",
         ),
         (
             "[[probe_volume]]\nmin = [0, nan, 0]\nmax = [1, 1, 1]\n",
-            "line 4, column 7: probe_volume 0: min is not finite",
+            "line 4, column 7: probe_volume[0].min[1] NaN is not a finite number",
         ),
         ("[[probe_volume]]\nmin = [0, 0, 0]\n", "missing field `max`"),
         (
             "[[light_probe]]\nposition = [0, inf, 0]\n",
-            "line 4, column 12: light_probe 0: position is not finite",
+            "line 4, column 12: light_probe[0].position[1] inf is not a finite number",
         ),
         ("[[light_probe]]\nposition = [0, 0, 0]\nsize = 3\n", "unknown field `size`"),
     ] {

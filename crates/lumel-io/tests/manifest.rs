@@ -252,14 +252,14 @@ fn bad_manifests_name_file_and_line() {
         error_at(d, "light.toml", "scene = \"room.glb\"\n[[lights]]\ntype = \"laser\"\nintensity = 1\n", 3);
     assert!(e.contains("unknown light type \"laser\""), "{e}");
     let e = error_at(d, "bake.toml", "scene = \"room.glb\"\n[bake]\natlas = \"charts\"\nsamples = 0\n", 4);
-    assert!(e.contains("samples 0 is below 1"), "{e}");
+    assert!(e.contains("bake.samples 0 is not in [1, 65536]"), "{e}");
     let e = error_at(d, "denoiser.toml", "scene = \"room.glb\"\n[bake]\ndenoiser = \"optix\"\n", 3);
     assert!(e.contains("unknown denoiser \"optix\""), "{e}");
     let both = "scene = \"room.glb\"\n[bake]\ntexel_size = 0.1\ntexels_per_metre = 40\n";
     let e = error_at(d, "density.toml", both, 4);
     assert!(e.contains("both set"), "{e}");
     let e = error_at(d, "tpm.toml", "scene = \"room.glb\"\n[bake]\ntexels_per_metre = -3\n", 3);
-    assert!(e.contains("texels_per_metre -3 is not a positive number"), "{e}");
+    assert!(e.contains("bake.texels_per_metre -3 is not in [0.001, 100000] texels per metre"), "{e}");
     let e = error_at(d, "syntax.toml", "scene = \"room.glb\"\n[bake\n", 2);
     assert!(!e.is_empty());
 }
@@ -297,7 +297,7 @@ fn a_manifest_sets_the_sky() {
     let e = load(write("\nsky = \"nowhere.hdr\"\n").to_str().unwrap()).unwrap_err().to_string();
     assert!(e.contains("lumel.toml") && e.contains("line 3") && e.contains("nowhere.hdr"), "{e}");
     let e = load(write("sky = [1, -2, 3]\n").to_str().unwrap()).unwrap_err().to_string();
-    assert!(e.contains("line 2") && e.contains("non-negative"), "{e}");
+    assert!(e.contains("line 2, column 7: sky[1] -2 is not a finite number ≥ 0"), "{e}");
 }
 
 #[test]

@@ -110,9 +110,17 @@ fn bad_presets_name_the_manifest_and_line() {
         ("[[presets]]\nname = \"  \"\n", 2, "needs a name"),
         ("[[presets]]\nname = \"a\"\nsky = \"purple\"\n", 3, "sky"),
         ("[[presets]]\nname = \"a\"\nlights_off = [\"nobody\"]\n", 2, "no light named \"nobody\""),
-        ("[[presets]]\nname = \"a\"\n[[presets.lights]]\ntype = \"point\"\nintensity = -1\n", 5, "negative"),
+        (
+            "[[presets]]\nname = \"a\"\n[[presets.lights]]\ntype = \"point\"\nintensity = -1\n",
+            5,
+            "presets[0].lights[0].intensity -1 is not a finite number ≥ 0",
+        ),
         ("[[presets]]\nname = \"a\"\nbrightness = 2\n", 3, "brightness"),
-        ("[[presets]]\nname = \"a\"\nemissive = { glass = [1, 1, -1] }\n", 3, "non-negative"),
+        (
+            "[[presets]]\nname = \"a\"\nemissive = { glass = [1, 1, -1] }\n",
+            3,
+            "presets[0].emissive.\"glass\"[2] -1 is not a finite number ≥ 0",
+        ),
         ("[[presets]]\nname = \"a\"\nemissive = { glass = [1, 1, 1] }\n", 2, "no material named \"glass\""),
     ];
     for (i, (body, line, what)) in cases.iter().enumerate() {

@@ -2,6 +2,7 @@
 //! jittered size, rotation and start time (deterministic: a seeded hash per instance).
 
 use super::layers::Loaded;
+use super::numbers::{Legal, FINITE, NON_NEGATIVE, POSITIVE, UNIT};
 use super::raw::RawBillboards;
 use super::reader::Reader;
 use crate::Result;
@@ -18,7 +19,22 @@ impl Reader<'_> {
         loaded: &mut Loaded,
     ) -> Result<BillboardSet> {
         let raw = b.get_ref();
-        let bad = |msg: String| self.at(b, &format!("billboards {i}: {msg}"));
+        let (at, key) = (b.span(), format!("billboards[{i}]"));
+        let bad = |msg: String| self.at(b, &format!("{key}: {msg}"));
+        let k = |name: &str| format!("{key}.{name}");
+        let fps = self.scalar(&at, &k("fps"), raw.fps, NON_NEGATIVE)?;
+        let cutoff = self.scalar(&at, &k("cutoff"), raw.cutoff, UNIT)?;
+        let tint = self.within(&at, &k("tint"), raw.tint, NON_NEGATIVE)?;
+        let intensity = self.scalar(&at, &k("intensity"), raw.intensity, NON_NEGATIVE)?;
+        let soft_distance = self.scalar(&at, &k("soft_distance"), raw.soft_distance, NON_NEGATIVE)?;
+        let axis = self.within(&at, &k("axis"), raw.axis, FINITE)?;
+        let position = self.numbers(at.clone(), &k("position"), raw.position, FINITE)?;
+        let spread = self.within(&at, &k("spread"), raw.spread, NON_NEGATIVE)?;
+        let size = self.within(&at, &k("size"), raw.size, POSITIVE)?;
+        let size_jitter = Legal::between(0.0, 0.999_999, "in [0, 1)");
+        let size_j = self.scalar(&at, &k("size_jitter"), raw.size_jitter, size_jitter)?.unwrap_or(0.0);
+        let rot_j = self.scalar(&at, &k("rotation_jitter"), raw.rotation_jitter, FINITE)?.unwrap_or(0.0);
+        let start_j = self.scalar(&at, &k("start_jitter"), raw.start_jitter, NON_NEGATIVE)?.unwrap_or(0.0);
         let sheet = self.texture(&raw.sheet, true, loaded)?;
         let play = match &raw.play {
             None => PlayMode::Loop,
@@ -26,7 +42,7 @@ impl Reader<'_> {
                 .ok_or_else(|| bad(format!("play \"{p}\" is not loop, once or ping-pong")))?,
         };
         let blend = match raw.blend.as_deref().unwrap_or("alpha") {
-            "alpha-test" => BillboardBlend::AlphaTest(raw.cutoff.unwrap_or(0.5)),
+            "alpha-test" => BillboardBlend::AlphaTest(cutoff.unwrap_or(0.5)),
             "alpha" => BillboardBlend::Alpha,
             "additive" => BillboardBlend::Additive,
             "premultiplied" => BillboardBlend::Premultiplied,
@@ -39,8 +55,8 @@ impl Reader<'_> {
         let orientation = match raw.orientation.as_deref().unwrap_or("spherical") {
             "spherical" => Orientation::Spherical,
             "cylindrical" => {
-                let a = Vec3::from(raw.axis.unwrap_or([0.0, 1.0, 0.0]));
-                if !(a.is_finite() && a.length() > 1e-6) {
+                let a = Vec3::from(axis.unwrap_or([0.0, 1.0, 0.0]));
+                if a.length() <= 1e-6 {
                     return Err(bad("axis is not a non-zero direction".into()));
                 }
                 Orientation::Cylindrical(a.normalize())
@@ -48,22 +64,8 @@ impl Reader<'_> {
             other => return Err(bad(format!("orientation \"{other}\" is not spherical or cylindrical"))),
         };
         let (cols, rows) = (raw.cols.unwrap_or(1), raw.rows.unwrap_or(1));
-        let size = Vec2::from(raw.size.unwrap_or([1.0, 1.0]));
-        let (centre, spread) = (Vec3::from(raw.position), Vec3::from(raw.spread.unwrap_or([0.0; 3])));
-        let jitter = |x: Option<f32>| x.unwrap_or(0.0);
-        let (size_j, rot_j, start_j) =
-            (jitter(raw.size_jitter), jitter(raw.rotation_jitter), jitter(raw.start_jitter));
-        if !(centre.is_finite()
-            && spread.is_finite()
-            && size_j.is_finite()
-            && rot_j.is_finite()
-            && start_j.is_finite())
-        {
-            return Err(bad("position, spread and the jitters must be finite".into()));
-        }
-        if !(0.0..1.0).contains(&size_j) {
-            return Err(bad(format!("size_jitter {size_j} is not in 0..1")));
-        }
+        let size = Vec2::from(size.unwrap_or([1.0, 1.0]));
+        let (centre, spread) = (Vec3::from(position), Vec3::from(spread.unwrap_or([0.0; 3])));
         let count = raw.count.unwrap_or(1);
         if count > 1_000_000 {
             return Err(bad(format!("count {count} is more than 1 000 000")));
@@ -88,15 +90,15 @@ impl Reader<'_> {
             cols,
             rows,
             frames: raw.frames.unwrap_or(cols * rows),
-            fps: raw.fps.unwrap_or(0.0),
+            fps: fps.unwrap_or(0.0),
             play,
             blend_frames: raw.blend_frames.unwrap_or(false),
             orientation,
             blend,
-            tint: raw.tint.map_or(Vec4::ONE, Vec4::from),
+            tint: tint.map_or(Vec4::ONE, Vec4::from),
             lit: raw.lit.unwrap_or(true),
-            intensity: raw.intensity.unwrap_or(1.0),
-            soft_distance: raw.soft_distance.unwrap_or(0.0),
+            intensity: intensity.unwrap_or(1.0),
+            soft_distance: soft_distance.unwrap_or(0.0),
             cast_shadows: raw.cast_shadows.unwrap_or(false),
             instances,
         };

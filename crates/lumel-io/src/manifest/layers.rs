@@ -1,5 +1,6 @@
 //! A manifest's material layers: their operation, stage, factor, mask and textures.
 
+use super::numbers::{FINITE, NON_NEGATIVE};
 use super::raw::{MaskTable, RawLayer, RawMask};
 use super::reader::{Reader, BUILTIN_TEXTURE_SIZE};
 use crate::gltf::layers::MASK_SOURCES;
@@ -22,7 +23,13 @@ pub(super) struct Loaded {
 }
 
 impl Reader<'_> {
-    pub(super) fn layer(&self, s: &Spanned<RawLayer>, textures: &mut Loaded) -> Result<MaterialLayer> {
+    /// Layer `key` (`materials[i].layers[k]`): its numbers finite, a height band's falloff ≥ 0.
+    pub(super) fn layer(
+        &self,
+        key: &str,
+        s: &Spanned<RawLayer>,
+        textures: &mut Loaded,
+    ) -> Result<MaterialLayer> {
         let l = s.get_ref();
         let op = LayerOp::from_name(l.op.get_ref()).ok_or_else(|| {
             let names: Vec<&str> = LayerOp::ALL.iter().map(|o| o.name()).collect();
@@ -39,17 +46,16 @@ impl Reader<'_> {
         };
         let factor = match &l.factor {
             None => Vec4::ONE,
-            Some(f) => match *f.get_ref().as_slice() {
-                [r, g, b] if Vec3::new(r, g, b).is_finite() => Vec4::new(r, g, b, 1.0),
-                [r, g, b, a] if Vec4::new(r, g, b, a).is_finite() => Vec4::new(r, g, b, a),
-                _ => return Err(self.at(f, "factor is not 3 or 4 finite numbers")),
-            },
+            Some(f) => {
+                let [r, g, b, a] = match *f.get_ref().as_slice() {
+                    [r, g, b] => [r, g, b, 1.0],
+                    [r, g, b, a] => [r, g, b, a],
+                    _ => return Err(self.at(f, &format!("{key}.factor is not 3 or 4 finite numbers"))),
+                };
+                Vec4::from(self.numbers(f.span(), &format!("{key}.factor"), [r, g, b, a], FINITE)?)
+            }
         };
-        let strength = match &l.strength {
-            Some(x) if !x.get_ref().is_finite() => return Err(self.at(x, "strength is not finite")),
-            Some(x) => *x.get_ref(),
-            None => 1.0,
-        };
+        let strength = self.spanned(&l.strength, &format!("{key}.strength"), FINITE)?.unwrap_or(1.0);
         let binding = Binding {
             tex_coord: &l.tex_coord,
             scale: l.uv_scale,
@@ -57,17 +63,17 @@ impl Reader<'_> {
             rotation: l.uv_rotation,
         };
         let texture = match &l.texture {
-            Some(t) => Some(self.texture_ref(t, &binding, true, textures)?),
+            Some(t) => Some(self.texture_ref(key, t, &binding, true, textures)?),
             None => None,
         };
         let mask = match &l.mask {
             None => LayerMask::default(),
-            Some(m) => self.mask(m, textures)?,
+            Some(m) => self.mask(&format!("{key}.mask"), m, textures)?,
         };
         Ok(MaterialLayer { op, texture, factor, mask, strength, stage })
     }
 
-    fn mask(&self, s: &Spanned<RawMask>, textures: &mut Loaded) -> Result<LayerMask> {
+    fn mask(&self, key: &str, s: &Spanned<RawMask>, textures: &mut Loaded) -> Result<LayerMask> {
         let (source, t) = match s.get_ref() {
             RawMask::Name(n) => (n.as_str(), None),
             RawMask::Table(t) => (t.source.get_ref().as_str(), Some(t.as_ref())),
@@ -96,7 +102,7 @@ impl Reader<'_> {
                     offset: m.uv_offset,
                     rotation: m.uv_rotation,
                 };
-                let texture = self.texture_ref(tt, &binding, false, textures)?;
+                let texture = self.texture_ref(key, tt, &binding, false, textures)?;
                 MaskSource::Texture { texture, channel: channel(t)? }
             }
             "height-band" => {
@@ -114,13 +120,13 @@ impl Reader<'_> {
                 let (Some(min), Some(max)) = (m.min, m.max) else {
                     return Err(self.at(s, "height-band mask needs min and max"));
                 };
+                let span = s.span();
+                let min = self.number(span.clone(), &format!("{key}.min"), min, FINITE)?;
+                let max = self.number(span.clone(), &format!("{key}.max"), max, FINITE)?;
                 let falloff = m.falloff.unwrap_or(0.0);
-                if !(min.is_finite() && max.is_finite() && falloff.is_finite()) || min > max || falloff < 0.0
-                {
-                    let (a, b, c) = (min, max, falloff);
-                    let msg = format!(
-                        "height-band needs finite min ≤ max and falloff ≥ 0 (min {a}, max {b}, falloff {c})"
-                    );
+                let falloff = self.number(span, &format!("{key}.falloff"), falloff, NON_NEGATIVE)?;
+                if min > max {
+                    let msg = format!("{key}: height-band needs min ≤ max (min {min}, max {max})");
                     return Err(self.at(s, &msg));
                 }
                 MaskSource::HeightBand { axis, min, max, falloff }
@@ -138,6 +144,7 @@ impl Reader<'_> {
 
     fn texture_ref(
         &self,
+        key: &str,
         name: &Spanned<String>,
         b: &Binding,
         srgb: bool,
@@ -149,14 +156,16 @@ impl Reader<'_> {
             Some(c) if *c.get_ref() <= 1 => *c.get_ref(),
             Some(c) => return Err(self.at(c, &format!("tex_coord {} is not 0 or 1", c.get_ref()))),
         };
+        let at = name.span();
         let transform = UvTransform {
-            offset: b.offset.map_or(Vec2::ZERO, Vec2::from_array),
-            rotation: b.rotation.unwrap_or(0.0),
-            scale: b.scale.map_or(Vec2::ONE, Vec2::from_array),
+            offset: self
+                .within(&at, &format!("{key}.uv_offset"), b.offset, FINITE)?
+                .map_or(Vec2::ZERO, Vec2::from),
+            rotation: self.scalar(&at, &format!("{key}.uv_rotation"), b.rotation, FINITE)?.unwrap_or(0.0),
+            scale: self
+                .within(&at, &format!("{key}.uv_scale"), b.scale, FINITE)?
+                .map_or(Vec2::ONE, Vec2::from),
         };
-        if !(transform.offset.is_finite() && transform.scale.is_finite() && transform.rotation.is_finite()) {
-            return Err(self.at(name, "the texture's uv_scale, uv_offset or uv_rotation is not finite"));
-        }
         Ok(TextureRef { texture, tex_coord, transform })
     }
 

@@ -7,6 +7,7 @@ use crate::fs::sandbox::{LoadOptions, MemoryFiles, Sandbox};
 use crate::{Error, Result};
 use glam::Vec2;
 use lumel_scene::MAX_LAYERS;
+use numbers::{FINITE, UNIT};
 use raw::RawManifest;
 use reader::Reader;
 use std::path::Path;
@@ -16,6 +17,7 @@ mod emitters;
 mod layers;
 mod light_probes;
 mod moving;
+mod numbers;
 mod presets;
 mod raw;
 mod reader;
@@ -57,9 +59,14 @@ fn read_text(path: &Path, text: &str, sandbox: &Sandbox, dir: &Path) -> Result<M
         Some(b) => r.bake(b)?,
         None => BakeOverrides::default(),
     };
-    let lights = raw.lights.iter().enumerate().map(|(i, l)| r.light(i, l)).collect::<Result<Vec<_>>>()?;
+    let lights = raw
+        .lights
+        .iter()
+        .enumerate()
+        .map(|(i, l)| r.light(&format!("lights[{i}]"), i, l))
+        .collect::<Result<Vec<_>>>()?;
     let mut materials = Vec::new();
-    for m in &raw.materials {
+    for (i, m) in raw.materials.iter().enumerate() {
         if let Some(extra) = m.layers.get(MAX_LAYERS) {
             let msg = format!(
                 "material \"{}\" has {} layers, more than the {MAX_LAYERS} allowed",
@@ -68,16 +75,22 @@ fn read_text(path: &Path, text: &str, sandbox: &Sandbox, dir: &Path) -> Result<M
             );
             return Err(r.error(Some(extra.span()), &msg));
         }
-        let layers = m.layers.iter().map(|l| r.layer(l, &mut textures)).collect::<Result<Vec<_>>>()?;
+        let layers = (m.layers.iter().enumerate())
+            .map(|(k, l)| r.layer(&format!("materials[{i}].layers[{k}]"), l, &mut textures))
+            .collect::<Result<Vec<_>>>()?;
         let (line, column) = line_column(text, m.name.span().start);
         let directional_lightmap = m.directional_lightmap;
-        let reflectivity = r.unit(&m.reflectivity, "reflectivity")?;
-        let roughness = r.unit(&m.roughness, "roughness")?;
+        let reflectivity = r.spanned(&m.reflectivity, &format!("materials[{i}].reflectivity"), UNIT)?;
+        let roughness = r.spanned(&m.roughness, &format!("materials[{i}].roughness"), UNIT)?;
         let normal_scroll = match &m.normal_scroll {
-            Some(v) if v.get_ref().iter().flatten().any(|x| !x.is_finite()) => {
-                return Err(r.at(v, "normal_scroll is not finite"))
+            Some(v) => {
+                let [a, b] = *v.get_ref();
+                let key = format!("materials[{i}].normal_scroll");
+                r.numbers(v.span(), &format!("{key}[0]"), a, FINITE)?;
+                r.numbers(v.span(), &format!("{key}[1]"), b, FINITE)?;
+                Some([Vec2::from(a), Vec2::from(b)])
             }
-            v => v.as_ref().map(|v| v.get_ref().map(Vec2::from)),
+            None => None,
         };
         materials.push(MaterialLayers {
             name: m.name.get_ref().clone(),
@@ -90,7 +103,7 @@ fn read_text(path: &Path, text: &str, sandbox: &Sandbox, dir: &Path) -> Result<M
             column,
         });
     }
-    let sky = r.sky(&raw.sky, &raw.sky_intensity)?;
+    let sky = r.sky("", &raw.sky, &raw.sky_intensity)?;
     let probes = raw.probes.iter().enumerate().map(|(i, p)| r.probe(i, p)).collect::<Result<Vec<_>>>()?;
     let motions = raw.motions.iter().enumerate().map(|(i, m)| r.motion(i, m)).collect::<Result<Vec<_>>>()?;
     let billboards = raw

@@ -1,5 +1,6 @@
 //! `[[probes]]` and `[[motions]]`: what a manifest adds for reflections and moving meshes.
 
+use super::numbers::FINITE;
 use super::raw::{RawMotion, RawProbe};
 use super::reader::Reader;
 use crate::Result;
@@ -22,15 +23,13 @@ impl Reader<'_> {
         if raw.on_change && !raw.dynamic {
             return Err(bad("on_change needs dynamic = true".into()));
         }
-        let finite = |v: &[f32; 3]| v.iter().all(|c| c.is_finite());
-        if !finite(&raw.position) {
-            return Err(bad("position is not finite".into()));
-        }
-        let box_extent = match (raw.box_min, raw.box_max) {
+        let (at, key) = (p.span(), format!("probes[{i}]"));
+        self.numbers(at.clone(), &format!("{key}.position"), raw.position, FINITE)?;
+        let lo = self.within(&at, &format!("{key}.box_min"), raw.box_min, FINITE)?;
+        let hi = self.within(&at, &format!("{key}.box_max"), raw.box_max, FINITE)?;
+        let box_extent = match (lo, hi) {
             (None, None) => None,
-            (Some(lo), Some(hi)) if finite(&lo) && finite(&hi) && (0..3).all(|k| lo[k] < hi[k]) => {
-                Some((Vec3::from(lo), Vec3::from(hi)))
-            }
+            (Some(lo), Some(hi)) if (0..3).all(|k| lo[k] < hi[k]) => Some((Vec3::from(lo), Vec3::from(hi))),
             (Some(_), Some(_)) => return Err(bad("box_min must be below box_max on every axis".into())),
             _ => return Err(bad("box_min and box_max go together".into())),
         };
@@ -48,16 +47,16 @@ impl Reader<'_> {
 
     pub(super) fn motion(&self, i: usize, m: &Spanned<RawMotion>) -> Result<Motion> {
         let raw = m.get_ref();
-        let bad = |msg: &str| self.at(m, &format!("motion {i}: {msg}"));
-        let axis = Vec3::from(raw.axis);
-        if !axis.is_finite() || axis.length() < 1e-6 {
+        let (at, key) = (m.span(), format!("motions[{i}]"));
+        let bad = |msg: &str| self.at(m, &format!("{key}: {msg}"));
+        let axis = Vec3::from(self.numbers(at.clone(), &format!("{key}.axis"), raw.axis, FINITE)?);
+        if axis.length() < 1e-6 {
             return Err(bad("axis is not a non-zero direction"));
         }
-        if !raw.pivot.iter().all(|c| c.is_finite()) {
-            return Err(bad("pivot is not finite"));
-        }
-        if !raw.period.is_finite() || raw.period == 0.0 {
-            return Err(bad("period is not a non-zero number of seconds"));
+        self.numbers(at.clone(), &format!("{key}.pivot"), raw.pivot, FINITE)?;
+        self.number(at, &format!("{key}.period"), raw.period, FINITE)?;
+        if raw.period == 0.0 {
+            return Err(bad("period 0 is not a non-zero number of seconds (negative: the other way)"));
         }
         Ok(Motion {
             mesh: raw.mesh.clone(),

@@ -3,6 +3,7 @@
 //! geometry and atlas stay, so every preset bakes into the same layout and a viewer swaps only the lightmaps.
 
 use super::contents::LightingPreset;
+use super::numbers::NON_NEGATIVE;
 use super::raw::RawPreset;
 use super::reader::{line_column, Reader};
 use crate::Result;
@@ -12,8 +13,9 @@ use toml::Spanned;
 impl Reader<'_> {
     pub(super) fn presets(&self, raw: &[Spanned<RawPreset>]) -> Result<Vec<LightingPreset>> {
         let mut presets: Vec<LightingPreset> = Vec::with_capacity(raw.len());
-        for p in raw {
+        for (k, p) in raw.iter().enumerate() {
             let p = p.get_ref();
+            let at = format!("presets[{k}]");
             let name = p.name.get_ref().trim();
             if name.is_empty() {
                 return Err(self.at(&p.name, "a preset needs a name"));
@@ -25,19 +27,18 @@ impl Reader<'_> {
             let mut emissive = Vec::new();
             if let Some(table) = &p.emissive {
                 for (material, rgb) in table.get_ref() {
-                    if !rgb.iter().all(|c| c.is_finite() && *c >= 0.0) {
-                        let msg =
-                            format!("emissive \"{material}\" must be three non-negative numbers (cd/m²)");
-                        return Err(self.at(table, &msg));
-                    }
-                    emissive.push((material.clone(), Vec3::from(*rgb)));
+                    let key = format!("{at}.emissive.\"{material}\"");
+                    let rgb = self.numbers(table.span(), &key, *rgb, NON_NEGATIVE)?;
+                    emissive.push((material.clone(), Vec3::from(rgb)));
                 }
             }
             presets.push(LightingPreset {
                 name: name.to_string(),
-                sky: self.sky(&p.sky, &p.sky_intensity)?,
+                sky: self.sky(&format!("{at}."), &p.sky, &p.sky_intensity)?,
                 lights_off: p.lights_off.iter().map(|l| l.get_ref().clone()).collect(),
-                lights: p.lights.iter().enumerate().map(|(i, l)| self.light(i, l)).collect::<Result<_>>()?,
+                lights: (p.lights.iter().enumerate())
+                    .map(|(i, l)| self.light(&format!("{at}.lights[{i}]"), i, l))
+                    .collect::<Result<_>>()?,
                 emissive,
                 line,
                 column,

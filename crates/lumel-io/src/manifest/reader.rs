@@ -1,6 +1,7 @@
 //! Reading the raw TOML into checked values, each error at its line and column.
 
 use super::contents::{AtlasLayout, BakeOverrides};
+use super::numbers::{Legal, FINITE, NON_NEGATIVE, POSITIVE, UNIT};
 use super::raw::{RawBake, RawLight};
 use crate::fs::sandbox::Sandbox;
 use crate::{Error, Result};
@@ -9,6 +10,16 @@ use lumel_scene::{Light, LightKind, Sky};
 use std::ops::Range;
 use std::path::Path;
 use toml::Spanned;
+
+/// The texel sizes `[bake] texel_size` may give (metres), as glTF's `lumel_texel_size`.
+const TEXEL_SIZE: Legal = Legal::between(1e-5, 1000.0, "in [1e-5, 1000] metres per texel");
+/// Their inverses, for `texels_per_metre`.
+const TEXELS_PER_METRE: Legal = Legal::between(1e-3, 1e5, "in [0.001, 100000] texels per metre");
+/// The most samples per texel `samples` and `indirect_samples` may ask for.
+const MAX_SAMPLES: u32 = 65_536;
+/// The page sides (texels) `max_page_size` may give.
+const MIN_PAGE_SIZE: u32 = 16;
+const MAX_PAGE_SIZE: u32 = 16_384;
 
 /// Texels per side of `builtin:NAME` textures.
 pub const BUILTIN_TEXTURE_SIZE: u32 = 256;
@@ -63,29 +74,15 @@ impl Reader<'_> {
         Ok(file.to_string_lossy().into_owned())
     }
 
-    /// An optional number in [0, 1].
-    pub(super) fn unit(&self, v: &Option<Spanned<f32>>, key: &str) -> Result<Option<f32>> {
-        match v {
-            Some(x) if !(0.0..=1.0).contains(x.get_ref()) => {
-                Err(self.at(x, &format!("{key} {} is not a number from 0 to 1", x.get_ref())))
-            }
-            Some(x) => Ok(Some(*x.get_ref())),
-            None => Ok(None),
-        }
-    }
-
+    /// `at`'s `sky` and `sky_intensity` (`at`: `""` or `presets[k].`): the intensity finite and
+    /// ≥ 0, a colour three finite numbers ≥ 0 (cd/m²).
     pub(super) fn sky(
         &self,
+        at: &str,
         sky: &Option<Spanned<toml::Value>>,
         intensity: &Option<Spanned<f32>>,
     ) -> Result<Option<Option<Sky>>> {
-        let k = match intensity {
-            Some(k) if !(k.get_ref().is_finite() && *k.get_ref() >= 0.0) => {
-                return Err(self.at(k, &format!("sky_intensity {} is not a non-negative number", k.get_ref())))
-            }
-            Some(k) => *k.get_ref(),
-            None => 1.0,
-        };
+        let k = self.spanned(intensity, &format!("{at}sky_intensity"), NON_NEGATIVE)?.unwrap_or(1.0);
         let Some(v) = sky else { return Ok(None) };
         let sky = match v.get_ref() {
             toml::Value::String(s) if s == "none" => None,
@@ -101,9 +98,10 @@ impl Reader<'_> {
                     .map(|x| x.as_float().or(x.as_integer().map(|i| i as f64)))
                     .map(|x| x.map(|x| x as f32))
                     .collect();
-                match c {
-                    Some(c) if c.len() == 3 && c.iter().all(|x| x.is_finite() && *x >= 0.0) => {
-                        Some(Sky::Uniform(Vec3::from_slice(&c) * k))
+                match c.as_deref() {
+                    Some(&[r, g, b]) => {
+                        let c = self.numbers(v.span(), &format!("{at}sky"), [r, g, b], NON_NEGATIVE)?;
+                        Some(Sky::Uniform(Vec3::from_array(c) * k))
                     }
                     _ => return Err(self.at(v, "sky colour must be three non-negative numbers (cd/m²)")),
                 }
@@ -114,18 +112,10 @@ impl Reader<'_> {
     }
 
     pub(super) fn bake(&self, b: &RawBake) -> Result<BakeOverrides> {
-        let positive = |v: &Option<Spanned<f32>>, key: &str| -> Result<Option<f32>> {
+        let count = |v: &Option<Spanned<u32>>, key: &str, lo: u32, hi: u32| -> Result<Option<u32>> {
             match v {
-                Some(x) if !(x.get_ref().is_finite() && *x.get_ref() > 0.0) => {
-                    Err(self.at(x, &format!("{key} {} is not a positive number", x.get_ref())))
-                }
-                _ => Ok(v.as_ref().map(|x| *x.get_ref())),
-            }
-        };
-        let at_least = |v: &Option<Spanned<u32>>, key: &str, min: u32| -> Result<Option<u32>> {
-            match v {
-                Some(x) if *x.get_ref() < min => {
-                    Err(self.at(x, &format!("{key} {} is below {min}", x.get_ref())))
+                Some(x) if !(lo..=hi).contains(x.get_ref()) => {
+                    Err(self.at(x, &format!("bake.{key} {} is not in [{lo}, {hi}]", x.get_ref())))
                 }
                 _ => Ok(v.as_ref().map(|x| *x.get_ref())),
             }
@@ -151,42 +141,44 @@ impl Reader<'_> {
             d => d.as_ref().map(|d| d.get_ref().clone()),
         };
         Ok(BakeOverrides {
-            texel_size: positive(&b.texel_size, "texel_size")?,
-            texels_per_metre: positive(&b.texels_per_metre, "texels_per_metre")?,
+            texel_size: self.spanned(&b.texel_size, "bake.texel_size", TEXEL_SIZE)?,
+            texels_per_metre: self.spanned(&b.texels_per_metre, "bake.texels_per_metre", TEXELS_PER_METRE)?,
             bounces: b.bounces,
-            samples: at_least(&b.samples, "samples", 1)?,
-            indirect_samples: at_least(&b.indirect_samples, "indirect_samples", 1)?,
-            ao_distance: positive(&b.ao_distance, "ao_distance")?,
+            samples: count(&b.samples, "samples", 1, MAX_SAMPLES)?,
+            indirect_samples: count(&b.indirect_samples, "indirect_samples", 1, MAX_SAMPLES)?,
+            ao_distance: self.spanned(&b.ao_distance, "bake.ao_distance", POSITIVE)?,
             denoise: b.denoise,
             denoiser,
             atlas,
-            max_page_size: at_least(&b.max_page_size, "max_page_size", 4)?,
+            max_page_size: count(&b.max_page_size, "max_page_size", MIN_PAGE_SIZE, MAX_PAGE_SIZE)?,
         })
     }
 
-    pub(super) fn light(&self, i: usize, s: &Spanned<RawLight>) -> Result<Light> {
+    /// Light `key` (`lights[i]` or `presets[k].lights[i]`), its numbers in range: position and
+    /// direction finite, colour in [0, 1], intensity finite and ≥ 0, range > 0, radius ≥ 0,
+    /// width and height > 0, cones 0 ≤ inner_cone_deg < outer_cone_deg ≤ 90.
+    pub(super) fn light(&self, key: &str, i: usize, s: &Spanned<RawLight>) -> Result<Light> {
         let l = s.get_ref();
-        let finite3 = |v: [f32; 3]| Vec3::from_array(v).is_finite();
-        let all = [
-            l.position,
-            l.color,
-            l.direction.as_ref().map(|d| *d.get_ref()),
-            l.right.as_ref().map(|d| *d.get_ref()),
-        ];
-        let scalars = [
-            l.range,
-            l.radius,
-            l.width,
-            l.height,
-            l.inner_cone_deg,
-            l.outer_cone_deg,
-            Some(*l.intensity.get_ref()),
-        ];
-        if !all.into_iter().flatten().all(finite3) || !scalars.into_iter().flatten().all(f32::is_finite) {
-            return Err(self.at(s, "light has a non-finite number"));
+        let at = s.span();
+        let k = |name: &str| format!("{key}.{name}");
+        self.within(&at, &k("position"), l.position, FINITE)?;
+        for (v, name) in [(&l.direction, "direction"), (&l.right, "right")] {
+            if let Some(v) = v {
+                self.numbers(v.span(), &k(name), *v.get_ref(), FINITE)?;
+            }
         }
-        if *l.intensity.get_ref() < 0.0 {
-            return Err(self.at(&l.intensity, "intensity is negative"));
+        self.within(&at, &k("color"), l.color, UNIT)?;
+        self.number(l.intensity.span(), &k("intensity"), *l.intensity.get_ref(), NON_NEGATIVE)?;
+        self.scalar(&at, &k("range"), l.range, POSITIVE)?;
+        self.scalar(&at, &k("radius"), l.radius, NON_NEGATIVE)?;
+        self.scalar(&at, &k("width"), l.width, POSITIVE)?;
+        self.scalar(&at, &k("height"), l.height, POSITIVE)?;
+        let cone = Legal::between(0.0, 90.0, "in [0, 90] degrees");
+        let inner = self.scalar(&at, &k("inner_cone_deg"), l.inner_cone_deg, cone)?.unwrap_or(0.0);
+        let outer = self.scalar(&at, &k("outer_cone_deg"), l.outer_cone_deg, cone)?.unwrap_or(45.0);
+        if inner >= outer {
+            let msg = format!("{key}: inner_cone_deg {inner} is not below outer_cone_deg {outer}");
+            return Err(self.error(Some(at), &msg));
         }
         let direction = match &l.direction {
             None => Vec3::NEG_Y,
@@ -201,10 +193,7 @@ impl Reader<'_> {
         let kind = match l.kind.get_ref().as_str() {
             "point" => LightKind::Point,
             "directional" => LightKind::Directional,
-            "spot" => LightKind::Spot {
-                inner_cone: l.inner_cone_deg.unwrap_or(0.0).to_radians(),
-                outer_cone: l.outer_cone_deg.unwrap_or(45.0).to_radians(),
-            },
+            "spot" => LightKind::Spot { inner_cone: inner.to_radians(), outer_cone: outer.to_radians() },
             "rect" => {
                 let right = match &l.right {
                     Some(r) => {
@@ -237,5 +226,54 @@ impl Reader<'_> {
             // Marked for the runtime; the bake assigns the shadowmask channel.
             runtime: l.runtime.unwrap_or(false).then_some(0),
         })
+    }
+
+    /// `x`, the value of `key` at `span`, when `legal` admits it.
+    pub(super) fn number(&self, span: Range<usize>, key: &str, x: f32, legal: Legal) -> Result<f32> {
+        if legal.admits(x) {
+            return Ok(x);
+        }
+        Err(self.error(Some(span), &format!("{key} {x} is not {}", legal.says)))
+    }
+
+    /// Each of `v`, the value of `key` at `span`, by [`Reader::number`] (`key[k]`).
+    pub(super) fn numbers<const N: usize>(
+        &self,
+        span: Range<usize>,
+        key: &str,
+        v: [f32; N],
+        legal: Legal,
+    ) -> Result<[f32; N]> {
+        for (k, x) in v.iter().enumerate() {
+            self.number(span.clone(), &format!("{key}[{k}]"), *x, legal)?;
+        }
+        Ok(v)
+    }
+
+    /// An optional number with its own span, by [`Reader::number`].
+    pub(super) fn spanned(&self, v: &Option<Spanned<f32>>, key: &str, legal: Legal) -> Result<Option<f32>> {
+        v.as_ref().map(|x| self.number(x.span(), key, *x.get_ref(), legal)).transpose()
+    }
+
+    /// An optional number or array placed at `span` (its table's), by [`Reader::numbers`].
+    pub(super) fn within<const N: usize>(
+        &self,
+        span: &Range<usize>,
+        key: &str,
+        v: Option<[f32; N]>,
+        legal: Legal,
+    ) -> Result<Option<[f32; N]>> {
+        v.map(|v| self.numbers(span.clone(), key, v, legal)).transpose()
+    }
+
+    /// An optional scalar placed at `span` (its table's), by [`Reader::number`].
+    pub(super) fn scalar(
+        &self,
+        span: &Range<usize>,
+        key: &str,
+        v: Option<f32>,
+        legal: Legal,
+    ) -> Result<Option<f32>> {
+        v.map(|x| self.number(span.clone(), key, x, legal)).transpose()
     }
 }
