@@ -1,6 +1,8 @@
 //! lumel's material and scene extras: reflectivity, animated normal maps and motions survive a
 //! .glb round trip; bad values are errors naming the key.
 
+mod common;
+
 use glam::{Vec2, Vec3};
 use lumel_io::gltf::export::write_glb;
 use lumel_io::gltf::extras::{read_material, read_motions};
@@ -63,7 +65,7 @@ fn bad_extras_name_their_key() {
         (json!({ "lumel_directional_lightmap": 1 }), "lumel_directional_lightmap"),
     ] {
         let e = read_material(&material(bad.clone()), 0).unwrap_err().to_string();
-        assert!(e.contains(key) && e.contains("material 0"), "{bad}: {e}");
+        assert!(e.contains(key) && e.contains("/materials/0/extras/"), "{bad}: {e}");
     }
     let motions = |m: serde_json::Value| json!({ "scenes": [{ "extras": { "lumel_motions": m } }] });
     let good = json!([{ "mesh": "a", "pivot": [0, 0, 0], "axis": [0, 2, 0], "period": 3 }]);
@@ -131,7 +133,7 @@ fn billboards_round_trip_through_glb_with_their_sheet() {
     let e = lumel_io::gltf::extras::read_billboards(&json!({ "scenes": [{ "extras": { "lumel_billboards": [{ "sheet": 0, "instances": [[0, 0, 0]] }] } }] }), 0)
         .unwrap_err()
         .to_string();
-    assert!(e.contains("instances[0]"), "{e}");
+    assert!(e.contains("/scenes/0/extras/lumel_billboards/0/instances/0: [0,0,0] is not"), "{e}");
 }
 
 #[test]
@@ -164,4 +166,84 @@ fn a_light_marked_lumel_runtime_is_read_as_a_runtime_light() {
     std::fs::write(&path, bad.to_string()).unwrap();
     let e = lumel_io::gltf::import::load(&path).unwrap_err().to_string();
     assert!(e.contains("light 3 extras.lumel_runtime 1 is not true or false"), "{e}");
+}
+
+#[test]
+fn lumel_extras_numbers_out_of_range_name_the_pointer_and_range() {
+    let material = |e: serde_json::Value| json!({ "materials": [{ "extras": e }] });
+    for (bad, want) in [
+        (
+            json!({ "lumel_reflectivity": 1e39 }),
+            "/materials/0/extras/lumel_reflectivity: 1e+39 is not a finite number",
+        ),
+        (
+            json!({ "lumel_reflectivity": -0.1 }),
+            "/materials/0/extras/lumel_reflectivity: -0.1 is not in [0, 1]",
+        ),
+        (
+            json!({ "lumel_normal_scroll": [[0, 1], [0, 1e39]] }),
+            "/materials/0/extras/lumel_normal_scroll/1/1: 1e+39 is not a finite number",
+        ),
+    ] {
+        let e = read_material(&material(bad.clone()), 0).unwrap_err().to_string();
+        assert!(e.contains(want), "{bad}: {e}");
+    }
+    let motions = |m: serde_json::Value| json!({ "scenes": [{ "extras": { "lumel_motions": m } }] });
+    let m = json!([{ "mesh": "a", "pivot": [0, 1e39, 0], "axis": [0, 1, 0], "period": 3 }]);
+    let e = read_motions(&motions(m), 0).unwrap_err().to_string();
+    assert!(e.contains("/scenes/0/extras/lumel_motions/0/pivot/1: 1e+39 is not a finite number"), "{e}");
+    let m = json!([{ "mesh": "a", "pivot": [0, 0, 0], "axis": [0, 1, 0], "period": 1e39 }]);
+    let e = read_motions(&motions(m), 0).unwrap_err().to_string();
+    assert!(e.contains("/scenes/0/extras/lumel_motions/0/period: 1e+39 is not a finite number"), "{e}");
+
+    let set = |s: serde_json::Value| json!({ "scenes": [{ "extras": { "lumel_billboards": [s] } }] });
+    let at = "/scenes/0/extras/lumel_billboards/0";
+    for (s, want) in [
+        (json!({ "sheet": 0, "fps": -1, "instances": [] }), format!("{at}/fps: -1 is not in [0, ∞)")),
+        (
+            json!({ "sheet": 0, "intensity": 1e39, "instances": [] }),
+            format!("{at}/intensity: 1e+39 is not a finite number"),
+        ),
+        (
+            json!({ "sheet": 0, "tint": [1, 1, -1, 1], "instances": [] }),
+            format!("{at}/tint/2: -1 is not in [0, ∞)"),
+        ),
+        (
+            json!({ "sheet": 0, "blend": { "mode": "alpha-test", "cutoff": 2 }, "instances": [] }),
+            format!("{at}/blend/cutoff: 2 is not in [0, 1]"),
+        ),
+        (
+            json!({ "sheet": 0, "instances": [[0, 1e39, 0, 1, 1, 0, 0]] }),
+            format!("{at}/instances/0/1: 1e+39 is not a finite number"),
+        ),
+        (
+            json!({ "sheet": 0, "instances": [[0, 0, 0, 1, 1, 0, 0, 1, -2, 1]] }),
+            format!("{at}/instances/0/8: -2 is not in [0, ∞)"),
+        ),
+    ] {
+        let e = lumel_io::gltf::extras::read_billboards(&set(s.clone()), 0).unwrap_err().to_string();
+        assert!(e.contains(&want), "{s}: {e}");
+    }
+}
+
+#[test]
+fn a_lumel_sky_that_is_not_finite_and_non_negative_names_its_pointer() {
+    let dir = tempfile::tempdir().unwrap();
+    for (sky, want) in [
+        (
+            json!({ "color": [1, 1e39, 0] }),
+            "/scenes/0/extras/lumel_sky/color/1: 1e+39 is not a finite number",
+        ),
+        (json!({ "color": [1, -1, 0] }), "/scenes/0/extras/lumel_sky/color/1: -1 is not in [0, ∞)"),
+        (
+            json!({ "color": [1, 1, 1], "intensity": -2 }),
+            "/scenes/0/extras/lumel_sky/intensity: -2 is not in [0, ∞)",
+        ),
+    ] {
+        let mut d = common::wall();
+        d.json["scenes"][0]["extras"] = json!({ "lumel_sky": sky });
+        let path = d.write_glb(dir.path(), "sky");
+        let text = common::err_text(gltf_import::load(&path), "sky.glb");
+        assert!(text.contains(want), "{sky}: {text}");
+    }
 }

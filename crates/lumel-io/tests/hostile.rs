@@ -113,7 +113,7 @@ fn buffer_and_lumel_extras_are_contained() {
     d.json["scenes"][0]["extras"] = json!({ "lumel_sky": { "uri": "../secret/sky.exr" } });
     let path = d.write_external(&scene, "sky");
     let text = err_text(gltf_import::load(&path), "sky.gltf");
-    assert_has(&text, "scene 0 extras.lumel_sky: \"../secret/sky.exr\" leaves the scene's folder");
+    assert_has(&text, "/scenes/0/extras/lumel_sky: \"../secret/sky.exr\" leaves the scene's folder");
 
     let mut d = textured_wall("inside.png");
     d.json["materials"][0]["extensions"] = json!({ "MOZ_lightmap": { "index": 0, "texCoord": 1 } });

@@ -4,6 +4,7 @@
 //! `lumel_billboards` (docs/billboards.md).
 //! Readers name the material or scene and the key of a bad value.
 
+use crate::gltf::import::values::{read, read_array, ANY, NON_NEGATIVE, UNIT};
 use glam::{Vec2, Vec3, Vec4};
 use lumel_scene::{BillboardBlend, BillboardInstance, BillboardSet, Orientation, PlayMode};
 use lumel_scene::{Material, Motion};
@@ -47,45 +48,31 @@ pub fn material(m: &Material) -> Map<String, Value> {
     o
 }
 
-fn numbers<const N: usize>(v: &Value) -> Option<[f32; N]> {
-    let a = v.as_array().filter(|a| a.len() == N)?;
-    let mut out = [0.0; N];
-    for (o, x) in out.iter_mut().zip(a) {
-        *o = x.as_f64().filter(|x| x.is_finite())? as f32;
-    }
-    Some(out)
-}
-
 /// Material `index`'s extras from the document's JSON.
 pub fn read_material(json: &Value, index: usize) -> Result<MaterialExtras, ExtrasError> {
     let e = &json["materials"][index]["extras"];
-    let what = |key: &str| format!("material {index} extras.{key}");
+    let what = |key: &str| format!("/materials/{index}/extras/{key}");
     let mut out = MaterialExtras::default();
     match &e["lumel_directional_lightmap"] {
         Value::Null => {}
         Value::Bool(b) => out.directional_lightmap = *b,
         v => return Err(format!("{} {v} is not true or false", what("lumel_directional_lightmap")).into()),
     }
-    match &e["lumel_reflectivity"] {
-        Value::Null => {}
-        v => {
-            out.reflectivity = v
-                .as_f64()
-                .filter(|r| (0.0..=1.0).contains(r))
-                .ok_or_else(|| format!("{} {v} is not a number in 0..=1", what("lumel_reflectivity")))?
-                as f32
-        }
+    if let Some(r) = read(&e["lumel_reflectivity"], &what("lumel_reflectivity"), &UNIT)? {
+        out.reflectivity = r;
     }
     match &e["lumel_normal_scroll"] {
         Value::Null => {}
         v => {
-            let pair = v
-                .as_array()
-                .filter(|a| a.len() == 2)
-                .and_then(|a| Some([numbers::<2>(&a[0])?, numbers(&a[1])?]));
-            let [a, b] = pair
-                .ok_or_else(|| format!("{} {v} is not two [u, v] velocities", what("lumel_normal_scroll")))?;
-            out.normal_scroll = Some([Vec2::from(a), Vec2::from(b)]);
+            let at = what("lumel_normal_scroll");
+            let pair = v.as_array().filter(|a| a.len() == 2);
+            let pair = pair.ok_or_else(|| format!("{at}: {v} is not two [u, v] velocities"))?;
+            let mut uv = [Vec2::ZERO; 2];
+            for (k, (o, x)) in uv.iter_mut().zip(pair).enumerate() {
+                let a = read_array::<2>(x, &format!("{at}/{k}"), &ANY, "a [u, v] velocity")?;
+                *o = Vec2::from(a.ok_or_else(|| format!("{at}/{k}: null is not a [u, v] velocity"))?);
+            }
+            out.normal_scroll = Some(uv);
         }
     }
     Ok(out)
@@ -111,23 +98,27 @@ pub fn read_motions(json: &Value, index: usize) -> Result<Vec<Motion>, ExtrasErr
     if v.is_null() {
         return Ok(Vec::new());
     }
-    let what = format!("scene {index} extras.lumel_motions");
-    let list = v.as_array().ok_or_else(|| format!("{what} is not a list"))?;
+    let what = format!("/scenes/{index}/extras/lumel_motions");
+    let list = v.as_array().ok_or_else(|| format!("{what}: {v} is not a list"))?;
     list.iter()
         .enumerate()
         .map(|(i, m)| {
-            let bad = |key: &str, want: &str| format!("{what}[{i}].{key} {} is not {want}", m[key]);
+            let at = |key: &str| format!("{what}/{i}/{key}");
+            let bad = |key: &str, want: &str| format!("{}: {} is not {want}", at(key), m[key]);
             let mesh = m["mesh"].as_str().ok_or_else(|| bad("mesh", "a mesh name"))?.to_string();
-            let pivot = numbers::<3>(&m["pivot"]).ok_or_else(|| bad("pivot", "three numbers"))?;
-            let axis = numbers::<3>(&m["axis"])
-                .map(Vec3::from)
-                .filter(|a| a.length() > 1e-6)
-                .ok_or_else(|| bad("axis", "a non-zero direction"))?;
-            let period = m["period"]
-                .as_f64()
-                .filter(|p| p.is_finite() && *p != 0.0)
+            let three = |key: &str| {
+                read_array::<3>(&m[key], &at(key), &ANY, "three numbers")?
+                    .ok_or_else(|| bad(key, "three numbers"))
+            };
+            let pivot = three("pivot")?;
+            let axis = Vec3::from(three("axis")?);
+            if axis.length() <= 1e-6 {
+                return Err(bad("axis", "a non-zero direction").into());
+            }
+            let period = read(&m["period"], &at("period"), &ANY)?
+                .filter(|p| *p != 0.0)
                 .ok_or_else(|| bad("period", "a non-zero number of seconds"))?;
-            Ok(Motion { mesh, pivot: Vec3::from(pivot), axis: axis.normalize(), period: period as f32 })
+            Ok(Motion { mesh, pivot: Vec3::from(pivot), axis: axis.normalize(), period })
         })
         .collect()
 }
@@ -190,17 +181,17 @@ pub fn read_billboards(json: &Value, index: usize) -> Result<Vec<BillboardSet>, 
     if v.is_null() {
         return Ok(Vec::new());
     }
-    let what = format!("scene {index} extras.lumel_billboards");
-    let list = v.as_array().ok_or_else(|| format!("{what} is not a list"))?;
+    let what = format!("/scenes/{index}/extras/lumel_billboards");
+    let list = v.as_array().ok_or_else(|| format!("{what}: {v} is not a list"))?;
     list.iter()
         .enumerate()
-        .map(|(i, s)| read_set(s, &format!("{what}[{i}]")))
+        .map(|(i, s)| read_set(s, &format!("{what}/{i}")))
         .collect::<Result<_, _>>()
         .map_err(ExtrasError)
 }
 
 fn read_set(s: &Value, what: &str) -> Result<BillboardSet, String> {
-    let bad = |key: &str, want: &str| format!("{what}.{key} {} is not {want}", s[key]);
+    let bad = |key: &str, want: &str| format!("{what}/{key}: {} is not {want}", s[key]);
     let uint = |key: &str, default: u32| match &s[key] {
         Value::Null => Ok(default),
         v => v
@@ -209,9 +200,9 @@ fn read_set(s: &Value, what: &str) -> Result<BillboardSet, String> {
             .map(|n| n as u32)
             .ok_or_else(|| bad(key, "an integer")),
     };
-    let num = |key: &str, default: f32| match &s[key] {
-        Value::Null => Ok(default),
-        v => v.as_f64().filter(|x| x.is_finite()).map(|x| x as f32).ok_or_else(|| bad(key, "a number")),
+    // fps, intensity and soft_distance: finite and ≥ 0.
+    let num = |key: &str, default: f32| -> Result<f32, String> {
+        Ok(read(&s[key], &format!("{what}/{key}"), &NON_NEGATIVE)?.unwrap_or(default))
     };
     let flag = |key: &str, default: bool| match &s[key] {
         Value::Null => Ok(default),
@@ -221,15 +212,22 @@ fn read_set(s: &Value, what: &str) -> Result<BillboardSet, String> {
         Value::Null => Orientation::Spherical,
         Value::String(o) if o == "spherical" => Orientation::Spherical,
         v => Orientation::Cylindrical(
-            numbers::<3>(&v["cylindrical"])
-                .map(Vec3::from)
-                .filter(|a| a.length() > 1e-6)
-                .ok_or_else(|| bad("orientation", "\"spherical\" or {\"cylindrical\": [x, y, z]}"))?,
+            read_array::<3>(
+                &v["cylindrical"],
+                &format!("{what}/orientation/cylindrical"),
+                &ANY,
+                "[x, y, z]",
+            )?
+            .map(Vec3::from)
+            .filter(|a| a.length() > 1e-6)
+            .ok_or_else(|| bad("orientation", "\"spherical\" or {\"cylindrical\": [x, y, z]}"))?,
         ),
     };
     let blend = match s["blend"]["mode"].as_str() {
         None if s["blend"].is_null() => BillboardBlend::Alpha,
-        Some("alpha-test") => BillboardBlend::AlphaTest(s["blend"]["cutoff"].as_f64().unwrap_or(0.5) as f32),
+        Some("alpha-test") => BillboardBlend::AlphaTest(
+            read(&s["blend"]["cutoff"], &format!("{what}/blend/cutoff"), &UNIT)?.unwrap_or(0.5),
+        ),
         Some("alpha") => BillboardBlend::Alpha,
         Some("additive") => BillboardBlend::Additive,
         Some("premultiplied") => BillboardBlend::Premultiplied,
@@ -243,22 +241,28 @@ fn read_set(s: &Value, what: &str) -> Result<BillboardSet, String> {
     };
     let tint = match &s["tint"] {
         Value::Null => Vec4::ONE,
-        v => Vec4::from(numbers::<4>(v).ok_or_else(|| bad("tint", "four numbers"))?),
+        v => Vec4::from(
+            read_array::<4>(v, &format!("{what}/tint"), &NON_NEGATIVE, "four numbers")?
+                .ok_or_else(|| bad("tint", "four numbers"))?,
+        ),
     };
     let list = s["instances"].as_array().ok_or_else(|| bad("instances", "a list"))?;
     let instances = list
         .iter()
         .enumerate()
         .map(|(k, b)| {
-            let a = b.as_array().filter(|a| a.len() == 7 || a.len() == 10);
-            let n: Option<Vec<f32>> = a.and_then(|a| {
-                a.iter().map(|x| x.as_f64().filter(|x| x.is_finite()).map(|x| x as f32)).collect()
-            });
-            let n = n.ok_or_else(|| {
-                format!(
-                    "{what}.instances[{k}] is not [x, y, z, width, height, rotation, start] (+ [r, g, b])"
-                )
+            let at = format!("{what}/instances/{k}");
+            let a = b.as_array().filter(|a| a.len() == 7 || a.len() == 10).ok_or_else(|| {
+                format!("{at}: {b} is not [x, y, z, width, height, rotation, start] (+ [r, g, b])")
             })?;
+            let n = (a.iter().enumerate())
+                .map(|(j, x)| {
+                    let at = format!("{at}/{j}");
+                    // The baked light (7..10) is radiance: ≥ 0.
+                    let range = if j >= 7 { NON_NEGATIVE } else { ANY };
+                    read(x, &at, &range)?.ok_or_else(|| format!("{at}: {x} is not a finite number"))
+                })
+                .collect::<Result<Vec<f32>, String>>()?;
             Ok(BillboardInstance {
                 position: Vec3::new(n[0], n[1], n[2]),
                 size: Vec2::new(n[3], n[4]),

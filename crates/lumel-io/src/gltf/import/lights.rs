@@ -52,10 +52,8 @@ pub fn check_punctual(json: &Value, index: usize) -> Result<(), String> {
 /// `extras.lumel_radius` of KHR light `index`: metres, or radians for a directional light.
 pub fn punctual_radius(json: &Value, index: usize) -> Result<f32, String> {
     let v = &json["extensions"]["KHR_lights_punctual"]["lights"][index]["extras"]["lumel_radius"];
-    if v.is_null() {
-        return Ok(0.0);
-    }
-    positive(v).ok_or_else(|| format!("light {index} extras.lumel_radius {v} is not a non-negative number"))
+    let at = format!("/extensions/KHR_lights_punctual/lights/{index}/extras/lumel_radius");
+    Ok(super::values::read(v, &at, &super::values::NON_NEGATIVE)?.unwrap_or(0.0))
 }
 
 /// `extras.lumel_shadowmask_channel` of KHR light `index`: the shadowmask channel (0..4) of a
@@ -87,9 +85,12 @@ pub fn area_light(json: &Value, index: usize, name: &str, world: Mat4) -> Result
     if a.is_null() {
         return Ok(None);
     }
-    let what = format!("node {index} extras.lumel_area_light");
-    let num = |key: &str| {
-        positive(&a[key]).ok_or_else(|| format!("{what}.{key} {} is not a non-negative number", a[key]))
+    let what = format!("/nodes/{index}/extras/lumel_area_light");
+    // Sizes and luminance: finite and ≥ 0 (a size of 0 is a point).
+    let num = |key: &str| -> Result<f32, String> {
+        let at = format!("{what}/{key}");
+        let x = super::values::read(&a[key], &at, &super::values::NON_NEGATIVE)?;
+        x.ok_or_else(|| format!("{at}: null is not a finite number ≥ 0"))
     };
     let x = world.transform_vector3(Vec3::X);
     let y = world.transform_vector3(Vec3::Y);
@@ -100,7 +101,7 @@ pub fn area_light(json: &Value, index: usize, name: &str, world: Mat4) -> Result
             right: x.normalize_or(Vec3::X),
         },
         Some("disk") => LightKind::Disk { radius: num("radius")? * x.length() },
-        other => return Err(format!("{what}.type {other:?} is not \"rect\" or \"disk\"")),
+        other => return Err(format!("{what}/type: {other:?} is not \"rect\" or \"disk\"")),
     };
     let color = color(&a["color"], &what)?;
     Ok(Some(Light {
@@ -122,10 +123,8 @@ pub fn baked_light(json: &Value, index: usize, name: &str, world: Mat4) -> Resul
     if l.is_null() {
         return Ok(None);
     }
-    let what = format!("node {index} extras.{}", crate::gltf::export::BAKED_LIGHT);
-    let num = |v: &Value, key: &str| {
-        positive(v).ok_or_else(|| format!("{what}.{key} {v} is not a non-negative number"))
-    };
+    let what = format!("/nodes/{index}/extras/{}", crate::gltf::export::BAKED_LIGHT);
+    let num = |v: &Value, key: &str| positive(v).ok_or_else(|| format!("{what}/{key}: {v} is not in [0, ∞)"));
     let kind = match l["type"].as_str() {
         Some("point") => LightKind::Point,
         Some("directional") => LightKind::Directional,
@@ -134,22 +133,22 @@ pub fn baked_light(json: &Value, index: usize, name: &str, world: Mat4) -> Resul
             let inner = if spot["innerConeAngle"].is_null() {
                 0.0
             } else {
-                num(&spot["innerConeAngle"], "spot.innerConeAngle")?
+                num(&spot["innerConeAngle"], "spot/innerConeAngle")?
             };
             let outer = if spot["outerConeAngle"].is_null() {
                 std::f32::consts::FRAC_PI_4
             } else {
-                num(&spot["outerConeAngle"], "spot.outerConeAngle")?
+                num(&spot["outerConeAngle"], "spot/outerConeAngle")?
             };
             LightKind::Spot { inner_cone: inner, outer_cone: outer }
         }
-        other => return Err(format!("{what}.type {other:?} is not \"point\", \"spot\" or \"directional\"")),
+        other => return Err(format!("{what}/type: {other:?} is not \"point\", \"spot\" or \"directional\"")),
     };
     let color = color(&l["color"], &what)?;
     let intensity = if l["intensity"].is_null() { 1.0 } else { num(&l["intensity"], "intensity")? };
     let range = if l["range"].is_null() { None } else { Some(num(&l["range"], "range")?) };
     let radius = &l["extras"]["lumel_radius"];
-    let radius = if radius.is_null() { 0.0 } else { num(radius, "extras.lumel_radius")? };
+    let radius = if radius.is_null() { 0.0 } else { num(radius, "extras/lumel_radius")? };
     Ok(Some(Light {
         name: l["name"].as_str().unwrap_or(name).to_string(),
         kind,
@@ -165,15 +164,12 @@ pub fn baked_light(json: &Value, index: usize, name: &str, world: Mat4) -> Resul
 
 /// A light's `color`: white when absent, else three non-negative numbers.
 fn color(v: &Value, what: &str) -> Result<Vec3, String> {
-    match v.as_array() {
-        None => Ok(Vec3::ONE),
-        Some(c) if c.len() == 3 && c.iter().all(|v| positive(v).is_some()) => {
-            Ok(Vec3::from_array([0, 1, 2].map(|i| positive(&c[i]).unwrap_or(0.0))))
-        }
-        Some(_) => Err(format!("{what}.color is not three non-negative numbers")),
-    }
+    let at = format!("{what}/color");
+    let c = super::values::read_array::<3>(v, &at, &super::values::NON_NEGATIVE, "three numbers ≥ 0")?;
+    Ok(c.map_or(Vec3::ONE, Vec3::from))
 }
 
+/// `v` as a finite f32 ≥ 0 (one beyond f32, `1e39`, is not finite).
 fn positive(v: &Value) -> Option<f32> {
-    v.as_f64().filter(|x| x.is_finite() && *x >= 0.0).map(|x| x as f32)
+    v.as_f64().map(|x| x as f32).filter(|x| x.is_finite() && *x >= 0.0)
 }

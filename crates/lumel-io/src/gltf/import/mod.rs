@@ -10,7 +10,7 @@ mod lightmap;
 mod lights;
 mod materials;
 mod sky;
-mod values;
+pub(crate) mod values;
 
 pub(crate) use buffers::percent_decode;
 

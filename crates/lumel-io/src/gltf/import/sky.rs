@@ -3,6 +3,7 @@
 //! beside the file).
 
 use super::buffers::percent_decode;
+use super::values::{read, read_array, NON_NEGATIVE};
 use crate::fs::sandbox::Sandbox;
 use glam::Vec3;
 use lumel_scene::Sky;
@@ -20,25 +21,12 @@ pub(super) fn scene_sky(
     if v.is_null() {
         return Ok(None);
     }
-    let what = format!("scene {index} extras.lumel_sky");
-    let intensity = match &v["intensity"] {
-        Value::Null => 1.0,
-        i => match i.as_f64() {
-            Some(k) if k.is_finite() && k >= 0.0 => k as f32,
-            _ => return Err(format!("{what}.intensity {i} is not a finite non-negative number")),
-        },
-    };
+    let what = format!("/scenes/{index}/extras/lumel_sky");
+    let intensity = read(&v["intensity"], &format!("{what}/intensity"), &NON_NEGATIVE)?.unwrap_or(1.0);
     if let Some(c) = v.get("color") {
-        let rgb: Option<Vec<f32>> = c
-            .as_array()
-            .filter(|a| a.len() == 3)
-            .and_then(|a| a.iter().map(|x| x.as_f64().map(|x| x as f32)).collect::<Option<Vec<f32>>>());
-        return match rgb {
-            Some(rgb) if rgb.iter().all(|x| x.is_finite() && *x >= 0.0) => {
-                Ok(Some(Sky::Uniform(Vec3::from_slice(&rgb) * intensity)))
-            }
-            _ => Err(format!("{what}.color {c} is not three finite non-negative numbers")),
-        };
+        let rgb = read_array::<3>(c, &format!("{what}/color"), &NON_NEGATIVE, "three numbers ≥ 0 (cd/m²)")?;
+        let rgb = rgb.ok_or_else(|| format!("{what}/color: null is not three numbers ≥ 0 (cd/m²)"))?;
+        return Ok(Some(Sky::Uniform(Vec3::from(rgb) * intensity)));
     }
     let Some(uri) = v["uri"].as_str() else {
         return Err(format!("{what} has neither \"color\" nor \"uri\""));

@@ -5,6 +5,32 @@
 use serde_json::Value;
 use std::ops::RangeInclusive;
 
+/// `v` (absent: `None`) as a finite f32 within `range`, else the error for pointer `at`.
+pub(crate) fn read(v: &Value, at: &str, range: &RangeInclusive<f64>) -> Result<Option<f32>, String> {
+    number(v, at, range)?;
+    Ok(v.as_f64().map(|x| x as f32))
+}
+
+/// Array `v` of `N` numbers each within `range` (absent: `None`), else the error for pointer
+/// `at` (`what`: the shape it should have, when it is not an array of `N`).
+pub(crate) fn read_array<const N: usize>(
+    v: &Value,
+    at: &str,
+    range: &RangeInclusive<f64>,
+    what: &str,
+) -> Result<Option<[f32; N]>, String> {
+    if v.is_null() {
+        return Ok(None);
+    }
+    let a = v.as_array().filter(|a| a.len() == N).ok_or_else(|| format!("{at}: {v} is not {what}"))?;
+    let mut out = [0.0; N];
+    for (k, (o, x)) in out.iter_mut().zip(a).enumerate() {
+        let at = format!("{at}/{k}");
+        *o = read(x, &at, range)?.ok_or_else(|| format!("{at}: {x} is not a finite number"))?;
+    }
+    Ok(Some(out))
+}
+
 /// `v` (absent: fine) as a finite f32 within `range`, else the error for pointer `at`.
 fn number(v: &Value, at: &str, range: &RangeInclusive<f64>) -> Result<(), String> {
     if v.is_null() {
@@ -12,6 +38,7 @@ fn number(v: &Value, at: &str, range: &RangeInclusive<f64>) -> Result<(), String
     }
     match v.as_f64().filter(|x| (*x as f32).is_finite()) {
         Some(x) if range.contains(&x) => Ok(()),
+        Some(_) if *range.end() == f64::MAX => Err(format!("{at}: {v} is not in [{}, ∞)", range.start())),
         Some(_) => Err(format!("{at}: {v} is not in [{}, {}]", range.start(), range.end())),
         None => Err(format!("{at}: {v} is not a finite number")),
     }
@@ -25,9 +52,12 @@ fn numbers(v: &Value, at: &str, range: &RangeInclusive<f64>) -> Result<(), Strin
     Ok(())
 }
 
-const UNIT: RangeInclusive<f64> = 0.0..=1.0;
-const ANY: RangeInclusive<f64> = f64::MIN..=f64::MAX;
-const NON_NEGATIVE: RangeInclusive<f64> = 0.0..=f64::MAX;
+/// [0, 1].
+pub(crate) const UNIT: RangeInclusive<f64> = 0.0..=1.0;
+/// Any finite number.
+pub(crate) const ANY: RangeInclusive<f64> = f64::MIN..=f64::MAX;
+/// A finite number ≥ 0.
+pub(crate) const NON_NEGATIVE: RangeInclusive<f64> = 0.0..=f64::MAX;
 
 /// A texture reference's numbers: its KHR_texture_transform finite.
 fn texture_info(v: &Value, at: &str) -> Result<(), String> {
