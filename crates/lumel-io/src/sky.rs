@@ -64,7 +64,7 @@ pub(crate) fn decode_environment(
 pub fn parse_sky(spec: &str, intensity: f32) -> Result<Option<Sky>> {
     let bad = |m: String| Error::invalid(Path::new(spec), m);
     if !intensity.is_finite() || intensity < 0.0 {
-        return Err(bad(format!("sky intensity {intensity} is not a finite non-negative number")));
+        return Err(bad(format!("sky intensity {intensity} is not a finite number ≥ 0")));
     }
     if spec.eq_ignore_ascii_case("none") {
         return Ok(None);
@@ -72,8 +72,9 @@ pub fn parse_sky(spec: &str, intensity: f32) -> Result<Option<Sky>> {
     let parts: Vec<&str> = spec.split(',').map(str::trim).collect();
     if parts.len() == 3 {
         if let Ok(c) = parts.iter().map(|p| p.parse::<f32>()).collect::<std::result::Result<Vec<_>, _>>() {
-            if c.iter().any(|v| !v.is_finite() || *v < 0.0) {
-                return Err(bad("sky colour must be three finite non-negative numbers".into()));
+            if let Some(k) = c.iter().position(|v| !v.is_finite() || *v < 0.0) {
+                let m = format!("sky colour component {k}, {}, is not a finite number ≥ 0 (cd/m²)", parts[k]);
+                return Err(bad(m));
             }
             return Ok(Some(Sky::Uniform(glam::Vec3::from_slice(&c) * intensity)));
         }

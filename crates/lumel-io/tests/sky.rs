@@ -49,7 +49,10 @@ fn sky_values_parse() {
     assert_eq!(parse_sky("1, 2,3", 2.0).unwrap(), Some(Sky::Uniform(Vec3::new(2.0, 4.0, 6.0))));
     assert_eq!(parse_sky("none", 1.0).unwrap(), None);
     let e = parse_sky("-1,0,0", 1.0).unwrap_err().to_string();
-    assert!(e.contains("-1,0,0") && e.contains("non-negative"), "{e}");
+    assert!(
+        e.contains("-1,0,0") && e.contains("sky colour component 0, -1, is not a finite number ≥ 0"),
+        "{e}"
+    );
     let e = parse_sky("1,2,3", f32::NAN).unwrap_err().to_string();
     assert!(e.contains("intensity"), "{e}");
     let e = parse_sky("nowhere/sky.hdr", 1.0).unwrap_err().to_string();
