@@ -3,6 +3,8 @@
 use clap::{Args, ValueEnum};
 use std::path::PathBuf;
 
+pub mod numbers;
+
 /// Atlas and bake settings shared by every command that bakes. A sharded bake records them
 /// in its part files (JSON, less threads and quiet) and merge bakes on with them.
 #[derive(Args, Clone, serde::Serialize, serde::Deserialize)]
@@ -29,29 +31,29 @@ pub struct BakeOptions {
     /// and buildings, finer for a scene too small to get 65,536 texels that way, coarser for
     /// one that would get more than 1 Mi; from-file keeps the file's lightmap size. A glTF
     /// node, mesh or material with `extras.lumel_texel_size` keeps its own (charts).
-    #[arg(long, conflicts_with = "texel_size")]
+    #[arg(long, conflicts_with = "texel_size", value_parser = numbers::texels_per_metre)]
     pub texels_per_metre: Option<f32>,
     /// Charts and from-file: metres per texel, the inverse of --texels-per-metre.
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::texel_size)]
     pub texel_size: Option<f32>,
     /// Charts and from-file: largest page side in texels.
-    #[arg(long, default_value_t = 2048)]
+    #[arg(long, default_value_t = 2048, value_parser = numbers::page_size)]
     pub max_page_size: u32,
     /// Charts: most atlas pages allowed (the layout fails with a clear error beyond).
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::at_least_one)]
     pub max_pages: Option<u32>,
     /// Grid: texels per side of each G.L page (a power of two); automatic by default.
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::texels)]
     pub atlas_size: Option<u32>,
     /// Preferred cell size in texels when the page size is automatic.
-    #[arg(long, default_value_t = 32)]
+    #[arg(long, default_value_t = 32, value_parser = numbers::texels)]
     pub cell_texels: u32,
     /// Bake threads (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::threads)]
     #[serde(skip)]
     pub threads: Option<usize>,
     /// Tile side in texels: the unit of work that threads and shards share out.
-    #[arg(long, default_value_t = 64)]
+    #[arg(long, default_value_t = 64, value_parser = numbers::texels)]
     pub tile_size: u32,
     /// Most diffuse bounces after direct light (0: direct light only). The bake stops earlier,
     /// once a bounce adds less than 0.01 % of the indirect light: the default is every bounce.
@@ -59,13 +61,13 @@ pub struct BakeOptions {
     pub bounces: u32,
     /// Points per texel where direct light is sampled (more where the estimate stays noisy,
     /// up to 4×); 1 samples the texel's centre only, the paper's bake.
-    #[arg(long, default_value_t = 4)]
+    #[arg(long, default_value_t = 4, value_parser = numbers::samples)]
     pub samples: u32,
     /// Final-gather rays per texel (more where noisy, up to 4×): they bring every bounce.
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = 16, value_parser = numbers::samples)]
     pub indirect_samples: u32,
     /// Also bake ambient occlusion (the AO channel) with occluders up to this many metres.
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::positive)]
     pub ao_distance: Option<f32>,
     /// Sky light, replacing the scene's: `none`, a constant radiance `R,G,B` in cd/m² (π·L lux
     /// on open ground), or an equirectangular `.hdr`/`.exr` map (top row up, +Y; centre column
@@ -81,7 +83,7 @@ pub struct BakeOptions {
     #[arg(long = "bake", value_enum, default_value_t = BakeMode::Full)]
     pub light: BakeMode,
     /// Multiplier of --sky.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = 1.0, value_parser = numbers::non_negative)]
     pub sky_intensity: f32,
     /// Keep the Monte Carlo noise: no denoising of the baked pages.
     #[arg(long)]
@@ -97,7 +99,7 @@ pub struct BakeOptions {
     /// Distance between irradiance probes (metres) in volumes that give none, and in the
     /// default volume over the scene (by default 1 m, and at least 4 probes along a scene's
     /// longest side); at most 2048 probes, spaced wider where that is more.
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::positive)]
     pub probe_spacing: Option<f32>,
     /// No irradiance probes (they light what moves and what has no lightmap).
     #[arg(long)]
@@ -230,7 +232,7 @@ pub struct CameraArgs {
     #[arg(long, requires = "look_from", allow_hyphen_values = true)]
     pub look_at: Option<String>,
     /// Vertical field of view in degrees for --look-from.
-    #[arg(long, default_value_t = 50.0)]
+    #[arg(long, default_value_t = 50.0, value_parser = numbers::fov)]
     pub fov: f32,
 }
 
@@ -247,17 +249,17 @@ pub struct RenderArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Linear exposure multiplier (default: automatic from the lightmaps).
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::positive)]
     pub exposure: Option<f32>,
     /// Show base colours only (no lightmap).
     #[arg(long)]
     pub unlit: bool,
     /// Darken the lightmap by the baked AO channel: E·(1 − s·(1 − AO)), s in [0, 1]; the
     /// scene needs one (`--ao-distance` when baking).
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = numbers::unit)]
     pub ao_strength: f32,
     /// Scene time in seconds: poses moving meshes and animated normal maps.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = numbers::finite)]
     pub time: f32,
     #[command(flatten)]
     pub bake: BakeOptions,
@@ -266,16 +268,16 @@ pub struct RenderArgs {
 #[derive(Args)]
 pub struct ViewArgs {
     pub scene: String,
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::positive)]
     pub exposure: Option<f32>,
     /// As `lumel render --ao-strength`.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = 0.0, value_parser = numbers::unit)]
     pub ao_strength: f32,
     /// Window size WxH.
     #[arg(long, default_value = "1280x720")]
     pub size: String,
     /// Quit by itself after this many frames (scripted runs).
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::at_least_one)]
     pub frames: Option<u32>,
     /// With --frames: save the last frame here as PNG (rendered without the overlay).
     #[arg(long, requires = "frames")]
@@ -327,12 +329,12 @@ pub struct CompareArgs {
     pub camera: CameraArgs,
     /// Linear exposure applied to both images before lumel's tone map (default: the
     /// reference's key, middle grey over its median luminance).
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::positive)]
     pub exposure: Option<f32>,
     /// Render N×N samples per pixel (N times the size each way) and box-filter them down, as
     /// a path tracer's box pixel filter averages radiance over the pixel; 1 renders at size.
     /// Lowered when the device's largest texture is smaller.
-    #[arg(long, default_value_t = 16)]
+    #[arg(long, default_value_t = 16, value_parser = numbers::supersample)]
     pub supersample: u32,
     /// Write lumel's render, tone-mapped, as PNG.
     #[arg(short, long)]
@@ -350,7 +352,7 @@ pub struct CompareArgs {
     #[arg(long)]
     pub json: bool,
     /// Exit with an error when the PSNR is below this many dB.
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::decibels)]
     pub min_psnr: Option<f64>,
     #[command(flatten)]
     pub bake: BakeOptions,
@@ -367,11 +369,11 @@ pub struct ShardArgs {
     #[arg(long, value_name = "I/N|auto")]
     pub shard: Option<String>,
     /// With --shard auto: the number of shards.
-    #[arg(long, requires = "shard")]
+    #[arg(long, requires = "shard", value_parser = numbers::at_least_one)]
     pub shard_count: Option<u32>,
     /// With --shard: the pass to bake, 0 (direct light) or 1 (the final gather, which holds
     /// every bounce; none with --bounces 0); by default 0, or the one after --previous's.
-    #[arg(long, requires = "shard")]
+    #[arg(long, requires = "shard", value_parser = numbers::pass)]
     pub pass: Option<u32>,
     /// With --shard, pass 1: the merged state of pass 0 (`lumel merge` of its parts), whose
     /// pages the final gather reads.
@@ -404,7 +406,7 @@ pub struct MergeArgs {
     #[command(flatten)]
     pub encoding: crate::EncodingArgs,
     /// Threads for denoising and seams (default: all cores).
-    #[arg(long)]
+    #[arg(long, value_parser = numbers::threads)]
     pub threads: Option<usize>,
     /// No progress output.
     #[arg(long, short)]

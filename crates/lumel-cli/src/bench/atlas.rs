@@ -25,12 +25,12 @@ pub struct AtlasBench {
     #[arg(long)]
     pub mesh: Vec<PathBuf>,
     /// World units per texel; default: the scene's area over 2^20 texels (as `lumel bake`).
-    #[arg(long)]
+    #[arg(long, value_parser = crate::args::numbers::positive)]
     pub texel_size: Option<f32>,
     /// Texels between the covered texels of two charts (at least 2).
     #[arg(long, default_value_t = 2)]
     pub padding: u32,
-    #[arg(long, default_value_t = 2048)]
+    #[arg(long, default_value_t = 2048, value_parser = crate::args::numbers::page_size)]
     pub max_page_size: u32,
     /// Layout runs per input; medians are reported (loading is not timed).
     #[arg(long, default_value_t = 5)]
