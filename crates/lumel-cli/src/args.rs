@@ -373,7 +373,7 @@ pub struct ShardArgs {
     pub shard_count: Option<u32>,
     /// With --shard: the pass to bake, 0 (direct light) or 1 (the final gather, which holds
     /// every bounce; none with --bounces 0); by default 0, or the one after --previous's.
-    #[arg(long, requires = "shard", value_parser = numbers::pass)]
+    #[arg(long, requires = "shard")]
     pub pass: Option<u32>,
     /// With --shard, pass 1: the merged state of pass 0 (`lumel merge` of its parts), whose
     /// pages the final gather reads.

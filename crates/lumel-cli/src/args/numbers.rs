@@ -100,11 +100,6 @@ pub fn decibels(s: &str) -> Result<f64, String> {
     }
 }
 
-/// A bake pass, 0 or 1 (`--pass`).
-pub fn pass(s: &str) -> Result<u32, String> {
-    count(s, 0, 1)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
