@@ -295,6 +295,7 @@ fn a_texel_size_too_fine_for_a_page_names_the_mesh_and_the_triangle() {
     sliver.texel_size = Some(0.001);
     let e = layout(&scene(vec![sliver]), &AtlasSettings::Charts(ChartSettings::default())).unwrap_err();
     let text = e.to_string();
-    assert!(text.starts_with("triangle 0 of mesh \"sliver\" (at 0.001 m a texel) needs"), "{text}");
+    assert!(text.starts_with("triangle 0 of mesh \"sliver\" (10.0"), "{text}");
+    assert!(text.contains(" m across, at 0.001 m a texel) needs 100"), "{text}");
     assert!(text.contains("lumel_texel_size"), "{text}");
 }

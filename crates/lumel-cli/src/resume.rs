@@ -4,7 +4,7 @@
 
 use crate::progress::BakeProgress;
 use crate::shard::{prepared, settings_json};
-use crate::steps::{check_glb_output, layout, summary};
+use crate::steps::{check_glb_output, in_scene, layout, summary};
 use crate::BakeOptions;
 use anyhow::{Context, Result};
 use lumel_bake::resume::{self, ResumeReport};
@@ -34,7 +34,7 @@ pub fn bake(
     let settings = opts.bake_settings()?;
     let scene = prepared(scene_spec, opts)?;
     let hash = shard::scene_hash(&scene);
-    let atlas = layout(&scene, opts)?;
+    let atlas = layout(&scene, opts).map_err(in_scene(scene_spec))?;
     drop(scene);
     let bake = BakeId::new(scene_spec, hash, settings_json(opts)?, settings.passes());
     let dir = resume::checkpoint_dir(out);

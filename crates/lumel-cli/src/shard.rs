@@ -2,7 +2,7 @@
 
 use crate::args::{BakeOptions, MergeArgs, ShardArgs};
 use crate::progress::BakeProgress;
-use crate::steps::{check_output, dump_atlas, layout, load_error, load_lit, summary};
+use crate::steps::{check_output, dump_atlas, in_scene, layout, load_error, load_lit, summary};
 use anyhow::{bail, Context, Result};
 use lumel_bake::shard::{self, BakeId, PartHeader, ShardId};
 use lumel_scene::Scene;
@@ -112,7 +112,7 @@ pub fn bake(scene_spec: &str, args: &ShardArgs, opts: &BakeOptions, out: &Path, 
     let hash = shard::scene_hash(&scene);
     let hash_seconds = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let atlas = layout(&scene, opts)?;
+    let atlas = layout(&scene, opts).map_err(in_scene(scene_spec))?;
     drop(scene);
     let layout_seconds = t.elapsed().as_secs_f64();
     let bake = BakeId::new(scene_spec, hash, settings_json(opts)?, settings.passes());
@@ -217,7 +217,7 @@ pub fn merge(a: MergeArgs, load: &lumel_io::LoadOptions) -> Result<()> {
             shard::short(&h.bake.scene_hash)
         );
     }
-    let atlas = layout(&scene, &opts)?;
+    let atlas = layout(&scene, &opts).map_err(in_scene(scene_spec))?;
     drop(scene);
     let previous_path = match h.pass {
         0 => None,

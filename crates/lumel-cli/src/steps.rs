@@ -240,6 +240,11 @@ fn warn_oddities(spec: &str, scene: &Scene, sky_given: bool) {
     }
 }
 
+/// Error `e` of work on the scene `spec` names it first, as load errors do.
+pub fn in_scene(spec: &str) -> impl Fn(anyhow::Error) -> anyhow::Error + '_ {
+    move |e| anyhow::anyhow!("{spec}: {e:#}")
+}
+
 /// Lays out the lightmap UVs; prints what the check of a file's TEXCOORD_1 warns about.
 pub fn layout(scene: &Scene, opts: &BakeOptions) -> Result<Atlas> {
     let atlas = lumel_atlas::layout(scene, &opts.atlas_settings()?).map_err(atlas_error)?;

@@ -43,29 +43,61 @@ fn bake(root: &Path, k: u64) -> Option<PathBuf> {
     // goes outside them, legal in glTF or not.
     let odds = if k < 10 { 0 } else { 30 };
     let g = gen_gltf::scene(&mut Unstructured::new(&raw), odds).unwrap();
-    let dir = root.join(format!("scene{k}"));
-    std::fs::create_dir_all(&dir).unwrap();
+    let what = format!("scene {k} (outside the ranges: {:?})", g.hostile);
+    let out = bake_checked(&root.join(format!("scene{k}")), &g.glb, &what, k % 3 == 2);
+    assert!(out.is_some() || !g.hostile.is_empty(), "{what}: a legal scene failed");
+    out
+}
+
+/// Bakes `glb` in folder `dir` (as mixed lighting when `indirect`) and checks the property:
+/// an error that names the file, no panic and nothing written, or an output lumel reads back.
+fn bake_checked(dir: &Path, glb: &[u8], what: &str, indirect: bool) -> Option<PathBuf> {
+    std::fs::create_dir_all(dir).unwrap();
     let input = dir.join("in.glb");
-    std::fs::write(&input, &g.glb).unwrap();
+    std::fs::write(&input, glb).unwrap();
     let out = dir.join("out.glb");
     let mut args = vec!["bake", input.to_str().unwrap(), "-o", out.to_str().unwrap(), "-q"];
     args.extend(["--samples", "1", "--indirect-samples", "1", "--bounces", "1", "--max-page-size", "256"]);
-    if k % 3 == 2 {
+    if indirect {
         args.extend(["--bake", "indirect"]);
     }
     let (ok, err) = lumel(&args);
-    let what = format!("scene {k} (outside the ranges: {:?})", g.hostile);
     assert!(!err.contains("panicked"), "{what}: {err}");
     if !ok {
-        assert!(!g.hostile.is_empty(), "{what}: a legal scene failed: {err}");
         assert!(err.contains("error: ") && err.contains(".glb"), "{what}: the error names no file: {err}");
-        assert_eq!(common::names(&dir), ["in.glb"], "{what}: a failed bake wrote files: {err}");
+        assert_eq!(common::names(dir), ["in.glb"], "{what}: a failed bake wrote files: {err}");
         println!("{what}: {}", err.trim());
         return None;
     }
     let (ok, err) = lumel(&["info", out.to_str().unwrap()]);
     assert!(ok, "{what}: lumel cannot read its own output: {err}");
     Some(out)
+}
+
+/// What the `gltf_bake` fuzz target found, as the scenes its inputs built
+/// (`fuzz/src/bin/gen_glb.rs`), with the error each must now give.
+const FUZZ_FINDINGS: [(&str, &str); 1] = [
+    // A legal triangle 1e30 m across whose material asks for 2 cm texels: the texel count
+    // overflowed u32 in the layout.
+    (
+        "huge_triangle_fine_texels.glb",
+        "in.glb: triangle 1 of mesh \"object1\" (1.01e30 m across, at 0.02 m a texel)",
+    ),
+];
+
+#[test]
+fn what_the_fuzzer_found_fails_cleanly() {
+    let root = tempfile::tempdir().unwrap();
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fuzz/gltf_bake");
+    for (name, want) in FUZZ_FINDINGS {
+        let glb = std::fs::read(fixtures.join(name)).unwrap();
+        let dir = root.path().join(name);
+        assert!(bake_checked(&dir, &glb, name, false).is_none(), "{name} baked");
+        let input = dir.join("in.glb");
+        let (_, err) =
+            lumel(&["bake", input.to_str().unwrap(), "-o", dir.join("o.glb").to_str().unwrap(), "-q"]);
+        assert!(err.contains(want), "{name}: expected \"{want}\" in: {err}");
+    }
 }
 
 #[test]

@@ -94,11 +94,8 @@ fn glb_buffer_without_bin_chunk() {
     let d = wall();
     let mut json = d.json.clone();
     json["buffers"] = json!([{ "byteLength": d.bin.len() }]);
-    let mut bytes = glb_bytes(&json, &[]);
-    // Drop the (empty) BIN chunk entirely and fix the total length.
-    bytes.truncate(bytes.len() - 8);
-    let total = bytes.len() as u32;
-    bytes[8..12].copy_from_slice(&total.to_le_bytes());
+    // No BIN chunk at all: an empty buffer writes none.
+    let bytes = glb_bytes(&json, &[]);
     let path = dir.path().join("scene.glb");
     std::fs::write(&path, bytes).unwrap();
     assert_has(&err_text(load(&path), "scene.glb"), "buffer 0 has no uri and the file has no GLB BIN chunk");

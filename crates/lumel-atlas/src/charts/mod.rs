@@ -245,11 +245,13 @@ fn chart_material(m: &Merged, s: &ChartSettings, texel_size: f32) -> Result<Vec<
                 .filter(|uv| last || !overlap::overlaps(uv, &local));
             match uv {
                 Some(uv) if triangles.len() == 1 && extent(&uv).max_element() > fits => {
-                    let need = (extent(&uv).max_element() / texel_size) as u32 + 4;
+                    let need = ((extent(&uv).max_element() / texel_size) as u32).saturating_add(4);
                     let (member, _) = m.tris[triangles[0] as usize];
                     let place = format!(
-                        "triangle {} of mesh \"{}\" (at {texel_size} m a texel)",
-                        m.source[triangles[0] as usize], m.members[member].name
+                        "triangle {} of mesh \"{}\" ({} m across, at {texel_size} m a texel)",
+                        m.source[triangles[0] as usize],
+                        m.members[member].name,
+                        metres(extent(&uv).max_element())
                     );
                     return Err(AtlasError::ChartTooLarge { need, max: s.max_page_size, place });
                 }
@@ -260,6 +262,15 @@ fn chart_material(m: &Merged, s: &ChartSettings, texel_size: f32) -> Result<Vec<
     }
     out.sort_by_key(|c| c.triangles[0]);
     Ok(out)
+}
+
+/// A length for a message: three decimals, or scientific notation past 100 km.
+fn metres(x: f32) -> String {
+    if x < 1e5 {
+        format!("{x:.3}")
+    } else {
+        format!("{x:.2e}")
+    }
 }
 
 /// Cuts a flattened chart in halves until the pieces fit a page and, with `check_overlap`,

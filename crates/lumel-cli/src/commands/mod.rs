@@ -28,7 +28,7 @@ pub fn bake(a: BakeArgs) -> Result<()> {
     let staging = a.report.as_deref().map(crate::report::Staging::create).transpose()?;
     let mut clock = crate::report::Clock::start();
     let scene = clock.stage("load", || load_lit(&a.scene, &a.bake))?;
-    let b = bake_atlas(&scene, &a.bake)?;
+    let b = bake_atlas(&scene, &a.bake).map_err(in_scene(&a.scene))?;
     clock.bake(&b);
     if let Some(dir) = &a.dump_atlas {
         clock.stage("dump atlas", || dump_atlas(&b.scene, dir))?;
@@ -87,7 +87,7 @@ pub fn demo(a: DemoArgs) -> Result<()> {
 pub fn info(a: InfoArgs) -> Result<()> {
     let scene = load_lit(&a.scene, &a.bake)?;
     let start = std::time::Instant::now();
-    let atlas = layout(&scene, &a.bake)?;
+    let atlas = layout(&scene, &a.bake).map_err(in_scene(&a.scene))?;
     let layout_seconds = start.elapsed().as_secs_f64();
     let texels: u64 = atlas.pages.iter().map(|p| p.texel_count() as u64).sum();
     let mut info = serde_json::json!({

@@ -237,8 +237,14 @@ fn encode_png(pixels: &[u8], w: u32, h: u32, ty: ExtendedColorType) -> image::Im
     Ok(png)
 }
 
-/// GLB 2.0 container: header, JSON chunk padded with spaces, BIN chunk padded with zeros.
-fn assemble_glb(mut json: Vec<u8>, bin: &[u8]) -> Vec<u8> {
+/// A GLB 2.0 container of glTF JSON `json` and buffer `bin`: the header, the JSON chunk
+/// padded with spaces, the BIN chunk (when `bin` is not empty) padded with zeros.
+///
+/// ```
+/// let glb = lumel_io::gltf::export::assemble_glb(br#"{"asset":{"version":"2.0"}}"#.to_vec(), &[1, 2]);
+/// assert_eq!((&glb[..4], glb.len()), (&b"glTF"[..], 12 + 8 + 28 + 8 + 4));
+/// ```
+pub fn assemble_glb(mut json: Vec<u8>, bin: &[u8]) -> Vec<u8> {
     json.resize(json.len().next_multiple_of(4), b' ');
     let mut bin = bin.to_vec();
     bin.resize(bin.len().next_multiple_of(4), 0);
