@@ -3,6 +3,13 @@
 //! the memory budget every target loads under.
 
 use lumel_io::MemoryFiles;
+
+/// The scene generator the CLI's property test uses (`crates/lumel-cli/tests/scene_property.rs`).
+#[path = "../../crates/lumel-cli/tests/common/gen_gltf.rs"]
+pub mod gen_gltf;
+
+/// One draw in this many goes outside its range in the `gltf_bake` target's scenes.
+pub const GLTF_BAKE_ODDS: u32 = 8;
 use std::sync::Once;
 
 /// `--max-memory` of every target: small, so a declared size too large for it fails fast
