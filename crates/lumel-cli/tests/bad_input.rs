@@ -246,11 +246,11 @@ fn overlapping_texcoord_1_falls_back_to_charts_with_a_warning() {
     let args = ["bake", p.to_str().unwrap(), "--uv2", "from-file", "--uv2-invalid", "fallback", "-q"];
     let (ok, err) = lumel(&[&args[..], &["-o", out.to_str().unwrap()]].concat());
     assert!(ok, "{err}");
-    assert!(err.contains("warning:") && err.contains("overlap.gltf") && err.contains("overlap"), "{err}");
+    assert!(err.contains("warning:") && err.contains("overlap.gltf") && err.contains("TEXCOORD_1"), "{err}");
     assert!(out.exists());
     // The default (generated UV2) never reads TEXCOORD_1.
     let (ok, err) = lumel(&["bake", p.to_str().unwrap(), "-q", "-o", out.to_str().unwrap()]);
-    assert!(ok && !err.contains("warning"), "{err}");
+    assert!(ok && !err.contains("TEXCOORD_1"), "{err}");
     let (ok, err) = lumel(&["info", p.to_str().unwrap(), "--uv2", "sideways"]);
     assert!(!ok && err.contains("from-file"), "{err}");
 }
