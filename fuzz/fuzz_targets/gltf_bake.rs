@@ -6,7 +6,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use lumel_atlas::{AtlasSettings, ChartSettings};
+use lumel_atlas::{AtlasSettings, ChartSettings, TexelDensity};
 use lumel_bake::{BakeSettings, Baker, ProbeSettings, Resources, Samples};
 use std::path::Path;
 
@@ -27,7 +27,9 @@ fuzz_target!(|data: &[u8]| {
         probes: Some(ProbeSettings { max_probes: 64, rays: 64, ..Default::default() }),
         ..Default::default()
     };
-    let atlas = AtlasSettings::Charts(ChartSettings { max_page_size: 128, ..Default::default() });
+    // Few texels (1 k to 16 k a scene, 128-texel pages), so a run is a few milliseconds.
+    let density = TexelDensity { per_metre: 10.0, min_texels: 1 << 10, max_texels: 1 << 14 };
+    let atlas = AtlasSettings::Charts(ChartSettings { max_page_size: 128, density, ..Default::default() });
     let resources = Resources { threads: Some(1), ..Default::default() };
     let Ok(baked) = Baker::new(settings).with_atlas(atlas).with_resources(resources).bake(&scene) else {
         return;

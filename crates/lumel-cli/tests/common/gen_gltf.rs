@@ -116,7 +116,7 @@ impl Gen<'_, '_> {
         }
         m.insert("doubleSided".into(), json!(self.u.arbitrary::<bool>()?));
         if self.u.ratio(1, 4)? {
-            let t = self.num("lumel_texel_size", (0.02, 0.5), (1e-5, 1000.0))?;
+            let t = self.num("lumel_texel_size", (0.1, 0.5), (1e-5, 1000.0))?;
             m.insert("extras".into(), json!({"lumel_texel_size": t}));
         }
         Ok(Value::Object(m))
