@@ -1,9 +1,9 @@
 //! Random glTF scenes, built from `arbitrary` bytes: meshes, materials, nodes (instances,
-//! hierarchies, TRS or matrices), KHR lights and lumel's extras. Most numbers lie within the
-//! spec's ranges; now and then one does not (a negative or overflowing intensity, a colour
-//! above 1, a NaN vertex, a zero scale, an index past the end, a node cycle), and the scene
-//! says so. Shared by the property test (`tests/scene_property.rs`) and the `gltf_bake` fuzz
-//! target.
+//! hierarchies, TRS or matrices), KHR lights, a camera and lumel's extras. Most numbers lie
+//! within the spec's ranges; now and then one does not (a negative or overflowing intensity,
+//! a colour above 1, a NaN vertex, a zero scale, an index past the end, a node cycle), and the
+//! scene says so. Shared by the property test (`tests/scene_property.rs`) and the `gltf_bake`
+//! fuzz target.
 
 use arbitrary::{Result, Unstructured};
 use serde_json::{json, Map, Value};
@@ -251,6 +251,19 @@ impl Gen<'_, '_> {
             n.insert("translation".into(), json!([p[0], p[1].abs() + 1.0, p[2]]));
             n.insert("rotation".into(), json!([-0.5, 0.0, 0.0, 0.866_025_4]));
             n.insert("extensions".into(), json!({"KHR_lights_punctual": {"light": k}}));
+            nodes.push(n);
+        }
+        if self.u.ratio(1, 3)? {
+            let yfov = self.num("yfov", (0.3, 1.5), (1e-6, PI - 1e-6))?;
+            let znear = self.num("znear", (0.01, 0.5), POSITIVE)?;
+            let zfar = self.num("zfar", (10.0, 100.0), POSITIVE)?;
+            let camera =
+                json!({"type": "perspective", "perspective": {"yfov": yfov, "znear": znear, "zfar": zfar}});
+            let at = push(&mut self.json, "cameras", camera);
+            let mut n = Map::new();
+            n.insert("name".into(), json!("camera"));
+            n.insert("translation".into(), json!([0.0, 1.0, 5.0]));
+            n.insert("camera".into(), json!(at));
             nodes.push(n);
         }
         if self.u.ratio(1, 5)? {

@@ -277,6 +277,7 @@ impl Walk<'_> {
         let point = crate::gltf::light_probes::point_from_node(self.json, node.index(), &node_name, world);
         scene.probe_points.extend(point.map_err(|e| Error::invalid(self.path, e.0))?);
         if let Some(camera) = node.camera() {
+            values::check_camera(self.json, camera.index()).map_err(|m| Error::invalid(self.path, m))?;
             if let gltf::camera::Projection::Perspective(p) = camera.projection() {
                 scene.nodes[at].camera = Some(scene.cameras.len());
                 scene.cameras.push(Camera {

@@ -124,6 +124,31 @@ pub fn check_node(json: &Value, index: usize) -> Result<(), String> {
     Ok(())
 }
 
+/// Camera `index`'s perspective: `yfov` in (0, π), `znear` > 0, `zfar` (when given) above
+/// `znear` and `aspectRatio` (when given) > 0, as the spec asks.
+pub fn check_camera(json: &Value, index: usize) -> Result<(), String> {
+    let p = &json["cameras"][index]["perspective"];
+    let at = format!("/cameras/{index}/perspective");
+    let positive = |key: &str, hi: f64| -> Result<Option<f64>, String> {
+        let v = &p[key];
+        match v.as_f64() {
+            None if v.is_null() => Ok(None),
+            Some(x) if x > 0.0 && x < hi && (x as f32).is_finite() && (x as f32) > 0.0 => Ok(Some(x)),
+            _ if hi < f64::MAX => Err(format!("{at}/{key}: {v} is not in (0, {hi})")),
+            _ => Err(format!("{at}/{key}: {v} is not a finite number > 0")),
+        }
+    };
+    positive("yfov", std::f64::consts::PI)?;
+    positive("aspectRatio", f64::MAX)?;
+    let near = positive("znear", f64::MAX)?;
+    if let (Some(near), Some(far)) = (near, positive("zfar", f64::MAX)?) {
+        if far <= near {
+            return Err(format!("{at}/zfar: {far} is not above znear ({near})"));
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -150,5 +175,27 @@ mod tests {
         let e = check_node(&json!({ "nodes": [{ "rotation": [0, 0, 0, 0] }] }), 0).unwrap_err();
         assert_eq!(e, "/nodes/0/rotation: [0,0,0,0] has length 0.000000, not a unit quaternion");
         assert!(check_node(&json!({ "nodes": [{ "rotation": [0, 0.6, 0, 0.8] }] }), 0).is_ok());
+        let camera = |p: Value| check_camera(&json!({ "cameras": [{ "perspective": p }] }), 0);
+        assert!(camera(json!({ "yfov": 0.8, "znear": 0.1, "zfar": 100 })).is_ok());
+        assert!(camera(json!({ "yfov": 0.8, "znear": 0.1 })).is_ok());
+        for (p, want) in [
+            (json!({ "yfov": 0, "znear": 0.1 }), "/cameras/0/perspective/yfov: 0 is not in (0, 3.14159"),
+            (json!({ "yfov": 4, "znear": 0.1 }), "/cameras/0/perspective/yfov: 4 is not in (0, 3.14159"),
+            (
+                json!({ "yfov": 1, "znear": -1 }),
+                "/cameras/0/perspective/znear: -1 is not a finite number > 0",
+            ),
+            (
+                json!({ "yfov": 1, "znear": 1, "zfar": 0.5 }),
+                "/cameras/0/perspective/zfar: 0.5 is not above znear (1)",
+            ),
+            (
+                json!({ "yfov": 1, "znear": 1, "aspectRatio": 1e39 }),
+                "aspectRatio: 1e+39 is not a finite number > 0",
+            ),
+        ] {
+            let e = camera(p.clone()).unwrap_err();
+            assert!(e.starts_with(want) || e.contains(want), "{p}: {e}");
+        }
     }
 }
