@@ -74,32 +74,6 @@ fn bake_checked(dir: &Path, glb: &[u8], what: &str, indirect: bool) -> Option<Pa
     Some(out)
 }
 
-/// What the `gltf_bake` fuzz target found, as the scenes its inputs built
-/// (`fuzz/src/bin/gen_glb.rs`), with the error each must now give.
-const FUZZ_FINDINGS: [(&str, &str); 1] = [
-    // A legal triangle 1e30 m across whose material asks for 2 cm texels: the texel count
-    // overflowed u32 in the layout.
-    (
-        "huge_triangle_fine_texels.glb",
-        "in.glb: triangle 1 of mesh \"object1\" (1.01e30 m across, at 0.02 m a texel)",
-    ),
-];
-
-#[test]
-fn what_the_fuzzer_found_fails_cleanly() {
-    let root = tempfile::tempdir().unwrap();
-    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fuzz/gltf_bake");
-    for (name, want) in FUZZ_FINDINGS {
-        let glb = std::fs::read(fixtures.join(name)).unwrap();
-        let dir = root.path().join(name);
-        assert!(bake_checked(&dir, &glb, name, false).is_none(), "{name} baked");
-        let input = dir.join("in.glb");
-        let (_, err) =
-            lumel(&["bake", input.to_str().unwrap(), "-o", dir.join("o.glb").to_str().unwrap(), "-q"]);
-        assert!(err.contains(want), "{name}: expected \"{want}\" in: {err}");
-    }
-}
-
 #[test]
 fn every_generated_scene_fails_cleanly_or_bakes_a_valid_file() {
     let validator = Command::new("node").args(["-e", "require('gltf-validator')"]).output();
@@ -120,4 +94,52 @@ fn every_generated_scene_fails_cleanly_or_bakes_a_valid_file() {
         assert!(report.contains(&line), "expected \"{line}\" in:\n{report}");
     }
     assert!(o.status.success(), "{report}{}", String::from_utf8_lossy(&o.stderr));
+}
+
+/// What the `gltf_bake` fuzz target found, as the scenes its inputs built
+/// (`fuzz/src/bin/gen_glb.rs`): the error each must now give, or `None` where it must bake.
+const FUZZ_FINDINGS: [(&str, Option<&str>); 3] = [
+    // A legal triangle 1e30 m across whose material asks for 2 cm texels: the texel count
+    // overflowed u32 in the layout.
+    (
+        "huge_triangle_fine_texels.glb",
+        Some("in.glb: triangle 1 of mesh \"object1\" (1.01e30 m across, at 0.02 m a texel)"),
+    ),
+    // A chart of 2,000 km at 11 cm texels: halving left one triangle larger than a page, which
+    // was rasterised (17 M texels, 22 s) before the error, and the error named only "chart 3".
+    (
+        "huge_chart_given_texels.glb",
+        Some("in.glb: triangle 1 of mesh \"object1\" (1.93e6 m across, at 0.1108 m a texel)"),
+    ),
+    // A spot whose outer cone is π/2: written as the f32 1.5707964, above π/2, so lumel refused
+    // its own output (and the glTF-Validator would too).
+    ("spot_cone_half_pi.glb", None),
+];
+
+#[test]
+fn what_the_fuzzer_found_fails_cleanly_or_bakes() {
+    let root = tempfile::tempdir().unwrap();
+    let fixtures = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/fuzz/gltf_bake");
+    for (name, want) in FUZZ_FINDINGS {
+        let glb = std::fs::read(fixtures.join(name)).unwrap();
+        let dir = root.path().join(name);
+        let baked = bake_checked(&dir, &glb, name, false);
+        let Some(want) = want else {
+            let out = baked.unwrap_or_else(|| panic!("{name} must bake"));
+            let text = String::from_utf8_lossy(&std::fs::read(out).unwrap()).into_owned();
+            let cones: Vec<f64> = text
+                .split("\"outerConeAngle\":")
+                .skip(1)
+                .map(|t| t[..t.find(['}', ',']).unwrap()].parse().unwrap())
+                .collect();
+            assert!(cones.iter().any(|c| *c > 1.57), "{name}: the wide cone is kept: {cones:?}");
+            assert!(cones.iter().all(|c| *c <= std::f64::consts::FRAC_PI_2), "{name}: {cones:?}");
+            continue;
+        };
+        assert!(baked.is_none(), "{name} baked");
+        let input = dir.join("in.glb");
+        let (_, err) =
+            lumel(&["bake", input.to_str().unwrap(), "-o", dir.join("o.glb").to_str().unwrap(), "-q"]);
+        assert!(err.contains(want), "{name}: expected \"{want}\" in: {err}");
+    }
 }

@@ -244,21 +244,23 @@ fn chart_material(m: &Merged, s: &ChartSettings, texel_size: f32) -> Result<Vec<
                 // last level the chart is cut until its pieces lie flat.
                 .filter(|uv| last || !overlap::overlaps(uv, &local));
             match uv {
-                Some(uv) if triangles.len() == 1 && extent(&uv).max_element() > fits => {
-                    let need = ((extent(&uv).max_element() / texel_size) as u32).saturating_add(4);
-                    let (member, _) = m.tris[triangles[0] as usize];
-                    let place = format!(
-                        "triangle {} of mesh \"{}\" ({} m across, at {texel_size} m a texel)",
-                        m.source[triangles[0] as usize],
-                        m.members[member].name,
-                        metres(extent(&uv).max_element())
-                    );
-                    return Err(AtlasError::ChartTooLarge { need, max: s.max_page_size, place });
-                }
                 Some(uv) => halves(Chart { triangles, vertices, uv, local }, fits, last, &mut out),
                 None => todo.push((triangles, deg * 0.5)),
             }
         }
+    }
+    // Halving stops at one triangle: one larger than a page cannot be laid out at this size.
+    if let Some(c) = out.iter().find(|c| extent(&c.uv).max_element() > fits) {
+        let across = extent(&c.uv).max_element();
+        let need = ((across / texel_size) as u32).saturating_add(4);
+        let (member, _) = m.tris[c.triangles[0] as usize];
+        let place = format!(
+            "triangle {} of mesh \"{}\" ({} m across, at {texel_size} m a texel)",
+            m.source[c.triangles[0] as usize],
+            m.members[member].name,
+            metres(across)
+        );
+        return Err(AtlasError::ChartTooLarge { need, max: s.max_page_size, place });
     }
     out.sort_by_key(|c| c.triangles[0]);
     Ok(out)

@@ -431,6 +431,9 @@ impl Builder {
         let (type_, spot) = match l.kind {
             LightKind::Point => (punctual::Type::Point, None),
             LightKind::Spot { inner_cone, outer_cone } => {
+                // Within the spec's 0 ≤ inner < outer ≤ π/2 once written as f32.
+                let outer_cone = outer_cone.min(crate::gltf::import::values::MAX_OUTER_CONE);
+                let inner_cone = inner_cone.min(outer_cone * 0.999_999);
                 let spot = punctual::Spot { inner_cone_angle: inner_cone, outer_cone_angle: outer_cone };
                 (punctual::Type::Spot, Some(spot))
             }

@@ -41,7 +41,8 @@ pub fn check_punctual(json: &Value, index: usize) -> Result<(), String> {
     let inner = number(&spot["innerConeAngle"], "spot/innerConeAngle")?.unwrap_or(0.0);
     let outer =
         number(&spot["outerConeAngle"], "spot/outerConeAngle")?.unwrap_or(std::f64::consts::FRAC_PI_4);
-    if spot.is_object() && !(0.0 <= inner && inner < outer && outer <= std::f64::consts::FRAC_PI_2) {
+    let widest = std::f64::consts::FRAC_PI_2 + super::values::CONE_ROUNDING;
+    if spot.is_object() && !(0.0 <= inner && inner < outer && outer <= widest) {
         return Err(format!(
             "{at}/spot: innerConeAngle {inner} and outerConeAngle {outer} are not 0 ≤ inner < outer ≤ π/2"
         ));
@@ -140,7 +141,8 @@ pub fn baked_light(json: &Value, index: usize, name: &str, world: Mat4) -> Resul
             } else {
                 num(&spot["outerConeAngle"], "spot/outerConeAngle")?
             };
-            LightKind::Spot { inner_cone: inner, outer_cone: outer }
+            let outer = outer.min(super::values::MAX_OUTER_CONE);
+            LightKind::Spot { inner_cone: inner.min(outer), outer_cone: outer }
         }
         other => return Err(format!("{what}/type: {other:?} is not \"point\", \"spot\" or \"directional\"")),
     };

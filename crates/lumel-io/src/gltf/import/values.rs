@@ -52,6 +52,13 @@ fn numbers(v: &Value, at: &str, range: &RangeInclusive<f64>) -> Result<(), Strin
     Ok(())
 }
 
+/// The widest spot cone lumel keeps and writes: the largest f32 not above π/2 (π/2 itself
+/// rounds up to 1.5707964 in f32, which the spec's range and the glTF-Validator refuse).
+pub(crate) const MAX_OUTER_CONE: f32 = 1.570_796_2;
+
+/// How far above π/2 a read cone may lie and still count as π/2 (an exporter's f32 rounding).
+pub(crate) const CONE_ROUNDING: f64 = 1e-6;
+
 /// [0, 1].
 pub(crate) const UNIT: RangeInclusive<f64> = 0.0..=1.0;
 /// Any finite number.
