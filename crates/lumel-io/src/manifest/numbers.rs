@@ -1,7 +1,7 @@
 //! The ranges of a manifest's numbers, checked where they are read (`Reader::number`): the
 //! error names the line and column, the table and key (`lights[0].intensity`), the value and
-//! the range. TOML
-//! reads `nan`, `inf` and numbers beyond f32 (`1e39`, read as infinite): none is ever legal.
+//! the range. TOML reads `nan`, `inf` and numbers beyond f32 (`1e39`, read as infinite): none
+//! is ever legal.
 
 /// The values a manifest number may take, and the words a message says them in.
 #[derive(Clone, Copy)]
