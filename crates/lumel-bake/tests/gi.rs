@@ -106,9 +106,17 @@ fn rectangle_light_over_a_plane_matches_its_form_factor() {
     let atlas = charts(&scene, 0.04);
     let settings = BakeSettings { bounces: 0, direct_samples: fixed(1024), ..Default::default() };
     let (pages, _) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+    let worst = worst_against_panel(&atlas, &pages, [w, d, h, l]);
+    eprintln!("worst relative error {worst}");
+    assert!(worst < 0.01, "worst relative error {worst}");
+}
+
+/// The worst relative error of the floor's texels (y = 0, |x|, |z| ≤ 1.2) against the closed
+/// form under a `w` × `d` panel of radiance `l` centred at height `h`.
+fn worst_against_panel(atlas: &Atlas, pages: &[Lightmap], [w, d, h, l]: [f32; 4]) -> f32 {
     let mut worst: f32 = 0.0;
-    for (p, e, _, inside) in texels(&atlas, &pages) {
-        if !inside || p.x.abs() > 1.2 || p.z.abs() > 1.2 {
+    for (p, e, _, inside) in texels(atlas, pages) {
+        if !inside || p.y.abs() > 1e-4 || p.x.abs() > 1.2 || p.z.abs() > 1.2 {
             continue;
         }
         // Four corner rectangles from the point to the light's corners (signed).
@@ -118,8 +126,71 @@ fn rectangle_light_over_a_plane_matches_its_form_factor() {
             corner(x1, z1, h, l) - corner(x0, z1, h, l) - corner(x1, z0, h, l) + corner(x0, z0, h, l);
         worst = worst.max((e.x - analytic).abs() / analytic);
     }
-    eprintln!("worst relative error {worst}");
-    assert!(worst < 0.01, "worst relative error {worst}");
+    worst
+}
+
+/// The rectangle above as two emissive triangles of radiance `l` at height `h`, facing down.
+fn emissive_panel(w: f32, d: f32, h: f32, material: usize) -> Mesh {
+    let mut panel = plane(0.5, 1, h, material);
+    panel.positions.iter_mut().for_each(|p| *p *= Vec3::new(w, 1.0, d));
+    panel.normals.iter_mut().for_each(|n| *n = Vec3::NEG_Y);
+    panel.indices.chunks_mut(3).for_each(|t| t.swap(1, 2));
+    panel
+}
+
+#[test]
+fn an_emissive_panel_lights_a_plane_by_its_form_factor_from_one_point_a_texel() {
+    // Emissive triangles are lit in closed form (only their shadows are sampled): with nothing
+    // in the way, the texel centre alone gives the exact irradiance.
+    let (w, d, h, l) = (1.0, 0.5, 1.0, 1000.0);
+    let scene = Scene {
+        meshes: vec![plane(1.5, 6, 0.0, 0), emissive_panel(w, d, h, 1)],
+        materials: vec![grey(0.5, 0.0), grey(0.0, l)],
+        ..Default::default()
+    };
+    let atlas = charts(&scene, 0.04);
+    let settings = BakeSettings { bounces: 0, direct_samples: fixed(1), denoise: None, ..Default::default() };
+    let (pages, _) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+    let worst = worst_against_panel(&atlas, &pages, [w, d, h, l]);
+    assert!(worst < 1e-3, "worst relative error {worst}");
+}
+
+#[test]
+fn an_emissive_panels_shadow_is_black_in_its_umbra_and_partial_in_its_penumbra() {
+    // A 0.6 m square 0.2 m over the floor hides the whole panel from the floor's middle.
+    let (w, d, h, l) = (1.0, 0.5, 1.0, 1000.0);
+    let blocker = cuboid(Vec3::new(-0.3, 0.2, -0.3), Vec3::new(0.3, 0.25, 0.3), 0);
+    let scene = Scene {
+        meshes: vec![plane(1.5, 6, 0.0, 0), emissive_panel(w, d, h, 1), blocker],
+        materials: vec![grey(0.5, 0.0), grey(0.0, l)],
+        ..Default::default()
+    };
+    let atlas = charts(&scene, 0.04);
+    let settings =
+        BakeSettings { bounces: 0, direct_samples: fixed(16), denoise: None, ..Default::default() };
+    let (pages, _) = bake(&atlas, &settings, &|_, _| {}).unwrap();
+    let floor: Vec<_> = texels(&atlas, &pages).into_iter().filter(|t| t.3 && t.0.y.abs() < 1e-4).collect();
+    let near = |x: f32| {
+        let at = Vec3::new(x, 0.0, 0.0);
+        *floor.iter().min_by(|a, b| a.0.distance(at).total_cmp(&b.0.distance(at))).unwrap()
+    };
+    // Umbra: rays to the panel's corners cross y = 0.2 within 0.1 m of the point.
+    assert_eq!(near(0.0).1.x, 0.0);
+    // Penumbra beyond the blocker's edge x = 0.3: from (px, 0, 0), the part of the panel
+    // beyond x = px − (px − 0.3)/0.25 shows (rays nearer pass under the blocker's top edge).
+    let (p, e, _, _) = near(0.4);
+    let cut = p.x - (p.x - 0.3) / 0.25;
+    let strip = |x0: f32, x1: f32| 2.0 * (corner(x1 - p.x, d / 2.0, h, l) - corner(x0 - p.x, d / 2.0, h, l));
+    let (expected, open) = (strip(cut, w / 2.0), strip(-w / 2.0, w / 2.0));
+    assert!(
+        expected < 0.8 * open && (e.x / expected - 1.0).abs() < 0.1,
+        "{} against {expected} ({open} open)",
+        e.x
+    );
+    // Far from the blocker, the panel in full view: exact.
+    let (p, e, _, _) = near(1.1);
+    let open = 2.0 * (corner(w / 2.0 - p.x, d / 2.0, h, l) - corner(-w / 2.0 - p.x, d / 2.0, h, l));
+    assert!((e.x / open - 1.0).abs() < 1e-3, "{} against {open}", e.x);
 }
 
 /// Floor y = 0, x ∈ [0, 2]; a wall at x = 0 rising 2 m.

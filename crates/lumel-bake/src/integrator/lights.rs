@@ -1,9 +1,16 @@
 //! Direct light, one sample of every light per call: punctual lights (sharp, or spheres and a
-//! sun disc with a radius), rect and disk area lights, emissive triangles (one chosen by
-//! power, combined by multiple importance sampling with a cosine-distributed ray that also
-//! brings the sky), an environment-map sky by its own importance sampling combined with that
-//! same ray. Each estimate is irradiance in lux with the shadow ray's transmittance.
+//! sun disc with a radius), rect and disk area lights, emissive triangles, an environment-map
+//! sky by its own importance sampling combined by multiple importance sampling with a
+//! cosine-distributed ray. Each estimate is irradiance in lux with the shadow ray's
+//! transmittance.
+//!
+//! Emissive triangles, when at most [`ANALYTIC_EMITTERS`] and none textured, are lit in closed
+//! form ([`polygon`]): only their shadows are sampled, one ray towards a point of a triangle
+//! picked by its unshadowed share, and the texel's samples combine as a ratio estimator
+//! ([`EmitterRatio`]): noise-free where nothing stands between, and one ray fewer a sample.
+//! Otherwise one is chosen by power and weighted against the cosine ray (balance heuristic).
 
+use super::polygon;
 use super::sampling::{concentric_disk, cosine_hemisphere, uniform_cone, uniform_triangle, TexelSampler};
 use super::sky::SkyDistribution;
 use crate::bvh::Ray;
@@ -17,10 +24,16 @@ use lumel_scene::{Light, LightKind, Sky};
 /// Sample dimensions: 0 is the point within the texel, 1 the bounce direction, then these.
 const DIM_LIGHTS: u32 = 8;
 
+/// Emitters up to this many triangles, all of one radiance each, are lit in closed form.
+const ANALYTIC_EMITTERS: usize = 64;
+
 /// Emissive triangles of the scene, chosen in proportion to their emitted power.
 struct Emitters {
     /// (mesh, triangle, area).
     tris: Vec<(usize, usize, f32)>,
+    /// Corners and radiance of each triangle, when their unshadowed light is computed in
+    /// closed form ([`polygon`]): few enough, none textured.
+    analytic: Option<Vec<([Vec3; 3], Vec3)>>,
     /// Cumulative power, normalised to end at 1.
     cdf: Vec<f32>,
     /// Probability of each triangle.
@@ -69,7 +82,8 @@ impl<'a> DirectLight<'a> {
             .collect();
         let pmf = power.iter().map(|p| p / total).collect();
         let index = tris.iter().enumerate().map(|(i, &(m, t, _))| ((m, t), i)).collect();
-        let emitters = Emitters { tris, cdf, pmf, index };
+        let analytic = analytic_emitters(scene, &tris);
+        let emitters = Emitters { tris, analytic, cdf, pmf, index };
         let sky_distribution = match &scene.sky {
             Some(Sky::Map(map)) => SkyDistribution::new(map),
             _ => None,
@@ -103,7 +117,15 @@ impl<'a> DirectLight<'a> {
         }
         let dim = DIM_LIGHTS + self.lights.len() as u32;
         let emissive = !self.emitters.tris.is_empty();
-        if emissive {
+        let mut ratio = None;
+        if let Some(tris) = &self.emitters.analytic {
+            // Closed-form unshadowed light; one shadow ray towards a point picked by it.
+            if let Some(r) = self.analytic_emitter(sp, tris, s.get1(dim, i, n), s.get2(dim + 1, i, n)) {
+                add(&mut e, r.analytic * r.visible, r.direction);
+                rays += 1;
+                ratio = Some(r);
+            }
+        } else if emissive {
             // Emitters by light sampling, weighted against the cosine ray below (balance heuristic).
             let pick = s.get1(dim, i, n);
             let u = s.get2(dim + 1, i, n);
@@ -127,14 +149,15 @@ impl<'a> DirectLight<'a> {
                 rays += 1;
             }
         }
-        if emissive || self.sky.is_some() {
+        let sampled_emitters = emissive && self.emitters.analytic.is_none();
+        if sampled_emitters || self.sky.is_some() {
             // One cosine-distributed ray: emission it hits (weighted) and sky it escapes to.
             let dir = cosine_hemisphere(sp.normal, s.get2(dim + 2, i, n));
             if sp.geometric_normal.dot(dir) > 0.0 {
                 rays += 1;
                 let ray = Ray { origin: sp.ray_origin(dir, self.geo.eps), dir, tmax: self.geo.far };
                 match self.geo.intersect(&ray) {
-                    Some(hit) if emissive && !hit.back => {
+                    Some(hit) if sampled_emitters && !hit.back => {
                         if let Some(&k) = self.emitters.index.get(&(hit.mesh, hit.triangle)) {
                             let (_, _, area) = self.emitters.tris[k];
                             let cos_light = hit.point.geometric_normal.dot(-dir).abs().max(1e-8);
@@ -163,14 +186,21 @@ impl<'a> DirectLight<'a> {
                 }
             }
         }
-        DirectSample { irradiance: e, directions, rays, runtime, mask }
+        DirectSample { irradiance: e, directions, rays, runtime, mask, ratio }
     }
 
-    /// Transmittance from `sp` along unit `dir` for `dist` (short of the light by ε).
+    /// Transmittance from `sp` along unit `dir` for `dist` (short of the light by ε). The ray
+    /// leaves from the offset origin aimed at the light's point itself: from an origin lifted
+    /// by ε, a ray parallel to `dir` would meet a grazing emitter's plane short of `dist`.
     fn visible(&self, sp: &SurfacePoint, dir: Vec3, dist: f32) -> Vec3 {
         let origin = sp.ray_origin(dir, self.geo.eps);
-        let tmax = (dist - 2.0 * self.geo.eps).max(0.0);
-        self.geo.transmittance(&Ray { origin, dir, tmax })
+        if !dist.is_finite() {
+            return self.geo.transmittance(&Ray { origin, dir, tmax: dist });
+        }
+        let to = sp.position + dir * dist - origin;
+        let len = to.length();
+        let tmax = (len - 2.0 * self.geo.eps).max(0.0);
+        self.geo.transmittance(&Ray { origin, dir: to / len.max(f32::MIN_POSITIVE), tmax })
     }
 
     /// Direction, distance and unshadowed irradiance of one sample of a light, if it faces `sp`.
@@ -253,6 +283,57 @@ fn area_point(
 }
 
 impl DirectLight<'_> {
+    /// The closed-form emitters at `sp`: their unshadowed irradiance, and a shadow ray towards
+    /// a uniform point of one triangle picked in proportion to its share (`pick`, `u`).
+    fn analytic_emitter(
+        &self,
+        sp: &SurfacePoint,
+        tris: &[([Vec3; 3], Vec3)],
+        pick: f32,
+        u: Vec2,
+    ) -> Option<EmitterRatio> {
+        let mut share = [0.0f32; ANALYTIC_EMITTERS];
+        let mut analytic = Vec3::ZERO;
+        for (k, (corners, radiance)) in tris.iter().enumerate() {
+            let e = polygon::triangle_irradiance(sp.position, sp.normal, *corners, *radiance);
+            share[k] = luminance(e).max(0.0);
+            analytic += e;
+        }
+        let total: f32 = share[..tris.len()].iter().sum();
+        if total <= 0.0 || !total.is_finite() {
+            return None;
+        }
+        let mut k = 0;
+        let mut below = share[0];
+        while k + 1 < tris.len() && below < pick * total {
+            k += 1;
+            below += share[k];
+        }
+        let (corners, radiance) = tris[k];
+        let part = polygon::Clipped::above(sp.position, sp.normal, corners);
+        let q = part.sample(u);
+        let face = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
+        let facing = |l: Vec3| {
+            let cos = sp.normal.dot(l);
+            (cos > 0.0 && sp.geometric_normal.dot(l) > 0.0).then_some(cos)
+        };
+        let area = part.area() / (share[k] / total);
+        let to = q - sp.position;
+        let Some((direction, d, unshadowed)) =
+            area_point(sp.position, q, face.normalize_or_zero(), area, radiance, facing)
+        else {
+            // On the horizon, or below the geometric one: unshadowed, outside the ratio.
+            return Some(EmitterRatio {
+                analytic,
+                visible: Vec3::ONE,
+                weight: 0.0,
+                direction: to.normalize_or_zero(),
+            });
+        };
+        let visible = self.visible(sp, direction, d);
+        Some(EmitterRatio { analytic, visible, weight: luminance(unshadowed), direction })
+    }
+
     /// One sample of the emissive triangles: one chosen by power, a uniform point on it; with
     /// its density in solid angle.
     fn emitter(&self, sp: &SurfacePoint, pick: f32, u: Vec2) -> Option<(Vec3, f32, Vec3, f32)> {
@@ -289,6 +370,71 @@ pub struct DirectSample {
     /// Per shadowmask channel: the luminance of its runtime light's sample as it arrives, and
     /// unshadowed.
     pub mask: [(f32, f32); 4],
+    /// The closed-form emitters' part of `irradiance`, when they are lit so.
+    pub ratio: Option<EmitterRatio>,
+}
+
+/// One sample of the emitters lit in closed form: `irradiance` holds `analytic · visible`.
+/// Over a texel's samples, Σ weight · visible / Σ weight is the share of the unshadowed light
+/// that arrives (Heitz et al. 2018's ratio estimator): exact where nothing casts a shadow.
+#[derive(Clone, Copy, Debug)]
+pub struct EmitterRatio {
+    /// Unshadowed irradiance from every emitter (lux).
+    pub analytic: Vec3,
+    /// The shadow ray's transmittance.
+    pub visible: Vec3,
+    /// Luminance of the sample's unshadowed estimate (its f/p).
+    pub weight: f32,
+    /// Towards the sampled point.
+    pub direction: Vec3,
+}
+
+/// A texel's sums of [`EmitterRatio`]s.
+#[derive(Default)]
+pub struct RatioSums {
+    analytic: Vec3,
+    shadowed: Vec3,
+    weighted: Vec3,
+    weight: f32,
+}
+
+impl RatioSums {
+    /// Adds one sample.
+    pub fn add(&mut self, r: &Option<EmitterRatio>) {
+        if let Some(r) = r {
+            self.analytic += r.analytic;
+            self.shadowed += r.analytic * r.visible;
+            self.weighted += r.visible * r.weight;
+            self.weight += r.weight;
+        }
+    }
+
+    /// What replaces the mean of `analytic · visible` over `n` samples in the texel's mean:
+    /// the mean unshadowed light times the ratio estimate of its visible share.
+    pub fn correction(&self, n: u32) -> Vec3 {
+        if self.weight <= 0.0 || n == 0 {
+            return Vec3::ZERO;
+        }
+        (self.analytic * (self.weighted / self.weight) - self.shadowed) / n as f32
+    }
+}
+
+/// The emitters' corners and radiance if they are lit in closed form.
+fn analytic_emitters(
+    scene: &lumel_scene::Scene,
+    tris: &[(usize, usize, f32)],
+) -> Option<Vec<([Vec3; 3], Vec3)>> {
+    if tris.is_empty() || tris.len() > ANALYTIC_EMITTERS {
+        return None;
+    }
+    tris.iter()
+        .map(|&(mi, t, _)| {
+            let m = &scene.meshes[mi];
+            let mat = &scene.materials[m.material];
+            let corners = [0, 1, 2].map(|k| m.positions[m.indices[3 * t + k] as usize]);
+            mat.emissive_texture.is_none().then_some((corners, mat.emissive))
+        })
+        .collect()
 }
 
 /// A texel's runtime light and shadowmask over its samples.

@@ -17,6 +17,7 @@ pub mod cache;
 mod gather;
 pub mod junctions;
 pub mod lights;
+mod polygon;
 pub mod sampling;
 pub mod sky;
 
@@ -194,6 +195,7 @@ impl<'a> Integrator<'a> {
         }
         let mut acc = Accumulator::default();
         let mut mixed = lights::MixedSums::default();
+        let mut ratio = lights::RatioSums::default();
         let n = self.direct_samples.min.max(1);
         let mut i = 0;
         loop {
@@ -206,6 +208,7 @@ impl<'a> Integrator<'a> {
                 let Some(sp) = sp else { continue };
                 let d = self.direct.sample(&sp, &s, i - 1, n);
                 mixed.add(&d);
+                ratio.add(&d.ratio);
                 acc.add(d.irradiance);
                 acc.directions += d.directions;
                 out.rays += d.rays;
@@ -213,6 +216,7 @@ impl<'a> Integrator<'a> {
             if acc.n == 0 && i >= self.direct_samples.max.max(n) {
                 let d = self.direct.sample(&centre, &s, 0, 1);
                 mixed.add(&d);
+                ratio.add(&d.ratio);
                 acc.add(d.irradiance);
                 acc.directions += d.directions;
             }
@@ -223,7 +227,7 @@ impl<'a> Integrator<'a> {
         if let Some(ao) = &self.ao {
             (out.ao, out.ao_variance) = self.occlusion(page, x, y, &s, ao, &mut out.rays);
         }
-        out.irradiance = acc.mean();
+        out.irradiance = acc.mean() + ratio.correction(acc.n);
         out.variance = acc.variance();
         out.direction = acc.mean_directions();
         out.samples = acc.n;
