@@ -14,7 +14,8 @@
 //!   · min(1, 8Vᵢ/Vⱼ)                         confidence: quiet texels heed far noisier ones less
 //! ```
 //!
-//! with Δv² the mean over channels of the squared value difference and V the variances. The
+//! with Δv² the mean over channels of the squared value difference and V the local variances
+//! (below). The
 //! normal and plane terms stop the filter at geometric edges (concave and convex corners, the
 //! two sides of a thin wall, a step); the value term keeps true edges such as shadow boundaries
 //! wherever they stand out of the noise, and leaves noise-free texels as they are. Passes widen
@@ -26,6 +27,16 @@
 //! therefore only acts on variances 8× apart (a quiet region beside a noisy one), and the value
 //! term allows the full expected difference of two independent means, Vᵢ + Vⱼ. On the Cornell box
 //! at the defaults this took the mean from 0.986 to 0.996 of Mitsuba's (39.5 → 41.4 dB).
+//!
+//! For the same reason V is a *local* variance: before the first pass, each texel's variance
+//! is averaged over its geometric neighbours (spatial, normal and plane terms) of the same noise
+//! regime (variances within 64× of each other, so a quiet region beside a
+//! noisy one keeps its own). From two to four samples a texel, a variance is off by several
+//! times either way; the value term then read chance as edges and left blotches. With the
+//! local variance and a strength of 3 (a difference must stand three noise σ out before it
+//! counts as an edge), `builtin:cornell` at 2 direct points and 3 gather rays went from 5.9 %
+//! to 4.4 % RMSE against Cycles' converged bake, and at the defaults from 3.5 % to 3.0 %
+//! (`tools/cycles_cornell_bake.py`; BENCHMARKS.md).
 //!
 //! Each output texel depends only on the inputs, summed in a fixed order: the bytes are the
 //! same on any thread count.
@@ -101,7 +112,7 @@ impl Default for DenoiseSettings {
         Self {
             radius: 2.0,
             passes: 2,
-            strength: 2.0,
+            strength: 3.0,
             normal_power: 32,
             min_normal_dot: 0.9,
             plane_sigma: 0.25,
@@ -114,6 +125,10 @@ impl Default for DenoiseSettings {
 /// How much noisier than a texel a neighbour must be before it weighs less.
 const CONFIDENCE_RATIO: f32 = 8.0;
 
+/// Variances further apart than this (σ 8× apart) are two regimes of noise, not one regime's
+/// scatter: a texel's local variance averages only its own regime.
+const VARIANCE_REGIME: f32 = 64.0;
+
 /// A guided texel as the filter reads it: one cache line.
 #[derive(Clone, Copy, Debug)]
 #[repr(C, align(64))]
@@ -123,6 +138,9 @@ struct Point {
     albedo: Vec3,
     value: Vec3,
     variance: f32,
+    /// The variance the value term reads: the texel's own, averaged over its geometric
+    /// neighbours (an estimate from a few samples alone is too noisy to judge by).
+    local_variance: f32,
     page: u32,
     texel: u32,
 }
@@ -199,7 +217,14 @@ pub fn denoise(
         };
         let grid =
             HashGrid::build(&points.iter().map(|p| p.position).collect::<Vec<_>>(), cell(&points, &ctx));
-        let sorted: Vec<Point> = grid.order.iter().map(|&i| points[i as usize]).collect();
+        let mut sorted: Vec<Point> = grid.order.iter().map(|&i| points[i as usize]).collect();
+        if pass == 0 {
+            let local = local_variances(&grid, &sorted, &ctx);
+            sorted.iter_mut().zip(local).for_each(|(p, v)| p.local_variance = v);
+        } else {
+            // The variances carried from the pass before are means over neighbours already.
+            sorted.iter_mut().for_each(|p| p.local_variance = p.variance);
+        }
         let (sorted, ctx) = (&sorted, &ctx);
         let out: Vec<Filtered> = grid
             .cells
@@ -251,6 +276,7 @@ fn gather(pages: &[Lightmap], guides: &[Vec<Option<Guide>>], texel_size: &[f32])
                 albedo: guide.albedo,
                 value: Vec3::from(pages[k].texels[t]),
                 variance: if variance > 0.0 && variance.is_finite() { variance } else { 0.0 },
+                local_variance: 0.0,
                 page: k as u32,
                 texel: t as u32,
             });
@@ -315,13 +341,16 @@ fn filter(i: usize, pts: &[Point], runs: &[Run], ctx: &Pass) -> Filtered {
             }
             let plane = c.normal.dot(d) * inv_plane;
             let dv = (q.value - c.value).length_squared() / 3.0;
-            let v = c.variance + q.variance;
+            let v = c.local_variance + q.local_variance;
             let excess = (dv - v).max(0.0);
             let value = if excess > 0.0 { excess / (k2 * v).max(f32::MIN_POSITIVE) } else { 0.0 };
             let exponent =
                 d2 * inv_2ss + 0.5 * plane * plane + (q.albedo - c.albedo).length_squared() * inv_2sa + value;
-            let confidence =
-                if q.variance > 0.0 { (CONFIDENCE_RATIO * c.variance / q.variance).min(1.0) } else { 1.0 };
+            let confidence = if q.local_variance > 0.0 {
+                (CONFIDENCE_RATIO * c.local_variance / q.local_variance).min(1.0)
+            } else {
+                1.0
+            };
             let w = (-exponent).exp() * power(cos, s.normal_power) * confidence;
             if w > 0.0 {
                 sum += q.value * w;
@@ -342,6 +371,55 @@ fn filter(i: usize, pts: &[Point], runs: &[Run], ctx: &Pass) -> Filtered {
         out.variance = w2var / (wsum * wsum);
     }
     out
+}
+
+/// Every sorted point's [`local_variance`], in order.
+fn local_variances(grid: &HashGrid, sorted: &[Point], ctx: &Pass) -> Vec<f32> {
+    grid.cells
+        .par_iter()
+        .flat_map_iter(|cell| {
+            let (start, end) = (cell.start as usize, cell.end as usize);
+            let r = sorted[start..end].iter().map(|p| ctx.pages[p.page as usize].radius).fold(0.0, f32::max);
+            let mut runs = Vec::new();
+            grid.runs_near(cell.coords, grid.reach(r), &mut runs);
+            (start..end).map(move |i| local_variance(i, sorted, &runs, ctx))
+        })
+        .collect()
+}
+
+/// The mean variance of the point at `i` and its neighbours within the radius on its plane
+/// (spatial, normal and plane terms only).
+fn local_variance(i: usize, pts: &[Point], runs: &[Run], ctx: &Pass) -> f32 {
+    let s = ctx.settings;
+    let c = &pts[i];
+    let PageScale { radius: r, texel: h, .. } = ctx.pages[c.page as usize];
+    let (r2, inv_2ss) = (r * r, 2.0 / (r * r));
+    let inv_plane = 1.0 / (s.plane_sigma * h);
+    let (mut sum, mut wsum) = (0.0f32, 0.0f32);
+    for run in runs.iter().filter(|run| run.distance_squared(c.position) < r2) {
+        for q in &pts[run.start..run.end] {
+            let d = q.position - c.position;
+            let d2 = d.length_squared();
+            let cos = c.normal.dot(q.normal);
+            if d2 >= r2
+                || cos < s.min_normal_dot
+                || !q.value.is_finite()
+                || q.variance > VARIANCE_REGIME * c.variance
+                || c.variance > VARIANCE_REGIME * q.variance
+            {
+                continue;
+            }
+            let plane = c.normal.dot(d) * inv_plane;
+            let w = (-(d2 * inv_2ss + 0.5 * plane * plane)).exp() * power(cos, s.normal_power);
+            sum += w * q.variance;
+            wsum += w;
+        }
+    }
+    if wsum > 0.0 {
+        sum / wsum
+    } else {
+        c.variance
+    }
 }
 
 /// `x^k` for k ≥ 0 by squaring (`powi` with a run-time exponent is a library call).
