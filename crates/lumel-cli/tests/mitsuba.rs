@@ -39,9 +39,9 @@ fn direct_light_matches_mitsuba_with_the_same_point_lights() {
 
 /// The global-illumination reference (the area light, 64 bounces): lumel's bake at its defaults
 /// (every bounce, 5.4 mm texels from the texel density's floor) reaches 38 dB and the
-/// reference's mean radiance within 2 % (41.4 dB and 0.996 when recorded); its direct light
+/// reference's mean radiance within 2 % (42.7 dB and 0.998 when recorded); its direct light
 /// alone against Mitsuba's one-bounce render of the same area light checks the light sampling
-/// (39.4 dB).
+/// (42.2 dB).
 #[test]
 fn global_illumination_matches_mitsuba() {
     let j = compare("builtin:cornell", "cornell-mitsuba.exr", &[]);
@@ -57,8 +57,8 @@ fn global_illumination_matches_mitsuba() {
 /// (`tools/blender_closed_room.py`; walls of albedo 0.7, two point lights, no area light). Its
 /// reference is Mitsuba's path tracer with the file's own point lights and every bounce
 /// (`--mode gi-lights`, 8192 samples a pixel, its own noise about 49.6 dB). lumel's bake at its
-/// defaults must reach 38 dB and the reference's mean radiance within 2 % (44.1 dB and 0.994
-/// when recorded; 204,578 texels at 2 cm, 19 bounces, 4.9 s on 2 cores in a release build).
+/// defaults must reach 38 dB and the reference's mean radiance within 2 % (44.5 dB and 0.994
+/// when recorded; 204,578 texels at 2 cm, 19 bounces, 3.6–4.0 s on 2 cores in a release build).
 #[test]
 fn a_closed_room_from_blender_matches_mitsuba_at_the_defaults() {
     let room = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/closed-room.glb");
