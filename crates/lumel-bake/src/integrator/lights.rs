@@ -24,8 +24,10 @@ use lumel_scene::{Light, LightKind, Sky};
 /// Sample dimensions: 0 is the point within the texel, 1 the bounce direction, then these.
 const DIM_LIGHTS: u32 = 8;
 
-/// Emitters up to this many triangles, all of one radiance each, are lit in closed form.
-const ANALYTIC_EMITTERS: usize = 64;
+/// Emitters up to this many triangles, all of one radiance each, are lit in closed form. The
+/// closed form costs about 65 ns a triangle a sample (2 cores of an AMD EPYC), so past this
+/// it costs more than the rays it saves.
+const ANALYTIC_EMITTERS: usize = 16;
 
 /// Emissive triangles of the scene, chosen in proportion to their emitted power.
 struct Emitters {

@@ -2,7 +2,7 @@
 //! polygon, clipped to the receiver's upper hemisphere, subtends edges of angle θₖ whose planes
 //! through the receiver have unit normals gₖ, and
 //!
-//!   E = L/2 · |Σₖ θₖ (n · gₖ)|.
+//!   E = L/2 · |Σₖ θₖ (n · gₖ)| = π L F.
 //!
 //! The direct pass uses it for the unshadowed light of emissive triangles, leaving only their
 //! visibility to be sampled.
@@ -67,23 +67,29 @@ impl Clipped {
         c[0] * w[0] + c[i] * w[1] + c[i + 1] * w[2]
     }
 
-    /// Σₖ θₖ (n · gₖ) in magnitude seen from `p`: π times the form factor.
-    fn projected_solid_angle(&self, p: Vec3, n: Vec3) -> f32 {
+    /// The form factor seen from `p`: |Σₖ θₖ (n · gₖ)| / 2π.
+    fn form_factor(&self, p: Vec3, n: Vec3) -> f32 {
         if self.len < 3 {
             return 0.0;
         }
-        let mut sum = 0.0;
-        for i in 0..self.len {
-            let a = (self.corners[i] - p).normalize_or_zero();
-            let b = (self.corners[(i + 1) % self.len] - p).normalize_or_zero();
-            let c = a.cross(b);
-            let len = c.length();
-            if len > 0.0 {
-                sum += len.atan2(a.dot(b)) * n.dot(c) / len;
-            }
+        let mut unit = [Vec3::ZERO; 4];
+        for (u, c) in unit.iter_mut().zip(&self.corners[..self.len]) {
+            *u = (*c - p).normalize_or_zero();
         }
+        let sum: f32 = (0..self.len).map(|i| edge(unit[i], unit[(i + 1) % self.len], n)).sum();
         sum.abs()
     }
+}
+
+/// One edge's term θ (n · g) / 2π from its unit ends: n · (a × b) = sin θ (n · g) times a
+/// rational fit of θ / (2π sin θ) in cos θ (Hill and Heitz, "Real-Time Area Lighting", 2016),
+/// with no inverse trigonometry.
+fn edge(a: Vec3, b: Vec3, n: Vec3) -> f32 {
+    let x = a.dot(b);
+    let y = x.abs();
+    let fit = (0.854_398_5 + (0.496_515_5 + 0.014_520_6 * y) * y) / (3.417_594 + (4.161_672_4 + y) * y);
+    let theta_over_sin = if x > 0.0 { fit } else { 0.5 / (1.0 - x * x).max(1e-7).sqrt() - fit };
+    n.dot(a.cross(b)) * theta_over_sin
 }
 
 /// Irradiance at `p` (unit normal `n`) from the triangle `tri` emitting radiance `radiance` from
@@ -93,7 +99,7 @@ pub fn triangle_irradiance(p: Vec3, n: Vec3, tri: [Vec3; 3], radiance: Vec3) -> 
     if face.dot(p - tri[0]) <= 0.0 {
         return Vec3::ZERO;
     }
-    radiance * (0.5 * Clipped::above(p, n, tri).projected_solid_angle(p, n))
+    radiance * (std::f32::consts::PI * Clipped::above(p, n, tri).form_factor(p, n))
 }
 
 #[cfg(test)]
