@@ -81,15 +81,23 @@ impl Clipped {
     }
 }
 
-/// One edge's term θ (n · g) / 2π from its unit ends: n · (a × b) = sin θ (n · g) times a
-/// rational fit of θ / (2π sin θ) in cos θ (Hill and Heitz, "Real-Time Area Lighting", 2016),
-/// with no inverse trigonometry.
+/// One edge's term θ (n · g) / 2π from its unit ends: n · (a × b) = sin θ (n · g) times
+/// θ / (2π sin θ), by a rational fit in cos θ below θ = π/2 (Hill and Heitz, "Real-Time Area
+/// Lighting", 2016; no inverse trigonometry) and exactly above, where the fit's 1/sin θ loses
+/// f32 precision (an edge passing close by the receiver, as a neighbouring wall's does).
 fn edge(a: Vec3, b: Vec3, n: Vec3) -> f32 {
     let x = a.dot(b);
-    let y = x.abs();
-    let fit = (0.854_398_5 + (0.496_515_5 + 0.014_520_6 * y) * y) / (3.417_594 + (4.161_672_4 + y) * y);
-    let theta_over_sin = if x > 0.0 { fit } else { 0.5 / (1.0 - x * x).max(1e-7).sqrt() - fit };
-    n.dot(a.cross(b)) * theta_over_sin
+    let c = a.cross(b);
+    let theta_over_sin = if x > 0.0 {
+        (0.854_398_5 + (0.496_515_5 + 0.014_520_6 * x) * x) / (3.417_594 + (4.161_672_4 + x) * x)
+    } else {
+        let sin = c.length();
+        if sin <= 0.0 {
+            return 0.0;
+        }
+        sin.atan2(x) / (std::f32::consts::TAU * sin)
+    };
+    n.dot(c) * theta_over_sin
 }
 
 /// Irradiance at `p` (unit normal `n`) from the triangle `tri` emitting radiance `radiance` from
