@@ -115,6 +115,11 @@ impl IndirectCache {
         }
     }
 
+    /// Whether texel (x, y) of page `pi` is cut by no geometry ([`Junctions::clean`]).
+    pub fn clean(&self, pi: usize, width: u32, x: u32, y: u32) -> bool {
+        self.junctions.clean(pi, width, x, y)
+    }
+
     /// The cell a hit at texel-space point `p` of page `pi` reads: its texel's, if the hit may
     /// use that texel.
     fn cell_at(&self, integrator: &Integrator, lm: &Lightmap, pi: usize, p: Vec2, hit: &SurfacePoint) -> u32 {
@@ -141,12 +146,14 @@ impl IndirectCache {
         let s = TexelSampler::new(cell.page, x, y, CACHE_PASS);
         let geo = integrator.geo;
         let mut n = 0;
+        let (points, directions) = (s.dimension(0, CELL_RAYS), s.dimension(1, CELL_RAYS));
+        let clean = self.junctions.clean(cell.page as usize, page.width, x, y);
         for i in 0..CELL_RAYS {
-            let Some(sp) = integrator.texel_point(page, x, y, &centre, s.get2(0, i, CELL_RAYS)) else {
+            let Some(sp) = integrator.texel_point(page, (x, y), &centre, points.get(i), clean) else {
                 continue;
             };
             n += 1;
-            let dir = cosine_hemisphere(sp.normal, s.get2(1, i, CELL_RAYS));
+            let dir = cosine_hemisphere(sp.normal, directions.get(i));
             if sp.geometric_normal.dot(dir) <= 0.0 {
                 continue;
             }

@@ -27,11 +27,13 @@ impl Integrator<'_> {
         let mut out = TexelResult { valid: true, ..Default::default() };
         let mut acc = Accumulator::default();
         let n = self.indirect_samples.min.max(1);
+        let (points, directions) = (s.dimension(0, n), s.dimension(1, n));
+        let clean = cache.clean(pi, page.width, x, y);
         let mut i = 0;
         loop {
             for _ in 0..n {
-                let sp = self.texel_point(page, x, y, &centre, s.get2(0, i, n));
-                let dir = sp.map(|sp| cosine_hemisphere(sp.normal, s.get2(1, i, n)));
+                let sp = self.texel_point(page, (x, y), &centre, points.get(i), clean);
+                let dir = sp.map(|sp| cosine_hemisphere(sp.normal, directions.get(i)));
                 i += 1;
                 let (Some(sp), Some(dir)) = (sp, dir) else { continue };
                 if sp.geometric_normal.dot(dir) <= 0.0 {

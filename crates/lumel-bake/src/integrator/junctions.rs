@@ -89,6 +89,13 @@ impl Junctions {
         self.open[pi][(y * width + x) as usize] & bit(dx, dy) != 0
     }
 
+    /// Whether texel (x, y) of page `pi` is cut by no geometry: its centre sees all its
+    /// neighbours' centres, so (a wall's line through the texel crossing one of the four
+    /// centre-to-centre segments) every point of the texel.
+    pub fn clean(&self, pi: usize, width: u32, x: u32, y: u32) -> bool {
+        self.open[pi][(y * width + x) as usize] == 0xFF
+    }
+
     /// Whether a hit inside texel `texel` of page `pi` may use the texel's own values: its
     /// centre sees all its neighbours, or the hit sees its centre.
     pub fn owns(

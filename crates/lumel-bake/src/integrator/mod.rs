@@ -160,19 +160,20 @@ impl<'a> Integrator<'a> {
     }
 
     /// A point of the texel at `offset`, if the texel's centre sees it: a point on the far
-    /// side of a wall standing on the texel belongs to another room and is not sampled.
+    /// side of a wall standing on the texel belongs to another room and is not sampled. A
+    /// `clean` texel (no geometry cuts it, [`junctions::Junctions::clean`]) needs no test.
     fn texel_point(
         &self,
         page: &Page,
-        x: u32,
-        y: u32,
+        (x, y): (u32, u32),
         centre: &SurfacePoint,
         offset: Vec2,
+        clean: bool,
     ) -> Option<SurfacePoint> {
         let sp = self.surface(page, x, y, offset)?;
         let d = sp.position - centre.position;
         let len = d.length();
-        if len <= 4.0 * self.geo.eps {
+        if clean || len <= 4.0 * self.geo.eps {
             return Some(sp);
         }
         let lift = centre.geometric_normal * self.geo.eps;
@@ -197,12 +198,13 @@ impl<'a> Integrator<'a> {
         let mut mixed = lights::MixedSums::default();
         let mut ratio = lights::RatioSums::default();
         let n = self.direct_samples.min.max(1);
+        let points = s.dimension(0, n);
         let mut i = 0;
         loop {
             for _ in 0..n {
                 // One point per texel (the paper's bake) is the texel's centre.
-                let offset = if self.direct_samples.max <= 1 { Vec2::splat(0.5) } else { s.get2(0, i, n) };
-                let sp = self.texel_point(page, x, y, &centre, offset);
+                let offset = if self.direct_samples.max <= 1 { Vec2::splat(0.5) } else { points.get(i) };
+                let sp = self.texel_point(page, (x, y), &centre, offset, false);
                 i += 1;
                 out.rays += 1;
                 let Some(sp) = sp else { continue };
@@ -240,8 +242,9 @@ impl<'a> Integrator<'a> {
     fn outside(&self, sp: &SurfacePoint, s: &TexelSampler, rays: &mut u32) -> bool {
         let n = self.leak_probes;
         let mut back = 0;
+        let directions = s.dimension(2, n);
         for i in 0..n {
-            let dir = cosine_hemisphere(sp.normal, s.get2(2, i, n));
+            let dir = cosine_hemisphere(sp.normal, directions.get(i));
             let ray = Ray { origin: sp.ray_origin(dir, self.geo.eps), dir, tmax: self.geo.far };
             if let Some(hit) = self.geo.intersect(&ray) {
                 back += (hit.back && !self.double_sided(hit.mesh)) as u32;

@@ -31,24 +31,59 @@ impl TexelSampler {
     /// Sample `i` of `n` in 2D dimension `dim`: correlated multi-jittered (Kensler 2013), so
     /// the n points are stratified in both 1D projections and in an m × ⌈n/m⌉ grid.
     pub fn get2(&self, dim: u32, i: u32, n: u32) -> Vec2 {
-        let n = n.max(1);
-        let p = (self.hash(dim as u64, u64::MAX) & 0xFFFF_FFFF) as u32;
-        let m = ((n as f32).sqrt() as u32).max(1);
-        let rows = n.div_ceil(m);
-        let s = permute(i % n, n, p.wrapping_mul(0x5163_3e2d));
-        let sx = permute(s % m, m, p.wrapping_mul(0x68bc_21eb));
-        let sy = permute(s / m, rows, p.wrapping_mul(0x02e5_be93));
-        let h = self.hash(dim as u64, i as u64);
-        let jx = (h & 0xFF_FFFF) as f32 / (1 << 24) as f32;
-        let jy = ((h >> 24) & 0xFF_FFFF) as f32 / (1 << 24) as f32;
-        let x = (sx as f32 + (sy as f32 + jx) / rows as f32) / m as f32;
-        let y = (s as f32 + jy) / n as f32;
-        Vec2::new(x, y).min(Vec2::splat(0.999_999_9))
+        self.dimension(dim, n).get(i)
     }
 
     /// A uniform number in [0, 1) for sample `i` in 1D dimension `dim`, stratified over `n`.
     pub fn get1(&self, dim: u32, i: u32, n: u32) -> f32 {
         self.get2(dim, i, n).x
+    }
+
+    /// What [`get2`](Self::get2) derives from `dim` and `n` alone, for a loop over samples.
+    pub fn dimension(&self, dim: u32, n: u32) -> Dimension {
+        let n = n.max(1);
+        let p = (self.hash(dim as u64, u64::MAX) & 0xFFFF_FFFF) as u32;
+        let m = ((n as f32).sqrt() as u32).max(1);
+        Dimension {
+            sampler: *self,
+            dim,
+            n,
+            m,
+            rows: n.div_ceil(m),
+            permutations: [
+                p.wrapping_mul(0x5163_3e2d),
+                p.wrapping_mul(0x68bc_21eb),
+                p.wrapping_mul(0x02e5_be93),
+            ],
+        }
+    }
+}
+
+/// One 2D dimension of a texel's samples at a sample count: [`TexelSampler::get2`] with what
+/// depends only on (dimension, count) worked out once.
+#[derive(Clone, Copy, Debug)]
+pub struct Dimension {
+    sampler: TexelSampler,
+    dim: u32,
+    n: u32,
+    m: u32,
+    rows: u32,
+    permutations: [u32; 3],
+}
+
+impl Dimension {
+    /// Sample `i` (of the count, repeating past it with fresh jitter).
+    pub fn get(&self, i: u32) -> Vec2 {
+        let (n, m, rows, p) = (self.n, self.m, self.rows, &self.permutations);
+        let s = permute(i % n, n, p[0]);
+        let sx = permute(s % m, m, p[1]);
+        let sy = permute(s / m, rows, p[2]);
+        let h = self.sampler.hash(self.dim as u64, i as u64);
+        let jx = (h & 0xFF_FFFF) as f32 / (1 << 24) as f32;
+        let jy = ((h >> 24) & 0xFF_FFFF) as f32 / (1 << 24) as f32;
+        let x = (sx as f32 + (sy as f32 + jx) / rows as f32) / m as f32;
+        let y = (s as f32 + jy) / n as f32;
+        Vec2::new(x, y).min(Vec2::splat(0.999_999_9))
     }
 }
 
