@@ -219,25 +219,14 @@ pub fn denoise(
             HashGrid::build(&points.iter().map(|p| p.position).collect::<Vec<_>>(), cell(&points, &ctx));
         let mut sorted: Vec<Point> = grid.order.iter().map(|&i| points[i as usize]).collect();
         if pass == 0 {
-            let local = local_variances(&grid, &sorted, &ctx);
+            let local = per_point(&grid, &sorted, &ctx, local_variance);
             sorted.iter_mut().zip(local).for_each(|(p, v)| p.local_variance = v);
         } else {
             // The variances carried from the pass before are means over neighbours already.
             sorted.iter_mut().for_each(|p| p.local_variance = p.variance);
         }
         let (sorted, ctx) = (&sorted, &ctx);
-        let out: Vec<Filtered> = grid
-            .cells
-            .par_iter()
-            .flat_map_iter(|cell| {
-                let (start, end) = (cell.start as usize, cell.end as usize);
-                let r =
-                    sorted[start..end].iter().map(|p| ctx.pages[p.page as usize].radius).fold(0.0, f32::max);
-                let mut runs = Vec::new();
-                grid.runs_near(cell.coords, grid.reach(r), &mut runs);
-                (start..end).map(move |i| filter(i, sorted, &runs, ctx))
-            })
-            .collect();
+        let out: Vec<Filtered> = per_point(&grid, sorted, ctx, filter);
         for (&id, f) in grid.order.iter().zip(&out) {
             let p = &mut points[id as usize];
             p.value = f.value;
@@ -373,8 +362,14 @@ fn filter(i: usize, pts: &[Point], runs: &[Run], ctx: &Pass) -> Filtered {
     out
 }
 
-/// Every sorted point's [`local_variance`], in order.
-fn local_variances(grid: &HashGrid, sorted: &[Point], ctx: &Pass) -> Vec<f32> {
+/// `f(i, sorted, runs, ctx)` for every sorted point `i`, in order, `runs` the grid cells within
+/// the filter's reach of `i`'s cell.
+fn per_point<T: Send>(
+    grid: &HashGrid,
+    sorted: &[Point],
+    ctx: &Pass,
+    f: impl Fn(usize, &[Point], &[Run], &Pass) -> T + Sync,
+) -> Vec<T> {
     grid.cells
         .par_iter()
         .flat_map_iter(|cell| {
@@ -382,7 +377,8 @@ fn local_variances(grid: &HashGrid, sorted: &[Point], ctx: &Pass) -> Vec<f32> {
             let r = sorted[start..end].iter().map(|p| ctx.pages[p.page as usize].radius).fold(0.0, f32::max);
             let mut runs = Vec::new();
             grid.runs_near(cell.coords, grid.reach(r), &mut runs);
-            (start..end).map(move |i| local_variance(i, sorted, &runs, ctx))
+            let f = &f;
+            (start..end).map(move |i| f(i, sorted, &runs, ctx))
         })
         .collect()
 }

@@ -49,10 +49,9 @@ impl Junctions {
         let clamp = |x: i32, y: i32| (x.clamp(0, w - 1), y.clamp(0, h - 1));
         let home = clamp(p.x.floor() as i32, p.y.floor() as i32);
         let value = |(x, y): (i32, i32)| Vec3::from(lm.get(x as u32, y as u32));
-        let mask = self.open[pi][(home.1 * w + home.0) as usize];
         // A clean texel's neighbours all see its centre, so they see every point of it: the
         // read is the renderer's. A texel cut by geometry keeps the taps the hit sees.
-        if mask == 0xFF {
+        if self.clean(pi, lm.width, home.0 as u32, home.1 as u32) {
             return super::sample_page(lm, p);
         }
         let taps: [((i32, i32), f32); 4] = match lm.filter {
@@ -106,8 +105,8 @@ impl Junctions {
         texel: (u32, u32),
         hit: &SurfacePoint,
     ) -> bool {
-        let mask = self.open[pi][(texel.1 * width + texel.0) as usize];
-        mask == 0xFF || sees_texel(integrator, pi, (texel.0 as i32, texel.1 as i32), hit)
+        self.clean(pi, width, texel.0, texel.1)
+            || sees_texel(integrator, pi, (texel.0 as i32, texel.1 as i32), hit)
     }
 }
 

@@ -207,11 +207,7 @@ impl<'a> DirectLight<'a> {
 
     /// Direction, distance and unshadowed irradiance of one sample of a light, if it faces `sp`.
     fn light(&self, light: &Light, sp: &SurfacePoint, u: Vec2) -> Option<(Vec3, f32, Vec3)> {
-        let facing = |l: Vec3| {
-            let cos = sp.normal.dot(l);
-            (cos > 0.0 && sp.geometric_normal.dot(l) > 0.0).then_some(cos)
-        };
-        light_sample(light, sp.position, u, facing)
+        light_sample(light, sp.position, u, facing(sp))
     }
 }
 
@@ -258,6 +254,15 @@ pub fn light_sample(
             let q = light.position + t * d.x + b * d.y;
             area_point(p, q, n, std::f32::consts::PI * radius * radius, colour, facing)
         }
+    }
+}
+
+/// The receiver's cosine towards unit `l` at `sp`, `None` when `l` leaves below its shading or
+/// geometric horizon.
+fn facing(sp: &SurfacePoint) -> impl Fn(Vec3) -> Option<f32> + '_ {
+    |l| {
+        let cos = sp.normal.dot(l);
+        (cos > 0.0 && sp.geometric_normal.dot(l) > 0.0).then_some(cos)
     }
 }
 
@@ -315,14 +320,10 @@ impl DirectLight<'_> {
         let part = polygon::Clipped::above(sp.position, sp.normal, corners);
         let q = part.sample(u);
         let face = (corners[1] - corners[0]).cross(corners[2] - corners[0]);
-        let facing = |l: Vec3| {
-            let cos = sp.normal.dot(l);
-            (cos > 0.0 && sp.geometric_normal.dot(l) > 0.0).then_some(cos)
-        };
         let area = part.area() / (share[k] / total);
         let to = q - sp.position;
         let Some((direction, d, unshadowed)) =
-            area_point(sp.position, q, face.normalize_or_zero(), area, radiance, facing)
+            area_point(sp.position, q, face.normalize_or_zero(), area, radiance, facing(sp))
         else {
             // On the horizon, or below the geometric one: unshadowed, outside the ratio.
             return Some(EmitterRatio {
@@ -348,11 +349,7 @@ impl DirectLight<'_> {
         let q = a * w[0] + b * w[1] + c * w[2];
         let n = (b - a).cross(c - a).normalize_or_zero();
         let radiance = self.geo.shading.emission(mesh, tri, w);
-        let facing = |l: Vec3| {
-            let cos = sp.normal.dot(l);
-            (cos > 0.0 && sp.geometric_normal.dot(l) > 0.0).then_some(cos)
-        };
-        let (l, d, e) = area_point(sp.position, q, n, area / em.pmf[k], radiance, facing)?;
+        let (l, d, e) = area_point(sp.position, q, n, area / em.pmf[k], radiance, facing(sp))?;
         let pdf = em.pmf[k] / area * d * d / n.dot(-l);
         Some((l, d, e, pdf))
     }
